@@ -1,0 +1,96 @@
+//! Exact collision shapes (SPEC §1, §5) and the signed clearance between them, with parry.
+//!
+//! Signed clearance: the gap when two shapes are apart, minus the penetration depth when
+//! they overlap, zero when they touch.
+//!
+//! ```
+//! use space_robot::{clearance::Shapes, kinematics::Kinematics, robot::Robot, scenario::Scenario};
+//! let s = Scenario::paper();
+//! let robot = Robot::from_scenario(&s);
+//! let shapes = Shapes::new(&robot, &space_robot::obstacle::Obstacle::all(&s));
+//! let mut kin = Kinematics::new(robot.n);
+//! kin.update(&robot, robot.initial_base, robot.initial_phi, &robot.initial_q);
+//! assert!(shapes.robot_clearance(&kin, 0) > 0.0);   // the arm starts clear of the hexagon
+//! ```
+
+use parry2d_f64::math::Pose;
+use parry2d_f64::query;
+use parry2d_f64::shape::{ConvexPolygon, Cuboid, Shape};
+
+use crate::glam_adapter::{pose, to_glam};
+use crate::kinematics::Kinematics;
+use crate::math::{Real, Vec2};
+use crate::obstacle::Obstacle;
+use crate::robot::Robot;
+
+/// The robot's bodies and the obstacles as parry shapes. Read-only.
+#[derive(Debug, Clone)]
+pub struct Shapes {
+    /// Body 0 is the base square, bodies 1..=n the link rectangles; each centred on its CM.
+    pub bodies: Vec<Cuboid>,
+    /// Obstacle polygons, in their own frame (centre at the origin).
+    pub obstacles: Vec<ConvexPolygon>,
+    /// Obstacle centres, m.
+    pub obstacle_centers: Vec<Vec2>,
+}
+
+impl Shapes {
+    /// Shapes of a robot and its obstacles (vertices counter-clockwise and convex, as
+    /// scenario validation guarantees).
+    pub fn new(robot: &Robot, obstacles: &[Obstacle]) -> Self {
+        let mut bodies = vec![Cuboid::new(to_glam(Vec2::new(robot.base_size[0], robot.base_size[1]) / 2.0))];
+        bodies.extend(
+            robot.length.iter().map(|&l| Cuboid::new(to_glam(Vec2::new(l / 2.0, robot.link_width / 2.0)))),
+        );
+        Self {
+            bodies,
+            obstacles: obstacles.iter().map(|o| polygon(&o.vertices)).collect(),
+            obstacle_centers: obstacles.iter().map(|o| o.center).collect(),
+        }
+    }
+
+    /// Pose of body k at `kin`.
+    pub fn body_pose(&self, kin: &Kinematics, k: usize) -> Pose {
+        let (c, a) = kin.body_pose(k);
+        pose(c, a)
+    }
+
+    /// Pose of obstacle i.
+    pub fn obstacle_pose(&self, i: usize) -> Pose {
+        pose(self.obstacle_centers[i], 0.0)
+    }
+
+    /// Signed clearance between body k and obstacle i, m.
+    pub fn body_clearance(&self, kin: &Kinematics, k: usize, i: usize) -> Real {
+        signed_distance(&self.body_pose(kin, k), &self.bodies[k], &self.obstacle_pose(i), &self.obstacles[i])
+    }
+
+    /// Least signed clearance over every body (base and links) to obstacle i, m.
+    pub fn robot_clearance(&self, kin: &Kinematics, i: usize) -> Real {
+        (0..self.bodies.len()).map(|k| self.body_clearance(kin, k, i)).fold(Real::INFINITY, Real::min)
+    }
+
+    /// Signed clearance between two robot bodies, m.
+    pub fn body_body_clearance(&self, kin: &Kinematics, k1: usize, k2: usize) -> Real {
+        signed_distance(&self.body_pose(kin, k1), &self.bodies[k1], &self.body_pose(kin, k2), &self.bodies[k2])
+    }
+}
+
+/// A parry convex polygon from counter-clockwise vertices.
+pub fn polygon(vertices: &[Vec2]) -> ConvexPolygon {
+    ConvexPolygon::from_convex_polyline_unmodified(vertices.iter().map(|&v| to_glam(v)).collect())
+        .expect("validated obstacle vertices form a convex polygon")
+}
+
+/// Signed distance between two convex shapes: the gap when apart, minus the penetration
+/// depth when overlapping, m.
+pub fn signed_distance(pos1: &Pose, g1: &dyn Shape, pos2: &Pose, g2: &dyn Shape) -> Real {
+    let gap = query::distance(pos1, g1, pos2, g2).expect("convex shape pairs are supported").distance;
+    if gap > 0.0 {
+        return gap;
+    }
+    match query::contact(pos1, g1, pos2, g2, 0.0) {
+        Ok(Some(c)) => c.dist.min(0.0),
+        _ => 0.0,
+    }
+}

@@ -1,0 +1,27 @@
+//! What both models must use identically (SPEC §1–§5, §9–§10): the scenario, the robot's
+//! kinematics, the reference path, the controller and schedules, pseudo-distances, the exact
+//! shapes and clearances, momenta, and the trajectory CSV.
+//!
+//! Read-only data ([`model::Model`], [`robot::Robot`], [`controller::Controller`], …) is built
+//! once; mutable workspaces ([`kinematics::Kinematics`]) are allocated once and overwritten.
+
+pub mod clearance;
+pub mod controller;
+pub mod error;
+pub mod glam_adapter;
+pub mod kinematics;
+pub mod math;
+pub mod model;
+pub mod momentum;
+pub mod obstacle;
+pub mod pseudo_distance;
+pub mod reference;
+pub mod robot;
+pub mod scenario;
+pub mod schedule;
+pub mod trajectory;
+mod validate;
+
+pub use error::{ScenarioError, TrajectoryError};
+pub use model::Model;
+pub use scenario::Scenario;

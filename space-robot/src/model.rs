@@ -1,0 +1,93 @@
+//! [`Model`]: everything read-only that a run needs, built once from a scenario, and the
+//! sampler that turns a model state into a CSV row identically for both models.
+
+use crate::clearance::Shapes;
+use crate::controller::Controller;
+use crate::kinematics::Kinematics;
+use crate::math::{Real, Vec2};
+use crate::momentum::SystemMomentum;
+use crate::obstacle::Obstacle;
+use crate::pseudo_distance;
+use crate::robot::Robot;
+use crate::scenario::Scenario;
+use crate::schedule::JointModes;
+use crate::trajectory::{ObstacleColumns, Row};
+
+/// The read-only model of one scenario.
+#[derive(Debug, Clone)]
+pub struct Model {
+    /// The scenario it was built from.
+    pub scenario: Scenario,
+    /// Geometry and inertia.
+    pub robot: Robot,
+    /// Gains and reference.
+    pub controller: Controller,
+    /// Obstacles in scenario order.
+    pub obstacles: Vec<Obstacle>,
+    /// Exact shapes of the bodies and obstacles.
+    pub shapes: Shapes,
+}
+
+/// The pose of the robot at one sample, as a model reports it.
+#[derive(Debug, Clone, Copy)]
+pub struct SampleState<'a> {
+    /// s.
+    pub t: Real,
+    /// Base CM, m.
+    pub base: Vec2,
+    /// Base angle φ, rad.
+    pub phi: Real,
+    /// Relative joint angles θ, rad.
+    pub q: &'a [Real],
+    /// The model's own tip, m (the bond graph's includes the pad deflections).
+    pub tip: Vec2,
+    /// The model's total momenta.
+    pub momentum: SystemMomentum,
+}
+
+impl Model {
+    /// Builds the model of a validated scenario.
+    pub fn new(scenario: &Scenario) -> Self {
+        let robot = Robot::from_scenario(scenario);
+        let obstacles = Obstacle::all(scenario);
+        let shapes = Shapes::new(&robot, &obstacles);
+        Self { scenario: scenario.clone(), controller: Controller::from_scenario(scenario), robot, obstacles, shapes }
+    }
+
+    /// The CSV row of a sample: pseudo-distances and clearances from the rigid kinematics of
+    /// the base pose and joint angles. Writes `kin`.
+    pub fn sample(&self, s: &SampleState, modes: &JointModes, kin: &mut Kinematics) -> Row {
+        kin.update(&self.robot, s.base, s.phi, s.q);
+        Row {
+            t: s.t,
+            base: s.base,
+            phi: s.phi,
+            q: s.q.to_vec(),
+            tip: s.tip,
+            reference: self.controller.reference.position(s.t),
+            obstacles: self.obstacle_columns(kin),
+            active: modes.active,
+            momentum: Some(s.momentum.linear),
+            angular_momentum: Some(s.momentum.angular),
+        }
+    }
+
+    /// Pseudo-distances and clearances of every obstacle at `kin`.
+    pub fn obstacle_columns(&self, kin: &Kinematics) -> Vec<ObstacleColumns> {
+        self.obstacles
+            .iter()
+            .enumerate()
+            .map(|(i, o)| ObstacleColumns {
+                pseudo: pseudo_distance::at_joints(kin, o),
+                pseudo_arm: pseudo_distance::along_arm(kin, o),
+                clearance: self.shapes.robot_clearance(kin, i),
+            })
+            .collect()
+    }
+
+    /// The sample times 0, Δ, 2Δ, … duration (computed as k Δ, never accumulated).
+    pub fn sample_times(&self) -> impl Iterator<Item = Real> + '_ {
+        let dt = self.scenario.sample_interval;
+        (0..self.scenario.n_samples()).map(move |k| k as Real * dt)
+    }
+}

@@ -1,0 +1,251 @@
+//! The scenario file of SPEC §9: serde types, the built-in paper scenario, validation.
+//!
+//! Parsing rejects unknown and missing keys (serde `deny_unknown_fields`); [`Scenario::validate`]
+//! rejects non-physical values. Every error names the key and the value.
+//!
+//! ```
+//! use space_robot::scenario::Scenario;
+//! let s = Scenario::paper();
+//! assert_eq!(s.links.length.len(), 6);
+//! assert!(Scenario::from_toml_str(&s.to_toml_string()).is_ok());
+//! ```
+
+use std::path::Path;
+
+use serde::{Deserialize, Serialize};
+
+use crate::error::ScenarioError;
+use crate::math::Real;
+
+/// The built-in paper scenario (SPEC §9), as TOML text.
+pub const PAPER_TOML: &str = include_str!("../scenarios/paper.toml");
+
+/// Distance (m) beyond which the reference path's start is refused as "far from the
+/// initial tip": the controller would start with a large jump. The paper's is 0.4 mm.
+pub const MAX_START_OFFSET: Real = 0.05;
+
+/// A whole scenario: the robot, its controller, the reference, the obstacles, the stages.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Scenario {
+    /// Free text naming the scenario.
+    pub name: String,
+    /// Simulated time (s), a whole number of `sample_interval`s.
+    pub duration: Real,
+    /// Time between two CSV rows (s).
+    pub sample_interval: Real,
+    /// The free-floating base.
+    pub base: BaseParams,
+    /// The links, one entry per link in each list.
+    pub links: LinkParams,
+    /// PD servo of a locked joint.
+    pub lock: LockGains,
+    /// The tip PID.
+    pub tip_pid: TipPid,
+    /// The bond graph's soft pads at the joints.
+    pub pads: PadParams,
+    /// The reference tip path.
+    pub trajectory: TrajectoryParams,
+    /// Static obstacles.
+    #[serde(default)]
+    pub obstacles: Vec<ObstacleParams>,
+    /// Reconfiguration stages: each is one run.
+    pub stages: Vec<StageParams>,
+}
+
+/// The base (SPEC §1).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct BaseParams {
+    /// kg; paper 200.
+    pub mass: Real,
+    /// Rotary inertia about the CM, kg m²; paper 40.
+    pub inertia: Real,
+    /// Collision rectangle (width, height), m; default 1 × 1.
+    pub size: [Real; 2],
+    /// Initial CM, m.
+    pub position: [Real; 2],
+    /// Initial angle φ, deg.
+    pub angle: Real,
+    /// Distance r from the CM to joint 1 along the base x axis, m; paper 0.5.
+    pub joint1_offset: Real,
+}
+
+/// The links (SPEC §1).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct LinkParams {
+    /// m, one per link; paper 0.5.
+    pub length: Vec<Real>,
+    /// kg, one per link; paper 1.
+    pub mass: Vec<Real>,
+    /// Rotary inertia about the link midpoint, kg m²; paper 0.5.
+    pub inertia: Vec<Real>,
+    /// Collision rectangle width, m; default 0.04.
+    pub width: Real,
+    /// Initial relative joint angles θ, deg.
+    pub initial_angles: Vec<Real>,
+    /// Viscous damping b at every joint, N m s/rad; default 0.
+    pub joint_damping: Real,
+}
+
+/// Gains of the PD servo that holds a locked joint (SPEC §2).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct LockGains {
+    /// N m/rad; paper 5e4.
+    pub kp: Real,
+    /// N m s/rad; paper 5e4.
+    pub kd: Real,
+}
+
+/// Gains of the tip PID (SPEC §2).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct TipPid {
+    /// N/m; paper 3000.
+    pub kp: Real,
+    /// N/(m s); paper 2500.
+    pub ki: Real,
+    /// N s/m; paper 2000.
+    pub kd: Real,
+}
+
+/// The bond graph's soft pads (SPEC §6).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct PadParams {
+    /// N/m; paper 5e4.
+    pub stiffness: Real,
+    /// N s/m; paper 1e4.
+    pub damping: Real,
+}
+
+/// The reference path (SPEC §3).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct TrajectoryParams {
+    /// Only `"bezier3"`.
+    pub kind: String,
+    /// Four control points, m.
+    pub control_points: Vec<[Real; 2]>,
+    /// s; paper 60.
+    pub travel_time: Real,
+}
+
+/// A static obstacle: a convex polygon with a barrier circle (SPEC §5).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ObstacleParams {
+    /// Unique name.
+    pub name: String,
+    /// m.
+    pub center: [Real; 2],
+    /// Radius a of the pseudo-distance barrier, m.
+    pub barrier_radius: Real,
+    /// A regular polygon…
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub polygon: Option<RegularPolygon>,
+    /// …or explicit vertices relative to the centre, counter-clockwise, convex, m.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub vertices: Option<Vec<[Real; 2]>>,
+}
+
+/// A regular polygon centred on the obstacle's centre.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RegularPolygon {
+    /// Number of sides, ≥ 3.
+    pub sides: usize,
+    /// Side length, m.
+    pub side: Real,
+    /// Angle of the first vertex from +x, deg; default 0.
+    #[serde(default)]
+    pub rotation: Real,
+}
+
+/// One reconfiguration stage: a named schedule.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct StageParams {
+    /// Unique name, used by `--stage`.
+    pub name: String,
+    /// Switches, the first at t = 0, times strictly increasing.
+    pub schedule: Vec<SwitchParams>,
+}
+
+/// From `time` on, joints `active` (1-based) are driven and all others locked.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SwitchParams {
+    /// s.
+    pub time: Real,
+    /// Two distinct joints in 1..n, either order.
+    pub active: [usize; 2],
+}
+
+impl Scenario {
+    /// The built-in paper scenario (SPEC §9).
+    pub fn paper() -> Self {
+        Self::from_toml_str(PAPER_TOML).expect("the built-in paper scenario is valid")
+    }
+
+    /// Parses and validates TOML text.
+    pub fn from_toml_str(text: &str) -> Result<Self, ScenarioError> {
+        let s: Scenario = toml::from_str(text).map_err(|e| ScenarioError::Parse {
+            message: e.message().to_string(),
+            location: e.span().map(|sp| line_col(text, sp.start)),
+        })?;
+        s.validate()?;
+        Ok(s)
+    }
+
+    /// Reads, parses and validates a file.
+    pub fn from_file(path: &Path) -> Result<Self, ScenarioError> {
+        let text = std::fs::read_to_string(path).map_err(|e| ScenarioError::Io {
+            path: path.display().to_string(),
+            message: e.to_string(),
+        })?;
+        Self::from_toml_str(&text).map_err(|e| e.in_file(path))
+    }
+
+    /// The scenario as TOML text that [`Scenario::from_toml_str`] reads back.
+    pub fn to_toml_string(&self) -> String {
+        toml::to_string(self).expect("a scenario always serialises")
+    }
+
+    /// Number of links n.
+    pub fn n_links(&self) -> usize {
+        self.links.length.len()
+    }
+
+    /// Number of samples in a run, the row at t = 0 included.
+    pub fn n_samples(&self) -> usize {
+        (self.duration / self.sample_interval).round() as usize + 1
+    }
+
+    /// The stage of that name.
+    pub fn stage(&self, name: &str) -> Result<&StageParams, ScenarioError> {
+        self.stages.iter().find(|s| s.name == name).ok_or_else(|| ScenarioError::Invalid {
+            key: "--stage".into(),
+            value: name.into(),
+            reason: format!(
+                "no such stage; the scenario has {}",
+                self.stages.iter().map(|s| s.name.as_str()).collect::<Vec<_>>().join(", ")
+            ),
+        })
+    }
+
+    /// Checks every value for physical sense (SPEC §9).
+    pub fn validate(&self) -> Result<(), ScenarioError> {
+        crate::validate::validate(self)
+    }
+}
+
+/// 1-based (line, column) of a byte offset.
+fn line_col(text: &str, offset: usize) -> (usize, usize) {
+    let before = &text[..offset.min(text.len())];
+    let line = before.matches('\n').count() + 1;
+    let col = before.len() - before.rfind('\n').map_or(0, |i| i + 1) + 1;
+    (line, col)
+}

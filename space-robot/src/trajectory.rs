@@ -1,0 +1,220 @@
+//! The trajectory CSV of SPEC §10: one row per sample, written atomically, read back for
+//! the audit.
+//!
+//! Columns, in order: `t, base_x, base_y, base_angle, q1 … qn, tip_x, tip_y, ref_x, ref_y`,
+//! per obstacle k `pseudo_k, pseudo_arm_k, clearance_k`, then `active`; then the optional
+//! extras `momentum_x, momentum_y, angular_momentum` (kg m/s, kg m²/s) that the models write.
+
+use std::fmt::Write as _;
+use std::path::Path;
+
+use crate::error::TrajectoryError;
+use crate::math::{Real, Vec2};
+
+/// Per-obstacle columns of a row.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ObstacleColumns {
+    /// Least pseudo-distance over the joint points and the tip, m².
+    pub pseudo: Real,
+    /// Least pseudo-distance along the arm, m².
+    pub pseudo_arm: Real,
+    /// Exact signed clearance, least over all bodies, m.
+    pub clearance: Real,
+}
+
+/// One sample.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Row {
+    /// s.
+    pub t: Real,
+    /// Base CM, m.
+    pub base: Vec2,
+    /// Base angle φ, rad.
+    pub phi: Real,
+    /// Relative joint angles θ, rad.
+    pub q: Vec<Real>,
+    /// Tip, m.
+    pub tip: Vec2,
+    /// Reference, m.
+    pub reference: Vec2,
+    /// One entry per obstacle.
+    pub obstacles: Vec<ObstacleColumns>,
+    /// Active pair, a < b.
+    pub active: [usize; 2],
+    /// Total linear momentum, kg m/s, when the writer knows it.
+    pub momentum: Option<Vec2>,
+    /// Angular momentum about the system CM, kg m²/s, when the writer knows it.
+    pub angular_momentum: Option<Real>,
+}
+
+/// A whole sampled run.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct Trajectory {
+    /// Rows in time order.
+    pub rows: Vec<Row>,
+}
+
+/// The header of a trajectory with `n` links and `n_obstacles` obstacles.
+pub fn header(n: usize, n_obstacles: usize, extras: bool) -> Vec<String> {
+    let mut h: Vec<String> = ["t", "base_x", "base_y", "base_angle"].map(String::from).to_vec();
+    h.extend((1..=n).map(|i| format!("q{i}")));
+    h.extend(["tip_x", "tip_y", "ref_x", "ref_y"].map(String::from));
+    for k in 1..=n_obstacles {
+        h.extend([format!("pseudo_{k}"), format!("pseudo_arm_{k}"), format!("clearance_{k}")]);
+    }
+    h.push("active".into());
+    if extras {
+        h.extend(["momentum_x", "momentum_y", "angular_momentum"].map(String::from));
+    }
+    h
+}
+
+impl Row {
+    /// The numeric values of the row in header order (without `active` and the extras).
+    fn values(&self) -> impl Iterator<Item = Real> + '_ {
+        [self.t, self.base.x, self.base.y, self.phi]
+            .into_iter()
+            .chain(self.q.iter().copied())
+            .chain([self.tip.x, self.tip.y, self.reference.x, self.reference.y])
+            .chain(self.obstacles.iter().flat_map(|o| [o.pseudo, o.pseudo_arm, o.clearance]))
+    }
+}
+
+impl Trajectory {
+    /// Number of links, from the first row.
+    pub fn n_links(&self) -> usize {
+        self.rows.first().map_or(0, |r| r.q.len())
+    }
+
+    /// Renders the CSV; refuses any non-finite value, naming its row time and column.
+    pub fn to_csv(&self) -> Result<String, TrajectoryError> {
+        let Some(first) = self.rows.first() else { return Ok(String::new()) };
+        let extras = first.momentum.is_some() && first.angular_momentum.is_some();
+        let cols = header(first.q.len(), first.obstacles.len(), extras);
+        let mut out = cols.join(",");
+        out.push('\n');
+        for row in &self.rows {
+            let mut fields: Vec<Real> = row.values().collect();
+            let n_main = fields.len();
+            if extras {
+                let m = row.momentum.unwrap_or(Vec2::repeat(Real::NAN));
+                fields.extend([m.x, m.y, row.angular_momentum.unwrap_or(Real::NAN)]);
+            }
+            // Column names skip `active`, which sits between the main fields and the extras.
+            let name = |i: usize| if i < n_main { &cols[i] } else { &cols[i + 1] };
+            if let Some(i) = fields.iter().position(|v| !v.is_finite()) {
+                return Err(TrajectoryError::NonFinite { t: row.t, column: name(i).clone() });
+            }
+            let mut text: Vec<String> = fields[..n_main].iter().map(|v| v.to_string()).collect();
+            text.push(format!("{}-{}", row.active[0], row.active[1]));
+            text.extend(fields[n_main..].iter().map(|v| v.to_string()));
+            let _ = writeln!(out, "{}", text.join(","));
+        }
+        Ok(out)
+    }
+
+    /// Writes the CSV atomically: to a temporary file beside `path`, then renamed, so a
+    /// failure leaves nothing half-written.
+    pub fn write_csv(&self, path: &Path) -> Result<(), TrajectoryError> {
+        write_atomically(path, &self.to_csv()?)
+    }
+
+    /// Reads a CSV of SPEC §10 for `n` links and `n_obstacles` obstacles.
+    pub fn read_csv(path: &Path, n: usize, n_obstacles: usize) -> Result<Self, TrajectoryError> {
+        let text = std::fs::read_to_string(path)
+            .map_err(|e| TrajectoryError::Io { path: path.display().to_string(), message: e.to_string() })?;
+        Self::parse_csv(&text, n, n_obstacles)
+    }
+
+    /// Parses CSV text; see [`Trajectory::read_csv`].
+    pub fn parse_csv(text: &str, n: usize, n_obstacles: usize) -> Result<Self, TrajectoryError> {
+        let mut lines = text.lines().filter(|l| !l.trim().is_empty());
+        let head: Vec<&str> = lines.next().ok_or(TrajectoryError::Empty)?.split(',').map(str::trim).collect();
+        let want = header(n, n_obstacles, false);
+        let mut index = Vec::with_capacity(want.len());
+        for w in &want {
+            let i = head.iter().position(|h| h == w).ok_or_else(|| TrajectoryError::MissingColumn {
+                column: w.clone(),
+                found: head.len(),
+            })?;
+            index.push(i);
+        }
+        if let Some(extra) = head.iter().find(|h| h.starts_with('q') && h[1..].parse::<usize>().is_ok_and(|k| k > n)) {
+            return Err(TrajectoryError::WrongLinks { column: extra.to_string(), n });
+        }
+        let opt = |name: &str| head.iter().position(|h| *h == name);
+        let extras = [opt("momentum_x"), opt("momentum_y"), opt("angular_momentum")];
+        let mut rows = Vec::new();
+        for (line_no, line) in lines.enumerate() {
+            let f: Vec<&str> = line.split(',').map(str::trim).collect();
+            let num = |col: usize, name: &str| -> Result<Real, TrajectoryError> {
+                let s = f.get(col).ok_or_else(|| TrajectoryError::BadValue {
+                    line: line_no + 2,
+                    column: name.to_string(),
+                    value: String::new(),
+                })?;
+                match s.parse::<Real>() {
+                    Ok(v) if v.is_finite() => Ok(v),
+                    _ => Err(TrajectoryError::BadValue { line: line_no + 2, column: name.to_string(), value: s.to_string() }),
+                }
+            };
+            let vals: Vec<Real> = want[..want.len() - 1]
+                .iter()
+                .zip(&index)
+                .map(|(name, &i)| num(i, name))
+                .collect::<Result<_, _>>()?;
+            let active_s = f.get(*index.last().unwrap()).copied().unwrap_or("");
+            let active = parse_pair(active_s).filter(|p| p[0] != p[1] && p.iter().all(|&j| (1..=n).contains(&j))).ok_or_else(|| {
+                TrajectoryError::BadValue { line: line_no + 2, column: "active".into(), value: active_s.into() }
+            })?;
+            let e: Vec<Option<Real>> = extras
+                .iter()
+                .zip(["momentum_x", "momentum_y", "angular_momentum"])
+                .map(|(i, name)| i.map(|i| num(i, name)).transpose())
+                .collect::<Result<_, _>>()?;
+            let q = vals[4..4 + n].to_vec();
+            let o = 4 + n;
+            rows.push(Row {
+                t: vals[0],
+                base: Vec2::new(vals[1], vals[2]),
+                phi: vals[3],
+                q,
+                tip: Vec2::new(vals[o], vals[o + 1]),
+                reference: Vec2::new(vals[o + 2], vals[o + 3]),
+                obstacles: (0..n_obstacles)
+                    .map(|k| ObstacleColumns {
+                        pseudo: vals[o + 4 + 3 * k],
+                        pseudo_arm: vals[o + 5 + 3 * k],
+                        clearance: vals[o + 6 + 3 * k],
+                    })
+                    .collect(),
+                active: crate::schedule::sorted(active),
+                momentum: e[0].zip(e[1]).map(|(x, y)| Vec2::new(x, y)),
+                angular_momentum: e[2],
+            });
+        }
+        if rows.is_empty() {
+            return Err(TrajectoryError::Empty);
+        }
+        if let Some(w) = rows.windows(2).find(|w| w[1].t <= w[0].t) {
+            return Err(TrajectoryError::BadValue { line: 0, column: "t".into(), value: format!("{} after {}", w[1].t, w[0].t) });
+        }
+        Ok(Self { rows })
+    }
+}
+
+fn parse_pair(s: &str) -> Option<[usize; 2]> {
+    let (a, b) = s.split_once('-')?;
+    Some([a.trim().parse().ok()?, b.trim().parse().ok()?])
+}
+
+/// Writes `contents` to `path` through a temporary file and a rename.
+pub fn write_atomically(path: &Path, contents: &str) -> Result<(), TrajectoryError> {
+    let io = |e: std::io::Error| TrajectoryError::Io { path: path.display().to_string(), message: e.to_string() };
+    if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
+        std::fs::create_dir_all(dir).map_err(io)?;
+    }
+    let tmp = path.with_extension("partial");
+    std::fs::write(&tmp, contents).map_err(io)?;
+    std::fs::rename(&tmp, path).map_err(io)
+}
