@@ -1,1 +1,11 @@
+//! The paper's bond graph of the free-floating robot, in maximal coordinates with soft
+//! pads at the joints (SPEC §6): the graph as data ([`graph`]), its hand-derived state
+//! equations ([`equations`]) and integrators ([`integrate`]).
 
+pub mod equations;
+pub mod graph;
+pub mod integrate;
+pub mod state;
+
+pub use equations::{BondGraphModel, Workspace};
+pub use integrate::{Method, Tolerances, simulate};

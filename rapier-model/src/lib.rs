@@ -1,1 +1,9 @@
+//! The robot of SPEC §6 as a rapier2d-f64 reduced-coordinate multibody: free base as root,
+//! revolute joints, locks held by Rapier's implicit joint springs, the active pair driven by
+//! torque pairs from the shared controller, exact parry shapes as (sensor) colliders.
 
+pub mod simulate;
+pub mod world;
+
+pub use simulate::{RapierModel, StepSettings, simulate};
+pub use world::RobotWorld;

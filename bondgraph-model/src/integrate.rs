@@ -1,0 +1,371 @@
+//! Integrators behind one interface, and the run driver that lands every schedule switch on
+//! a step boundary and writes a row every `sample_interval`.
+//!
+//! * [`Method::Rk4`]: classical fixed-step Runge–Kutta (ours); steps are shortened to land on
+//!   sample and switch times exactly.
+//! * [`Method::Tsit45`]: diffsol's adaptive explicit Tsitouras 5(4) pair.
+//! * [`Method::Bdf`] (default) and [`Method::Esdirk34`]: diffsol's adaptive stiff methods with
+//!   a dense LU; the Jacobian is built by diffsol from our Jacobian–vector products, which
+//!   are forward differences of the right-hand side.
+//!
+//! Samples between steps of the adaptive methods come from each method's own interpolant.
+//! At a switch the controller's locks change discontinuously: the solver stops exactly there
+//! and restarts from the same state (BDF at order 1).
+
+use std::cell::{Cell, RefCell};
+use std::time::Instant;
+
+use diffsol::{
+    NalgebraLU, NalgebraMat, NalgebraVec, NonLinearOp, OdeBuilder, OdeEquations, OdeSolverMethod, OdeSolverProblem,
+    OdeSolverStopReason, VectorCommon,
+};
+use space_robot::math::Real;
+use space_robot::model::SampleState;
+use space_robot::run::{Progress, RunOutput, RunStats, SimulationError};
+use space_robot::scenario::StageParams;
+use space_robot::schedule::{JointModes, Schedule};
+use space_robot::trajectory::{Row, Trajectory};
+
+use crate::equations::{BondGraphModel, Workspace};
+
+type M = NalgebraMat<f64>;
+type V = NalgebraVec<f64>;
+type LS = NalgebraLU<f64>;
+
+/// Integration method and its parameters.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Method {
+    /// Fixed-step RK4; `dt` in s (stable below about 2.5e-5 s on the paper robot).
+    Rk4 {
+        /// Step, s.
+        dt: Real,
+    },
+    /// Adaptive explicit Tsit5(4).
+    Tsit45(Tolerances),
+    /// Adaptive variable-order BDF (stiff).
+    Bdf(Tolerances),
+    /// Adaptive ESDIRK3(4) (stiff).
+    Esdirk34(Tolerances),
+}
+
+/// Error tolerances of an adaptive method.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Tolerances {
+    /// Relative tolerance; default 1e-8.
+    pub rtol: Real,
+    /// Absolute tolerance (state units: m, rad, kg m/s …); default 1e-10.
+    pub atol: Real,
+}
+
+impl Default for Tolerances {
+    fn default() -> Self {
+        Self { rtol: 1e-8, atol: 1e-10 }
+    }
+}
+
+impl Default for Method {
+    /// BDF at the default tolerances.
+    fn default() -> Self {
+        Method::Bdf(Tolerances::default())
+    }
+}
+
+impl Method {
+    /// Short label, e.g. `bdf rtol=1e-8 atol=1e-10`.
+    pub fn label(&self) -> String {
+        match self {
+            Method::Rk4 { dt } => format!("rk4 dt={dt:e}"),
+            Method::Tsit45(t) => format!("tsit45 rtol={:e} atol={:e}", t.rtol, t.atol),
+            Method::Bdf(t) => format!("bdf rtol={:e} atol={:e}", t.rtol, t.atol),
+            Method::Esdirk34(t) => format!("esdirk34 rtol={:e} atol={:e}", t.rtol, t.atol),
+        }
+    }
+
+    fn check(&self, sample_interval: Real) -> Result<(), SimulationError> {
+        let bad = |key: &str, v: Real, reason: &str| SimulationError::BadSetting { key: key.into(), value: v.to_string(), reason: reason.into() };
+        match *self {
+            Method::Rk4 { dt } if !(dt > 0.0 && dt.is_finite()) => Err(bad("--dt", dt, "must be > 0")),
+            Method::Rk4 { dt } if dt > sample_interval => Err(bad("--dt", dt, "must not exceed sample_interval")),
+            Method::Tsit45(t) | Method::Bdf(t) | Method::Esdirk34(t) => {
+                if !(t.rtol > 0.0 && t.rtol < 1.0) {
+                    Err(bad("--rtol", t.rtol, "must lie in (0, 1)"))
+                } else if !(t.atol > 0.0 && t.atol.is_finite()) {
+                    Err(bad("--atol", t.atol, "must be > 0"))
+                } else {
+                    Ok(())
+                }
+            }
+            Method::Rk4 { .. } => Ok(()),
+        }
+    }
+}
+
+/// Two times this close (s) are the same instant of the schedule or sample grid.
+const TIME_EPS: Real = 1e-9;
+
+/// Collects the sampled rows and reports progress.
+struct Recorder<'a> {
+    m: &'a BondGraphModel,
+    ws: Workspace,
+    times: Vec<Real>,
+    rows: Vec<Row>,
+    progress: &'a dyn Progress,
+}
+
+impl Recorder<'_> {
+    /// The next sample time not yet written.
+    fn next_time(&self) -> Option<Real> {
+        self.times.get(self.rows.len()).copied()
+    }
+
+    /// Whether the next sample falls at or before `t` (strictly before when `!inclusive`).
+    fn due(&self, t: Real, inclusive: bool) -> Option<Real> {
+        self.next_time().filter(|&s| if inclusive { s <= t + TIME_EPS } else { s < t - TIME_EPS })
+    }
+
+    fn record(&mut self, t: Real, x: &[Real], modes: &JointModes) -> Result<(), SimulationError> {
+        check_finite(self.m, t, x)?;
+        let l = &self.m.layout;
+        let tip = self.m.tip(x, &mut self.ws);
+        let momentum = self.m.momentum(x, &mut self.ws);
+        let q: Vec<Real> = self.ws.q.clone();
+        let s = SampleState {
+            t,
+            base: crate::state::Layout::vec2(x, l.base_position()),
+            phi: x[l.angle(0)],
+            q: &q,
+            tip,
+            momentum,
+        };
+        let row = self.m.model.sample(&s, modes, &mut self.ws.kin);
+        self.rows.push(row);
+        self.progress.advance(t);
+        Ok(())
+    }
+}
+
+/// Fails with the name of the first non-finite state entry.
+fn check_finite(m: &BondGraphModel, t: Real, x: &[Real]) -> Result<(), SimulationError> {
+    match x.iter().position(|v| !v.is_finite()) {
+        None => Ok(()),
+        Some(i) => Err(SimulationError::Diverged { t, variable: m.layout.name(i), reason: format!("became {}", x[i]) }),
+    }
+}
+
+/// Runs `stage` of the model with `method`, from the initial state to the scenario's
+/// duration.
+pub fn simulate(m: &BondGraphModel, stage: &StageParams, method: Method, progress: &dyn Progress) -> Result<RunOutput, SimulationError> {
+    let sc = &m.model.scenario;
+    method.check(sc.sample_interval)?;
+    let schedule = Schedule::from_stage(stage);
+    let mut rec = Recorder { m, ws: m.workspace(), times: m.model.sample_times().collect(), rows: Vec::new(), progress };
+    let start = Instant::now();
+    let mut stats = match method {
+        Method::Rk4 { dt } => run_rk4(m, &schedule, dt, &mut rec)?,
+        Method::Tsit45(tol) | Method::Bdf(tol) | Method::Esdirk34(tol) => run_diffsol(m, &schedule, method, tol, &mut rec)?,
+    };
+    stats.wall_time = start.elapsed().as_secs_f64();
+    Ok(RunOutput { trajectory: Trajectory { rows: rec.rows }, stats, method: method.label() })
+}
+
+/// The schedule's segments: (start, end, pair, is_last).
+fn segments(schedule: &Schedule, duration: Real) -> Vec<(Real, Real, [usize; 2], bool)> {
+    let sw = &schedule.switches;
+    (0..sw.len())
+        .map(|i| {
+            let end = sw.get(i + 1).map_or(duration, |s| s.0);
+            (sw[i].0, end, sw[i].1, i + 1 == sw.len())
+        })
+        .collect()
+}
+
+fn run_rk4(m: &BondGraphModel, schedule: &Schedule, dt: Real, rec: &mut Recorder) -> Result<RunStats, SimulationError> {
+    let n = m.layout.len();
+    let robot = &m.model.robot;
+    let mut x = m.initial_state();
+    let mut modes = JointModes::initial(schedule.switches[0].1, &robot.initial_q);
+    let mut ws = m.workspace();
+    let (mut k1, mut k2, mut k3, mut k4, mut tmp) = (vec![0.0; n], vec![0.0; n], vec![0.0; n], vec![0.0; n], vec![0.0; n]);
+    let mut stats = RunStats::default();
+    let mut t = 0.0;
+    for (seg, (_t0, t_end, pair, last)) in segments(schedule, m.model.scenario.duration).into_iter().enumerate() {
+        if seg > 0 {
+            m.rhs(t, &x, &modes, &mut ws, &mut k1); // measured q at the switch
+            modes.switch_to(pair, &ws.q);
+        }
+        loop {
+            while rec.due(t, true).is_some() && rec.due(t_end, last).is_some() {
+                let s = rec.next_time().unwrap();
+                rec.record(s, &x, &modes)?;
+            }
+            if t >= t_end - TIME_EPS {
+                break;
+            }
+            // Land on the next sample or the segment's end, whichever comes first.
+            let target = rec.next_time().map_or(t_end, |s| s.min(t_end));
+            let h = dt.min(target - t);
+            let target_hit = (target - t - h).abs() < TIME_EPS;
+            m.rhs(t, &x, &modes, &mut ws, &mut k1);
+            axpy(&mut tmp, &x, 0.5 * h, &k1);
+            m.rhs(t + 0.5 * h, &tmp, &modes, &mut ws, &mut k2);
+            axpy(&mut tmp, &x, 0.5 * h, &k2);
+            m.rhs(t + 0.5 * h, &tmp, &modes, &mut ws, &mut k3);
+            axpy(&mut tmp, &x, h, &k3);
+            m.rhs(t + h, &tmp, &modes, &mut ws, &mut k4);
+            for i in 0..n {
+                x[i] += h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
+            }
+            t = if target_hit { target } else { t + h };
+            stats.steps += 1;
+            stats.rhs_evals += 4;
+            check_finite(m, t, &x)?;
+        }
+        t = t_end;
+    }
+    Ok(stats)
+}
+
+/// out = x + a y.
+fn axpy(out: &mut [Real], x: &[Real], a: Real, y: &[Real]) {
+    for i in 0..out.len() {
+        out[i] = x[i] + a * y[i];
+    }
+}
+
+fn run_diffsol(m: &BondGraphModel, schedule: &Schedule, method: Method, tol: Tolerances, rec: &mut Recorder) -> Result<RunStats, SimulationError> {
+    let n = m.layout.len();
+    let robot = &m.model.robot;
+    let x0 = m.initial_state();
+    let modes = RefCell::new(JointModes::initial(schedule.switches[0].1, &robot.initial_q));
+    let ws = RefCell::new(m.workspace());
+    let rhs_count = Cell::new(0u64);
+    let jvp_count = Cell::new(0u64);
+    // Forward-difference Jacobian–vector products reuse f(x) while x is unchanged.
+    let fd = RefCell::new((vec![Real::NAN; n], vec![0.0; n], vec![0.0; n], vec![0.0; n]));
+    let rhs = |x: &[Real], _p: &[Real], t: Real, y: &mut [Real]| {
+        rhs_count.set(rhs_count.get() + 1);
+        m.rhs(t, x, &modes.borrow(), &mut ws.borrow_mut(), y);
+    };
+    let jac_mul = |x: &[Real], _p: &[Real], t: Real, v: &[Real], y: &mut [Real]| {
+        jvp_count.set(jvp_count.get() + 1);
+        let mut fd = fd.borrow_mut();
+        let (x_cached, f0, xp, f1) = &mut *fd;
+        let mut ws = ws.borrow_mut();
+        let modes = modes.borrow();
+        if x_cached.as_slice() != x {
+            x_cached.copy_from_slice(x);
+            m.rhs(t, x, &modes, &mut ws, f0);
+            rhs_count.set(rhs_count.get() + 1);
+        }
+        let vnorm = v.iter().fold(0.0, |a: Real, b| a.max(b.abs()));
+        if vnorm == 0.0 {
+            y.fill(0.0);
+            return;
+        }
+        let xnorm = x.iter().zip(v).fold(0.0, |a: Real, (xi, vi)| a.max((xi * vi).abs() / vnorm));
+        let eps = Real::EPSILON.sqrt() * xnorm.max(1e-6) / vnorm;
+        for i in 0..n {
+            xp[i] = x[i] + eps * v[i];
+        }
+        m.rhs(t, xp, &modes, &mut ws, f1);
+        rhs_count.set(rhs_count.get() + 1);
+        for i in 0..n {
+            y[i] = (f1[i] - f0[i]) / eps;
+        }
+    };
+    let init = |_p: &[Real], _t: Real, y: &mut [Real]| y.copy_from_slice(&x0);
+    let solver_error = |t: Real, e: diffsol::error::DiffsolError| SimulationError::Diverged {
+        t,
+        variable: "the integrator".into(),
+        reason: e.to_string(),
+    };
+    let mut problem = OdeBuilder::<M>::new()
+        .t0(0.0)
+        .h0(1e-6)
+        .rtol(tol.rtol)
+        .atol([tol.atol])
+        .rhs_implicit(rhs, jac_mul)
+        .init(init, n)
+        .build()
+        .map_err(|e| solver_error(0.0, e))?;
+    problem.ode_options.max_number_timesteps = 100_000_000;
+    let mut stats = match method {
+        Method::Bdf(_) => drive(&problem, problem.bdf::<LS>().map_err(|e| solver_error(0.0, e))?, m, schedule, &modes, rec)?,
+        Method::Esdirk34(_) => drive(&problem, problem.esdirk34::<LS>().map_err(|e| solver_error(0.0, e))?, m, schedule, &modes, rec)?,
+        Method::Tsit45(_) => drive(&problem, problem.tsit45().map_err(|e| solver_error(0.0, e))?, m, schedule, &modes, rec)?,
+        Method::Rk4 { .. } => unreachable!("RK4 is not a diffsol method"),
+    };
+    stats.rhs_evals = rhs_count.get();
+    stats.jacobian_evals = jvp_count.get() / n as u64;
+    Ok(stats)
+}
+
+fn drive<'a, Eqn, S>(
+    problem: &'a OdeSolverProblem<Eqn>,
+    mut solver: S,
+    m: &BondGraphModel,
+    schedule: &Schedule,
+    modes: &RefCell<JointModes>,
+    rec: &mut Recorder,
+) -> Result<RunStats, SimulationError>
+where
+    Eqn: OdeEquations<T = Real, V = V> + 'a,
+    S: OdeSolverMethod<'a, Eqn>,
+{
+    let mut buf = solver.state().y.clone();
+    for (seg, (_t0, t_end, pair, last)) in segments(schedule, m.model.scenario.duration).into_iter().enumerate() {
+        if seg > 0 {
+            let x = slice(solver.state().y);
+            let q: Vec<Real> = (1..=m.layout.n).map(|j| x[m.layout.angle(j)] - x[m.layout.angle(j - 1)]).collect();
+            modes.borrow_mut().switch_to(pair, &q);
+            let st = solver.state_mut();
+            problem.eqn.rhs().call_inplace(st.y, *st.t, st.dy);
+        }
+        // Samples at the segment's start (a switch already shows the new pair).
+        while let Some(s) = rec.due(solver.state().t, true) {
+            rec.record(s, slice(solver.state().y), &modes.borrow())?;
+        }
+        solver.set_stop_time(t_end).map_err(|e| diverged(m, &solver, e))?;
+        loop {
+            let reason = solver.step().map_err(|e| diverged(m, &solver, e))?;
+            let t = solver.state().t;
+            check_finite(m, t, slice(solver.state().y))?;
+            while let Some(s) = rec.due(t, last || t < t_end - TIME_EPS).filter(|&s| s < t_end - TIME_EPS || last) {
+                solver.interpolate_inplace(s.min(t), &mut buf).map_err(|e| diverged(m, &solver, e))?;
+                rec.record(s, slice(&buf), &modes.borrow())?;
+            }
+            if reason == OdeSolverStopReason::TstopReached {
+                break;
+            }
+        }
+    }
+    let s = solver.get_statistics();
+    Ok(RunStats {
+        steps: s.number_of_steps as u64,
+        rejected_steps: s.number_of_error_test_failures as u64,
+        ..RunStats::default()
+    })
+}
+
+/// A solver failure as a divergence at the solver's last good time.
+fn diverged<'a, Eqn, S>(m: &BondGraphModel, solver: &S, e: diffsol::error::DiffsolError) -> SimulationError
+where
+    Eqn: OdeEquations<T = Real, V = V> + 'a,
+    S: OdeSolverMethod<'a, Eqn>,
+{
+    let st = solver.state();
+    let (y, dy) = (slice(st.y), slice(st.dy));
+    // The entry whose rate is largest relative to its size is the likeliest culprit.
+    let worst = (0..y.len())
+        .max_by(|&a, &b| {
+            let r = |i: usize| if dy[i].is_finite() { dy[i].abs() / (1.0 + y[i].abs()) } else { Real::INFINITY };
+            r(a).total_cmp(&r(b))
+        })
+        .unwrap_or(0);
+    SimulationError::Diverged { t: st.t, variable: m.layout.name(worst), reason: e.to_string() }
+}
+
+/// A diffsol vector's entries.
+fn slice(v: &V) -> &[Real] {
+    v.inner().as_slice()
+}

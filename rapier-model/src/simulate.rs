@@ -1,0 +1,172 @@
+//! The Rapier run: each step reads the multibody state, calls the shared controller, sets
+//! the locks as implicit joint springs and applies the active pair's torques, then steps.
+//!
+//! The PID integral z is advanced with the same explicit step as Rapier (z += dt e_p).
+//! A switch time that is not a whole number of steps is landed on by one shortened step.
+
+use std::time::Instant;
+
+use space_robot::controller::Measured;
+use space_robot::kinematics::Kinematics;
+use space_robot::math::{Real, Vec2};
+use space_robot::model::SampleState;
+use space_robot::momentum::SystemMomentum;
+use space_robot::run::{Progress, RunOutput, RunStats, SimulationError};
+use space_robot::scenario::StageParams;
+use space_robot::schedule::{JointModes, Schedule};
+use space_robot::trajectory::Trajectory;
+use space_robot::{Model, Scenario};
+
+use crate::world::{MultibodyState, RobotWorld};
+
+/// Rapier's time stepping.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct StepSettings {
+    /// Time step, s; default 1e-3. The explicit tip controller needs dt < 2 m_eff / K_D
+    /// ≈ 1.6 ms; `sample_interval` must be a whole number of steps.
+    pub dt: Real,
+    /// Solver substeps per step (`num_solver_iterations`); default 1.
+    pub substeps: usize,
+}
+
+impl Default for StepSettings {
+    fn default() -> Self {
+        Self { dt: 1e-3, substeps: 1 }
+    }
+}
+
+/// The read-only Rapier model: the shared model of one scenario.
+#[derive(Debug, Clone)]
+pub struct RapierModel {
+    /// Robot, controller, obstacles.
+    pub model: Model,
+}
+
+impl RapierModel {
+    /// The model of a validated scenario.
+    pub fn new(scenario: &Scenario) -> Self {
+        Self { model: Model::new(scenario) }
+    }
+}
+
+fn bad(key: &str, v: impl ToString, reason: &str) -> SimulationError {
+    SimulationError::BadSetting { key: key.into(), value: v.to_string(), reason: reason.into() }
+}
+
+/// Applies `modes` to the world: locked joints get the implicit spring to θ_lock.
+fn apply_modes(world: &mut RobotWorld, m: &Model, modes: &JointModes) {
+    let b = m.robot.joint_damping;
+    for j in 1..=m.robot.n {
+        let lock = modes.is_locked(j).then(|| (m.controller.lock.kp, m.controller.lock.kd, modes.theta_lock[j - 1]));
+        world.set_lock(j, lock, b);
+    }
+}
+
+/// Names the first non-finite entry of the state.
+fn check_finite(t: Real, s: &MultibodyState) -> Result<(), SimulationError> {
+    let named = [("base x", s.base.x), ("base y", s.base.y), ("base angle", s.phi), ("base vx", s.v_base.x), ("base vy", s.v_base.y), ("base rate", s.omega)];
+    let joints = s.q.iter().enumerate().map(|(i, &v)| (format!("q{}", i + 1), v)).chain(s.qdot.iter().enumerate().map(|(i, &v)| (format!("q{} rate", i + 1), v)));
+    for (name, v) in named.iter().map(|(n, v)| (n.to_string(), *v)).chain(joints) {
+        if !v.is_finite() {
+            return Err(SimulationError::Diverged { t, variable: name, reason: format!("became {v}") });
+        }
+    }
+    Ok(())
+}
+
+/// Runs `stage` with Rapier from the initial state to the scenario's duration.
+pub fn simulate(rm: &RapierModel, stage: &StageParams, settings: StepSettings, progress: &dyn Progress) -> Result<RunOutput, SimulationError> {
+    let m = &rm.model;
+    let sc = &m.scenario;
+    if !(settings.dt > 0.0 && settings.dt.is_finite()) {
+        return Err(bad("--dt", settings.dt, "must be > 0"));
+    }
+    let per_sample = sc.sample_interval / settings.dt;
+    if (per_sample - per_sample.round()).abs() > 1e-6 || per_sample.round() < 1.0 {
+        return Err(bad("--dt", settings.dt, &format!("must divide sample_interval = {} s into whole steps", sc.sample_interval)));
+    }
+    if settings.substeps == 0 {
+        return Err(bad("--substeps", 0, "must be at least 1"));
+    }
+    let per_sample = per_sample.round() as u64;
+    let schedule = Schedule::from_stage(stage);
+    let mut world = RobotWorld::new(m, settings.dt, settings.substeps);
+    let mut modes = JointModes::initial(schedule.switches[0].1, &m.robot.initial_q);
+    apply_modes(&mut world, m, &modes);
+    let mut kin = Kinematics::new(m.robot.n);
+    let mut z = Vec2::zeros();
+    let mut rows = Vec::with_capacity(sc.n_samples());
+    let mut stats = RunStats::default();
+    let start = Instant::now();
+
+    let mut record = |t: Real, s: &MultibodyState, modes: &JointModes, kin: &mut Kinematics| {
+        kin.update(&m.robot, s.base, s.phi, &s.q);
+        let momentum = SystemMomentum::of_rigid_robot(&m.robot, kin, s.v_base, s.omega, &s.qdot);
+        let sample = SampleState { t, base: s.base, phi: s.phi, q: &s.q, tip: kin.tip(), momentum };
+        rows.push(m.sample(&sample, modes, kin));
+        progress.advance(t);
+    };
+
+    let switches: Vec<(Real, [usize; 2])> = schedule.switches[1..].to_vec();
+    let mut next_switch = 0;
+    let n_samples = sc.n_samples() as u64;
+    let mut t = 0.0;
+    let mut state = world.state();
+    record(0.0, &state, &modes, &mut kin);
+    // Time is counted in whole steps (k dt) plus the offset of a shortened step at a switch.
+    let mut k: u64 = 0;
+    let total = (n_samples - 1) * per_sample;
+    while k < total {
+        let t_next = (k + 1) as Real * settings.dt;
+        // A switch inside (t, t_next]: step to it exactly first.
+        if let Some(&(ts, pair)) = switches.get(next_switch) {
+            if ts <= t + 1e-12 {
+                modes.switch_to(pair, &state.q);
+                apply_modes(&mut world, m, &modes);
+                next_switch += 1;
+                continue;
+            }
+            if ts < t_next - 1e-12 {
+                step(&mut world, m, &mut kin, &mut z, &state, &modes, t, ts - t);
+                t = ts;
+                state = world.state();
+                stats.steps += 1;
+                check_finite(t, &state)?;
+                continue;
+            }
+        }
+        step(&mut world, m, &mut kin, &mut z, &state, &modes, t, t_next - t);
+        k += 1;
+        t = t_next;
+        state = world.state();
+        stats.steps += 1;
+        check_finite(t, &state)?;
+        if let Some(&(ts, pair)) = switches.get(next_switch) {
+            if (ts - t).abs() <= 1e-12 {
+                modes.switch_to(pair, &state.q);
+                apply_modes(&mut world, m, &modes);
+                next_switch += 1;
+            }
+        }
+        if k % per_sample == 0 {
+            record((k / per_sample) as Real * sc.sample_interval, &state, &modes, &mut kin);
+        }
+    }
+    stats.wall_time = start.elapsed().as_secs_f64();
+    let method = format!("rapier dt={:e} substeps={}", settings.dt, settings.substeps);
+    Ok(RunOutput { trajectory: Trajectory { rows }, stats, method })
+}
+
+/// One Rapier step of length `h` from `state` at time `t`.
+#[allow(clippy::too_many_arguments)]
+fn step(world: &mut RobotWorld, m: &Model, kin: &mut Kinematics, z: &mut Vec2, s: &MultibodyState, modes: &JointModes, t: Real, h: Real) {
+    kin.update(&m.robot, s.base, s.phi, &s.q);
+    let measured = Measured { base: s.base, phi: s.phi, v_base: s.v_base, omega: s.omega, q: &s.q, qdot: &s.qdot };
+    let out = m.controller.active_torques(t, &measured, *z, modes.active, kin);
+    world.reset_torques();
+    world.add_joint_torque(modes.active[0], out.active_torque[0]);
+    world.add_joint_torque(modes.active[1], out.active_torque[1]);
+    world.world.integration_parameters.dt = h;
+    world.world.step();
+    *z += h * out.z_dot;
+}

@@ -1,0 +1,73 @@
+//! What a simulation run returns, whichever model ran it, and how it can fail.
+
+use crate::trajectory::Trajectory;
+
+/// Work counters of a run.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct RunStats {
+    /// Accepted integrator steps (Rapier: physics steps).
+    pub steps: u64,
+    /// Right-hand-side evaluations (Rapier: 0, it has none).
+    pub rhs_evals: u64,
+    /// Jacobian evaluations (stiff methods only).
+    pub jacobian_evals: u64,
+    /// Rejected steps (adaptive methods only).
+    pub rejected_steps: u64,
+    /// Wall-clock time of the integration, s.
+    pub wall_time: f64,
+}
+
+/// A finished run: the sampled trajectory and what it cost.
+#[derive(Debug, Clone, PartialEq)]
+pub struct RunOutput {
+    /// One row per sample.
+    pub trajectory: Trajectory,
+    /// Work counters.
+    pub stats: RunStats,
+    /// Human-readable name of the method, e.g. `bdf rtol=1e-8 atol=1e-10`.
+    pub method: String,
+}
+
+/// Why a run stopped early.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum SimulationError {
+    /// The state became non-finite or the step size collapsed.
+    #[error("diverged at t = {t:.6} s in {variable}: {reason}")]
+    Diverged {
+        /// Time of the last good state, s.
+        t: f64,
+        /// The state variable that went bad (or grew fastest).
+        variable: String,
+        /// What happened.
+        reason: String,
+    },
+    /// A setting that cannot work, e.g. a step that does not divide the sample interval.
+    #[error("{key} = {value}: {reason}")]
+    BadSetting {
+        /// The option, e.g. `--dt`.
+        key: String,
+        /// Its value.
+        value: String,
+        /// Why it is refused.
+        reason: String,
+    },
+}
+
+/// Reports progress of a long run: called with the simulated time reached, s.
+pub trait Progress: Sync {
+    /// The run has reached time `t`.
+    fn advance(&self, t: f64);
+}
+
+/// No progress report.
+pub struct NoProgress;
+
+impl Progress for NoProgress {
+    fn advance(&self, _t: f64) {}
+}
+
+impl<F: Fn(f64) + Sync> Progress for F {
+    fn advance(&self, t: f64) {
+        self(t)
+    }
+}

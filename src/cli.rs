@@ -1,0 +1,230 @@
+//! Command-line parsing and the subcommands. Errors are reported as one line on stderr.
+
+use std::path::{Path, PathBuf};
+
+use anyhow::{Context, Result};
+use clap::{Args, Parser, Subcommand, ValueEnum};
+use indicatif::{ProgressBar, ProgressStyle};
+use space_robot::Scenario;
+use space_robot::run::RunOutput;
+use space_robot::summary::RunSummary;
+
+/// Cross-check a bond-graph and a Rapier model of a reconfigurable free-floating space robot.
+#[derive(Parser)]
+#[command(name = "xcheck", version, about)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Print the built-in paper scenario as TOML.
+    Scenario,
+    /// Validate a scenario file (exit 0, or 2 with the problem).
+    Check {
+        /// The scenario file.
+        file: PathBuf,
+    },
+    /// Run one model on one stage and write the trajectory CSV.
+    Simulate(SimulateArgs),
+}
+
+/// Which model to run.
+#[derive(Clone, Copy, ValueEnum, PartialEq, Eq, Debug)]
+pub enum ModelKind {
+    /// The bond graph with soft pads (SPEC §6).
+    Bondgraph,
+    /// The rapier2d-f64 multibody.
+    Rapier,
+}
+
+/// Bond-graph integrators.
+#[derive(Clone, Copy, ValueEnum, PartialEq, Eq, Debug)]
+pub enum IntegratorKind {
+    /// Adaptive BDF (stiff; default).
+    Bdf,
+    /// Adaptive ESDIRK3(4) (stiff).
+    Esdirk34,
+    /// Adaptive explicit Tsit5(4).
+    Tsit45,
+    /// Fixed-step RK4 (needs --dt).
+    Rk4,
+}
+
+#[derive(Args, Clone)]
+struct ScenarioArgs {
+    /// Scenario file (default: the built-in paper scenario).
+    #[arg(long)]
+    scenario: Option<PathBuf>,
+}
+
+impl ScenarioArgs {
+    fn load(&self) -> Result<Scenario, space_robot::ScenarioError> {
+        match &self.scenario {
+            Some(p) => Scenario::from_file(p),
+            None => Ok(Scenario::paper()),
+        }
+    }
+}
+
+#[derive(Args, Clone)]
+struct SolverArgs {
+    /// Bond-graph integrator.
+    #[arg(long, value_enum, default_value_t = IntegratorKind::Bdf)]
+    integrator: IntegratorKind,
+    /// Step, s: RK4's fixed step (default 1e-5) or Rapier's time step (default 1e-3).
+    #[arg(long)]
+    dt: Option<f64>,
+    /// Relative tolerance of the adaptive integrators.
+    #[arg(long, default_value_t = 1e-8)]
+    rtol: f64,
+    /// Absolute tolerance of the adaptive integrators.
+    #[arg(long, default_value_t = 1e-10)]
+    atol: f64,
+    /// Rapier solver substeps per step.
+    #[arg(long, default_value_t = 1)]
+    substeps: usize,
+}
+
+#[derive(Args)]
+struct SimulateArgs {
+    /// The model.
+    #[arg(long, value_enum)]
+    model: ModelKind,
+    #[command(flatten)]
+    scenario: ScenarioArgs,
+    /// Stage name (default: the first).
+    #[arg(long)]
+    stage: Option<String>,
+    #[command(flatten)]
+    solver: SolverArgs,
+    /// Output CSV (default: out/<stage>-<model>.csv).
+    #[arg(long)]
+    out: Option<PathBuf>,
+}
+
+/// Failure classes, mapped to exit codes.
+enum Failure {
+    BadInput(anyhow::Error),
+    Failed(anyhow::Error),
+}
+
+impl<E: Into<anyhow::Error>> From<E> for Failure {
+    fn from(e: E) -> Self {
+        Failure::Failed(e.into())
+    }
+}
+
+fn bad(e: impl Into<anyhow::Error>) -> Failure {
+    Failure::BadInput(e.into())
+}
+
+/// Runs the command line; returns the exit code.
+pub fn run() -> i32 {
+    let cli = match Cli::try_parse() {
+        Ok(c) => c,
+        Err(e) => {
+            let code = if e.use_stderr() { 2 } else { 0 };
+            let _ = e.print();
+            return code;
+        }
+    };
+    let result = match cli.command {
+        Command::Scenario => {
+            print!("{}", space_robot::scenario::PAPER_TOML);
+            Ok(0)
+        }
+        Command::Check { file } => check(&file),
+        Command::Simulate(a) => simulate(&a),
+    };
+    match result {
+        Ok(code) => code,
+        Err(Failure::BadInput(e)) => {
+            eprintln!("error: {e:#}");
+            2
+        }
+        Err(Failure::Failed(e)) => {
+            eprintln!("error: {e:#}");
+            1
+        }
+    }
+}
+
+fn check(file: &Path) -> Result<i32, Failure> {
+    let s = Scenario::from_file(file).map_err(bad)?;
+    println!("{}: valid scenario '{}' ({} links, {} obstacles, stages {})", file.display(), s.name, s.n_links(), s.obstacles.len(),
+        s.stages.iter().map(|s| s.name.as_str()).collect::<Vec<_>>().join(", "));
+    Ok(0)
+}
+
+/// A progress bar over simulated time, drawn only on a terminal.
+pub fn progress_bar(duration: f64, label: &str) -> ProgressBar {
+    let pb = ProgressBar::new((duration * 100.0).round() as u64);
+    pb.set_style(ProgressStyle::with_template("{prefix:>22} [{bar:40}] {msg} ({elapsed})").expect("valid template").progress_chars("=> "));
+    pb.set_prefix(label.to_string());
+    pb
+}
+
+fn run_model(model: ModelKind, s: &Scenario, stage: &str, solver: &SolverArgs, pb: &ProgressBar) -> Result<RunOutput, Failure> {
+    let st = s.stage(stage).map_err(bad)?;
+    let progress = |t: f64| {
+        pb.set_position((t * 100.0).round() as u64);
+        pb.set_message(format!("t = {t:5.2} s"));
+    };
+    let out = match model {
+        ModelKind::Bondgraph => {
+            let m = bondgraph_model::BondGraphModel::new(s);
+            let tol = bondgraph_model::Tolerances { rtol: solver.rtol, atol: solver.atol };
+            let method = match solver.integrator {
+                IntegratorKind::Bdf => bondgraph_model::Method::Bdf(tol),
+                IntegratorKind::Esdirk34 => bondgraph_model::Method::Esdirk34(tol),
+                IntegratorKind::Tsit45 => bondgraph_model::Method::Tsit45(tol),
+                IntegratorKind::Rk4 => bondgraph_model::Method::Rk4 { dt: solver.dt.unwrap_or(1e-5) },
+            };
+            bondgraph_model::simulate(&m, st, method, &progress)
+        }
+        ModelKind::Rapier => {
+            let m = rapier_model::RapierModel::new(s);
+            let settings = rapier_model::StepSettings { dt: solver.dt.unwrap_or(rapier_model::StepSettings::default().dt), substeps: solver.substeps };
+            rapier_model::simulate(&m, st, settings, &progress)
+        }
+    };
+    out.map_err(|e| match e {
+        space_robot::run::SimulationError::BadSetting { .. } => bad(e),
+        e => Failure::Failed(anyhow::Error::new(e).context(format!("{model:?} model, stage {stage}"))),
+    })
+}
+
+fn simulate(a: &SimulateArgs) -> Result<i32, Failure> {
+    let s = a.scenario.load().map_err(bad)?;
+    let stage = a.stage.clone().unwrap_or_else(|| s.stages[0].name.clone());
+    s.stage(&stage).map_err(bad)?;
+    let label = format!("{:?} {stage}", a.model).to_lowercase();
+    let pb = progress_bar(s.duration, &label);
+    let out = run_model(a.model, &s, &stage, &a.solver, &pb)?;
+    pb.finish_and_clear();
+    let path = a.out.clone().unwrap_or_else(|| PathBuf::from(format!("out/{stage}-{}.csv", format!("{:?}", a.model).to_lowercase())));
+    out.trajectory.write_csv(&path).with_context(|| format!("writing {}", path.display()))?;
+    let names: Vec<String> = s.obstacles.iter().map(|o| o.name.clone()).collect();
+    print_summary(&label, &out, &RunSummary::of(&out.trajectory, &names));
+    println!("wrote {}", path.display());
+    Ok(0)
+}
+
+/// One screen of numbers about a run.
+pub fn print_summary(label: &str, out: &RunOutput, sum: &RunSummary) {
+    let st = &out.stats;
+    println!("{label}: {}", out.method);
+    println!("  steps {} (rejected {}), RHS evaluations {}, Jacobians {}, wall time {:.3} s", st.steps, st.rejected_steps, st.rhs_evals, st.jacobian_evals, st.wall_time);
+    println!("  tracking error: rms {:.3e} m, max {:.3e} m{}", sum.tracking_rms, sum.tracking_max,
+        sum.tracking_lost_at.map_or(String::new(), |t| format!(", LOST at t = {t:.2} s (error > {} m)", space_robot::summary::LOST_TRACKING)));
+    if let (Some(p), Some(l)) = (sum.max_linear_momentum, sum.max_angular_momentum) {
+        println!("  momentum drift: max |P| {p:.3e} kg m/s, max |L| {l:.3e} kg m²/s");
+    }
+    for o in &sum.obstacles {
+        println!("  {}: pseudo<0 {}; along arm {}; exact clearance<0 {}; least clearance {:.4} m",
+            o.name, space_robot::intervals::describe(&o.pseudo), space_robot::intervals::describe(&o.pseudo_arm),
+            space_robot::intervals::describe(&o.clearance), o.min_clearance);
+    }
+}
