@@ -10,8 +10,16 @@
 //!    flows give the angle, position and PID-integral rates.
 //!
 //! Sign conventions: the pad of joint j carries δ_j = (attachment point on body j − 1) −
-//! (proximal end of link j); its force F_j = K δ_j + R δ̇_j acts +F_j on link j and −F_j on
-//! body j − 1. The joint torque acts + on link j and − on body j − 1.
+//! (proximal end of link j), in world axes; the joint torque acts + on link j and − on
+//! body j − 1.
+//!
+//! The pad is a bushing fixed to the parent body j − 1: its C and R act in the parent's
+//! axes, so its R sees the deflection rate relative to the parent,
+//! δ̇ʳ_j = δ̇_j − ω_{j−1} ẑ × δ_j (an MTF modulated by δ_j). Its force F_j = K δ_j + R δ̇ʳ_j acts
+//! +F_j on link j and −F_j on body j − 1, and that MTF returns the couple δ_j × F_j to the
+//! parent. Then the pad exerts no net moment and the free robot's angular momentum is
+//! conserved exactly, while the power balance stays exact. (A world-axes R, whose force is
+//! not central, leaks 2e-6 kg m²/s over the paper's stage I, as measured.)
 //!
 //! The right-hand side allocates nothing: every buffer lives in [`Workspace`].
 
@@ -52,6 +60,8 @@ pub struct Workspace {
     pub r_child: Vec<Vec2>,
     /// Pad rates δ̇_j, m/s.
     pub pad_rate: Vec<Vec2>,
+    /// Pad rates relative to the parent body, δ̇ʳ_j = δ̇_j − ω_{j−1} ẑ × δ_j, m/s.
+    pub pad_rate_rel: Vec<Vec2>,
     /// Pad forces F_j, N.
     pub pad_force: Vec<Vec2>,
     /// Measured relative joint angles θ_j = ψ_j − ψ_{j−1}, rad.
@@ -76,6 +86,7 @@ impl Workspace {
             r_parent: vec![Vec2::zeros(); n],
             r_child: vec![Vec2::zeros(); n],
             pad_rate: vec![Vec2::zeros(); n],
+            pad_rate_rel: vec![Vec2::zeros(); n],
             pad_force: vec![Vec2::zeros(); n],
             q: vec![0.0; n],
             qdot: vec![0.0; n],
@@ -108,7 +119,7 @@ impl BondGraphModel {
     pub fn rhs(&self, t: Real, x: &[Real], modes: &JointModes, ws: &mut Workspace, dx: &mut [Real]) -> ControlOutput {
         flows(self, x, ws);
         let out = efforts(self, t, x, modes, ws);
-        rates(self, ws, &out, dx);
+        rates(self, x, ws, &out, dx);
         out
     }
 
@@ -156,13 +167,13 @@ impl BondGraphModel {
     /// Power dissipated by the pads' and the joints' R elements, W (needs a prior [`Self::rhs`]).
     pub fn dissipation(&self, ws: &Workspace) -> Real {
         let b = self.model.robot.joint_damping;
-        ws.pad_rate.iter().map(|d| self.pad_damping * d.norm_squared()).sum::<Real>()
+        ws.pad_rate_rel.iter().map(|d| self.pad_damping * d.norm_squared()).sum::<Real>()
             + ws.qdot.iter().map(|w| b * w * w).sum::<Real>()
     }
 }
 
-/// Stage 1. Reads the momenta and angles of `x`; writes `ws.v`, `ws.omega`, `ws.r_parent`,
-/// `ws.r_child`, `ws.pad_rate`, `ws.q`, `ws.qdot`.
+/// Stage 1. Reads the momenta, pads and angles of `x`; writes `ws.v`, `ws.omega`,
+/// `ws.r_parent`, `ws.r_child`, `ws.pad_rate`, `ws.pad_rate_rel`, `ws.q`, `ws.qdot`.
 pub fn flows(m: &BondGraphModel, x: &[Real], ws: &mut Workspace) {
     let (l, robot) = (&m.layout, &m.model.robot);
     for k in 0..=l.n {
@@ -181,6 +192,8 @@ pub fn flows(m: &BondGraphModel, x: &[Real], ws: &mut Workspace) {
         let v_parent = ws.v[j - 1] + ws.omega[j - 1] * perp(ws.r_parent[j - 1]);
         let v_child = ws.v[j] + ws.omega[j] * perp(ws.r_child[j - 1]);
         ws.pad_rate[j - 1] = v_parent - v_child;
+        // MTF into the parent's axes: the rate the pad's R sees.
+        ws.pad_rate_rel[j - 1] = ws.pad_rate[j - 1] - ws.omega[j - 1] * perp(Layout::vec2(x, l.pad(j)));
         // Joint 0-junction: relative rotation.
         ws.q[j - 1] = psi_c - psi_p;
         ws.qdot[j - 1] = ws.omega[j] - ws.omega[j - 1];
@@ -192,8 +205,8 @@ pub fn flows(m: &BondGraphModel, x: &[Real], ws: &mut Workspace) {
 pub fn efforts(m: &BondGraphModel, t: Real, x: &[Real], modes: &JointModes, ws: &mut Workspace) -> ControlOutput {
     let l = &m.layout;
     for j in 1..=l.n {
-        // Pad C and R on the common flow δ̇_j.
-        ws.pad_force[j - 1] = m.pad_stiffness * Layout::vec2(x, l.pad(j)) + m.pad_damping * ws.pad_rate[j - 1];
+        // Pad C on δ_j and R on the parent-relative rate δ̇ʳ_j.
+        ws.pad_force[j - 1] = m.pad_stiffness * Layout::vec2(x, l.pad(j)) + m.pad_damping * ws.pad_rate_rel[j - 1];
     }
     let measured = Measured {
         base: Layout::vec2(x, l.base_position()),
@@ -213,8 +226,8 @@ pub fn efforts(m: &BondGraphModel, t: Real, x: &[Real], modes: &JointModes, ws: 
     out
 }
 
-/// Stage 3. Reads `ws` and the controller output; writes every entry of `dx`.
-pub fn rates(m: &BondGraphModel, ws: &Workspace, ctrl: &ControlOutput, dx: &mut [Real]) {
+/// Stage 3. Reads the pads of `x`, `ws` and the controller output; writes every entry of `dx`.
+pub fn rates(m: &BondGraphModel, x: &[Real], ws: &Workspace, ctrl: &ControlOutput, dx: &mut [Real]) {
     let l = &m.layout;
     for k in 0..=l.n {
         let i = l.momentum(k);
@@ -225,9 +238,11 @@ pub fn rates(m: &BondGraphModel, ws: &Workspace, ctrl: &ControlOutput, dx: &mut 
             tq += cross(ws.r_child[k - 1], ws.pad_force[k - 1]) + ws.joint_torque[k - 1];
         }
         if k < l.n {
-            // Distal joint k + 1: reaction on body k at the attachment point.
-            f -= ws.pad_force[k];
-            tq -= cross(ws.r_parent[k], ws.pad_force[k]) + ws.joint_torque[k];
+            // Distal joint k + 1: reaction on body k at the attachment point, plus the
+            // couple δ × F returned by the pad's parent-axes MTF.
+            let (delta, force) = (Layout::vec2(x, l.pad(k + 1)), ws.pad_force[k]);
+            f -= force;
+            tq += cross(delta, force) - cross(ws.r_parent[k], force) - ws.joint_torque[k];
         }
         dx[i] = f.x;
         dx[i + 1] = f.y;
