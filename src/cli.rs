@@ -28,6 +28,14 @@ enum Command {
     },
     /// Run one model on one stage and write the trajectory CSV.
     Simulate(SimulateArgs),
+    /// Print the bond graph of the scenario's robot (elements, bonds, causality).
+    Bondgraph {
+        #[command(flatten)]
+        scenario: ScenarioArgs,
+        /// As Graphviz DOT (render with `dot -Tsvg`).
+        #[arg(long)]
+        dot: bool,
+    },
 }
 
 /// Which model to run.
@@ -73,7 +81,7 @@ struct SolverArgs {
     /// Bond-graph integrator.
     #[arg(long, value_enum, default_value_t = IntegratorKind::Bdf)]
     integrator: IntegratorKind,
-    /// Step, s: RK4's fixed step (default 1e-5) or Rapier's time step (default 1e-3).
+    /// Step, s: RK4's fixed step (default 5e-6) or Rapier's time step (default 1e-3).
     #[arg(long)]
     dt: Option<f64>,
     /// Relative tolerance of the adaptive integrators.
@@ -137,6 +145,7 @@ pub fn run() -> i32 {
         }
         Command::Check { file } => check(&file),
         Command::Simulate(a) => simulate(&a),
+        Command::Bondgraph { scenario, dot } => bondgraph(&scenario, dot),
     };
     match result {
         Ok(code) => code,
@@ -149,6 +158,22 @@ pub fn run() -> i32 {
             1
         }
     }
+}
+
+fn bondgraph(scenario: &ScenarioArgs, dot: bool) -> Result<i32, Failure> {
+    let s = scenario.load().map_err(bad)?;
+    let robot = space_robot::robot::Robot::from_scenario(&s);
+    let g = bondgraph_model::graph::BondGraph::of_robot(&robot, s.pads.stiffness, s.pads.damping);
+    g.check_causality()?;
+    if dot {
+        print!("{}", g.to_dot());
+    } else {
+        println!("{} elements, {} bonds; causality consistent (all I and C integral)", g.elements.len(), g.bonds.len());
+        for e in &g.elements {
+            println!("  {:<28} {:?} {}", e.name, e.kind, e.parameter);
+        }
+    }
+    Ok(0)
 }
 
 fn check(file: &Path) -> Result<i32, Failure> {
@@ -180,7 +205,7 @@ fn run_model(model: ModelKind, s: &Scenario, stage: &str, solver: &SolverArgs, p
                 IntegratorKind::Bdf => bondgraph_model::Method::Bdf(tol),
                 IntegratorKind::Esdirk34 => bondgraph_model::Method::Esdirk34(tol),
                 IntegratorKind::Tsit45 => bondgraph_model::Method::Tsit45(tol),
-                IntegratorKind::Rk4 => bondgraph_model::Method::Rk4 { dt: solver.dt.unwrap_or(1e-5) },
+                IntegratorKind::Rk4 => bondgraph_model::Method::Rk4 { dt: solver.dt.unwrap_or(5e-6) },
             };
             bondgraph_model::simulate(&m, st, method, &progress)
         }
@@ -200,7 +225,7 @@ fn simulate(a: &SimulateArgs) -> Result<i32, Failure> {
     let s = a.scenario.load().map_err(bad)?;
     let stage = a.stage.clone().unwrap_or_else(|| s.stages[0].name.clone());
     s.stage(&stage).map_err(bad)?;
-    let label = format!("{:?} {stage}", a.model).to_lowercase();
+    let label = format!("{} {stage}", format!("{:?}", a.model).to_lowercase());
     let pb = progress_bar(s.duration, &label);
     let out = run_model(a.model, &s, &stage, &a.solver, &pb)?;
     pb.finish_and_clear();

@@ -35,7 +35,8 @@ type LS = NalgebraLU<f64>;
 /// Integration method and its parameters.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Method {
-    /// Fixed-step RK4; `dt` in s (stable below about 2.5e-5 s on the paper robot).
+    /// Fixed-step RK4; `dt` in s. The paper robot's stiffest eigenvalue is about −3.8e5 1/s,
+    /// so RK4 is stable only below about 7e-6 s.
     Rk4 {
         /// Step, s.
         dt: Real,
@@ -100,6 +101,9 @@ impl Method {
     }
 }
 
+/// Extra CSV column of the bond graph: the largest pad deflection |δ_j| at the sample, m.
+pub const PAD_COLUMN: &str = "pad_deflection_max";
+
 /// Two times this close (s) are the same instant of the schedule or sample grid.
 const TIME_EPS: Real = 1e-9;
 
@@ -137,7 +141,9 @@ impl Recorder<'_> {
             tip,
             momentum,
         };
-        let row = self.m.model.sample(&s, modes, &mut self.ws.kin);
+        let mut row = self.m.model.sample(&s, modes, &mut self.ws.kin);
+        let pad_max = (1..=l.n).map(|j| crate::state::Layout::vec2(x, l.pad(j)).norm()).fold(0.0, Real::max);
+        row.extra.push(pad_max);
         self.rows.push(row);
         self.progress.advance(t);
         Ok(())
@@ -165,7 +171,8 @@ pub fn simulate(m: &BondGraphModel, stage: &StageParams, method: Method, progres
         Method::Tsit45(tol) | Method::Bdf(tol) | Method::Esdirk34(tol) => run_diffsol(m, &schedule, method, tol, &mut rec)?,
     };
     stats.wall_time = start.elapsed().as_secs_f64();
-    Ok(RunOutput { trajectory: Trajectory { rows: rec.rows }, stats, method: method.label() })
+    let trajectory = Trajectory { rows: rec.rows, extra_columns: vec![PAD_COLUMN.to_string()] };
+    Ok(RunOutput { trajectory, stats, method: method.label() })
 }
 
 /// The schedule's segments: (start, end, pair, is_last).

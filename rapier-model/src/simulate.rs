@@ -154,7 +154,7 @@ pub fn simulate(rm: &RapierModel, stage: &StageParams, settings: StepSettings, p
     }
     stats.wall_time = start.elapsed().as_secs_f64();
     let method = format!("rapier dt={:e} substeps={}", settings.dt, settings.substeps);
-    Ok(RunOutput { trajectory: Trajectory { rows }, stats, method })
+    Ok(RunOutput { trajectory: Trajectory { rows, extra_columns: Vec::new() }, stats, method })
 }
 
 /// One Rapier step of length `h` from `state` at time `t`.
@@ -162,11 +162,13 @@ pub fn simulate(rm: &RapierModel, stage: &StageParams, settings: StepSettings, p
 fn step(world: &mut RobotWorld, m: &Model, kin: &mut Kinematics, z: &mut Vec2, s: &MultibodyState, modes: &JointModes, t: Real, h: Real) {
     kin.update(&m.robot, s.base, s.phi, &s.q);
     let measured = Measured { base: s.base, phi: s.phi, v_base: s.v_base, omega: s.omega, q: &s.q, qdot: &s.qdot };
-    let out = m.controller.active_torques(t, &measured, *z, modes.active, kin);
     world.reset_torques();
-    world.add_joint_torque(modes.active[0], out.active_torque[0]);
-    world.add_joint_torque(modes.active[1], out.active_torque[1]);
+    if modes.has_active() {
+        let out = m.controller.active_torques(t, &measured, *z, modes.active, kin);
+        world.add_joint_torque(modes.active[0], out.active_torque[0]);
+        world.add_joint_torque(modes.active[1], out.active_torque[1]);
+        *z += h * out.z_dot;
+    }
     world.world.integration_parameters.dt = h;
     world.world.step();
-    *z += h * out.z_dot;
 }

@@ -134,7 +134,13 @@ impl Controller {
         torques: &mut [Real],
     ) -> ControlOutput {
         kin.update(robot, m.base, m.phi, m.q);
-        let out = self.active_torques(t, m, z, modes.active, kin);
+        let out = if modes.has_active() {
+            self.active_torques(t, m, z, modes.active, kin)
+        } else {
+            let reference = self.reference.position(t);
+            let e_p = reference - kin.tip();
+            ControlOutput { z_dot: e_p, force: Vec2::zeros(), active_torque: [0.0; 2], reference, tracking_error: e_p.norm() }
+        };
         for j in 1..=robot.n {
             torques[j - 1] = if modes.is_locked(j) {
                 self.lock_torque(modes.theta_lock[j - 1], m.q[j - 1], m.qdot[j - 1])

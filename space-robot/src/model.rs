@@ -69,6 +69,7 @@ impl Model {
             active: modes.active,
             momentum: Some(s.momentum.linear),
             angular_momentum: Some(s.momentum.angular),
+            extra: Vec::new(),
         }
     }
 

@@ -61,6 +61,17 @@ impl JointModes {
         Self { active: sorted(active), theta_lock: q0.to_vec() }
     }
 
+    /// Every joint locked at `q` (no active pair; `active` is `[0, 0]`). For reference
+    /// problems and tests: a scenario stage always drives a pair.
+    pub fn all_locked(q: &[Real]) -> Self {
+        Self { active: [0, 0], theta_lock: q.to_vec() }
+    }
+
+    /// Whether a pair is driven.
+    pub fn has_active(&self) -> bool {
+        self.active[0] != 0
+    }
+
     /// Whether joint j (1-based) is locked.
     pub fn is_locked(&self, j: usize) -> bool {
         !self.active.contains(&j)

@@ -45,6 +45,8 @@ pub struct Row {
     pub momentum: Option<Vec2>,
     /// Angular momentum about the system CM, kg m²/s, when the writer knows it.
     pub angular_momentum: Option<Real>,
+    /// Model-specific values, one per [`Trajectory::extra_columns`] entry.
+    pub extra: Vec<Real>,
 }
 
 /// A whole sampled run.
@@ -52,6 +54,9 @@ pub struct Row {
 pub struct Trajectory {
     /// Rows in time order.
     pub rows: Vec<Row>,
+    /// Names of model-specific columns written last (e.g. the bond graph's
+    /// `pad_deflection_max`, m).
+    pub extra_columns: Vec<String>,
 }
 
 /// The header of a trajectory with `n` links and `n_obstacles` obstacles.
@@ -90,7 +95,8 @@ impl Trajectory {
     pub fn to_csv(&self) -> Result<String, TrajectoryError> {
         let Some(first) = self.rows.first() else { return Ok(String::new()) };
         let extras = first.momentum.is_some() && first.angular_momentum.is_some();
-        let cols = header(first.q.len(), first.obstacles.len(), extras);
+        let mut cols = header(first.q.len(), first.obstacles.len(), extras);
+        cols.extend(self.extra_columns.iter().cloned());
         let mut out = cols.join(",");
         out.push('\n');
         for row in &self.rows {
@@ -100,6 +106,7 @@ impl Trajectory {
                 let m = row.momentum.unwrap_or(Vec2::repeat(Real::NAN));
                 fields.extend([m.x, m.y, row.angular_momentum.unwrap_or(Real::NAN)]);
             }
+            fields.extend(row.extra.iter().copied());
             // Column names skip `active`, which sits between the main fields and the extras.
             let name = |i: usize| if i < n_main { &cols[i] } else { &cols[i + 1] };
             if let Some(i) = fields.iter().position(|v| !v.is_finite()) {
@@ -191,6 +198,7 @@ impl Trajectory {
                 active: crate::schedule::sorted(active),
                 momentum: e[0].zip(e[1]).map(|(x, y)| Vec2::new(x, y)),
                 angular_momentum: e[2],
+                extra: Vec::new(),
             });
         }
         if rows.is_empty() {
@@ -199,7 +207,7 @@ impl Trajectory {
         if let Some(w) = rows.windows(2).find(|w| w[1].t <= w[0].t) {
             return Err(TrajectoryError::BadValue { line: 0, column: "t".into(), value: format!("{} after {}", w[1].t, w[0].t) });
         }
-        Ok(Self { rows })
+        Ok(Self { rows, extra_columns: Vec::new() })
     }
 }
 

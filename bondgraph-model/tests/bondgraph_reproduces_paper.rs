@@ -1,0 +1,114 @@
+//! Guards the bond-graph model against the paper's results (SPEC §8) and its integrators
+//! against each other.
+
+use bondgraph_model::{BondGraphModel, Method, Tolerances, simulate};
+use space_robot::intervals::{MERGE_GAP, negative_intervals};
+use space_robot::kinematics::Kinematics;
+use space_robot::math::Real;
+use space_robot::pseudo_distance::at_joint;
+use space_robot::run::{NoProgress, RunOutput};
+use space_robot::summary::RunSummary;
+use space_robot::Scenario;
+
+fn run(stage: &str, method: Method) -> (BondGraphModel, RunOutput) {
+    let m = BondGraphModel::new(&Scenario::paper());
+    let st = m.model.scenario.stage(stage).unwrap().clone();
+    let out = simulate(&m, &st, method, &NoProgress).unwrap();
+    (m, out)
+}
+
+fn summary(m: &BondGraphModel, out: &RunOutput) -> RunSummary {
+    let names: Vec<String> = m.model.obstacles.iter().map(|o| o.name.clone()).collect();
+    RunSummary::of(&out.trajectory, &names)
+}
+
+/// Pseudo-distance of joint 3 (the tip of link 2) to obstacle 1, as the paper monitors it.
+fn joint3_intervals(m: &BondGraphModel, out: &RunOutput) -> Vec<space_robot::intervals::Interval> {
+    let mut kin = Kinematics::new(m.model.robot.n);
+    let (t, d): (Vec<Real>, Vec<Real>) = out
+        .trajectory
+        .rows
+        .iter()
+        .map(|r| {
+            kin.update(&m.model.robot, r.base, r.phi, &r.q);
+            (r.t, at_joint(&kin, 3, &m.model.obstacles[0]))
+        })
+        .unzip();
+    negative_intervals(&t, &d, MERGE_GAP)
+}
+
+#[test]
+fn stage_one_tracks_and_enters_the_hexagon_barrier_from_12_6_to_17_1_s() {
+    let (m, out) = run("I", Method::default());
+    let s = summary(&m, &out);
+    assert_eq!(out.trajectory.rows.len(), 6001);
+    assert!(s.tracking_max < 1e-3, "max tracking error {}", s.tracking_max);
+    let iv = joint3_intervals(&m, &out);
+    assert_eq!(iv.len(), 1, "{iv:?}");
+    assert!((iv[0].start - 12.6).abs() < 0.2 && (iv[0].end - 17.1).abs() < 0.2, "{iv:?}");
+    assert!(s.obstacles[1].pseudo.is_empty(), "obstacle 2 is never reached in stage I (SPEC §8)");
+}
+
+#[test]
+fn stage_three_tracks_and_stays_clear() {
+    let (m, out) = run("III", Method::default());
+    let s = summary(&m, &out);
+    assert!(s.tracking_max < 1e-3, "max tracking error {}", s.tracking_max);
+    for o in &s.obstacles {
+        assert!(o.pseudo.is_empty() && o.pseudo_arm.is_empty() && o.clearance.is_empty(), "{o:?}");
+        assert!(o.min_clearance > 0.0);
+    }
+}
+
+#[test]
+fn stage_two_runs_to_the_end_and_loses_tracking() {
+    let (m, out) = run("II", Method::default());
+    let s = summary(&m, &out);
+    assert_eq!(out.trajectory.rows.len(), 6001);
+    assert!(out.trajectory.to_csv().is_ok(), "no NaN");
+    let lost = s.tracking_lost_at.expect("stage II loses tracking");
+    assert!(lost > 9.0, "lost at {lost}");
+    assert!(s.tracking_max > 0.05, "errors of tens of cm: {}", s.tracking_max);
+}
+
+/// Stiff BDF at a tight tolerance and RK4 at a small step solve the same ODE: their tips
+/// agree to 1e-5 m on stage III.
+#[test]
+fn integrators_agree_on_stage_three() {
+    let (_, bdf) = run("III", Method::Bdf(Tolerances { rtol: 1e-10, atol: 1e-12 }));
+    let (_, rk4) = run("III", Method::Rk4 { dt: 5e-6 });
+    let (_, esdirk) = run("III", Method::Esdirk34(Tolerances::default()));
+    let diff = |a: &RunOutput, b: &RunOutput| {
+        a.trajectory.rows.iter().zip(&b.trajectory.rows).map(|(x, y)| (x.tip - y.tip).norm()).fold(0.0, Real::max)
+    };
+    let (d_rk4, d_esdirk) = (diff(&bdf, &rk4), diff(&bdf, &esdirk));
+    eprintln!("tip difference: BDF–RK4 {d_rk4:e} m, BDF–ESDIRK34 {d_esdirk:e} m");
+    assert!(d_rk4 < 1e-5, "BDF vs RK4: {d_rk4:e}");
+    assert!(d_esdirk < 1e-5, "BDF vs ESDIRK34: {d_esdirk:e}");
+}
+
+#[test]
+fn bad_settings_are_refused() {
+    let m = BondGraphModel::new(&Scenario::paper());
+    let st = m.model.scenario.stages[0].clone();
+    let e = simulate(&m, &st, Method::Rk4 { dt: -1.0 }, &NoProgress).unwrap_err().to_string();
+    assert!(e.contains("--dt") && e.contains("-1"), "{e}");
+    let e = simulate(&m, &st, Method::Bdf(Tolerances { rtol: 0.0, atol: 1e-9 }), &NoProgress).unwrap_err().to_string();
+    assert!(e.contains("--rtol"), "{e}");
+}
+
+#[test]
+fn a_blow_up_says_when_and_where() {
+    let mut s = Scenario::paper();
+    s.tip_pid.kd = -5e5; // destabilising: the controller pumps energy in
+    let m = BondGraphModel::new(&s);
+    let st = s.stages[0].clone();
+    let e = simulate(&m, &st, Method::Rk4 { dt: 5e-6 }, &NoProgress).unwrap_err();
+    match e {
+        space_robot::run::SimulationError::Diverged { t, variable, .. } => {
+            assert!(t > 0.0 && t < 60.0);
+            assert!(!variable.is_empty());
+        }
+        other => panic!("expected a divergence, got {other}"),
+    }
+}
