@@ -1,0 +1,57 @@
+//! Criterion benchmarks: the bond graph's right-hand side, one Rapier step, one exact
+//! clearance query, and a whole 60 s stage-III run per method.
+
+use bondgraph_model::{BondGraphModel, Method, Tolerances, simulate};
+use criterion::{Criterion, criterion_group, criterion_main};
+use rapier_model::{RapierModel, RobotWorld, StepSettings};
+use space_robot::kinematics::Kinematics;
+use space_robot::run::NoProgress;
+use space_robot::schedule::JointModes;
+use space_robot::{Model, Scenario};
+use std::hint::black_box;
+
+fn rhs(c: &mut Criterion) {
+    let m = BondGraphModel::new(&Scenario::paper());
+    let x = m.initial_state();
+    let modes = JointModes::initial([1, 4], &m.model.robot.initial_q);
+    let mut ws = m.workspace();
+    let mut dx = vec![0.0; x.len()];
+    c.bench_function("bondgraph rhs", |b| b.iter(|| m.rhs(black_box(1.0), black_box(&x), &modes, &mut ws, &mut dx)));
+}
+
+fn rapier_step(c: &mut Criterion) {
+    let m = Model::new(&Scenario::paper());
+    let mut w = RobotWorld::new(&m, 1e-3, 1);
+    c.bench_function("rapier step", |b| {
+        b.iter(|| {
+            w.reset_torques();
+            w.add_joint_torque(1, 0.1);
+            w.world.step();
+        })
+    });
+}
+
+fn clearance(c: &mut Criterion) {
+    let m = Model::new(&Scenario::paper());
+    let mut kin = Kinematics::new(m.robot.n);
+    kin.update(&m.robot, m.robot.initial_base, m.robot.initial_phi, &m.robot.initial_q);
+    c.bench_function("exact clearance, robot vs hexagon", |b| b.iter(|| m.shapes.robot_clearance(black_box(&kin), 0)));
+}
+
+fn whole_runs(c: &mut Criterion) {
+    let s = Scenario::paper();
+    let stage = s.stage("III").unwrap().clone();
+    let bg = BondGraphModel::new(&s);
+    let mut g = c.benchmark_group("60 s stage III");
+    g.sample_size(10);
+    let tol = Tolerances::default();
+    for method in [Method::Bdf(tol), Method::Esdirk34(tol), Method::Tsit45(Tolerances { rtol: 1e-6, atol: 1e-9 }), Method::Rk4 { dt: 5e-6 }] {
+        g.bench_function(method.label(), |b| b.iter(|| simulate(&bg, &stage, method, &NoProgress).unwrap()));
+    }
+    let rm = RapierModel::new(&s);
+    g.bench_function("rapier dt=1e-3", |b| b.iter(|| rapier_model::simulate(&rm, &stage, StepSettings::default(), &NoProgress).unwrap()));
+    g.finish();
+}
+
+criterion_group!(benches, rhs, rapier_step, clearance, whole_runs);
+criterion_main!(benches);

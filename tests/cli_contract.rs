@@ -1,0 +1,71 @@
+//! Guards the command line's contract: the scenario round-trips, bad input exits 2 with one
+//! line naming the problem, and `simulate` writes the CSV columns of SPEC §10.
+
+use std::process::Command;
+
+fn xcheck(args: &[&str]) -> std::process::Output {
+    Command::new(env!("CARGO_BIN_EXE_xcheck")).args(args).output().expect("xcheck runs")
+}
+
+fn scratch(name: &str) -> std::path::PathBuf {
+    let d = std::env::temp_dir().join(format!("xcheck-cli-{}-{name}", std::process::id()));
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+#[test]
+fn scenario_round_trips_through_check() {
+    let out = xcheck(&["scenario"]);
+    assert!(out.status.success());
+    let dir = scratch("roundtrip");
+    let file = dir.join("s.toml");
+    std::fs::write(&file, &out.stdout).unwrap();
+    let check = xcheck(&["check", file.to_str().unwrap()]);
+    assert!(check.status.success(), "{}", String::from_utf8_lossy(&check.stderr));
+}
+
+#[test]
+fn a_broken_scenario_exits_2_with_one_line() {
+    let dir = scratch("broken");
+    let file = dir.join("bad.toml");
+    let text = String::from_utf8(xcheck(&["scenario"]).stdout).unwrap().replace("mass = 200.0", "mass = -3.0");
+    std::fs::write(&file, text).unwrap();
+    let out = xcheck(&["check", file.to_str().unwrap()]);
+    assert_eq!(out.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(err.trim().lines().count(), 1, "{err}");
+    assert!(err.contains("base.mass") && err.contains("-3"), "{err}");
+    assert!(!err.contains("panicked") && !err.contains("backtrace"), "{err}");
+}
+
+#[test]
+fn simulate_writes_the_spec_columns_and_nothing_on_bad_input() {
+    let dir = scratch("simulate");
+    let csv = dir.join("III.csv");
+    let out = xcheck(&["simulate", "--model", "bondgraph", "--stage", "III", "--out", csv.to_str().unwrap()]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let text = std::fs::read_to_string(&csv).unwrap();
+    let header = text.lines().next().unwrap();
+    let expected = "t,base_x,base_y,base_angle,q1,q2,q3,q4,q5,q6,tip_x,tip_y,ref_x,ref_y,pseudo_1,pseudo_arm_1,clearance_1,pseudo_2,pseudo_arm_2,clearance_2,active";
+    assert!(header.starts_with(expected), "{header}");
+    assert_eq!(text.lines().count(), 6002);
+    let row_at = |t: &str| text.lines().find(|l| l.starts_with(&format!("{t},"))).unwrap().to_string();
+    // SPEC §4: a row at a switch time already shows the new pair.
+    assert!(row_at("9").contains(",4-6,"), "{}", row_at("9"));
+    assert!(row_at("17.5").contains(",1-6,"), "{}", row_at("17.5"));
+    assert!(!text.contains("NaN") && !text.contains("inf"));
+
+    let bad = dir.join("never.csv");
+    let out = xcheck(&["simulate", "--model", "bondgraph", "--stage", "IV", "--out", bad.to_str().unwrap()]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("IV"));
+    assert!(!bad.exists());
+}
+
+#[test]
+fn bondgraph_dot_is_written() {
+    let out = xcheck(&["bondgraph", "--dot"]);
+    assert!(out.status.success());
+    let dot = String::from_utf8(out.stdout).unwrap();
+    assert!(dot.starts_with("digraph") && dot.contains("C:pad x_1") && dot.contains("MSe:τ_6"));
+}
