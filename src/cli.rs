@@ -227,8 +227,9 @@ fn simulate(a: &SimulateArgs) -> Result<i32, Failure> {
     s.stage(&stage).map_err(bad)?;
     let label = format!("{} {stage}", format!("{:?}", a.model).to_lowercase());
     let pb = progress_bar(s.duration, &label);
-    let out = run_model(a.model, &s, &stage, &a.solver, &pb)?;
+    let out = run_model(a.model, &s, &stage, &a.solver, &pb);
     pb.finish_and_clear();
+    let out = out?;
     let path = a.out.clone().unwrap_or_else(|| PathBuf::from(format!("out/{stage}-{}.csv", format!("{:?}", a.model).to_lowercase())));
     out.trajectory.write_csv(&path).with_context(|| format!("writing {}", path.display()))?;
     let names: Vec<String> = s.obstacles.iter().map(|o| o.name.clone()).collect();

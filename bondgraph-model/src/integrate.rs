@@ -21,7 +21,7 @@ use diffsol::{
 };
 use space_robot::math::Real;
 use space_robot::model::SampleState;
-use space_robot::run::{Progress, RunOutput, RunStats, SimulationError};
+use space_robot::run::{MAX_EXTENT, MAX_RATE, Progress, RunOutput, RunStats, SimulationError, check_value};
 use space_robot::scenario::StageParams;
 use space_robot::schedule::{JointModes, Schedule};
 use space_robot::trajectory::{Row, Trajectory};
@@ -150,12 +150,30 @@ impl Recorder<'_> {
     }
 }
 
-/// Fails with the name of the first non-finite state entry.
+/// Pad deflection (m) past which the soft pads no longer stand for joints: a blow-up.
+pub const MAX_PAD_DEFLECTION: Real = 0.01;
+
+/// Fails with the name of the first state entry that is non-finite or past its bound:
+/// body speeds and rates [`MAX_RATE`], angles and positions [`MAX_EXTENT`], pads
+/// [`MAX_PAD_DEFLECTION`].
 fn check_finite(m: &BondGraphModel, t: Real, x: &[Real]) -> Result<(), SimulationError> {
-    match x.iter().position(|v| !v.is_finite()) {
-        None => Ok(()),
-        Some(i) => Err(SimulationError::Diverged { t, variable: m.layout.name(i), reason: format!("became {}", x[i]) }),
+    let (l, robot) = (&m.layout, &m.model.robot);
+    for k in 0..=l.n {
+        let i = l.momentum(k);
+        check_value(t, || l.name(i), x[i] / robot.body_mass(k), MAX_RATE)?;
+        check_value(t, || l.name(i + 1), x[i + 1] / robot.body_mass(k), MAX_RATE)?;
+        check_value(t, || l.name(i + 2), x[i + 2] / robot.body_inertia(k), MAX_RATE)?;
+        check_value(t, || l.name(l.angle(k)), x[l.angle(k)], MAX_EXTENT)?;
     }
+    for j in 1..=l.n {
+        let i = l.pad(j);
+        check_value(t, || l.name(i), x[i], MAX_PAD_DEFLECTION)?;
+        check_value(t, || l.name(i + 1), x[i + 1], MAX_PAD_DEFLECTION)?;
+    }
+    for i in l.base_position()..l.len() {
+        check_value(t, || l.name(i), x[i], MAX_EXTENT)?;
+    }
+    Ok(())
 }
 
 /// Runs `stage` of the model with `method`, from the initial state to the scenario's

@@ -11,7 +11,7 @@ use space_robot::kinematics::Kinematics;
 use space_robot::math::{Real, Vec2};
 use space_robot::model::SampleState;
 use space_robot::momentum::SystemMomentum;
-use space_robot::run::{Progress, RunOutput, RunStats, SimulationError};
+use space_robot::run::{MAX_EXTENT, MAX_RATE, Progress, RunOutput, RunStats, SimulationError, check_value};
 use space_robot::scenario::StageParams;
 use space_robot::schedule::{JointModes, Schedule};
 use space_robot::trajectory::Trajectory;
@@ -62,14 +62,19 @@ fn apply_modes(world: &mut RobotWorld, m: &Model, modes: &JointModes) {
     }
 }
 
-/// Names the first non-finite entry of the state.
+/// Names the first entry of the state that is non-finite or past the blow-up bounds.
 fn check_finite(t: Real, s: &MultibodyState) -> Result<(), SimulationError> {
-    let named = [("base x", s.base.x), ("base y", s.base.y), ("base angle", s.phi), ("base vx", s.v_base.x), ("base vy", s.v_base.y), ("base rate", s.omega)];
-    let joints = s.q.iter().enumerate().map(|(i, &v)| (format!("q{}", i + 1), v)).chain(s.qdot.iter().enumerate().map(|(i, &v)| (format!("q{} rate", i + 1), v)));
-    for (name, v) in named.iter().map(|(n, v)| (n.to_string(), *v)).chain(joints) {
-        if !v.is_finite() {
-            return Err(SimulationError::Diverged { t, variable: name, reason: format!("became {v}") });
-        }
+    let extents = [("base x", s.base.x), ("base y", s.base.y), ("base angle", s.phi)];
+    let rates = [("base vx", s.v_base.x), ("base vy", s.v_base.y), ("base rate", s.omega)];
+    for (name, v) in extents {
+        check_value(t, || name.into(), v, MAX_EXTENT)?;
+    }
+    for (name, v) in rates {
+        check_value(t, || name.into(), v, MAX_RATE)?;
+    }
+    for (j, (&q, &qd)) in s.q.iter().zip(&s.qdot).enumerate() {
+        check_value(t, || format!("q{}", j + 1), q, MAX_EXTENT)?;
+        check_value(t, || format!("q{} rate", j + 1), qd, MAX_RATE)?;
     }
     Ok(())
 }

@@ -114,3 +114,18 @@ fn a_step_that_does_not_divide_the_sample_interval_is_refused() {
     let e = simulate(&rm, &st, StepSettings { dt: 3e-3, substeps: 1 }, &NoProgress).unwrap_err().to_string();
     assert!(e.contains("--dt") && e.contains("0.003"), "{e}");
 }
+
+/// The explicit tip controller needs dt < 2 m_eff / K_D ≈ 1.6 ms: at 2 ms the run blows up,
+/// and says when and in which variable instead of writing garbage.
+#[test]
+fn a_step_past_the_stability_limit_is_reported_as_a_blow_up() {
+    let rm = RapierModel::new(&Scenario::paper());
+    let st = rm.model.scenario.stages[0].clone();
+    match simulate(&rm, &st, StepSettings { dt: 2e-3, substeps: 1 }, &NoProgress) {
+        Err(space_robot::run::SimulationError::Diverged { t, variable, .. }) => {
+            assert!(t > 0.0 && t < 5.0, "t = {t}");
+            assert!(variable.starts_with('q') || variable.starts_with("base"), "{variable}");
+        }
+        other => panic!("expected a blow-up, got {other:?}"),
+    }
+}

@@ -53,6 +53,21 @@ pub enum SimulationError {
     },
 }
 
+/// Speed (m/s) or rate (rad/s) past which a run counts as blown up: the paper's arm moves
+/// at centimetres per second, so this is far outside any meaningful motion.
+pub const MAX_RATE: f64 = 1e3;
+/// Distance (m) or angle (rad) past which a run counts as blown up.
+pub const MAX_EXTENT: f64 = 1e4;
+
+/// Fails when `value` is not finite or exceeds `bound` in magnitude, naming the variable.
+pub fn check_value(t: f64, variable: impl FnOnce() -> String, value: f64, bound: f64) -> Result<(), SimulationError> {
+    if value.is_finite() && value.abs() <= bound {
+        return Ok(());
+    }
+    let reason = if value.is_finite() { format!("reached {value:e}, beyond the blow-up bound {bound:e}") } else { format!("became {value}") };
+    Err(SimulationError::Diverged { t, variable: variable(), reason })
+}
+
 /// Reports progress of a long run: called with the simulated time reached, s.
 pub trait Progress: Sync {
     /// The run has reached time `t`.
