@@ -176,47 +176,93 @@ fn check_finite(m: &BondGraphModel, t: Real, x: &[Real]) -> Result<(), Simulatio
     Ok(())
 }
 
+/// Where a run starts: time, state and joint modes.
+#[derive(Debug, Clone, PartialEq)]
+pub struct InitialCondition {
+    /// s.
+    pub t: Real,
+    /// State vector (see [`crate::state::Layout`]).
+    pub x: Vec<Real>,
+    /// Active pair and locks in force at `t`.
+    pub modes: JointModes,
+}
+
+impl InitialCondition {
+    /// The scenario's start: at rest, pads relaxed, the stage's first pair active.
+    pub fn start(m: &BondGraphModel, schedule: &Schedule) -> Self {
+        Self { t: 0.0, x: m.initial_state(), modes: JointModes::initial(schedule.switches[0].1, &m.model.robot.initial_q) }
+    }
+}
+
 /// Runs `stage` of the model with `method`, from the initial state to the scenario's
 /// duration.
 pub fn simulate(m: &BondGraphModel, stage: &StageParams, method: Method, progress: &dyn Progress) -> Result<RunOutput, SimulationError> {
-    let sc = &m.model.scenario;
-    method.check(sc.sample_interval)?;
     let schedule = Schedule::from_stage(stage);
-    let mut rec = Recorder { m, ws: m.workspace(), times: m.model.sample_times().collect(), rows: Vec::new(), progress };
+    let ic = InitialCondition::start(m, &schedule);
+    Ok(simulate_span(m, &ic, &schedule, m.model.scenario.duration, method, progress)?.0)
+}
+
+/// Runs from `ic` to `t_end` (s), switching at the schedule's times inside (ic.t, t_end];
+/// rows on the scenario's sample grid within [ic.t, t_end]. Returns the run and the
+/// condition at `t_end`, from which another span can continue.
+pub fn simulate_span(
+    m: &BondGraphModel,
+    ic: &InitialCondition,
+    schedule: &Schedule,
+    t_end: Real,
+    method: Method,
+    progress: &dyn Progress,
+) -> Result<(RunOutput, InitialCondition), SimulationError> {
+    let dt = m.model.scenario.sample_interval;
+    method.check(dt)?;
+    let k0 = (ic.t / dt - TIME_EPS).ceil().max(0.0) as u64;
+    let times: Vec<Real> = (k0..).map(|k| k as Real * dt).take_while(|&s| s <= t_end + TIME_EPS).collect();
+    let mut rec = Recorder { m, ws: m.workspace(), times, rows: Vec::new(), progress };
+    let segs = segments(schedule, ic.t, t_end);
     let start = Instant::now();
-    let mut stats = match method {
-        Method::Rk4 { dt } => run_rk4(m, &schedule, dt, &mut rec)?,
-        Method::Tsit45(tol) | Method::Bdf(tol) | Method::Esdirk34(tol) => run_diffsol(m, &schedule, method, tol, &mut rec)?,
+    let (mut stats, end) = match method {
+        Method::Rk4 { dt } => run_rk4(m, ic, &segs, dt, &mut rec)?,
+        Method::Tsit45(tol) | Method::Bdf(tol) | Method::Esdirk34(tol) => run_diffsol(m, ic, &segs, method, tol, &mut rec)?,
     };
     stats.wall_time = start.elapsed().as_secs_f64();
     let trajectory = Trajectory { rows: rec.rows, extra_columns: vec![PAD_COLUMN.to_string()] };
-    Ok(RunOutput { trajectory, stats, method: method.label() })
+    Ok((RunOutput { trajectory, stats, method: method.label() }, end))
 }
 
-/// The schedule's segments: (start, end, pair, is_last).
-fn segments(schedule: &Schedule, duration: Real) -> Vec<(Real, Real, [usize; 2], bool)> {
-    let sw = &schedule.switches;
-    (0..sw.len())
-        .map(|i| {
-            let end = sw.get(i + 1).map_or(duration, |s| s.0);
-            (sw[i].0, end, sw[i].1, i + 1 == sw.len())
-        })
-        .collect()
+/// A stretch of constant modes: (end time, pair to switch to at its start (None for the
+/// first), is_last).
+type Segment = (Real, Option<[usize; 2]>, bool);
+
+/// The segments of `schedule` between `t0` and `t_end`.
+fn segments(schedule: &Schedule, t0: Real, t_end: Real) -> Vec<Segment> {
+    let inner: Vec<(Real, [usize; 2])> =
+        schedule.switches.iter().copied().filter(|&(ts, _)| ts > t0 + TIME_EPS && ts < t_end - TIME_EPS).collect();
+    let mut out = Vec::with_capacity(inner.len() + 1);
+    let mut pending = None;
+    for &(ts, pair) in &inner {
+        out.push((ts, pending, false));
+        pending = Some(pair);
+    }
+    out.push((t_end, pending, true));
+    out
 }
 
-fn run_rk4(m: &BondGraphModel, schedule: &Schedule, dt: Real, rec: &mut Recorder) -> Result<RunStats, SimulationError> {
+/// Relative joint angles of a state.
+fn joint_angles(m: &BondGraphModel, x: &[Real]) -> Vec<Real> {
+    (1..=m.layout.n).map(|j| x[m.layout.angle(j)] - x[m.layout.angle(j - 1)]).collect()
+}
+
+fn run_rk4(m: &BondGraphModel, ic: &InitialCondition, segs: &[Segment], dt: Real, rec: &mut Recorder) -> Result<(RunStats, InitialCondition), SimulationError> {
     let n = m.layout.len();
-    let robot = &m.model.robot;
-    let mut x = m.initial_state();
-    let mut modes = JointModes::initial(schedule.switches[0].1, &robot.initial_q);
+    let mut x = ic.x.clone();
+    let mut modes = ic.modes.clone();
     let mut ws = m.workspace();
     let (mut k1, mut k2, mut k3, mut k4, mut tmp) = (vec![0.0; n], vec![0.0; n], vec![0.0; n], vec![0.0; n], vec![0.0; n]);
     let mut stats = RunStats::default();
-    let mut t = 0.0;
-    for (seg, (_t0, t_end, pair, last)) in segments(schedule, m.model.scenario.duration).into_iter().enumerate() {
-        if seg > 0 {
-            m.rhs(t, &x, &modes, &mut ws, &mut k1); // measured q at the switch
-            modes.switch_to(pair, &ws.q);
+    let mut t = ic.t;
+    for &(t_end, switch, last) in segs {
+        if let Some(pair) = switch {
+            modes.switch_to(pair, &joint_angles(m, &x));
         }
         loop {
             while rec.due(t, true).is_some() && rec.due(t_end, last).is_some() {
@@ -247,7 +293,7 @@ fn run_rk4(m: &BondGraphModel, schedule: &Schedule, dt: Real, rec: &mut Recorder
         }
         t = t_end;
     }
-    Ok(stats)
+    Ok((stats, InitialCondition { t, x, modes }))
 }
 
 /// out = x + a y.
@@ -257,11 +303,17 @@ fn axpy(out: &mut [Real], x: &[Real], a: Real, y: &[Real]) {
     }
 }
 
-fn run_diffsol(m: &BondGraphModel, schedule: &Schedule, method: Method, tol: Tolerances, rec: &mut Recorder) -> Result<RunStats, SimulationError> {
+fn run_diffsol(
+    m: &BondGraphModel,
+    ic: &InitialCondition,
+    segs: &[Segment],
+    method: Method,
+    tol: Tolerances,
+    rec: &mut Recorder,
+) -> Result<(RunStats, InitialCondition), SimulationError> {
     let n = m.layout.len();
-    let robot = &m.model.robot;
-    let x0 = m.initial_state();
-    let modes = RefCell::new(JointModes::initial(schedule.switches[0].1, &robot.initial_q));
+    let x0 = ic.x.clone();
+    let modes = RefCell::new(ic.modes.clone());
     let ws = RefCell::new(m.workspace());
     let rhs_count = Cell::new(0u64);
     let jvp_count = Cell::new(0u64);
@@ -305,7 +357,7 @@ fn run_diffsol(m: &BondGraphModel, schedule: &Schedule, method: Method, tol: Tol
         reason: e.to_string(),
     };
     let mut problem = OdeBuilder::<M>::new()
-        .t0(0.0)
+        .t0(ic.t)
         .h0(1e-6)
         .rtol(tol.rtol)
         .atol([tol.atol])
@@ -314,34 +366,34 @@ fn run_diffsol(m: &BondGraphModel, schedule: &Schedule, method: Method, tol: Tol
         .build()
         .map_err(|e| solver_error(0.0, e))?;
     problem.ode_options.max_number_timesteps = 100_000_000;
-    let mut stats = match method {
-        Method::Bdf(_) => drive(&problem, problem.bdf::<LS>().map_err(|e| solver_error(0.0, e))?, m, schedule, &modes, rec)?,
-        Method::Esdirk34(_) => drive(&problem, problem.esdirk34::<LS>().map_err(|e| solver_error(0.0, e))?, m, schedule, &modes, rec)?,
-        Method::Tsit45(_) => drive(&problem, problem.tsit45().map_err(|e| solver_error(0.0, e))?, m, schedule, &modes, rec)?,
+    let stats = match method {
+        Method::Bdf(_) => drive(&problem, problem.bdf::<LS>().map_err(|e| solver_error(ic.t, e))?, m, segs, &modes, rec)?,
+        Method::Esdirk34(_) => drive(&problem, problem.esdirk34::<LS>().map_err(|e| solver_error(ic.t, e))?, m, segs, &modes, rec)?,
+        Method::Tsit45(_) => drive(&problem, problem.tsit45().map_err(|e| solver_error(ic.t, e))?, m, segs, &modes, rec)?,
         Method::Rk4 { .. } => unreachable!("RK4 is not a diffsol method"),
     };
+    let (mut stats, t_end, x_end) = stats;
     stats.rhs_evals = rhs_count.get();
     stats.jacobian_evals = jvp_count.get() / n as u64;
-    Ok(stats)
+    Ok((stats, InitialCondition { t: t_end, x: x_end, modes: modes.into_inner() }))
 }
 
 fn drive<'a, Eqn, S>(
     problem: &'a OdeSolverProblem<Eqn>,
     mut solver: S,
     m: &BondGraphModel,
-    schedule: &Schedule,
+    segs: &[Segment],
     modes: &RefCell<JointModes>,
     rec: &mut Recorder,
-) -> Result<RunStats, SimulationError>
+) -> Result<(RunStats, Real, Vec<Real>), SimulationError>
 where
     Eqn: OdeEquations<T = Real, V = V> + 'a,
     S: OdeSolverMethod<'a, Eqn>,
 {
     let mut buf = solver.state().y.clone();
-    for (seg, (_t0, t_end, pair, last)) in segments(schedule, m.model.scenario.duration).into_iter().enumerate() {
-        if seg > 0 {
-            let x = slice(solver.state().y);
-            let q: Vec<Real> = (1..=m.layout.n).map(|j| x[m.layout.angle(j)] - x[m.layout.angle(j - 1)]).collect();
+    for &(t_end, switch, last) in segs {
+        if let Some(pair) = switch {
+            let q = joint_angles(m, slice(solver.state().y));
             modes.borrow_mut().switch_to(pair, &q);
             let st = solver.state_mut();
             problem.eqn.rhs().call_inplace(st.y, *st.t, st.dy);
@@ -365,11 +417,8 @@ where
         }
     }
     let s = solver.get_statistics();
-    Ok(RunStats {
-        steps: s.number_of_steps as u64,
-        rejected_steps: s.number_of_error_test_failures as u64,
-        ..RunStats::default()
-    })
+    let stats = RunStats { steps: s.number_of_steps as u64, rejected_steps: s.number_of_error_test_failures as u64, ..RunStats::default() };
+    Ok((stats, solver.state().t, slice(solver.state().y).to_vec()))
 }
 
 /// A solver failure as a divergence at the solver's last good time.

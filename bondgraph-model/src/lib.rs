@@ -8,4 +8,4 @@ pub mod integrate;
 pub mod state;
 
 pub use equations::{BondGraphModel, Workspace};
-pub use integrate::{Method, Tolerances, simulate};
+pub use integrate::{InitialCondition, Method, Tolerances, simulate, simulate_span};

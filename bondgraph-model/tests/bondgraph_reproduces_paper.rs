@@ -112,3 +112,26 @@ fn a_blow_up_says_when_and_where() {
         other => panic!("expected a divergence, got {other}"),
     }
 }
+
+/// A run cut in two spans, the second continuing from the first's end condition, is the
+/// same run (to the integrator's tolerance; BDF restarts at order 1 at the cut).
+#[test]
+fn a_run_continues_across_spans() {
+    use bondgraph_model::{InitialCondition, simulate_span};
+    use space_robot::schedule::Schedule;
+    let m = BondGraphModel::new(&Scenario::paper());
+    let schedule = Schedule::from_stage(m.model.scenario.stage("III").unwrap());
+    let ic = InitialCondition::start(&m, &schedule);
+    let method = Method::default();
+    let (whole, _) = simulate_span(&m, &ic, &schedule, 30.0, method, &NoProgress).unwrap();
+    let (first, mid) = simulate_span(&m, &ic, &schedule, 12.345, method, &NoProgress).unwrap();
+    let (second, end) = simulate_span(&m, &mid, &schedule, 30.0, method, &NoProgress).unwrap();
+    assert_eq!(end.modes.active, [1, 6]);
+    assert_eq!(first.trajectory.rows.len() + second.trajectory.rows.len(), whole.trajectory.rows.len());
+    let joined = first.trajectory.rows.iter().chain(&second.trajectory.rows);
+    for (a, b) in joined.zip(&whole.trajectory.rows) {
+        assert!((a.t - b.t).abs() < 1e-9);
+        assert!((a.tip - b.tip).norm() < 1e-7, "t = {}: {:e}", a.t, (a.tip - b.tip).norm());
+        assert_eq!(a.active, b.active);
+    }
+}
