@@ -20,7 +20,23 @@ struct Cli {
 #[derive(Subcommand)]
 enum Command {
     /// Print the built-in paper scenario as TOML.
-    Scenario,
+    Scenario {
+        /// Print the paper scenario with an automatic stage `auto` instead.
+        #[arg(long)]
+        auto: bool,
+    },
+    /// Plan the automatic stages (schedule = "auto") of a scenario and print their schedules.
+    Plan {
+        /// Scenario file (default: the built-in paper scenario with its `auto` stage).
+        #[arg(long)]
+        scenario: Option<PathBuf>,
+        /// Only this stage.
+        #[arg(long)]
+        stage: Option<String>,
+        /// Write the plans (schedules, decisions, candidates) as JSON.
+        #[arg(long)]
+        json: Option<PathBuf>,
+    },
     /// Validate a scenario file (exit 0, or 2 with the problem).
     Check {
         /// The scenario file.
@@ -113,7 +129,7 @@ struct SimulateArgs {
 }
 
 /// Failure classes, mapped to exit codes.
-enum Failure {
+pub enum Failure {
     BadInput(anyhow::Error),
     Failed(anyhow::Error),
 }
@@ -139,10 +155,11 @@ pub fn run() -> i32 {
         }
     };
     let result = match cli.command {
-        Command::Scenario => {
-            print!("{}", space_robot::scenario::PAPER_TOML);
+        Command::Scenario { auto } => {
+            print!("{}", if auto { space_robot::scenario::PAPER_AUTO_TOML } else { space_robot::scenario::PAPER_TOML });
             Ok(0)
         }
+        Command::Plan { scenario, stage, json } => plan(scenario.as_deref(), stage.as_deref(), json.as_deref()),
         Command::Check { file } => check(&file),
         Command::Simulate(a) => simulate(&a),
         Command::Bondgraph { scenario, dot } => bondgraph(&scenario, dot),
@@ -158,6 +175,61 @@ pub fn run() -> i32 {
             1
         }
     }
+}
+
+/// Plans every automatic stage of `s` (or only `only`), printing progress and the result.
+pub fn plan_stages(s: &Scenario, only: Option<&str>) -> Result<Vec<bondgraph_model::planner::Plan>, Failure> {
+    let m = bondgraph_model::BondGraphModel::new(s);
+    let mut plans = Vec::new();
+    for st in s.stages.iter().filter(|st| st.is_auto() && only.is_none_or(|o| o == st.name)) {
+        let strategy = st.strategy.as_ref().expect("validated: an auto stage has a strategy");
+        let pb = progress_bar(s.duration, &format!("planning {}", st.name));
+        let progress = |t: f64| pb.set_position((t * 100.0).round() as u64);
+        let p = bondgraph_model::planner::plan(&m, &st.name, strategy, bondgraph_model::Method::default(), &progress);
+        pb.finish_and_clear();
+        let p = p.map_err(|e| Failure::Failed(anyhow::Error::new(e).context(format!("planning stage {}", st.name))))?;
+        println!("stage {}: planned in {:.2} s ({} look-ahead simulations)", st.name, p.wall_time, p.simulations);
+        for d in &p.decisions {
+            println!("  {:6.2} s: {}-{} -> {}-{} ({})", d.t, d.from[0], d.from[1], d.to[0], d.to[1], d.reason);
+        }
+        println!("  {}", p.toml_line());
+        plans.push(p);
+    }
+    Ok(plans)
+}
+
+/// The scenario with every automatic stage replaced by its plan.
+pub fn with_plans(s: &Scenario, plans: &[bondgraph_model::planner::Plan]) -> Scenario {
+    let mut out = s.clone();
+    for p in plans {
+        if let Some(st) = out.stages.iter_mut().find(|st| st.name == p.stage) {
+            *st = p.stage();
+        }
+    }
+    out
+}
+
+fn plan(scenario: Option<&Path>, stage: Option<&str>, json: Option<&Path>) -> Result<i32, Failure> {
+    let s = match scenario {
+        Some(p) => Scenario::from_file(p).map_err(bad)?,
+        None => Scenario::paper_auto(),
+    };
+    if let Some(name) = stage {
+        let st = s.stage(name).map_err(bad)?;
+        if !st.is_auto() {
+            return Err(bad(anyhow::anyhow!("--stage = {name}: that stage has a given schedule, not schedule = \"auto\"")));
+        }
+    }
+    let plans = plan_stages(&s, stage)?;
+    if plans.is_empty() {
+        return Err(bad(anyhow::anyhow!("the scenario has no stage with schedule = \"auto\"")));
+    }
+    if let Some(path) = json {
+        let text = serde_json::to_string_pretty(&plans)?;
+        space_robot::trajectory::write_atomically(path, &text)?;
+        println!("wrote {}", path.display());
+    }
+    Ok(0)
 }
 
 fn bondgraph(scenario: &ScenarioArgs, dot: bool) -> Result<i32, Failure> {

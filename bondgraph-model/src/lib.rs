@@ -9,3 +9,4 @@ pub mod state;
 
 pub use equations::{BondGraphModel, Workspace};
 pub use integrate::{InitialCondition, Method, Tolerances, simulate, simulate_span};
+pub mod planner;

@@ -20,6 +20,9 @@ use crate::math::Real;
 /// The built-in paper scenario (SPEC §9), as TOML text.
 pub const PAPER_TOML: &str = include_str!("../scenarios/paper.toml");
 
+/// The paper scenario plus a stage whose schedule the planner picks (`schedule = "auto"`).
+pub const PAPER_AUTO_TOML: &str = include_str!("../scenarios/paper-auto.toml");
+
 /// Distance (m) beyond which the reference path's start is refused as "far from the
 /// initial tip": the controller would start with a large jump. The paper's is 0.4 mm.
 pub const MAX_START_OFFSET: Real = 0.05;
@@ -164,14 +167,122 @@ pub struct RegularPolygon {
     pub rotation: Real,
 }
 
-/// One reconfiguration stage: a named schedule.
+/// One reconfiguration stage: a named schedule, given or planned.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct StageParams {
     /// Unique name, used by `--stage`.
     pub name: String,
-    /// Switches, the first at t = 0, times strictly increasing.
+    /// Switches, the first at t = 0, times strictly increasing; written `"auto"` in the
+    /// file (and empty here) when the planner picks them with `strategy`.
+    #[serde(with = "schedule_or_auto")]
     pub schedule: Vec<SwitchParams>,
+    /// How an automatic schedule is planned; only with `schedule = "auto"`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub strategy: Option<StrategyParams>,
+}
+
+impl StageParams {
+    /// Whether the schedule is to be planned (`schedule = "auto"`).
+    pub fn is_auto(&self) -> bool {
+        self.schedule.is_empty()
+    }
+}
+
+/// Which points are watched for nearing an obstacle.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Monitor {
+    /// The closest point of each link's centreline (pseudo-distance along the arm).
+    Arm,
+    /// The joint points and the tip (the paper's choice).
+    Joints,
+}
+
+/// How a candidate pair is ranked.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Criterion {
+    /// Largest least exact clearance over the look-ahead horizon; ties broken by smaller
+    /// tracking error, then larger manipulability of the two-joint arm.
+    Clearance,
+    /// Smallest tracking error over the horizon; ties by clearance, then manipulability.
+    Tracking,
+    /// Largest manipulability; ties by clearance, then tracking error.
+    Manipulability,
+}
+
+/// The automatic reconfiguration strategy (issue: the paper's strategy without hand-made
+/// schedules). The planner simulates candidates ahead with the bond-graph model.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct StrategyParams {
+    /// The active pair at t = 0.
+    pub initial: [usize; 2],
+    /// δ, m²: when a point moved by the active pair has pseudo-distance below δ to an
+    /// obstacle, the pair is reconsidered (its influencing joint gets locked).
+    pub threshold: Real,
+    /// Which points are monitored; default `"arm"`.
+    #[serde(default = "default_monitor")]
+    pub monitor: Monitor,
+    /// Look-ahead of every candidate, s; default 3.
+    #[serde(default = "default_horizon")]
+    pub horizon: Real,
+    /// Time between two evaluations of the criterion, s; a multiple of `sample_interval`;
+    /// default 0.1.
+    #[serde(default = "default_check_interval")]
+    pub check_interval: Real,
+    /// Ranking of the candidates; default `"clearance"`.
+    #[serde(default = "default_criterion")]
+    pub criterion: Criterion,
+    /// A candidate must keep the tracking error below this over the horizon, m; default 1e-3.
+    #[serde(default = "default_max_tracking_error")]
+    pub max_tracking_error: Real,
+}
+
+fn default_monitor() -> Monitor {
+    Monitor::Arm
+}
+fn default_horizon() -> Real {
+    3.0
+}
+fn default_check_interval() -> Real {
+    0.1
+}
+fn default_criterion() -> Criterion {
+    Criterion::Clearance
+}
+fn default_max_tracking_error() -> Real {
+    1e-3
+}
+
+/// `schedule = [...]` or `schedule = "auto"` (an empty list in memory).
+mod schedule_or_auto {
+    use super::SwitchParams;
+    use serde::{Deserialize, Deserializer, Serialize, Serializer};
+
+    #[derive(Deserialize)]
+    #[serde(untagged)]
+    enum Spec {
+        List(Vec<SwitchParams>),
+        Word(String),
+    }
+
+    pub fn serialize<S: Serializer>(v: &Vec<SwitchParams>, s: S) -> Result<S::Ok, S::Error> {
+        if v.is_empty() { "auto".serialize(s) } else { v.serialize(s) }
+    }
+
+    pub fn deserialize<'de, D: Deserializer<'de>>(d: D) -> Result<Vec<SwitchParams>, D::Error> {
+        match Spec::deserialize(d) {
+            Ok(Spec::List(v)) if v.is_empty() => Err(serde::de::Error::custom("schedule = []: needs at least one entry, or \"auto\"")),
+            Ok(Spec::List(v)) => Ok(v),
+            Ok(Spec::Word(w)) if w == "auto" => Ok(Vec::new()),
+            Ok(Spec::Word(w)) => Err(serde::de::Error::custom(format!("schedule = {w:?}: expected \"auto\" or a list of {{ time, active }}"))),
+            Err(_) => Err(serde::de::Error::custom(
+                "schedule: expected \"auto\" or a list of { time = s, active = [a, b] } with no other keys",
+            )),
+        }
+    }
 }
 
 /// From `time` on, joints `active` (1-based) are driven and all others locked.
@@ -188,6 +299,11 @@ impl Scenario {
     /// The built-in paper scenario (SPEC §9).
     pub fn paper() -> Self {
         Self::from_toml_str(PAPER_TOML).expect("the built-in paper scenario is valid")
+    }
+
+    /// The paper scenario with an automatic stage `auto` added.
+    pub fn paper_auto() -> Self {
+        Self::from_toml_str(PAPER_AUTO_TOML).expect("the built-in paper-auto scenario is valid")
     }
 
     /// Parses and validates TOML text.

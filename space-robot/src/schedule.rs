@@ -12,8 +12,10 @@ pub struct Schedule {
 }
 
 impl Schedule {
-    /// The schedule of a stage.
+    /// The schedule of a stage with a given schedule (an automatic stage must be planned
+    /// first; its schedule is empty until then).
     pub fn from_stage(stage: &StageParams) -> Self {
+        assert!(!stage.is_auto(), "stage {} has schedule = \"auto\": plan it first", stage.name);
         Self {
             switches: stage
                 .schedule

@@ -172,8 +172,15 @@ fn validate_stages(s: &Scenario, n: usize) -> Result {
         if s.stages[..i].iter().any(|p| p.name == st.name) {
             return Err(ScenarioError::invalid(key("name"), &st.name, "is used by an earlier stage"));
         }
+        if let Some(sp) = &st.strategy {
+            if !st.is_auto() {
+                return Err(ScenarioError::invalid(key("strategy"), "a table", "only a stage with schedule = \"auto\" takes a strategy"));
+            }
+            validate_strategy(s, &key, sp, n)?;
+            continue;
+        }
         let Some(first) = st.schedule.first() else {
-            return Err(ScenarioError::invalid(key("schedule"), "[]", "needs at least one entry"));
+            return Err(ScenarioError::invalid(key("schedule"), "auto", "schedule = \"auto\" needs a strategy table ([stages.strategy])"));
         };
         if first.time != 0.0 {
             return Err(ScenarioError::invalid(key("schedule[0].time"), first.time, "the first entry must be at time 0"));
@@ -190,6 +197,22 @@ fn validate_stages(s: &Scenario, n: usize) -> Result {
                 return Err(ScenarioError::invalid(key(&format!("schedule[{k}].time")), sw.time, format!("times must increase strictly (the entry before is at {})", st.schedule[k - 1].time)));
             }
         }
+    }
+    Ok(())
+}
+
+fn validate_strategy(s: &Scenario, key: &dyn Fn(&str) -> String, sp: &crate::scenario::StrategyParams, n: usize) -> Result {
+    let [a, b] = sp.initial;
+    if a == b || !(1..=n).contains(&a) || !(1..=n).contains(&b) {
+        return Err(ScenarioError::invalid(key("strategy.initial"), sp.initial, format!("must be two distinct joints in 1..{n}")));
+    }
+    positive(&key("strategy.threshold"), sp.threshold)?;
+    positive(&key("strategy.horizon"), sp.horizon)?;
+    positive(&key("strategy.check_interval"), sp.check_interval)?;
+    positive(&key("strategy.max_tracking_error"), sp.max_tracking_error)?;
+    let r = sp.check_interval / s.sample_interval;
+    if (r - r.round()).abs() > 1e-9 * r.max(1.0) || r.round() < 1.0 {
+        return Err(ScenarioError::invalid(key("strategy.check_interval"), sp.check_interval, format!("must be a whole number of sample_interval ({})", s.sample_interval)));
     }
     Ok(())
 }
