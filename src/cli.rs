@@ -44,6 +44,18 @@ enum Command {
     },
     /// Run one model on one stage and write the trajectory CSV.
     Simulate(SimulateArgs),
+    /// Run both models on every stage (or one), compare, audit, and write the report.
+    Compare(CompareArgs),
+    /// Audit any trajectory CSV (SPEC §10) with the exact shapes, between samples too.
+    Audit {
+        /// The trajectory.
+        trajectory: PathBuf,
+        #[command(flatten)]
+        scenario: ScenarioArgs,
+        /// Write the audit as JSON.
+        #[arg(long)]
+        json: Option<PathBuf>,
+    },
     /// Print the bond graph of the scenario's robot (elements, bonds, causality).
     Bondgraph {
         #[command(flatten)]
@@ -128,6 +140,20 @@ struct SimulateArgs {
     out: Option<PathBuf>,
 }
 
+#[derive(Args)]
+struct CompareArgs {
+    #[command(flatten)]
+    scenario: ScenarioArgs,
+    /// Stage name, or `all`.
+    #[arg(long, default_value = "all")]
+    stage: String,
+    #[command(flatten)]
+    solver: SolverArgs,
+    /// Output directory.
+    #[arg(long, default_value = "out/compare")]
+    out: PathBuf,
+}
+
 /// Failure classes, mapped to exit codes.
 pub enum Failure {
     BadInput(anyhow::Error),
@@ -163,6 +189,8 @@ pub fn run() -> i32 {
         Command::Check { file } => check(&file),
         Command::Simulate(a) => simulate(&a),
         Command::Bondgraph { scenario, dot } => bondgraph(&scenario, dot),
+        Command::Compare(a) => compare(&a),
+        Command::Audit { trajectory, scenario, json } => audit(&trajectory, &scenario, json.as_deref()),
     };
     match result {
         Ok(code) => code,
@@ -263,29 +291,84 @@ pub fn progress_bar(duration: f64, label: &str) -> ProgressBar {
     pb
 }
 
+/// The bond-graph method and Rapier step of the command line.
+fn methods(solver: &SolverArgs) -> (bondgraph_model::Method, rapier_model::StepSettings) {
+    let tol = bondgraph_model::Tolerances { rtol: solver.rtol, atol: solver.atol };
+    let method = match solver.integrator {
+        IntegratorKind::Bdf => bondgraph_model::Method::Bdf(tol),
+        IntegratorKind::Esdirk34 => bondgraph_model::Method::Esdirk34(tol),
+        IntegratorKind::Tsit45 => bondgraph_model::Method::Tsit45(tol),
+        IntegratorKind::Rk4 => bondgraph_model::Method::Rk4 { dt: solver.dt.unwrap_or(5e-6) },
+    };
+    let step = rapier_model::StepSettings {
+        dt: if solver.integrator == IntegratorKind::Rk4 { None } else { solver.dt }.unwrap_or(rapier_model::StepSettings::default().dt),
+        substeps: solver.substeps,
+    };
+    (method, step)
+}
+
+/// Maps a comparison error to an exit class: bad input (2) or a failed run (1).
+fn compare_failure(e: compare::CompareError) -> Failure {
+    match &e {
+        compare::CompareError::Simulation { source: space_robot::run::SimulationError::Diverged { .. }, .. } | compare::CompareError::Plot { .. } => {
+            Failure::Failed(e.into())
+        }
+        _ => bad(e),
+    }
+}
+
+fn compare(a: &CompareArgs) -> Result<i32, Failure> {
+    let s = a.scenario.load().map_err(bad)?;
+    let stages: Option<Vec<String>> = (a.stage != "all").then(|| vec![a.stage.clone()]);
+    if let Some(names) = &stages {
+        s.stage(&names[0]).map_err(bad)?;
+    }
+    let plans = plan_stages(&s, stages.as_ref().map(|v| v[0].as_str()))?;
+    let s = with_plans(&s, &plans);
+    let (method, step) = methods(&a.solver);
+    if a.solver.integrator == IntegratorKind::Rk4 && a.solver.dt.is_some() {
+        eprintln!("note: --dt sets RK4's step; Rapier keeps its default {} s", step.dt);
+    }
+    let opts = compare::harness::CompareOptions { method, step, ..Default::default() };
+    let multi = indicatif::MultiProgress::new();
+    let bars: Vec<(&str, ProgressBar)> =
+        ["bond graph", "rapier"].into_iter().map(|m| (m, multi.add(progress_bar(s.duration, m)))).collect();
+    let progress = |stage: &str, model: &str, t: f64| {
+        if let Some((_, pb)) = bars.iter().find(|(m, _)| *m == model) {
+            pb.set_prefix(format!("stage {stage}, {model}"));
+            pb.set_position((t * 100.0).round() as u64);
+        }
+    };
+    let results = compare::harness::compare_all(&s, stages.as_deref(), &opts, &progress);
+    bars.iter().for_each(|(_, pb)| pb.finish_and_clear());
+    let results = results.map_err(compare_failure)?;
+    print!("{}", compare::report::text_summary(&results));
+    let files = compare::harness::write_outputs(&a.out, &s, &results).map_err(compare_failure)?;
+    println!("wrote {} files; open {}", files.len(), a.out.join("report.html").display());
+    Ok(compare::harness::exit_code(&results))
+}
+
+fn audit(trajectory: &Path, scenario: &ScenarioArgs, json: Option<&Path>) -> Result<i32, Failure> {
+    let s = scenario.load().map_err(bad)?;
+    let report = compare::audit::audit_csv(&s, trajectory, &compare::audit::AuditSettings::default()).map_err(compare_failure)?;
+    print!("{}", report.text());
+    if let Some(path) = json {
+        report.write_json(path).map_err(compare_failure)?;
+        println!("wrote {}", path.display());
+    }
+    Ok(report.exit_code())
+}
+
 fn run_model(model: ModelKind, s: &Scenario, stage: &str, solver: &SolverArgs, pb: &ProgressBar) -> Result<RunOutput, Failure> {
     let st = s.stage(stage).map_err(bad)?;
     let progress = |t: f64| {
         pb.set_position((t * 100.0).round() as u64);
         pb.set_message(format!("t = {t:5.2} s"));
     };
+    let (method, step) = methods(solver);
     let out = match model {
-        ModelKind::Bondgraph => {
-            let m = bondgraph_model::BondGraphModel::new(s);
-            let tol = bondgraph_model::Tolerances { rtol: solver.rtol, atol: solver.atol };
-            let method = match solver.integrator {
-                IntegratorKind::Bdf => bondgraph_model::Method::Bdf(tol),
-                IntegratorKind::Esdirk34 => bondgraph_model::Method::Esdirk34(tol),
-                IntegratorKind::Tsit45 => bondgraph_model::Method::Tsit45(tol),
-                IntegratorKind::Rk4 => bondgraph_model::Method::Rk4 { dt: solver.dt.unwrap_or(5e-6) },
-            };
-            bondgraph_model::simulate(&m, st, method, &progress)
-        }
-        ModelKind::Rapier => {
-            let m = rapier_model::RapierModel::new(s);
-            let settings = rapier_model::StepSettings { dt: solver.dt.unwrap_or(rapier_model::StepSettings::default().dt), substeps: solver.substeps };
-            rapier_model::simulate(&m, st, settings, &progress)
-        }
+        ModelKind::Bondgraph => bondgraph_model::simulate(&bondgraph_model::BondGraphModel::new(s), st, method, &progress),
+        ModelKind::Rapier => rapier_model::simulate(&rapier_model::RapierModel::new(s), st, step, &progress),
     };
     out.map_err(|e| match e {
         space_robot::run::SimulationError::BadSetting { .. } => bad(e),
@@ -296,7 +379,7 @@ fn run_model(model: ModelKind, s: &Scenario, stage: &str, solver: &SolverArgs, p
 fn simulate(a: &SimulateArgs) -> Result<i32, Failure> {
     let s = a.scenario.load().map_err(bad)?;
     let stage = a.stage.clone().unwrap_or_else(|| s.stages[0].name.clone());
-    s.stage(&stage).map_err(bad)?;
+    let s = if s.stage(&stage).map_err(bad)?.is_auto() { with_plans(&s, &plan_stages(&s, Some(&stage))?) } else { s };
     let label = format!("{} {stage}", format!("{:?}", a.model).to_lowercase());
     let pb = progress_bar(s.duration, &label);
     let out = run_model(a.model, &s, &stage, &a.solver, &pb);

@@ -167,7 +167,11 @@ pub fn plan(m: &BondGraphModel, name: &str, strategy: &StrategyParams, method: M
             };
             let q = joint_angles(m, &ic.x);
             ic.modes.switch_to(best.pair, &q);
-            plan.schedule.push((t, best.pair));
+            // A switch at the time of the previous entry (t = 0) replaces it.
+            match plan.schedule.last_mut() {
+                Some(last) if last.0 == t => last.1 = best.pair,
+                _ => plan.schedule.push((t, best.pair)),
+            }
             plan.decisions.push(Decision { t, reason, from: current, to: best.pair, candidates });
         }
         ic = advance(m, &ic, check_time(k + 1), method)?;

@@ -1,1 +1,18 @@
+//! Cross-checks the bond-graph and the Rapier model of one scenario (SPEC §7–§8): runs
+//! both on a stage ([`harness`]), compares them ([`criteria`]), audits each run's
+//! collisions with the exact shapes, between samples too ([`audit`]), and writes CSVs,
+//! a JSON report, plots and a self-contained HTML page ([`report`], [`plots`],
+//! [`animation`]).
 
+pub mod animation;
+pub mod audit;
+pub mod criteria;
+pub mod error;
+pub mod harness;
+pub mod plots;
+pub mod report;
+
+pub use audit::{AuditReport, AuditSettings, audit};
+pub use criteria::{StageComparison, Tolerances, compare_trajectories};
+pub use error::CompareError;
+pub use harness::{CompareOptions, StageResult, compare_all, compare_stage, write_outputs};

@@ -1,0 +1,58 @@
+//! The one error type of the crate: what went wrong while comparing, auditing or writing.
+
+use space_robot::run::SimulationError;
+use space_robot::{ScenarioError, TrajectoryError};
+
+/// Why a comparison, an audit or writing its outputs failed.
+#[derive(Debug, thiserror::Error)]
+pub enum CompareError {
+    /// The scenario is invalid, or names no such stage.
+    #[error("scenario: {0}")]
+    Scenario(#[from] ScenarioError),
+    /// A trajectory could not be read, parsed or written.
+    #[error("trajectory: {0}")]
+    Trajectory(#[from] TrajectoryError),
+    /// One model's run failed.
+    #[error("{model} model, stage {stage}: {source}")]
+    Simulation {
+        /// `bond graph` or `rapier`.
+        model: String,
+        /// The stage being run.
+        stage: String,
+        /// The model's error.
+        #[source]
+        source: SimulationError,
+    },
+    /// A trajectory does not fit the scenario it is audited or compared against.
+    #[error("{what}: {reason}")]
+    Mismatch {
+        /// What was being checked, e.g. `audit` or `compare`.
+        what: String,
+        /// Why it does not fit.
+        reason: String,
+    },
+    /// Writing a report, plot or directory failed.
+    #[error("{path}: {source}")]
+    Io {
+        /// The file or directory.
+        path: String,
+        /// The operating system's reason.
+        #[source]
+        source: std::io::Error,
+    },
+    /// Drawing a plot failed.
+    #[error("plot {name}: {message}")]
+    Plot {
+        /// The plot's file name.
+        name: String,
+        /// The drawing backend's message.
+        message: String,
+    },
+}
+
+impl CompareError {
+    /// Shorthand for [`CompareError::Io`].
+    pub fn io(path: &std::path::Path, source: std::io::Error) -> Self {
+        Self::Io { path: path.display().to_string(), source }
+    }
+}
