@@ -56,6 +56,23 @@ enum Command {
         #[arg(long)]
         json: Option<PathBuf>,
     },
+    /// Work-precision study: every integrator and Rapier step against one reference.
+    Bench {
+        #[command(flatten)]
+        scenario: ScenarioArgs,
+        /// Stage to run.
+        #[arg(long, default_value = "III")]
+        stage: String,
+        /// Output directory.
+        #[arg(long, default_value = "out/bench")]
+        out: PathBuf,
+        /// Runs per setting (the wall time is their median).
+        #[arg(long, default_value_t = 3)]
+        repeats: usize,
+        /// A few settings only (a quick look; the full study takes minutes).
+        #[arg(long)]
+        quick: bool,
+    },
     /// Print the bond graph of the scenario's robot (elements, bonds, causality).
     Bondgraph {
         #[command(flatten)]
@@ -190,6 +207,7 @@ pub fn run() -> i32 {
         Command::Simulate(a) => simulate(&a),
         Command::Bondgraph { scenario, dot } => bondgraph(&scenario, dot),
         Command::Compare(a) => compare(&a),
+        Command::Bench { scenario, stage, out, repeats, quick } => bench(&scenario, &stage, &out, repeats, quick),
         Command::Audit { trajectory, scenario, json } => audit(&trajectory, &scenario, json.as_deref()),
     };
     match result {
@@ -346,6 +364,32 @@ fn compare(a: &CompareArgs) -> Result<i32, Failure> {
     let files = compare::harness::write_outputs(&a.out, &s, &results).map_err(compare_failure)?;
     println!("wrote {} files; open {}", files.len(), a.out.join("report.html").display());
     Ok(compare::harness::exit_code(&results))
+}
+
+fn bench(scenario: &ScenarioArgs, stage: &str, out: &Path, repeats: usize, quick: bool) -> Result<i32, Failure> {
+    use compare::work_precision::{StudyPlan, run_study};
+    let s = scenario.load().map_err(bad)?;
+    if s.stage(stage).map_err(bad)?.is_auto() {
+        return Err(bad(anyhow::anyhow!("--stage = {stage}: plan it first (xcheck plan) and paste the schedule into the scenario")));
+    }
+    let mut plan = if quick { StudyPlan::quick(stage) } else { StudyPlan::full(stage) };
+    if repeats == 0 {
+        return Err(bad(anyhow::anyhow!("--repeats = 0: needs at least one run per setting")));
+    }
+    plan.repeats = repeats;
+    let pb = ProgressBar::new(plan.settings.len() as u64 + 1);
+    pb.set_style(ProgressStyle::with_template("{prefix:>12} [{bar:40}] {pos}/{len} {msg} ({elapsed})").expect("valid template").progress_chars("=> "));
+    pb.set_prefix("study");
+    let study = run_study(&s, &plan, &|i, label| {
+        pb.set_position(i as u64);
+        pb.set_message(label.to_string());
+    });
+    pb.finish_and_clear();
+    let study = study.map_err(compare_failure)?;
+    print!("{}", study.to_markdown());
+    let files = study.write(out).map_err(compare_failure)?;
+    println!("wrote {} files in {}", files.len(), out.display());
+    Ok(0)
 }
 
 fn audit(trajectory: &Path, scenario: &ScenarioArgs, json: Option<&Path>) -> Result<i32, Failure> {

@@ -69,3 +69,53 @@ fn bondgraph_dot_is_written() {
     let dot = String::from_utf8(out.stdout).unwrap();
     assert!(dot.starts_with("digraph") && dot.contains("C:pad x_1") && dot.contains("MSe:τ_6"));
 }
+
+/// `text` with field `col` of line `line` replaced.
+fn with_field(text: &str, line: usize, col: usize, value: &str) -> String {
+    let mut lines: Vec<String> = text.lines().map(String::from).collect();
+    let mut f: Vec<&str> = lines[line].split(',').collect();
+    f[col] = value;
+    lines[line] = f.join(",");
+    lines.join("\n")
+}
+
+#[test]
+fn audit_refuses_bad_trajectories_and_writes_nothing() {
+    let dir = scratch("audit");
+    let good = dir.join("good.csv");
+    let out = xcheck(&["simulate", "--model", "bondgraph", "--stage", "I", "--out", good.to_str().unwrap()]);
+    assert!(out.status.success());
+    let text = std::fs::read_to_string(&good).unwrap();
+    let cases = [
+        ("missing-column", text.replacen("clearance_2,", "", 1)),
+        ("nan", with_field(&text, 5, 1, "NaN")),
+        ("wrong-n", text.replacen("q6,", "q6,q7,", 1)),
+    ];
+    for (name, body) in cases {
+        let f = dir.join(format!("{name}.csv"));
+        std::fs::write(&f, body).unwrap();
+        let json = dir.join(format!("{name}.json"));
+        let out = xcheck(&["audit", f.to_str().unwrap(), "--json", json.to_str().unwrap()]);
+        assert_eq!(out.status.code(), Some(2), "{name}: {}", String::from_utf8_lossy(&out.stderr));
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(err.trim().lines().count(), 1, "{name}: {err}");
+        assert!(!json.exists(), "{name}: wrote a report for bad input");
+    }
+    let json = dir.join("good.json");
+    let out = xcheck(&["audit", good.to_str().unwrap(), "--json", json.to_str().unwrap()]);
+    assert_eq!(out.status.code(), Some(0), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(json.exists());
+}
+
+#[test]
+fn compare_refuses_a_bad_scenario_and_writes_nothing() {
+    let dir = scratch("compare-bad");
+    let file = dir.join("bad.toml");
+    let text = String::from_utf8(xcheck(&["scenario"]).stdout).unwrap().replace("active = [1, 4] }]", "active = [1, 1] }]");
+    std::fs::write(&file, text).unwrap();
+    let out_dir = dir.join("out");
+    let out = xcheck(&["compare", "--scenario", file.to_str().unwrap(), "--out", out_dir.to_str().unwrap()]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("[1, 1]"));
+    assert!(!out_dir.exists());
+}

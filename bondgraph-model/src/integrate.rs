@@ -75,10 +75,10 @@ impl Method {
     /// Short label, e.g. `bdf rtol=1e-8 atol=1e-10`.
     pub fn label(&self) -> String {
         match self {
-            Method::Rk4 { dt } => format!("rk4 dt={dt:e}"),
-            Method::Tsit45(t) => format!("tsit45 rtol={:e} atol={:e}", t.rtol, t.atol),
-            Method::Bdf(t) => format!("bdf rtol={:e} atol={:e}", t.rtol, t.atol),
-            Method::Esdirk34(t) => format!("esdirk34 rtol={:e} atol={:e}", t.rtol, t.atol),
+            Method::Rk4 { dt } => format!("rk4 dt={}", sci(*dt)),
+            Method::Tsit45(t) => format!("tsit45 rtol={} atol={}", sci(t.rtol), sci(t.atol)),
+            Method::Bdf(t) => format!("bdf rtol={} atol={}", sci(t.rtol), sci(t.atol)),
+            Method::Esdirk34(t) => format!("esdirk34 rtol={} atol={}", sci(t.rtol), sci(t.atol)),
         }
     }
 
@@ -103,6 +103,16 @@ impl Method {
 
 /// Extra CSV column of the bond graph: the largest pad deflection |δ_j| at the sample, m.
 pub const PAD_COLUMN: &str = "pad_deflection_max";
+
+/// `v` in scientific notation to 10 significant digits, trailing zeros dropped: 1e-13
+/// rather than 9.999999999999999e-14.
+pub fn sci(v: Real) -> String {
+    let s = format!("{v:.9e}");
+    match s.split_once('e') {
+        Some((m, e)) => format!("{}e{e}", m.trim_end_matches('0').trim_end_matches('.')),
+        None => s,
+    }
+}
 
 /// Two times this close (s) are the same instant of the schedule or sample grid.
 const TIME_EPS: Real = 1e-9;

@@ -11,6 +11,7 @@ pub mod error;
 pub mod harness;
 pub mod plots;
 pub mod report;
+pub mod work_precision;
 
 pub use audit::{AuditReport, AuditSettings, audit};
 pub use criteria::{StageComparison, Tolerances, compare_trajectories};

@@ -64,9 +64,9 @@ pub struct Plot {
     pub png: Option<(PathBuf, PathBuf)>,
 }
 
-type DrawResult = Result<(), String>;
+pub(crate) type DrawResult = Result<(), String>;
 
-trait Ctx<T> {
+pub(crate) trait Ctx<T> {
     fn s(self) -> Result<T, String>;
 }
 impl<T, E: std::fmt::Display> Ctx<T> for Result<T, E> {
@@ -76,12 +76,12 @@ impl<T, E: std::fmt::Display> Ctx<T> for Result<T, E> {
 }
 
 /// A figure that can be drawn on any plotters backend.
-trait Figure {
+pub(crate) trait Figure {
     fn size(&self) -> (u32, u32);
     fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> DrawResult;
 }
 
-fn render<F: Figure>(fig: &F, name: &'static str, title: String, png_dir: Option<&Path>, temps: &mut Vec<PathBuf>) -> Result<Plot, CompareError> {
+pub(crate) fn render<F: Figure>(fig: &F, name: &'static str, title: String, png_dir: Option<&Path>, temps: &mut Vec<PathBuf>) -> Result<Plot, CompareError> {
     register_font();
     let err = |message: String| CompareError::Plot { name: name.into(), message };
     let mut svg = String::new();

@@ -1,0 +1,327 @@
+//! Work-precision study: every bond-graph integrator over a range of tolerances or steps,
+//! and the Rapier model over a range of steps and substeps, each against one reference
+//! solution; wall time (median of repeats), steps, RHS evaluations, max tip error and max
+//! momentum drift. Written as CSV, a markdown table and a log-log plot.
+//!
+//! The reference is BDF at a very tight tolerance, checked against RK4 at a small step;
+//! their difference is reported with the study. Rapier's error against it includes the
+//! difference of the two models (the pads' deflection, about 1.8e-4 m at the start), which
+//! no step size removes.
+
+use std::fmt::Write as _;
+use std::path::{Path, PathBuf};
+
+use bondgraph_model::{BondGraphModel, Method, Tolerances};
+use plotters::coord::Shift;
+use plotters::prelude::*;
+use rapier_model::{RapierModel, StepSettings};
+use serde::Serialize;
+use space_robot::Scenario;
+use space_robot::math::Real;
+use space_robot::run::{NoProgress, RunOutput};
+use space_robot::trajectory::{Trajectory, write_atomically};
+
+use crate::error::CompareError;
+use crate::plots::{Ctx, DrawResult, Figure, render};
+
+/// One method setting to measure.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Setting {
+    /// A bond-graph integrator.
+    BondGraph(Method),
+    /// The Rapier model.
+    Rapier(StepSettings),
+}
+
+impl Setting {
+    /// The method family: one line in the plot.
+    pub fn family(&self) -> &'static str {
+        match self {
+            Setting::BondGraph(Method::Bdf(_)) => "bdf",
+            Setting::BondGraph(Method::Esdirk34(_)) => "esdirk34",
+            Setting::BondGraph(Method::Tsit45(_)) => "tsit45",
+            Setting::BondGraph(Method::Rk4 { .. }) => "rk4",
+            Setting::Rapier(s) if s.substeps == 1 => "rapier",
+            Setting::Rapier(_) => "rapier (substeps)",
+        }
+    }
+
+    /// The family's parameter: tolerance, step or substeps.
+    pub fn label(&self) -> String {
+        match self {
+            Setting::BondGraph(m) => m.label(),
+            Setting::Rapier(s) => format!("rapier dt={} substeps={}", bondgraph_model::integrate::sci(s.dt), s.substeps),
+        }
+    }
+}
+
+/// What to measure.
+#[derive(Debug, Clone, PartialEq)]
+pub struct StudyPlan {
+    /// Stage to run.
+    pub stage: String,
+    /// Runs per setting; the wall time is their median.
+    pub repeats: usize,
+    /// The reference: BDF at this tolerance.
+    pub reference: Tolerances,
+    /// The check of the reference: RK4 at this step, s.
+    pub reference_check_dt: Real,
+    /// The settings measured.
+    pub settings: Vec<Setting>,
+}
+
+impl StudyPlan {
+    /// The full study of BENCHMARKS.md on stage `stage`.
+    pub fn full(stage: &str) -> Self {
+        let tol = |rtol: Real| Tolerances { rtol, atol: rtol * 1e-2 };
+        let mut settings: Vec<Setting> = [1e-4, 1e-5, 1e-6, 1e-7, 1e-8, 1e-9, 1e-10].iter().map(|&r| Setting::BondGraph(Method::Bdf(tol(r)))).collect();
+        settings.extend([1e-4, 1e-5, 1e-6, 1e-7, 1e-8].iter().map(|&r| Setting::BondGraph(Method::Esdirk34(tol(r)))));
+        settings.extend([1e-4, 1e-7].iter().map(|&r| Setting::BondGraph(Method::Tsit45(tol(r)))));
+        settings.extend([5e-6, 2.5e-6].iter().map(|&dt| Setting::BondGraph(Method::Rk4 { dt })));
+        settings.extend([1e-3, 5e-4, 2.5e-4, 1e-4].iter().map(|&dt| Setting::Rapier(StepSettings { dt, substeps: 1 })));
+        settings.extend([2, 4].iter().map(|&substeps| Setting::Rapier(StepSettings { dt: 1e-3, substeps })));
+        Self { stage: stage.into(), repeats: 3, reference: tol(1e-12), reference_check_dt: 2.5e-6, settings }
+    }
+
+    /// A small study for tests and quick looks.
+    pub fn quick(stage: &str) -> Self {
+        let tol = |rtol: Real| Tolerances { rtol, atol: rtol * 1e-2 };
+        Self {
+            stage: stage.into(),
+            repeats: 1,
+            reference: tol(1e-11),
+            reference_check_dt: 5e-6,
+            settings: vec![
+                Setting::BondGraph(Method::Bdf(tol(1e-5))),
+                Setting::BondGraph(Method::Bdf(tol(1e-8))),
+                Setting::BondGraph(Method::Esdirk34(tol(1e-6))),
+                Setting::BondGraph(Method::Rk4 { dt: 5e-6 }),
+                Setting::Rapier(StepSettings { dt: 1e-3, substeps: 1 }),
+                Setting::Rapier(StepSettings { dt: 5e-4, substeps: 1 }),
+            ],
+        }
+    }
+}
+
+/// One measured setting.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct StudyPoint {
+    /// Method family.
+    pub family: String,
+    /// Full label.
+    pub method: String,
+    /// Median wall time, s.
+    pub wall_time: f64,
+    /// Simulated time per wall time.
+    pub real_time_factor: f64,
+    /// Accepted steps.
+    pub steps: u64,
+    /// RHS evaluations (0 for Rapier).
+    pub rhs_evals: u64,
+    /// Max |tip − reference tip| over the samples, m.
+    pub max_tip_error: Real,
+    /// Max |P|, kg m/s.
+    pub max_linear_momentum: Real,
+    /// Max |L|, kg m²/s.
+    pub max_angular_momentum: Real,
+}
+
+/// The whole study.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Study {
+    /// Scenario name.
+    pub scenario: String,
+    /// Stage run.
+    pub stage: String,
+    /// Simulated duration, s.
+    pub duration: Real,
+    /// Label of the reference.
+    pub reference: String,
+    /// Wall time of the reference, s.
+    pub reference_wall_time: f64,
+    /// Max tip difference between the reference and its RK4 check, m.
+    pub reference_check_difference: Real,
+    /// Label of the check.
+    pub reference_check: String,
+    /// Every measured setting, in plan order.
+    pub points: Vec<StudyPoint>,
+}
+
+fn max_tip_error(a: &Trajectory, reference: &Trajectory) -> Real {
+    a.rows.iter().zip(&reference.rows).map(|(x, y)| (x.tip - y.tip).norm()).fold(0.0, Real::max)
+}
+
+fn run_setting(s: &Scenario, stage: &str, setting: Setting) -> Result<RunOutput, CompareError> {
+    let st = s.stage(stage)?;
+    let err = |model: &str| {
+        let (model, stage) = (model.to_string(), stage.to_string());
+        move |source| CompareError::Simulation { model, stage, source }
+    };
+    match setting {
+        Setting::BondGraph(m) => bondgraph_model::simulate(&BondGraphModel::new(s), st, m, &NoProgress).map_err(err("bond graph")),
+        Setting::Rapier(step) => rapier_model::simulate(&RapierModel::new(s), st, step, &NoProgress).map_err(err("rapier")),
+    }
+}
+
+/// Runs the study; `progress` is told each setting's label before it runs.
+pub fn run_study(s: &Scenario, plan: &StudyPlan, progress: &dyn Fn(usize, &str)) -> Result<Study, CompareError> {
+    progress(0, "reference");
+    let reference = run_setting(s, &plan.stage, Setting::BondGraph(Method::Bdf(plan.reference)))?;
+    let check = Setting::BondGraph(Method::Rk4 { dt: plan.reference_check_dt });
+    let check_run = run_setting(s, &plan.stage, check)?;
+    let mut points = Vec::with_capacity(plan.settings.len());
+    for (i, &setting) in plan.settings.iter().enumerate() {
+        progress(i + 1, &setting.label());
+        let mut runs = Vec::with_capacity(plan.repeats.max(1));
+        for _ in 0..plan.repeats.max(1) {
+            runs.push(run_setting(s, &plan.stage, setting)?);
+        }
+        let mut walls: Vec<f64> = runs.iter().map(|r| r.stats.wall_time).collect();
+        walls.sort_by(f64::total_cmp);
+        let wall = walls[walls.len() / 2];
+        let out = &runs[0];
+        let rows = &out.trajectory.rows;
+        points.push(StudyPoint {
+            family: setting.family().into(),
+            method: setting.label(),
+            wall_time: wall,
+            real_time_factor: s.duration / wall,
+            steps: out.stats.steps,
+            rhs_evals: out.stats.rhs_evals,
+            max_tip_error: max_tip_error(&out.trajectory, &reference.trajectory),
+            max_linear_momentum: rows.iter().filter_map(|r| r.momentum.map(|p| p.norm())).fold(0.0, Real::max),
+            max_angular_momentum: rows.iter().filter_map(|r| r.angular_momentum.map(Real::abs)).fold(0.0, Real::max),
+        });
+    }
+    Ok(Study {
+        scenario: s.name.clone(),
+        stage: plan.stage.clone(),
+        duration: s.duration,
+        reference: reference.method.clone(),
+        reference_wall_time: reference.stats.wall_time,
+        reference_check_difference: max_tip_error(&check_run.trajectory, &reference.trajectory),
+        reference_check: check.label(),
+        points,
+    })
+}
+
+impl Study {
+    /// The points as CSV.
+    pub fn to_csv(&self) -> String {
+        let mut s = String::from("family,method,wall_time_s,real_time_factor,steps,rhs_evals,max_tip_error_m,max_linear_momentum,max_angular_momentum\n");
+        for p in &self.points {
+            let _ = writeln!(
+                s,
+                "{},{},{},{},{},{},{},{},{}",
+                p.family, p.method, p.wall_time, p.real_time_factor, p.steps, p.rhs_evals, p.max_tip_error, p.max_linear_momentum, p.max_angular_momentum
+            );
+        }
+        s
+    }
+
+    /// The points as a markdown table.
+    pub fn to_markdown(&self) -> String {
+        let mut s = format!(
+            "Stage {} of scenario `{}`, {} s simulated. Reference: {} ({:.3} s); its check, {}, differs from it by {:.2e} m at most.\n\n",
+            self.stage, self.scenario, self.duration, self.reference, self.reference_wall_time, self.reference_check, self.reference_check_difference
+        );
+        s.push_str("| method | wall time (s) | real-time factor | steps | RHS evals | max tip error (m) | max \\|P\\| (kg m/s) | max \\|L\\| (kg m²/s) |\n");
+        s.push_str("| --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: |\n");
+        for p in &self.points {
+            let _ = writeln!(
+                s,
+                "| {} | {:.4} | {:.0} | {} | {} | {:.2e} | {:.2e} | {:.2e} |",
+                p.method, p.wall_time, p.real_time_factor, p.steps, p.rhs_evals, p.max_tip_error, p.max_linear_momentum, p.max_angular_momentum
+            );
+        }
+        s
+    }
+
+    /// Writes `study.csv`, `study.md`, `study.json`, `work_precision.png` and `.svg` into `dir`.
+    pub fn write(&self, dir: &Path) -> Result<Vec<PathBuf>, CompareError> {
+        std::fs::create_dir_all(dir).map_err(|source| CompareError::Io { path: dir.display().to_string(), source })?;
+        let mut temps = Vec::new();
+        let plot = render(&WorkPrecision { study: self }, "work_precision", "Work-precision".into(), Some(dir), &mut temps);
+        let plot = match plot {
+            Ok(p) => p,
+            Err(e) => {
+                temps.iter().for_each(|t| {
+                    let _ = std::fs::remove_file(t);
+                });
+                return Err(e);
+            }
+        };
+        let mut files = Vec::new();
+        for (name, text) in [
+            ("study.csv", self.to_csv()),
+            ("study.md", self.to_markdown()),
+            ("study.json", serde_json::to_string_pretty(self).expect("a study serialises")),
+            ("work_precision.svg", plot.svg.clone()),
+        ] {
+            let path = dir.join(name);
+            write_atomically(&path, &text)?;
+            files.push(path);
+        }
+        if let Some((tmp, fin)) = plot.png {
+            std::fs::rename(&tmp, &fin).map_err(|source| CompareError::Io { path: fin.display().to_string(), source })?;
+            files.push(fin);
+        }
+        Ok(files)
+    }
+}
+
+/// Max tip error against wall time, log-log, one line per family.
+struct WorkPrecision<'a> {
+    study: &'a Study,
+}
+
+const FAMILY_COLORS: [(&str, RGBColor); 6] = [
+    ("bdf", RGBColor(31, 119, 180)),
+    ("esdirk34", RGBColor(255, 127, 14)),
+    ("tsit45", RGBColor(44, 160, 44)),
+    ("rk4", RGBColor(148, 103, 189)),
+    ("rapier", RGBColor(214, 39, 40)),
+    ("rapier (substeps)", RGBColor(140, 86, 75)),
+];
+
+impl Figure for WorkPrecision<'_> {
+    fn size(&self) -> (u32, u32) {
+        (900, 600)
+    }
+
+    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> DrawResult {
+        let pts = &self.study.points;
+        let floor = 1e-14;
+        let (tmin, tmax) = pts.iter().fold((Real::INFINITY, 0.0 as Real), |(a, b), p| (a.min(p.wall_time), b.max(p.wall_time)));
+        let (emin, emax) = pts.iter().fold((Real::INFINITY, 0.0 as Real), |(a, b), p| (a.min(p.max_tip_error.max(floor)), b.max(p.max_tip_error.max(floor))));
+        let mut chart = ChartBuilder::on(root)
+            .caption(format!("Work-precision, stage {} ({} s simulated)", self.study.stage, self.study.duration), ("sans-serif", 18))
+            .margin(10)
+            .x_label_area_size(40)
+            .y_label_area_size(70)
+            .build_cartesian_2d((tmin / 2.0..tmax * 2.0).log_scale(), (emin / 3.0..emax * 3.0).log_scale())
+            .s()?;
+        chart
+            .configure_mesh()
+            .x_desc("wall time, s")
+            .y_desc("max tip error vs reference, m")
+            .x_label_formatter(&|v| format!("{v:.0e}"))
+            .y_label_formatter(&|v| format!("{v:.0e}"))
+            .draw()
+            .s()?;
+        for (family, color) in FAMILY_COLORS {
+            let line: Vec<(Real, Real)> = pts.iter().filter(|p| p.family == family).map(|p| (p.wall_time, p.max_tip_error.max(floor))).collect();
+            if line.is_empty() {
+                continue;
+            }
+            chart
+                .draw_series(LineSeries::new(line.clone(), color.stroke_width(2)))
+                .s()?
+                .label(family)
+                .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 18, y)], color.stroke_width(2)));
+            chart.draw_series(line.into_iter().map(|p| Circle::new(p, 4, color.filled()))).s()?;
+        }
+        chart.configure_series_labels().position(SeriesLabelPosition::UpperRight).background_style(WHITE.mix(0.85)).border_style(BLACK).draw().s()?;
+        Ok(())
+    }
+}
