@@ -80,6 +80,9 @@ enum Command {
         /// As Graphviz DOT (render with `dot -Tsvg`).
         #[arg(long)]
         dot: bool,
+        /// Only the part at this joint (its pad, rotation, torque and the two bodies).
+        #[arg(long)]
+        joint: Option<usize>,
     },
 }
 
@@ -205,7 +208,7 @@ pub fn run() -> i32 {
         Command::Plan { scenario, stage, json } => plan(scenario.as_deref(), stage.as_deref(), json.as_deref()),
         Command::Check { file } => check(&file),
         Command::Simulate(a) => simulate(&a),
-        Command::Bondgraph { scenario, dot } => bondgraph(&scenario, dot),
+        Command::Bondgraph { scenario, dot, joint } => bondgraph(&scenario, dot, joint),
         Command::Compare(a) => compare(&a),
         Command::Bench { scenario, stage, out, repeats, quick } => bench(&scenario, &stage, &out, repeats, quick),
         Command::Audit { trajectory, scenario, json } => audit(&trajectory, &scenario, json.as_deref()),
@@ -278,11 +281,17 @@ fn plan(scenario: Option<&Path>, stage: Option<&str>, json: Option<&Path>) -> Re
     Ok(0)
 }
 
-fn bondgraph(scenario: &ScenarioArgs, dot: bool) -> Result<i32, Failure> {
+fn bondgraph(scenario: &ScenarioArgs, dot: bool, joint: Option<usize>) -> Result<i32, Failure> {
     let s = scenario.load().map_err(bad)?;
     let robot = space_robot::robot::Robot::from_scenario(&s);
-    let g = bondgraph_model::graph::BondGraph::of_robot(&robot, s.pads.stiffness, s.pads.damping);
+    let mut g = bondgraph_model::graph::BondGraph::of_robot(&robot, s.pads.stiffness, s.pads.damping);
     g.check_causality()?;
+    if let Some(j) = joint {
+        if !(1..=robot.n).contains(&j) {
+            return Err(bad(anyhow::anyhow!("--joint = {j}: must be in 1..{}", robot.n)));
+        }
+        g = g.around_joint(j);
+    }
     if dot {
         print!("{}", g.to_dot());
     } else {

@@ -191,6 +191,27 @@ impl BondGraph {
         Ok(())
     }
 
+    /// The part of the graph at joint `j`: its pad, rotation and torque elements and the
+    /// junctions and I elements of the two bodies it joins.
+    pub fn around_joint(&self, j: usize) -> BondGraph {
+        let body = |b: usize| if b == 0 { "base".to_string() } else { format!("link{b}") };
+        let (p, c) = (body(j - 1), body(j));
+        let keep: Vec<bool> = self
+            .elements
+            .iter()
+            .map(|e| e.name.ends_with(&format!("_{j}")) || e.name.ends_with(&format!("_{p}")) || e.name.ends_with(&format!("_{c}")))
+            .collect();
+        let index: Vec<Option<usize>> = keep.iter().scan(0, |k, &x| Some(x.then(|| { *k += 1; *k - 1 }))).collect();
+        BondGraph {
+            elements: self.elements.iter().zip(&keep).filter(|(_, k)| **k).map(|(e, _)| e.clone()).collect(),
+            bonds: self
+                .bonds
+                .iter()
+                .filter_map(|b| Some(Bond { from: index[b.from]?, to: index[b.to]?, stroke: b.stroke }))
+                .collect(),
+        }
+    }
+
     /// Graphviz DOT: power half-arrows at the `to` end, causal strokes as bars.
     pub fn to_dot(&self) -> String {
         let mut s = String::from("digraph bondgraph {\n  rankdir=LR;\n  node [shape=plaintext, fontname=\"DejaVu Sans\"];\n");

@@ -257,10 +257,6 @@ fn segments(schedule: &Schedule, t0: Real, t_end: Real) -> Vec<Segment> {
     out
 }
 
-/// Relative joint angles of a state.
-fn joint_angles(m: &BondGraphModel, x: &[Real]) -> Vec<Real> {
-    (1..=m.layout.n).map(|j| x[m.layout.angle(j)] - x[m.layout.angle(j - 1)]).collect()
-}
 
 fn run_rk4(m: &BondGraphModel, ic: &InitialCondition, segs: &[Segment], dt: Real, rec: &mut Recorder) -> Result<(RunStats, InitialCondition), SimulationError> {
     let n = m.layout.len();
@@ -272,7 +268,7 @@ fn run_rk4(m: &BondGraphModel, ic: &InitialCondition, segs: &[Segment], dt: Real
     let mut t = ic.t;
     for &(t_end, switch, last) in segs {
         if let Some(pair) = switch {
-            modes.switch_to(pair, &joint_angles(m, &x));
+            modes.switch_to(pair, &m.layout.joint_angles(&x));
         }
         loop {
             while rec.due(t, true).is_some() && rec.due(t_end, last).is_some() {
@@ -403,7 +399,7 @@ where
     let mut buf = solver.state().y.clone();
     for &(t_end, switch, last) in segs {
         if let Some(pair) = switch {
-            let q = joint_angles(m, slice(solver.state().y));
+            let q = m.layout.joint_angles(slice(solver.state().y));
             modes.borrow_mut().switch_to(pair, &q);
             let st = solver.state_mut();
             problem.eqn.rhs().call_inplace(st.y, *st.t, st.dy);

@@ -165,7 +165,7 @@ pub fn plan(m: &BondGraphModel, name: &str, strategy: &StrategyParams, method: M
                 (Some((what, o, d)), true) => format!("{what} moved by {}-{} is at pseudo-distance {d:.4} m² < δ of '{}'", current[0], current[1], m.model.obstacles[*o].name),
                 (None, true) => unreachable!("a switch needs a reason"),
             };
-            let q = joint_angles(m, &ic.x);
+            let q = m.layout.joint_angles(&ic.x);
             ic.modes.switch_to(best.pair, &q);
             // A switch at the time of the previous entry (t = 0) replaces it.
             match plan.schedule.last_mut() {
@@ -198,12 +198,9 @@ fn rank(a: &Candidate, b: &Candidate, c: Criterion) -> std::cmp::Ordering {
     })
 }
 
-fn joint_angles(m: &BondGraphModel, x: &[Real]) -> Vec<Real> {
-    (1..=m.layout.n).map(|j| x[m.layout.angle(j)] - x[m.layout.angle(j - 1)]).collect()
-}
 
 fn rigid_kinematics(m: &BondGraphModel, x: &[Real], kin: &mut Kinematics) {
-    let q = joint_angles(m, x);
+    let q = m.layout.joint_angles(x);
     kin.update(&m.model.robot, Layout::vec2(x, m.layout.base_position()), x[m.layout.angle(0)], &q);
 }
 
@@ -216,7 +213,7 @@ fn advance(m: &BondGraphModel, ic: &InitialCondition, t_end: Real, method: Metho
 /// Simulates `pair` ahead of `ic` over the horizon.
 fn evaluate(m: &BondGraphModel, ic: &InitialCondition, pair: [usize; 2], s: &StrategyParams, method: Method, kin: &mut Kinematics) -> Result<Candidate, SimulationError> {
     let mut start = ic.clone();
-    start.modes.switch_to(pair, &joint_angles(m, &ic.x));
+    start.modes.switch_to(pair, &m.layout.joint_angles(&ic.x));
     let t_end = (ic.t + s.horizon).min(m.model.scenario.duration);
     let schedule = Schedule { switches: vec![(ic.t, pair)] };
     let (out, _) = simulate_span(m, &start, &schedule, t_end, method, &NoProgress)?;

@@ -88,6 +88,11 @@ impl Layout {
         x
     }
 
+    /// Relative joint angles θ_j = ψ_j − ψ_{j−1} of a state.
+    pub fn joint_angles(&self, x: &[Real]) -> Vec<Real> {
+        (1..=self.n).map(|j| x[self.angle(j)] - x[self.angle(j - 1)]).collect()
+    }
+
     /// Vector entry pair at index i.
     #[inline]
     pub fn vec2(x: &[Real], i: usize) -> Vec2 {

@@ -51,6 +51,27 @@ const JOINT_COLORS: [RGBColor; 8] = [
     RGBColor(23, 190, 207),
 ];
 
+/// A legend entry: a short line in `color`.
+pub(crate) fn legend_line(color: RGBColor, width: u32) -> impl Fn((i32, i32)) -> PathElement<(i32, i32)> {
+    move |(x, y)| PathElement::new(vec![(x, y), (x + 18, y)], color.stroke_width(width))
+}
+
+/// Draws the legend of `chart` in a framed, nearly opaque box at `pos`.
+pub(crate) fn draw_legend<'a, DB: DrawingBackend + 'a, CT: plotters::coord::CoordTranslate>(
+    chart: &mut ChartContext<'a, DB, CT>,
+    pos: SeriesLabelPosition,
+    font_size: u32,
+) -> DrawResult {
+    chart
+        .configure_series_labels()
+        .position(pos)
+        .background_style(WHITE.mix(0.85))
+        .border_style(BLACK)
+        .label_font(("sans-serif", font_size))
+        .draw()
+        .s()
+}
+
 /// One rendered plot.
 #[derive(Debug, Clone)]
 pub struct Plot {
@@ -276,28 +297,21 @@ impl Figure for TipPath<'_> {
             .draw_series(LineSeries::new(reference, REF_COLOR.stroke_width(5)))
             .s()?
             .label("reference")
-            .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 18, y)], REF_COLOR.stroke_width(4)));
+            .legend(legend_line(REF_COLOR, 4));
         for (tr, color, label) in [(&self.r.bondgraph.trajectory, BG_COLOR, "bond graph tip"), (&self.r.rapier.trajectory, RP_COLOR, "Rapier tip")] {
             let path: Vec<(Real, Real)> = decimate(&tr.rows, 1500).iter().map(|r| (r.tip.x, r.tip.y)).collect();
             chart
                 .draw_series(LineSeries::new(path, color.stroke_width(2)))
                 .s()?
                 .label(format!("{label} (arm: {})", if color == BG_COLOR { "thick" } else { "thin" }))
-                .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 18, y)], color.stroke_width(2)));
+                .legend(legend_line(color, 2));
         }
         chart
             .draw_series(std::iter::empty::<Circle<(Real, Real), i32>>())
             .s()?
             .label("active joints")
             .legend(|(x, y)| Circle::new((x + 9, y), 6, BLACK.stroke_width(2)));
-        chart
-            .configure_series_labels()
-            .position(SeriesLabelPosition::UpperLeft)
-            .background_style(WHITE.mix(0.85))
-            .border_style(BLACK)
-            .label_font(("sans-serif", 13))
-            .draw()
-            .s()?;
+        draw_legend(&mut chart, SeriesLabelPosition::UpperLeft, 13)?;
         Ok(())
     }
 }
@@ -362,16 +376,9 @@ impl Figure for Distances<'_> {
                         .draw_series(LineSeries::new(pts, color.stroke_width(width)))
                         .s()?
                         .label(label)
-                        .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 18, y)], color.stroke_width(2)));
+                        .legend(legend_line(color, 2));
                 }
-                chart
-                    .configure_series_labels()
-                    .position(SeriesLabelPosition::UpperRight)
-                    .background_style(WHITE.mix(0.85))
-                    .border_style(BLACK)
-                    .label_font(("sans-serif", 11))
-                    .draw()
-                    .s()?;
+                draw_legend(&mut chart, SeriesLabelPosition::UpperRight, 11)?;
             }
         }
         Ok(())
@@ -430,7 +437,7 @@ impl Figure for Joints<'_> {
                 .draw_series(LineSeries::new(pts, c.stroke_width(3)))
                 .s()?
                 .label(format!("q{}", j + 1))
-                .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 18, y)], c.stroke_width(3)));
+                .legend(legend_line(c, 3));
             // Mark the stretches where this joint is active with dots on the curve.
             let act: Vec<(Real, Real)> = decimate(bg, 120).iter().filter(|r| active_in(r)).map(|r| (r.t, r.q[j].to_degrees())).collect();
             chart.draw_series(act.into_iter().map(|p| Circle::new(p, 3, c.filled()))).s()?;
@@ -442,14 +449,7 @@ impl Figure for Joints<'_> {
             .s()?
             .label("● joint active")
             .legend(|(x, y)| Circle::new((x + 9, y), 3, BLACK.filled()));
-        chart
-            .configure_series_labels()
-            .position(SeriesLabelPosition::LowerRight)
-            .background_style(WHITE.mix(0.85))
-            .border_style(BLACK)
-            .label_font(("sans-serif", 12))
-            .draw()
-            .s()?;
+        draw_legend(&mut chart, SeriesLabelPosition::LowerRight, 12)?;
         Ok(())
     }
 }
@@ -501,30 +501,23 @@ impl Figure for Drift<'_> {
             .draw_series(DashedLineSeries::new(vec![(0.0, tol), (end, tol)], 6, 4, BLACK.stroke_width(1)))
             .s()?
             .label("tip tolerance 1 mm")
-            .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 18, y)], BLACK.stroke_width(1)));
+            .legend(legend_line(BLACK, 1));
         chart
             .draw_series(LineSeries::new(diff, RGBColor(0, 0, 0).stroke_width(2)))
             .s()?
             .label("|tip_bg − tip_rapier|")
-            .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 18, y)], BLACK.stroke_width(2)));
+            .legend(legend_line(BLACK, 2));
         chart
             .draw_series(LineSeries::new(track, BG_COLOR.stroke_width(1)))
             .s()?
             .label("tracking error, bond graph")
-            .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 18, y)], BG_COLOR.stroke_width(2)));
+            .legend(legend_line(BG_COLOR, 2));
         chart
             .draw_series(LineSeries::new(track_rp, RP_COLOR.stroke_width(1)))
             .s()?
             .label("tracking error, Rapier")
-            .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 18, y)], RP_COLOR.stroke_width(2)));
-        chart
-            .configure_series_labels()
-            .position(SeriesLabelPosition::LowerRight)
-            .background_style(WHITE.mix(0.85))
-            .border_style(BLACK)
-            .label_font(("sans-serif", 11))
-            .draw()
-            .s()?;
+            .legend(legend_line(RP_COLOR, 2));
+        draw_legend(&mut chart, SeriesLabelPosition::LowerRight, 11)?;
 
         // Momentum drift.
         let series = |rows: &[Row], angular: bool| -> Vec<(Real, Real)> {
@@ -559,16 +552,9 @@ impl Figure for Drift<'_> {
                 .draw_series(LineSeries::new(pts, color.stroke_width(w)))
                 .s()?
                 .label(label)
-                .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 18, y)], color.stroke_width(2)));
+                .legend(legend_line(color, 2));
         }
-        chart
-            .configure_series_labels()
-            .position(SeriesLabelPosition::LowerRight)
-            .background_style(WHITE.mix(0.85))
-            .border_style(BLACK)
-            .label_font(("sans-serif", 11))
-            .draw()
-            .s()?;
+        draw_legend(&mut chart, SeriesLabelPosition::LowerRight, 11)?;
         Ok(())
     }
 }

@@ -22,7 +22,7 @@ use space_robot::run::{NoProgress, RunOutput};
 use space_robot::trajectory::{Trajectory, write_atomically};
 
 use crate::error::CompareError;
-use crate::plots::{Ctx, DrawResult, Figure, render};
+use crate::plots::{Ctx, DrawResult, Figure, draw_legend, legend_line, render};
 
 /// One method setting to measure.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -318,10 +318,10 @@ impl Figure for WorkPrecision<'_> {
                 .draw_series(LineSeries::new(line.clone(), color.stroke_width(2)))
                 .s()?
                 .label(family)
-                .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 18, y)], color.stroke_width(2)));
+                .legend(legend_line(color, 2));
             chart.draw_series(line.into_iter().map(|p| Circle::new(p, 4, color.filled()))).s()?;
         }
-        chart.configure_series_labels().position(SeriesLabelPosition::UpperRight).background_style(WHITE.mix(0.85)).border_style(BLACK).draw().s()?;
+        draw_legend(&mut chart, SeriesLabelPosition::UpperRight, 12)?;
         Ok(())
     }
 }
