@@ -172,6 +172,15 @@ struct CompareArgs {
     /// Output directory.
     #[arg(long, default_value = "out/compare")]
     out: PathBuf,
+    /// Tip-position tolerance between the models, m (SPEC §7: 1e-3).
+    #[arg(long)]
+    tip_tol: Option<f64>,
+    /// Joint-angle tolerance between the models, deg (SPEC §7: 0.1).
+    #[arg(long)]
+    joint_tol: Option<f64>,
+    /// Tolerance on a collision interval's start and end, s (SPEC §7: 0.1).
+    #[arg(long)]
+    interval_tol: Option<f64>,
 }
 
 /// Failure classes, mapped to exit codes.
@@ -356,7 +365,20 @@ fn compare(a: &CompareArgs) -> Result<i32, Failure> {
     if a.solver.integrator == IntegratorKind::Rk4 && a.solver.dt.is_some() {
         eprintln!("note: --dt sets RK4's step; Rapier keeps its default {} s", step.dt);
     }
-    let opts = compare::harness::CompareOptions { method, step, ..Default::default() };
+    let mut tolerances = compare::Tolerances::default();
+    for (key, value, slot) in [
+        ("--tip-tol", a.tip_tol, &mut tolerances.tip),
+        ("--joint-tol", a.joint_tol, &mut tolerances.joint_angle_deg),
+        ("--interval-tol", a.interval_tol, &mut tolerances.interval_end),
+    ] {
+        if let Some(v) = value {
+            if !(v > 0.0 && v.is_finite()) {
+                return Err(bad(anyhow::anyhow!("{key} = {v}: must be a finite number > 0")));
+            }
+            *slot = v;
+        }
+    }
+    let opts = compare::harness::CompareOptions { method, step, tolerances, ..Default::default() };
     let multi = indicatif::MultiProgress::new();
     let bars: Vec<(&str, ProgressBar)> =
         ["bond graph", "rapier"].into_iter().map(|m| (m, multi.add(progress_bar(s.duration, m)))).collect();
@@ -450,7 +472,10 @@ fn simulate(a: &SimulateArgs) -> Result<i32, Failure> {
 pub fn print_summary(label: &str, out: &RunOutput, sum: &RunSummary) {
     let st = &out.stats;
     println!("{label}: {}", out.method);
-    println!("  steps {} (rejected {}), RHS evaluations {}, Jacobians {}, wall time {:.3} s", st.steps, st.rejected_steps, st.rhs_evals, st.jacobian_evals, st.wall_time);
+    println!(
+        "  steps {} (rejected {}), RHS evaluations {}, Jacobians {}, wall time {:.3} s ({:.3} s of it writing rows)",
+        st.steps, st.rejected_steps, st.rhs_evals, st.jacobian_evals, st.wall_time, st.output_time
+    );
     println!("  tracking error: rms {:.3e} m, max {:.3e} m{}", sum.tracking_rms, sum.tracking_max,
         sum.tracking_lost_at.map_or(String::new(), |t| format!(", LOST at t = {t:.2} s (error > {} m)", space_robot::summary::LOST_TRACKING)));
     if let (Some(p), Some(l)) = (sum.max_linear_momentum, sum.max_angular_momentum) {

@@ -124,6 +124,8 @@ struct Recorder<'a> {
     times: Vec<Real>,
     rows: Vec<Row>,
     progress: &'a dyn Progress,
+    /// Time spent in [`Recorder::record`], s.
+    busy: f64,
 }
 
 impl Recorder<'_> {
@@ -138,6 +140,7 @@ impl Recorder<'_> {
     }
 
     fn record(&mut self, t: Real, x: &[Real], modes: &JointModes) -> Result<(), SimulationError> {
+        let start = Instant::now();
         check_finite(self.m, t, x)?;
         let l = &self.m.layout;
         let tip = self.m.tip(x, &mut self.ws);
@@ -156,6 +159,7 @@ impl Recorder<'_> {
         row.extra.push(pad_max);
         self.rows.push(row);
         self.progress.advance(t);
+        self.busy += start.elapsed().as_secs_f64();
         Ok(())
     }
 }
@@ -227,7 +231,7 @@ pub fn simulate_span(
     method.check(dt)?;
     let k0 = (ic.t / dt - TIME_EPS).ceil().max(0.0) as u64;
     let times: Vec<Real> = (k0..).map(|k| k as Real * dt).take_while(|&s| s <= t_end + TIME_EPS).collect();
-    let mut rec = Recorder { m, ws: m.workspace(), times, rows: Vec::new(), progress };
+    let mut rec = Recorder { m, ws: m.workspace(), times, rows: Vec::new(), progress, busy: 0.0 };
     let segs = segments(schedule, ic.t, t_end);
     let start = Instant::now();
     let (mut stats, end) = match method {
@@ -235,6 +239,7 @@ pub fn simulate_span(
         Method::Tsit45(tol) | Method::Bdf(tol) | Method::Esdirk34(tol) => run_diffsol(m, ic, &segs, method, tol, &mut rec)?,
     };
     stats.wall_time = start.elapsed().as_secs_f64();
+    stats.output_time = rec.busy;
     let trajectory = Trajectory { rows: rec.rows, extra_columns: vec![PAD_COLUMN.to_string()] };
     Ok((RunOutput { trajectory, stats, method: method.label() }, end))
 }

@@ -110,8 +110,10 @@ pub struct StudyPoint {
     pub family: String,
     /// Full label.
     pub method: String,
-    /// Median wall time, s.
+    /// Median wall time of the whole run, s.
     pub wall_time: f64,
+    /// Median time of the integration alone (wall time less the output rows), s.
+    pub integration_time: f64,
     /// Simulated time per wall time.
     pub real_time_factor: f64,
     /// Accepted steps.
@@ -176,15 +178,20 @@ pub fn run_study(s: &Scenario, plan: &StudyPlan, progress: &dyn Fn(usize, &str))
         for _ in 0..plan.repeats.max(1) {
             runs.push(run_setting(s, &plan.stage, setting)?);
         }
-        let mut walls: Vec<f64> = runs.iter().map(|r| r.stats.wall_time).collect();
-        walls.sort_by(f64::total_cmp);
-        let wall = walls[walls.len() / 2];
+        let median = |f: &dyn Fn(&RunOutput) -> f64| {
+            let mut v: Vec<f64> = runs.iter().map(f).collect();
+            v.sort_by(f64::total_cmp);
+            v[v.len() / 2]
+        };
+        let wall = median(&|r| r.stats.wall_time);
+        let integration = median(&|r| r.stats.wall_time - r.stats.output_time);
         let out = &runs[0];
         let rows = &out.trajectory.rows;
         points.push(StudyPoint {
             family: setting.family().into(),
             method: setting.label(),
             wall_time: wall,
+            integration_time: integration,
             real_time_factor: s.duration / wall,
             steps: out.stats.steps,
             rhs_evals: out.stats.rhs_evals,
@@ -208,12 +215,12 @@ pub fn run_study(s: &Scenario, plan: &StudyPlan, progress: &dyn Fn(usize, &str))
 impl Study {
     /// The points as CSV.
     pub fn to_csv(&self) -> String {
-        let mut s = String::from("family,method,wall_time_s,real_time_factor,steps,rhs_evals,max_tip_error_m,max_linear_momentum,max_angular_momentum\n");
+        let mut s = String::from("family,method,wall_time_s,integration_time_s,real_time_factor,steps,rhs_evals,max_tip_error_m,max_linear_momentum,max_angular_momentum\n");
         for p in &self.points {
             let _ = writeln!(
                 s,
-                "{},{},{},{},{},{},{},{},{}",
-                p.family, p.method, p.wall_time, p.real_time_factor, p.steps, p.rhs_evals, p.max_tip_error, p.max_linear_momentum, p.max_angular_momentum
+                "{},{},{},{},{},{},{},{},{},{}",
+                p.family, p.method, p.wall_time, p.integration_time, p.real_time_factor, p.steps, p.rhs_evals, p.max_tip_error, p.max_linear_momentum, p.max_angular_momentum
             );
         }
         s
@@ -222,16 +229,16 @@ impl Study {
     /// The points as a markdown table.
     pub fn to_markdown(&self) -> String {
         let mut s = format!(
-            "Stage {} of scenario `{}`, {} s simulated. Reference: {} ({:.3} s); its check, {}, differs from it by {:.2e} m at most.\n\n",
+            "Stage {} of scenario `{}`, {} s simulated. Reference: {} ({:.3} s); its check, {}, differs from it by {:.2e} m at most. Wall time includes the output rows (kinematics, pseudo-distances, exact clearances at every 0.01 s sample), the same work for every method; integration time is the rest.\n\n",
             self.stage, self.scenario, self.duration, self.reference, self.reference_wall_time, self.reference_check, self.reference_check_difference
         );
-        s.push_str("| method | wall time (s) | real-time factor | steps | RHS evals | max tip error (m) | max \\|P\\| (kg m/s) | max \\|L\\| (kg m²/s) |\n");
-        s.push_str("| --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: |\n");
+        s.push_str("| method | wall time (s) | integration (s) | real-time factor | steps | RHS evals | max tip error (m) | max \\|P\\| (kg m/s) | max \\|L\\| (kg m²/s) |\n");
+        s.push_str("| --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: |\n");
         for p in &self.points {
             let _ = writeln!(
                 s,
-                "| {} | {:.4} | {:.0} | {} | {} | {:.2e} | {:.2e} | {:.2e} |",
-                p.method, p.wall_time, p.real_time_factor, p.steps, p.rhs_evals, p.max_tip_error, p.max_linear_momentum, p.max_angular_momentum
+                "| {} | {:.4} | {:.4} | {:.0} | {} | {} | {:.2e} | {:.2e} | {:.2e} |",
+                p.method, p.wall_time, p.integration_time, p.real_time_factor, p.steps, p.rhs_evals, p.max_tip_error, p.max_linear_momentum, p.max_angular_momentum
             );
         }
         s
@@ -270,7 +277,8 @@ impl Study {
     }
 }
 
-/// Max tip error against wall time, log-log, one line per family.
+/// Max tip error against integration time (wall time less the output rows, which cost
+/// the same for every method), log-log, one line per family.
 struct WorkPrecision<'a> {
     study: &'a Study,
 }
@@ -292,7 +300,7 @@ impl Figure for WorkPrecision<'_> {
     fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> DrawResult {
         let pts = &self.study.points;
         let floor = 1e-14;
-        let (tmin, tmax) = pts.iter().fold((Real::INFINITY, 0.0 as Real), |(a, b), p| (a.min(p.wall_time), b.max(p.wall_time)));
+        let (tmin, tmax) = pts.iter().fold((Real::INFINITY, 0.0 as Real), |(a, b), p| (a.min(p.integration_time), b.max(p.integration_time)));
         let (emin, emax) = pts.iter().fold((Real::INFINITY, 0.0 as Real), |(a, b), p| (a.min(p.max_tip_error.max(floor)), b.max(p.max_tip_error.max(floor))));
         let mut chart = ChartBuilder::on(root)
             .caption(format!("Work-precision, stage {} ({} s simulated)", self.study.stage, self.study.duration), ("sans-serif", 18))
@@ -303,14 +311,14 @@ impl Figure for WorkPrecision<'_> {
             .s()?;
         chart
             .configure_mesh()
-            .x_desc("wall time, s")
+            .x_desc("integration time (wall time less output), s")
             .y_desc("max tip error vs reference, m")
             .x_label_formatter(&|v| format!("{v:.0e}"))
             .y_label_formatter(&|v| format!("{v:.0e}"))
             .draw()
             .s()?;
         for (family, color) in FAMILY_COLORS {
-            let line: Vec<(Real, Real)> = pts.iter().filter(|p| p.family == family).map(|p| (p.wall_time, p.max_tip_error.max(floor))).collect();
+            let line: Vec<(Real, Real)> = pts.iter().filter(|p| p.family == family).map(|p| (p.integration_time, p.max_tip_error.max(floor))).collect();
             if line.is_empty() {
                 continue;
             }

@@ -104,12 +104,15 @@ pub fn simulate(rm: &RapierModel, stage: &StageParams, settings: StepSettings, p
     let mut stats = RunStats::default();
     let start = Instant::now();
 
+    let mut output_time = 0.0;
     let mut record = |t: Real, s: &MultibodyState, modes: &JointModes, kin: &mut Kinematics| {
+        let t0 = Instant::now();
         kin.update(&m.robot, s.base, s.phi, &s.q);
         let momentum = SystemMomentum::of_rigid_robot(&m.robot, kin, s.v_base, s.omega, &s.qdot);
         let sample = SampleState { t, base: s.base, phi: s.phi, q: &s.q, tip: kin.tip(), momentum };
         rows.push(m.sample(&sample, modes, kin));
         progress.advance(t);
+        output_time += t0.elapsed().as_secs_f64();
     };
 
     let switches: Vec<(Real, [usize; 2])> = schedule.switches[1..].to_vec();
@@ -158,6 +161,7 @@ pub fn simulate(rm: &RapierModel, stage: &StageParams, settings: StepSettings, p
         }
     }
     stats.wall_time = start.elapsed().as_secs_f64();
+    stats.output_time = output_time;
     let method = format!("rapier dt={:e} substeps={}", settings.dt, settings.substeps);
     Ok(RunOutput { trajectory: Trajectory { rows, extra_columns: Vec::new() }, stats, method })
 }

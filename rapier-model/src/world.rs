@@ -136,6 +136,12 @@ impl RobotWorld {
     /// Holds joint j (1-based) at `theta_lock` with Rapier's implicit joint spring (`kp`,
     /// N m/rad) and dof damping (`kd`, N m s/rad), or frees it (`None`) leaving the joint
     /// damping `b` only.
+    ///
+    /// Both enter the multibody's mass matrix implicitly, so a 5e4 lock is stable at any
+    /// step and deflects exactly τ/K_p (the test `locked_joint_deflects_tau_over_kp`).
+    /// The alternative, a `MotorModel::ForceBased` position motor, is a soft velocity
+    /// constraint solved by one Gauss–Seidel sweep: a prototype measured 70–500 % deflection
+    /// error, cross-talk into other joints and momentum leaks, even at dt = 1e-4.
     pub fn set_lock(&mut self, j: usize, lock: Option<(Real, Real, Real)>, b: Real) {
         let (mb, _) = self.world.multibody_joints.get_mut(self.joints[0]).expect("joint 1 exists");
         let (kp, kd, target) = lock.unwrap_or((0.0, 0.0, 0.0));

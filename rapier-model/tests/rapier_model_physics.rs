@@ -129,3 +129,19 @@ fn a_step_past_the_stability_limit_is_reported_as_a_blow_up() {
         other => panic!("expected a blow-up, got {other:?}"),
     }
 }
+
+/// Colliders have density 0: the bodies' mass properties are exactly the scenario's.
+#[test]
+fn mass_properties_are_the_scenarios() {
+    let m = Model::new(&Scenario::paper());
+    let w = RobotWorld::new(&m, 1e-3, 1);
+    for k in 0..=m.robot.n {
+        let rb = &w.world.bodies[w.bodies[k]];
+        assert_eq!(rb.mass(), m.robot.body_mass(k), "body {k}");
+        let inertia = rb.mass_properties().effective_angular_inertia();
+        assert!((inertia - m.robot.body_inertia(k)).abs() < 1e-12, "body {k}: {inertia}");
+        let (c, _) = w.body_pose(k);
+        let com = space_robot::glam_adapter::from_glam(rb.center_of_mass());
+        assert!((com - c).norm() < 1e-12, "body {k}: CM at the body origin");
+    }
+}

@@ -13,8 +13,11 @@ pub struct RunStats {
     pub jacobian_evals: u64,
     /// Rejected steps (adaptive methods only).
     pub rejected_steps: u64,
-    /// Wall-clock time of the integration, s.
+    /// Wall-clock time of the whole run, s.
     pub wall_time: f64,
+    /// Part of `wall_time` spent producing the output rows (kinematics, pseudo-distances,
+    /// exact clearances, momenta), s; the rest is the integration itself.
+    pub output_time: f64,
 }
 
 /// A finished run: the sampled trajectory and what it cost.
