@@ -6,5 +6,11 @@
 mod cli;
 
 fn main() {
+    // Die quietly on a closed pipe (`xcheck compare | head`), as command-line tools do,
+    // instead of panicking in println!.
+    // SAFETY: restoring the default disposition of SIGPIPE before any thread starts.
+    unsafe {
+        libc::signal(libc::SIGPIPE, libc::SIG_DFL);
+    }
     std::process::exit(cli::run());
 }
