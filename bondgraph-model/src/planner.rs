@@ -6,8 +6,9 @@
 //! point moved by the pair comes within the pseudo-distance threshold δ of an obstacle.
 //! Otherwise it simulates every pair ahead from the current state (joints that leave the
 //! active pair lock where they are, as SPEC §2 says) and switches to the best admissible
-//! one by the strategy's criterion; a switch must beat keeping the current pair. The result
-//! is an ordinary schedule.
+//! one by the strategy's criterion; a switch must beat keeping the current pair, and for
+//! `min_dwell` after a switch only a colliding or losing look-ahead forces another. The
+//! result is an ordinary schedule.
 //!
 //! Candidates are judged by simulation and exact clearance at the samples, never by guessing;
 //! between-sample contacts are the audit's job (the compare crate), which the tests run on
@@ -132,7 +133,9 @@ pub fn plan(m: &BondGraphModel, name: &str, strategy: &StrategyParams, method: M
         let current = ic.modes.active;
         let keep = evaluate(m, &ic, current, strategy, method, &mut kin)?;
         plan.simulations += 1;
-        let near = nearing(m, &ic, strategy, &mut kin);
+        let last_switch = plan.schedule.last().map_or(0.0, |e| e.0);
+        let dwelling = plan.schedule.len() > 1 && t < last_switch + strategy.min_dwell;
+        let near = if dwelling { None } else { nearing(m, &ic, strategy, &mut kin) };
         if keep.admissible && near.is_none() {
             ic = advance(m, &ic, check_time(k + 1), method)?;
             progress.advance(ic.t);

@@ -238,6 +238,14 @@ pub struct StrategyParams {
     /// A candidate must keep the tracking error below this over the horizon, m; default 1e-3.
     #[serde(default = "default_max_tracking_error")]
     pub max_tracking_error: Real,
+    /// After a switch, the pair is kept at least this long unless its look-ahead collides
+    /// or loses tracking (no switching back and forth on proximity alone), s; default 1.
+    #[serde(default = "default_min_dwell")]
+    pub min_dwell: Real,
+}
+
+fn default_min_dwell() -> Real {
+    1.0
 }
 
 fn default_monitor() -> Monitor {

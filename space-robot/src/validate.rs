@@ -210,6 +210,7 @@ fn validate_strategy(s: &Scenario, key: &dyn Fn(&str) -> String, sp: &crate::sce
     positive(&key("strategy.horizon"), sp.horizon)?;
     positive(&key("strategy.check_interval"), sp.check_interval)?;
     positive(&key("strategy.max_tracking_error"), sp.max_tracking_error)?;
+    non_negative(&key("strategy.min_dwell"), sp.min_dwell)?;
     let r = sp.check_interval / s.sample_interval;
     if (r - r.round()).abs() > 1e-9 * r.max(1.0) || r.round() < 1.0 {
         return Err(ScenarioError::invalid(key("strategy.check_interval"), sp.check_interval, format!("must be a whole number of sample_interval ({})", s.sample_interval)));
