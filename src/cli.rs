@@ -321,10 +321,23 @@ fn check(file: &Path) -> Result<i32, Failure> {
 
 /// A progress bar over simulated time, drawn only on a terminal.
 pub fn progress_bar(duration: f64, label: &str) -> ProgressBar {
-    let pb = ProgressBar::new((duration * 100.0).round() as u64);
+    bar_in(None, duration, label)
+}
+
+/// A progress bar over simulated time, drawn in `multi` if given (else on stderr).
+fn bar_in(multi: Option<&indicatif::MultiProgress>, duration: f64, label: &str) -> ProgressBar {
+    let len = (duration * 100.0).round() as u64;
+    // Styled while hidden, so nothing is drawn before it has its place.
+    let pb = ProgressBar::with_draw_target(Some(len), indicatif::ProgressDrawTarget::hidden());
     pb.set_style(ProgressStyle::with_template("{prefix:>22} [{bar:40}] {msg} ({elapsed})").expect("valid template").progress_chars("=> "));
     pb.set_prefix(label.to_string());
-    pb
+    match multi {
+        Some(m) => m.add(pb),
+        None => {
+            pb.set_draw_target(indicatif::ProgressDrawTarget::stderr());
+            pb
+        }
+    }
 }
 
 /// The bond-graph method and Rapier step of the command line.
@@ -380,8 +393,11 @@ fn compare(a: &CompareArgs) -> Result<i32, Failure> {
     }
     let opts = compare::harness::CompareOptions { method, step, tolerances, ..Default::default() };
     let multi = indicatif::MultiProgress::new();
-    let bars: Vec<(&str, ProgressBar)> =
-        ["bond graph", "rapier"].into_iter().map(|m| (m, multi.add(progress_bar(s.duration, m)))).collect();
+    let first = stages.as_ref().map_or(s.stages[0].name.clone(), |v| v[0].clone());
+    let bars: Vec<(&str, ProgressBar)> = ["bond graph", "rapier"]
+        .into_iter()
+        .map(|m| (m, bar_in(Some(&multi), s.duration, &format!("stage {first}, {m}"))))
+        .collect();
     let progress = |stage: &str, model: &str, t: f64| {
         if let Some((_, pb)) = bars.iter().find(|(m, _)| *m == model) {
             pb.set_prefix(format!("stage {stage}, {model}"));
