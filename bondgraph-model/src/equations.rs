@@ -43,6 +43,9 @@ pub struct BondGraphModel {
     pub pad_stiffness: Real,
     /// Pad damping R_d, N s/m (R element).
     pub pad_damping: Real,
+    /// A constant torque added to each joint's Se, N m (`[j - 1]` for joint j); zero by
+    /// default. For reference problems such as [`crate::reference::locked_joint_deflection`].
+    pub disturbance_torque: Vec<Real>,
 }
 
 /// Mutable buffers of one right-hand-side evaluation, allocated once.
@@ -102,7 +105,13 @@ impl BondGraphModel {
     pub fn new(scenario: &Scenario) -> Self {
         let model = Model::new(scenario);
         let layout = Layout::new(model.robot.n);
-        Self { model, layout, pad_stiffness: scenario.pads.stiffness, pad_damping: scenario.pads.damping }
+        Self {
+            disturbance_torque: vec![0.0; layout.n],
+            model,
+            layout,
+            pad_stiffness: scenario.pads.stiffness,
+            pad_damping: scenario.pads.damping,
+        }
     }
 
     /// A workspace sized for this model.
@@ -220,6 +229,7 @@ pub fn efforts(m: &BondGraphModel, t: Real, x: &[Real], modes: &JointModes, ws: 
     let out = m.model.controller.joint_torques(&m.model.robot, t, &measured, z, modes, &mut ws.kin, &mut ws.tau);
     let b = m.model.robot.joint_damping;
     for j in 0..l.n {
+        ws.tau[j] += m.disturbance_torque[j];
         // Joint 1-junction on the relative rotation: Se (control) and R (joint damping b).
         ws.joint_torque[j] = ws.tau[j] - b * ws.qdot[j];
     }

@@ -10,3 +10,4 @@ pub mod state;
 pub use equations::{BondGraphModel, Workspace};
 pub use integrate::{InitialCondition, Method, Tolerances, simulate, simulate_span};
 pub mod planner;
+pub mod reference;

@@ -1,7 +1,6 @@
 //! Guards the bond-graph state equations' physics: power balance, momentum conservation,
 //! static deflection of a locked joint, pad stiffness.
 
-use bondgraph_model::equations::{efforts, flows, rates};
 use bondgraph_model::{BondGraphModel, Method, Tolerances, simulate};
 use proptest::prelude::*;
 use space_robot::Scenario;
@@ -66,44 +65,22 @@ fn momentum_is_conserved_over_stage_one() {
 
 /// An all-locked robot under a constant torque τ on one joint settles at θ_lock + τ/K_p.
 /// The slow mode has time constant K_d/K_p = 1 s, so after 8 s the deflection is within
-/// e^-8 = 0.03 % of its final value; 0.1 % is asserted.
+/// e^-8 = 0.03 % of its final value; 0.1 % is asserted. RK4 (our own integrator) and BDF
+/// (diffsol) must both get it.
 #[test]
 fn locked_joint_deflects_tau_over_kp() {
-    let m = BondGraphModel::new(&Scenario::paper());
-    let modes = JointModes::all_locked(&m.model.robot.initial_q);
+    let s = Scenario::paper();
     let (joint, tau) = (3, 100.0);
-    let mut ws = m.workspace();
-    let n = m.layout.len();
-    let f = |t: Real, x: &[Real], ws: &mut bondgraph_model::Workspace, dx: &mut [Real]| {
-        flows(&m, x, ws);
-        let out = efforts(&m, t, x, &modes, ws);
-        ws.joint_torque[joint - 1] += tau;
-        rates(&m, x, ws, &out, dx);
-    };
-    let mut x = m.initial_state();
-    let (mut k1, mut k2, mut k3, mut k4, mut tmp) = (vec![0.0; n], vec![0.0; n], vec![0.0; n], vec![0.0; n], vec![0.0; n]);
+    let expected = tau / s.lock.kp;
     // The stiffest eigenvalue of the locked robot is about -3.8e5 1/s: RK4 needs h < 7e-6 s.
-    let h = 5e-6;
-    for s in 0..1_600_000 {
-        let t = s as Real * h;
-        f(t, &x, &mut ws, &mut k1);
-        (0..n).for_each(|i| tmp[i] = x[i] + 0.5 * h * k1[i]);
-        f(t + 0.5 * h, &tmp, &mut ws, &mut k2);
-        (0..n).for_each(|i| tmp[i] = x[i] + 0.5 * h * k2[i]);
-        f(t + 0.5 * h, &tmp, &mut ws, &mut k3);
-        (0..n).for_each(|i| tmp[i] = x[i] + h * k3[i]);
-        f(t + h, &tmp, &mut ws, &mut k4);
-        (0..n).for_each(|i| x[i] += h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]));
-    }
-    flows(&m, &x, &mut ws);
-    let q0 = &m.model.robot.initial_q;
-    let expected = tau / m.model.controller.lock.kp;
-    for j in 1..=6 {
-        let d = ws.q[j - 1] - q0[j - 1];
-        if j == joint {
-            assert!((d - expected).abs() < 1e-3 * expected, "joint {j}: {d:e} vs {expected:e}");
-        } else {
-            assert!(d.abs() < 1e-3 * expected, "joint {j} moved {d:e}");
+    for method in [Method::Rk4 { dt: 5e-6 }, Method::Bdf(Tolerances::default())] {
+        let d = bondgraph_model::reference::locked_joint_deflection(&s, joint, tau, 8.0, method).unwrap();
+        for j in 1..=6 {
+            if j == joint {
+                assert!((d[j - 1] - expected).abs() < 1e-3 * expected, "{}: joint {j}: {:e} vs {expected:e}", method.label(), d[j - 1]);
+            } else {
+                assert!(d[j - 1].abs() < 1e-3 * expected, "{}: joint {j} moved {:e}", method.label(), d[j - 1]);
+            }
         }
     }
 }
