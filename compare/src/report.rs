@@ -211,7 +211,7 @@ pub fn text_summary(results: &[StageResult]) -> String {
             let _ = write!(s, "; models part from {t:.2} s");
         }
         s.push('\n');
-        let _ = writeln!(s, "  {:<11} {:>10} {:>10} {:>10} {:>10}  {}", "model", "rms err m", "max err m", "max |P|", "max |L|", "collision intervals: pseudo (joints) / pseudo (arm) / exact");
+        let _ = writeln!(s, "  {:<11} {:>10} {:>10} {:>10} {:>10}  collision intervals: pseudo (joints) / pseudo (arm) / exact", "model", "rms err m", "max err m", "max |P|", "max |L|");
         for (label, sum) in [("bond graph", &r.bondgraph_summary), ("rapier", &r.rapier_summary)] {
             let f = |v: Option<f64>| v.map_or("—".to_string(), |v| format!("{v:.2e}"));
             let iv: Vec<String> = sum

@@ -149,14 +149,13 @@ pub fn simulate(rm: &RapierModel, stage: &StageParams, settings: StepSettings, p
         state = world.state();
         stats.steps += 1;
         check_finite(t, &state)?;
-        if let Some(&(ts, pair)) = switches.get(next_switch) {
-            if (ts - t).abs() <= 1e-12 {
+        if let Some(&(ts, pair)) = switches.get(next_switch)
+            && (ts - t).abs() <= 1e-12 {
                 modes.switch_to(pair, &state.q);
                 apply_modes(&mut world, m, &modes);
                 next_switch += 1;
             }
-        }
-        if k % per_sample == 0 {
+        if k.is_multiple_of(per_sample) {
             record((k / per_sample) as Real * sc.sample_interval, &state, &modes, &mut kin);
         }
     }
