@@ -314,8 +314,14 @@ fn bondgraph(scenario: &ScenarioArgs, dot: bool, joint: Option<usize>) -> Result
 
 fn check(file: &Path) -> Result<i32, Failure> {
     let s = Scenario::from_file(file).map_err(bad)?;
-    println!("{}: valid scenario '{}' ({} links, {} obstacles, stages {})", file.display(), s.name, s.n_links(), s.obstacles.len(),
-        s.stages.iter().map(|s| s.name.as_str()).collect::<Vec<_>>().join(", "));
+    println!(
+        "{}: valid scenario '{}' ({} links, {} obstacles, stages {})",
+        file.display(),
+        s.name,
+        s.n_links(),
+        s.obstacles.len(),
+        s.stages.iter().map(|s| s.name.as_str()).collect::<Vec<_>>().join(", ")
+    );
     Ok(0)
 }
 
@@ -359,9 +365,8 @@ fn methods(solver: &SolverArgs) -> (bondgraph_model::Method, rapier_model::StepS
 /// Maps a comparison error to an exit class: bad input (2) or a failed run (1).
 fn compare_failure(e: compare::CompareError) -> Failure {
     match &e {
-        compare::CompareError::Simulation { source: space_robot::run::SimulationError::Diverged { .. }, .. } | compare::CompareError::Plot { .. } => {
-            Failure::Failed(e.into())
-        }
+        compare::CompareError::Simulation { source: space_robot::run::SimulationError::Diverged { .. }, .. }
+        | compare::CompareError::Plot { .. } => Failure::Failed(e.into()),
         _ => bad(e),
     }
 }
@@ -394,10 +399,8 @@ fn compare(a: &CompareArgs) -> Result<i32, Failure> {
     let opts = compare::harness::CompareOptions { method, step, tolerances, ..Default::default() };
     let multi = indicatif::MultiProgress::new();
     let first = stages.as_ref().map_or(s.stages[0].name.clone(), |v| v[0].clone());
-    let bars: Vec<(&str, ProgressBar)> = ["bond graph", "rapier"]
-        .into_iter()
-        .map(|m| (m, bar_in(Some(&multi), s.duration, &format!("stage {first}, {m}"))))
-        .collect();
+    let bars: Vec<(&str, ProgressBar)> =
+        ["bond graph", "rapier"].into_iter().map(|m| (m, bar_in(Some(&multi), s.duration, &format!("stage {first}, {m}")))).collect();
     let progress = |stage: &str, model: &str, t: f64| {
         if let Some((_, pb)) = bars.iter().find(|(m, _)| *m == model) {
             pb.set_prefix(format!("stage {stage}, {model}"));
@@ -425,7 +428,11 @@ fn bench(scenario: &ScenarioArgs, stage: &str, out: &Path, repeats: usize, quick
     }
     plan.repeats = repeats;
     let pb = ProgressBar::new(plan.settings.len() as u64 + 1);
-    pb.set_style(ProgressStyle::with_template("{prefix:>12} [{bar:40}] {pos}/{len} {msg} ({elapsed})").expect("valid template").progress_chars("=> "));
+    pb.set_style(
+        ProgressStyle::with_template("{prefix:>12} [{bar:40}] {pos}/{len} {msg} ({elapsed})")
+            .expect("valid template")
+            .progress_chars("=> "),
+    );
     pb.set_prefix("study");
     let study = run_study(&s, &plan, &|i, label| {
         pb.set_position(i as u64);
@@ -492,14 +499,24 @@ pub fn print_summary(label: &str, out: &RunOutput, sum: &RunSummary) {
         "  steps {} (rejected {}), RHS evaluations {}, Jacobians {}, wall time {:.3} s ({:.3} s of it writing rows)",
         st.steps, st.rejected_steps, st.rhs_evals, st.jacobian_evals, st.wall_time, st.output_time
     );
-    println!("  tracking error: rms {:.3e} m, max {:.3e} m{}", sum.tracking_rms, sum.tracking_max,
-        sum.tracking_lost_at.map_or(String::new(), |t| format!(", LOST at t = {t:.2} s (error > {} m)", space_robot::summary::LOST_TRACKING)));
+    println!(
+        "  tracking error: rms {:.3e} m, max {:.3e} m{}",
+        sum.tracking_rms,
+        sum.tracking_max,
+        sum.tracking_lost_at
+            .map_or(String::new(), |t| format!(", LOST at t = {t:.2} s (error > {} m)", space_robot::summary::LOST_TRACKING))
+    );
     if let (Some(p), Some(l)) = (sum.max_linear_momentum, sum.max_angular_momentum) {
         println!("  momentum drift: max |P| {p:.3e} kg m/s, max |L| {l:.3e} kg m²/s");
     }
     for o in &sum.obstacles {
-        println!("  {}: pseudo<0 {}; along arm {}; exact clearance<0 {}; least clearance {:.4} m",
-            o.name, space_robot::intervals::describe(&o.pseudo), space_robot::intervals::describe(&o.pseudo_arm),
-            space_robot::intervals::describe(&o.clearance), o.min_clearance);
+        println!(
+            "  {}: pseudo<0 {}; along arm {}; exact clearance<0 {}; least clearance {:.4} m",
+            o.name,
+            space_robot::intervals::describe(&o.pseudo),
+            space_robot::intervals::describe(&o.pseudo_arm),
+            space_robot::intervals::describe(&o.clearance),
+            o.min_clearance
+        );
     }
 }

@@ -21,7 +21,12 @@ fn stages_one_and_three_agree_and_are_clear() {
     let s = Scenario::paper();
     let results = compare_all(&s, Some(&["I".into(), "III".into()]), &CompareOptions::default(), &|_, _, _| {}).unwrap();
     for r in &results {
-        assert!(r.agree(), "stage {}: failing {:?}", r.stage, r.comparison.criteria.iter().filter(|c| !c.pass).map(|c| &c.name).collect::<Vec<_>>());
+        assert!(
+            r.agree(),
+            "stage {}: failing {:?}",
+            r.stage,
+            r.comparison.criteria.iter().filter(|c| !c.pass).map(|c| &c.name).collect::<Vec<_>>()
+        );
         assert!(r.bondgraph_summary.tracking_max < 1e-3 && r.rapier_summary.tracking_max < 1e-3);
         assert_clear(r);
     }

@@ -176,8 +176,7 @@ impl BondGraphModel {
     /// Power dissipated by the pads' and the joints' R elements, W (needs a prior [`Self::rhs`]).
     pub fn dissipation(&self, ws: &Workspace) -> Real {
         let b = self.model.robot.joint_damping;
-        ws.pad_rate_rel.iter().map(|d| self.pad_damping * d.norm_squared()).sum::<Real>()
-            + ws.qdot.iter().map(|w| b * w * w).sum::<Real>()
+        ws.pad_rate_rel.iter().map(|d| self.pad_damping * d.norm_squared()).sum::<Real>() + ws.qdot.iter().map(|w| b * w * w).sum::<Real>()
     }
 }
 

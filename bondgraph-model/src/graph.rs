@@ -183,8 +183,12 @@ impl BondGraph {
                 Kind::MSe if ends != [false] => return err("a source of effort must impose effort".into()),
                 Kind::R if ends.len() != 1 => return err("an R has one bond".into()),
                 Kind::Zero if efforts_in != 1 => return err(format!("a 0-junction needs exactly one effort input, has {efforts_in}")),
-                Kind::One if ends.len() - efforts_in != 1 => return err(format!("a 1-junction needs exactly one flow input, has {}", ends.len() - efforts_in)),
-                Kind::Mtf if ends.len() != 2 || efforts_in != 1 => return err("an MTF passes causality through: one effort in, one out".into()),
+                Kind::One if ends.len() - efforts_in != 1 => {
+                    return err(format!("a 1-junction needs exactly one flow input, has {}", ends.len() - efforts_in));
+                }
+                Kind::Mtf if ends.len() != 2 || efforts_in != 1 => {
+                    return err("an MTF passes causality through: one effort in, one out".into());
+                }
                 _ => {}
             }
         }
@@ -201,14 +205,18 @@ impl BondGraph {
             .iter()
             .map(|e| e.name.ends_with(&format!("_{j}")) || e.name.ends_with(&format!("_{p}")) || e.name.ends_with(&format!("_{c}")))
             .collect();
-        let index: Vec<Option<usize>> = keep.iter().scan(0, |k, &x| Some(x.then(|| { *k += 1; *k - 1 }))).collect();
+        let index: Vec<Option<usize>> = keep
+            .iter()
+            .scan(0, |k, &x| {
+                Some(x.then(|| {
+                    *k += 1;
+                    *k - 1
+                }))
+            })
+            .collect();
         BondGraph {
             elements: self.elements.iter().zip(&keep).filter(|(_, k)| **k).map(|(e, _)| e.clone()).collect(),
-            bonds: self
-                .bonds
-                .iter()
-                .filter_map(|b| Some(Bond { from: index[b.from]?, to: index[b.to]?, stroke: b.stroke }))
-                .collect(),
+            bonds: self.bonds.iter().filter_map(|b| Some(Bond { from: index[b.from]?, to: index[b.to]?, stroke: b.stroke })).collect(),
         }
     }
 

@@ -16,8 +16,8 @@ use std::cell::{Cell, RefCell};
 use std::time::Instant;
 
 use diffsol::{
-    NalgebraLU, NalgebraMat, NalgebraVec, NonLinearOp, OdeBuilder, OdeEquations, OdeSolverMethod, OdeSolverProblem,
-    OdeSolverStopReason, VectorCommon,
+    NalgebraLU, NalgebraMat, NalgebraVec, NonLinearOp, OdeBuilder, OdeEquations, OdeSolverMethod, OdeSolverProblem, OdeSolverStopReason,
+    VectorCommon,
 };
 use space_robot::math::Real;
 use space_robot::model::SampleState;
@@ -83,7 +83,8 @@ impl Method {
     }
 
     fn check(&self, sample_interval: Real) -> Result<(), SimulationError> {
-        let bad = |key: &str, v: Real, reason: &str| SimulationError::BadSetting { key: key.into(), value: v.to_string(), reason: reason.into() };
+        let bad =
+            |key: &str, v: Real, reason: &str| SimulationError::BadSetting { key: key.into(), value: v.to_string(), reason: reason.into() };
         match *self {
             Method::Rk4 { dt } if !(dt > 0.0 && dt.is_finite()) => Err(bad("--dt", dt, "must be > 0")),
             Method::Rk4 { dt } if dt > sample_interval => Err(bad("--dt", dt, "must not exceed sample_interval")),
@@ -146,14 +147,7 @@ impl Recorder<'_> {
         let tip = self.m.tip(x, &mut self.ws);
         let momentum = self.m.momentum(x, &mut self.ws);
         let q: Vec<Real> = self.ws.q.clone();
-        let s = SampleState {
-            t,
-            base: crate::state::Layout::vec2(x, l.base_position()),
-            phi: x[l.angle(0)],
-            q: &q,
-            tip,
-            momentum,
-        };
+        let s = SampleState { t, base: crate::state::Layout::vec2(x, l.base_position()), phi: x[l.angle(0)], q: &q, tip, momentum };
         let mut row = self.m.model.sample(&s, modes, &mut self.ws.kin);
         let pad_max = (1..=l.n).map(|j| crate::state::Layout::vec2(x, l.pad(j)).norm()).fold(0.0, Real::max);
         row.extra.push(pad_max);
@@ -262,8 +256,13 @@ fn segments(schedule: &Schedule, t0: Real, t_end: Real) -> Vec<Segment> {
     out
 }
 
-
-fn run_rk4(m: &BondGraphModel, ic: &InitialCondition, segs: &[Segment], dt: Real, rec: &mut Recorder) -> Result<(RunStats, InitialCondition), SimulationError> {
+fn run_rk4(
+    m: &BondGraphModel,
+    ic: &InitialCondition,
+    segs: &[Segment],
+    dt: Real,
+    rec: &mut Recorder,
+) -> Result<(RunStats, InitialCondition), SimulationError> {
     let n = m.layout.len();
     let mut x = ic.x.clone();
     let mut modes = ic.modes.clone();

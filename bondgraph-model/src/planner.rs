@@ -87,7 +87,8 @@ impl Plan {
 
     /// The schedule as a line to paste into a scenario file.
     pub fn toml_line(&self) -> String {
-        let entries: Vec<String> = self.schedule.iter().map(|(t, p)| format!("{{ time = {t:?}, active = [{}, {}] }}", p[0], p[1])).collect();
+        let entries: Vec<String> =
+            self.schedule.iter().map(|(t, p)| format!("{{ time = {t:?}, active = [{}, {}] }}", p[0], p[1])).collect();
         format!("schedule = [{}]", entries.join(", "))
     }
 }
@@ -96,7 +97,9 @@ impl Plan {
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum PlanError {
     /// Every pair collides or loses tracking within the horizon.
-    #[error("at t = {t:.2} s no pair keeps the arm clear and tracking: best is {best_pair:?} with least clearance {best_clearance:.4} m to obstacle '{obstacle}' and tracking error {best_tracking:.2e} m")]
+    #[error(
+        "at t = {t:.2} s no pair keeps the arm clear and tracking: best is {best_pair:?} with least clearance {best_clearance:.4} m to obstacle '{obstacle}' and tracking error {best_tracking:.2e} m"
+    )]
     NoAdmissiblePair {
         /// s.
         t: Real,
@@ -165,7 +168,10 @@ pub fn plan(m: &BondGraphModel, name: &str, strategy: &StrategyParams, method: M
                     "pair {}-{} ahead: least clearance {:.4} m, tracking error {:.2e} m",
                     current[0], current[1], keep.least_clearance, keep.max_tracking_error
                 ),
-                (Some((what, o, d)), true) => format!("{what} moved by {}-{} is at pseudo-distance {d:.4} m² < δ of '{}'", current[0], current[1], m.model.obstacles[*o].name),
+                (Some((what, o, d)), true) => format!(
+                    "{what} moved by {}-{} is at pseudo-distance {d:.4} m² < δ of '{}'",
+                    current[0], current[1], m.model.obstacles[*o].name
+                ),
                 (None, true) => unreachable!("a switch needs a reason"),
             };
             let q = m.layout.joint_angles(&ic.x);
@@ -201,7 +207,6 @@ fn rank(a: &Candidate, b: &Candidate, c: Criterion) -> std::cmp::Ordering {
     })
 }
 
-
 fn rigid_kinematics(m: &BondGraphModel, x: &[Real], kin: &mut Kinematics) {
     let q = m.layout.joint_angles(x);
     kin.update(&m.model.robot, Layout::vec2(x, m.layout.base_position()), x[m.layout.angle(0)], &q);
@@ -214,7 +219,14 @@ fn advance(m: &BondGraphModel, ic: &InitialCondition, t_end: Real, method: Metho
 }
 
 /// Simulates `pair` ahead of `ic` over the horizon.
-fn evaluate(m: &BondGraphModel, ic: &InitialCondition, pair: [usize; 2], s: &StrategyParams, method: Method, kin: &mut Kinematics) -> Result<Candidate, SimulationError> {
+fn evaluate(
+    m: &BondGraphModel,
+    ic: &InitialCondition,
+    pair: [usize; 2],
+    s: &StrategyParams,
+    method: Method,
+    kin: &mut Kinematics,
+) -> Result<Candidate, SimulationError> {
     let mut start = ic.clone();
     start.modes.switch_to(pair, &m.layout.joint_angles(&ic.x));
     let t_end = (ic.t + s.horizon).min(m.model.scenario.duration);
@@ -232,7 +244,14 @@ fn evaluate(m: &BondGraphModel, ic: &InitialCondition, pair: [usize; 2], s: &Str
     }
     rigid_kinematics(m, &ic.x, kin);
     let manipulability = kin.two_joint_arm(pair).manipulability();
-    Ok(Candidate { pair, least_clearance: least, obstacle, max_tracking_error: err, manipulability, admissible: least > 0.0 && err < s.max_tracking_error })
+    Ok(Candidate {
+        pair,
+        least_clearance: least,
+        obstacle,
+        max_tracking_error: err,
+        manipulability,
+        admissible: least > 0.0 && err < s.max_tracking_error,
+    })
 }
 
 /// A monitored point moved by the active pair within δ of an obstacle: (what, obstacle,
@@ -251,7 +270,12 @@ fn nearing(m: &BondGraphModel, ic: &InitialCondition, s: &StrategyParams, kin: &
                 })
                 .collect(),
             Monitor::Joints => (a + 1..=m.layout.n + 1)
-                .map(|j| (if j == m.layout.n + 1 { "the tip".into() } else { format!("joint {j}") }, at_point(kin.points[j - 1], o.center, o.barrier_radius)))
+                .map(|j| {
+                    (
+                        if j == m.layout.n + 1 { "the tip".into() } else { format!("joint {j}") },
+                        at_point(kin.points[j - 1], o.center, o.barrier_radius),
+                    )
+                })
                 .collect(),
         };
         for (what, d) in points {

@@ -21,7 +21,13 @@ use crate::integrate::{InitialCondition, Method, simulate_span};
 /// let d = bondgraph_model::reference::locked_joint_deflection(&s, 3, 100.0, 8.0, Default::default()).unwrap();
 /// assert!((d[2] - 100.0 / 5e4).abs() < 1e-3 * 100.0 / 5e4);
 /// ```
-pub fn locked_joint_deflection(scenario: &Scenario, joint: usize, tau: Real, t_end: Real, method: Method) -> Result<Vec<Real>, SimulationError> {
+pub fn locked_joint_deflection(
+    scenario: &Scenario,
+    joint: usize,
+    tau: Real,
+    t_end: Real,
+    method: Method,
+) -> Result<Vec<Real>, SimulationError> {
     let mut m = BondGraphModel::new(scenario);
     m.disturbance_torque[joint - 1] = tau;
     let modes = JointModes::all_locked(&m.model.robot.initial_q);

@@ -2,13 +2,13 @@
 //! against each other.
 
 use bondgraph_model::{BondGraphModel, Method, Tolerances, simulate};
+use space_robot::Scenario;
 use space_robot::intervals::{MERGE_GAP, negative_intervals};
 use space_robot::kinematics::Kinematics;
 use space_robot::math::Real;
 use space_robot::pseudo_distance::at_joint;
 use space_robot::run::{NoProgress, RunOutput};
 use space_robot::summary::RunSummary;
-use space_robot::Scenario;
 
 fn run(stage: &str, method: Method) -> (BondGraphModel, RunOutput) {
     let m = BondGraphModel::new(&Scenario::paper());

@@ -4,9 +4,9 @@
 
 use bondgraph_model::planner::{PlanError, plan};
 use bondgraph_model::{BondGraphModel, Method, simulate};
+use space_robot::Scenario;
 use space_robot::run::NoProgress;
 use space_robot::summary::RunSummary;
-use space_robot::Scenario;
 
 /// The paper-auto scenario with the hexagon's centre moved.
 fn with_hexagon_at(center: [f64; 2]) -> Scenario {

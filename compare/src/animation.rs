@@ -96,11 +96,18 @@ pub fn animated_svg(model: &Model, r: &StageResult) -> String {
         );
     }
     let reference: Vec<Vec2> = decimate(runs[0].0, 400).iter().map(|r| r.reference).collect();
-    let _ = write!(s, r##"<polyline points="{}" fill="none" stroke="#2ca02c" stroke-width="{:.4}" stroke-opacity="0.6"/>"##, pts(&reference), 4.0 * lw);
+    let _ = write!(
+        s,
+        r##"<polyline points="{}" fill="none" stroke="#2ca02c" stroke-width="{:.4}" stroke-opacity="0.6"/>"##,
+        pts(&reference),
+        4.0 * lw
+    );
     for ((rows, color, _), f) in runs.iter().zip(&frames) {
         let tip: Vec<Vec2> = decimate(rows, 400).iter().map(|r| r.tip).collect();
-        let _ = write!(s, r#"<polyline points="{}" fill="none" stroke="{color}" stroke-width="{:.4}" stroke-opacity="0.35"/>"#, pts(&tip), lw);
-        let anim = |values: String| format!(r#"<animate attributeName="points" dur="{dur:.3}s" repeatCount="indefinite" values="{values}"/>"#);
+        let _ =
+            write!(s, r#"<polyline points="{}" fill="none" stroke="{color}" stroke-width="{:.4}" stroke-opacity="0.35"/>"#, pts(&tip), lw);
+        let anim =
+            |values: String| format!(r#"<animate attributeName="points" dur="{dur:.3}s" repeatCount="indefinite" values="{values}"/>"#);
         let sq_vals = f.iter().map(|(_, sq, _)| pts(sq)).collect::<Vec<_>>().join(";");
         let arm_vals = f.iter().map(|(p, _, _)| pts(p)).collect::<Vec<_>>().join(";");
         let (sq0, arm0) = (pts(&f[0].1), pts(&f[0].0));
@@ -152,7 +159,13 @@ pub fn animated_svg(model: &Model, r: &StageResult) -> String {
         s,
         r##"<circle cx="{bx0}" cy="{by:.1}" r="6" fill="#000"><animate attributeName="cx" dur="{dur:.3}s" repeatCount="indefinite" values="{bx0};{bx1}"/></circle>"##
     );
-    let _ = write!(s, r##"<text x="{bx0}" y="{:.1}" font-size="11">0 s</text><text x="{:.1}" y="{:.1}" font-size="11">{end:.0} s</text>"##, by + 20.0, bx1 - 20.0, by + 20.0);
+    let _ = write!(
+        s,
+        r##"<text x="{bx0}" y="{:.1}" font-size="11">0 s</text><text x="{:.1}" y="{:.1}" font-size="11">{end:.0} s</text>"##,
+        by + 20.0,
+        bx1 - 20.0,
+        by + 20.0
+    );
     let _ = write!(
         s,
         r##"<text x="10" y="20" font-size="14">Stage {}: bond graph (thick blue) and Rapier (thin red), active joints ringed; {n_frames} frames, ×{:.0} speed</text>"##,

@@ -182,9 +182,7 @@ fn intervals_of(rows: &[Row], k: usize, col: Column, merge_gap: Real) -> Vec<Int
 
 /// Largest end shift between two interval sets of the same size, s; `None` if the sizes differ.
 pub fn interval_shift(a: &[Interval], b: &[Interval]) -> Option<Real> {
-    (a.len() == b.len()).then(|| {
-        a.iter().zip(b).map(|(x, y)| (x.start - y.start).abs().max((x.end - y.end).abs())).fold(0.0, Real::max)
-    })
+    (a.len() == b.len()).then(|| a.iter().zip(b).map(|(x, y)| (x.start - y.start).abs().max((x.end - y.end).abs())).fold(0.0, Real::max))
 }
 
 /// First sample where the tracking error exceeds `limit`, s.
@@ -325,9 +323,8 @@ pub fn compare_trajectories(stage: &str, bg: &Trajectory, rp: &Trajectory, obsta
         ("rapier", rpj, tol.momentum_rapier, tol.angular_momentum_rapier),
     ] {
         criteria.push(momentum_criterion(format!("linear momentum, {label}"), rows, tl, "kg m/s", |r| r.momentum.map(|p| p.norm())));
-        criteria.push(momentum_criterion(format!("angular momentum, {label}"), rows, ta, "kg m²/s", |r| {
-            r.angular_momentum.map(Real::abs)
-        }));
+        criteria
+            .push(momentum_criterion(format!("angular momentum, {label}"), rows, ta, "kg m²/s", |r| r.angular_momentum.map(Real::abs)));
     }
 
     StageComparison {

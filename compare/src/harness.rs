@@ -34,7 +34,6 @@ pub struct CompareOptions {
     pub audit: AuditSettings,
 }
 
-
 /// Both runs of one stage, their summaries, their comparison and their audits.
 #[derive(Debug, Clone)]
 pub struct StageResult {
@@ -105,10 +104,8 @@ pub fn compare_stage_with(
     let rapier = rp.map_err(sim_err("rapier"))?;
     let model: &Model = &bgm.model;
     let names: Vec<String> = model.obstacles.iter().map(|o| o.name.clone()).collect();
-    let (bga, rpa) = rayon::join(
-        || audit_model(model, &bondgraph.trajectory, &opts.audit),
-        || audit_model(model, &rapier.trajectory, &opts.audit),
-    );
+    let (bga, rpa) =
+        rayon::join(|| audit_model(model, &bondgraph.trajectory, &opts.audit), || audit_model(model, &rapier.trajectory, &opts.audit));
     Ok(StageResult {
         stage: stage.to_string(),
         schedule: Schedule::from_stage(&params).switches,

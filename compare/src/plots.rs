@@ -38,7 +38,8 @@ pub const RP_COLOR: RGBColor = RGBColor(214, 39, 40);
 /// Colour of the reference.
 pub const REF_COLOR: RGBColor = RGBColor(44, 160, 44);
 /// Obstacle colours, cycled.
-pub const OBSTACLE_COLORS: [RGBColor; 4] = [RGBColor(148, 103, 189), RGBColor(140, 86, 75), RGBColor(227, 119, 194), RGBColor(127, 127, 127)];
+pub const OBSTACLE_COLORS: [RGBColor; 4] =
+    [RGBColor(148, 103, 189), RGBColor(140, 86, 75), RGBColor(227, 119, 194), RGBColor(127, 127, 127)];
 /// Joint colours, cycled.
 const JOINT_COLORS: [RGBColor; 8] = [
     RGBColor(31, 119, 180),
@@ -102,7 +103,13 @@ pub(crate) trait Figure {
     fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> DrawResult;
 }
 
-pub(crate) fn render<F: Figure>(fig: &F, name: &'static str, title: String, png_dir: Option<&Path>, temps: &mut Vec<PathBuf>) -> Result<Plot, CompareError> {
+pub(crate) fn render<F: Figure>(
+    fig: &F,
+    name: &'static str,
+    title: String,
+    png_dir: Option<&Path>,
+    temps: &mut Vec<PathBuf>,
+) -> Result<Plot, CompareError> {
     register_font();
     let err = |message: String| CompareError::Plot { name: name.into(), message };
     let mut svg = String::new();
@@ -286,19 +293,16 @@ impl Figure for TipPath<'_> {
                 }
                 if !dashed {
                     let tip = pts[pts.len() - 1];
-                    chart
-                        .draw_series(std::iter::once(Text::new(format!("t = {t:.1} s"), (tip.x, tip.y), ("sans-serif", 13))))
-                        .s()?;
+                    chart.draw_series(std::iter::once(Text::new(format!("t = {t:.1} s"), (tip.x, tip.y), ("sans-serif", 13)))).s()?;
                 }
             }
         }
-        let reference: Vec<(Real, Real)> = decimate(&self.r.bondgraph.trajectory.rows, 1500).iter().map(|r| (r.reference.x, r.reference.y)).collect();
-        chart
-            .draw_series(LineSeries::new(reference, REF_COLOR.stroke_width(5)))
-            .s()?
-            .label("reference")
-            .legend(legend_line(REF_COLOR, 4));
-        for (tr, color, label) in [(&self.r.bondgraph.trajectory, BG_COLOR, "bond graph tip"), (&self.r.rapier.trajectory, RP_COLOR, "Rapier tip")] {
+        let reference: Vec<(Real, Real)> =
+            decimate(&self.r.bondgraph.trajectory.rows, 1500).iter().map(|r| (r.reference.x, r.reference.y)).collect();
+        chart.draw_series(LineSeries::new(reference, REF_COLOR.stroke_width(5))).s()?.label("reference").legend(legend_line(REF_COLOR, 4));
+        for (tr, color, label) in
+            [(&self.r.bondgraph.trajectory, BG_COLOR, "bond graph tip"), (&self.r.rapier.trajectory, RP_COLOR, "Rapier tip")]
+        {
             let path: Vec<(Real, Real)> = decimate(&tr.rows, 1500).iter().map(|r| (r.tip.x, r.tip.y)).collect();
             chart
                 .draw_series(LineSeries::new(path, color.stroke_width(2)))
@@ -363,7 +367,10 @@ impl Figure for Distances<'_> {
                     let v: Vec<Real> = tr.rows.iter().map(get).collect();
                     for iv in space_robot::intervals::negative_intervals(&t, &v, 0.1) {
                         chart
-                            .draw_series(std::iter::once(Rectangle::new([(iv.start, lo_plot), (iv.end.max(iv.start + end * 1e-3), hi_plot)], color.mix(0.12).filled())))
+                            .draw_series(std::iter::once(Rectangle::new(
+                                [(iv.start, lo_plot), (iv.end.max(iv.start + end * 1e-3), hi_plot)],
+                                color.mix(0.12).filled(),
+                            )))
                             .s()?;
                     }
                 }
@@ -371,12 +378,9 @@ impl Figure for Distances<'_> {
                 for (tr, color, label, width) in
                     [(&self.r.bondgraph.trajectory, BG_COLOR, "bond graph", 3), (&self.r.rapier.trajectory, RP_COLOR, "Rapier", 1)]
                 {
-                    let pts: Vec<(Real, Real)> = decimate(&tr.rows, 1500).iter().map(|r| (r.t, clamp_to(get(r), lo_plot, hi_plot))).collect();
-                    chart
-                        .draw_series(LineSeries::new(pts, color.stroke_width(width)))
-                        .s()?
-                        .label(label)
-                        .legend(legend_line(color, 2));
+                    let pts: Vec<(Real, Real)> =
+                        decimate(&tr.rows, 1500).iter().map(|r| (r.t, clamp_to(get(r), lo_plot, hi_plot))).collect();
+                    chart.draw_series(LineSeries::new(pts, color.stroke_width(width))).s()?.label(label).legend(legend_line(color, 2));
                 }
                 draw_legend(&mut chart, SeriesLabelPosition::UpperRight, 11)?;
             }
@@ -433,11 +437,7 @@ impl Figure for Joints<'_> {
             let c = JOINT_COLORS[j % JOINT_COLORS.len()];
             let active_in = |r: &Row| r.active.contains(&(j + 1));
             let pts: Vec<(Real, Real)> = decimate(bg, 1500).iter().map(|r| (r.t, r.q[j].to_degrees())).collect();
-            chart
-                .draw_series(LineSeries::new(pts, c.stroke_width(3)))
-                .s()?
-                .label(format!("q{}", j + 1))
-                .legend(legend_line(c, 3));
+            chart.draw_series(LineSeries::new(pts, c.stroke_width(3))).s()?.label(format!("q{}", j + 1)).legend(legend_line(c, 3));
             // Mark the stretches where this joint is active with dots on the curve.
             let act: Vec<(Real, Real)> = decimate(bg, 120).iter().filter(|r| active_in(r)).map(|r| (r.t, r.q[j].to_degrees())).collect();
             chart.draw_series(act.into_iter().map(|p| Circle::new(p, 3, c.filled()))).s()?;
@@ -473,7 +473,8 @@ impl Figure for Drift<'_> {
         let c = &self.r.comparison;
         // Tip difference.
         let n = bg.len().min(rp.len());
-        let diff: Vec<(Real, Real)> = (0..n).step_by(n.div_ceil(1500).max(1)).map(|i| (bg[i].t, (bg[i].tip - rp[i].tip).norm().max(FLOOR))).collect();
+        let diff: Vec<(Real, Real)> =
+            (0..n).step_by(n.div_ceil(1500).max(1)).map(|i| (bg[i].t, (bg[i].tip - rp[i].tip).norm().max(FLOOR))).collect();
         let track: Vec<(Real, Real)> = decimate(bg, 1500).iter().map(|r| (r.t, (r.tip - r.reference).norm().max(FLOOR))).collect();
         let track_rp: Vec<(Real, Real)> = decimate(rp, 1500).iter().map(|r| (r.t, (r.tip - r.reference).norm().max(FLOOR))).collect();
         let hi = diff.iter().chain(&track).chain(&track_rp).map(|p| p.1).fold(1e-2, Real::max) * 3.0;
@@ -523,7 +524,9 @@ impl Figure for Drift<'_> {
         let series = |rows: &[Row], angular: bool| -> Vec<(Real, Real)> {
             decimate(rows, 1500)
                 .iter()
-                .filter_map(|r| if angular { r.angular_momentum.map(Real::abs) } else { r.momentum.map(|p| p.norm()) }.map(|v| (r.t, v.max(FLOOR))))
+                .filter_map(|r| {
+                    if angular { r.angular_momentum.map(Real::abs) } else { r.momentum.map(|p| p.norm()) }.map(|v| (r.t, v.max(FLOOR)))
+                })
                 .collect()
         };
         let all = [series(bg, false), series(bg, true), series(rp, false), series(rp, true)];
@@ -548,11 +551,7 @@ impl Figure for Drift<'_> {
             ("|L| Rapier", RGBColor(255, 127, 14), 2),
         ];
         for (pts, (label, color, w)) in all.into_iter().zip(styles) {
-            chart
-                .draw_series(LineSeries::new(pts, color.stroke_width(w)))
-                .s()?
-                .label(label)
-                .legend(legend_line(color, 2));
+            chart.draw_series(LineSeries::new(pts, color.stroke_width(w))).s()?.label(label).legend(legend_line(color, 2));
         }
         draw_legend(&mut chart, SeriesLabelPosition::LowerRight, 11)?;
         Ok(())

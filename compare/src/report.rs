@@ -98,7 +98,11 @@ pub fn html(scenario: &Scenario, results: &[StageResult], plots: &[(Vec<Plot>, S
         }
         match c.parted_at {
             Some(t) => {
-                let _ = write!(h, "The tips differ by more than the tolerance from <b>{t:.2} s</b> on (max {:.3e} m over the run).", c.max_tip_difference_full_run);
+                let _ = write!(
+                    h,
+                    "The tips differ by more than the tolerance from <b>{t:.2} s</b> on (max {:.3e} m over the run).",
+                    c.max_tip_difference_full_run
+                );
             }
             None => {
                 let _ = write!(h, "The tips stay within the tolerance over the whole run (max {:.3e} m).", c.max_tip_difference_full_run);
@@ -130,7 +134,12 @@ pub fn html(scenario: &Scenario, results: &[StageResult], plots: &[(Vec<Plot>, S
         };
         row(&mut h, "method", a.method.clone(), b.method.clone());
         row(&mut h, "steps", a.stats.steps.to_string(), b.stats.steps.to_string());
-        row(&mut h, "rhs / Jacobian evals", format!("{} / {}", a.stats.rhs_evals, a.stats.jacobian_evals), format!("{} / {}", b.stats.rhs_evals, b.stats.jacobian_evals));
+        row(
+            &mut h,
+            "rhs / Jacobian evals",
+            format!("{} / {}", a.stats.rhs_evals, a.stats.jacobian_evals),
+            format!("{} / {}", b.stats.rhs_evals, b.stats.jacobian_evals),
+        );
         row(&mut h, "wall time", format!("{:.3} s", a.stats.wall_time), format!("{:.3} s", b.stats.wall_time));
         row(&mut h, "tracking error RMS", format!("{:.3e} m", sa.tracking_rms), format!("{:.3e} m", sb.tracking_rms));
         row(&mut h, "tracking error max", format!("{:.3e} m", sa.tracking_max), format!("{:.3e} m", sb.tracking_max));
@@ -141,7 +150,12 @@ pub fn html(scenario: &Scenario, results: &[StageResult], plots: &[(Vec<Plot>, S
             row(&mut h, &format!("{}: pseudo &lt; 0 (joints)", oa.name), describe(&oa.pseudo), describe(&ob.pseudo));
             row(&mut h, &format!("{}: pseudo &lt; 0 (arm)", oa.name), describe(&oa.pseudo_arm), describe(&ob.pseudo_arm));
             row(&mut h, &format!("{}: clearance &lt; 0", oa.name), describe(&oa.clearance), describe(&ob.clearance));
-            row(&mut h, &format!("{}: least clearance", oa.name), format!("{:.4} m", oa.min_clearance), format!("{:.4} m", ob.min_clearance));
+            row(
+                &mut h,
+                &format!("{}: least clearance", oa.name),
+                format!("{:.4} m", oa.min_clearance),
+                format!("{:.4} m", ob.min_clearance),
+            );
         }
         h.push_str("</table>");
 
@@ -151,7 +165,8 @@ pub fn html(scenario: &Scenario, results: &[StageResult], plots: &[(Vec<Plot>, S
         for p in figs {
             let _ = write!(h, "<figure>{}<figcaption>{}</figcaption></figure>", strip_xml_decl(&p.svg), xml_escape(&p.title));
         }
-        let _ = write!(h, "<figure>{anim}<figcaption>Stage {}: animation of both arms (loops).</figcaption></figure>", xml_escape(&r.stage));
+        let _ =
+            write!(h, "<figure>{anim}<figcaption>Stage {}: animation of both arms (loops).</figcaption></figure>", xml_escape(&r.stage));
     }
     h.push_str("</body></html>\n");
     h
@@ -211,15 +226,17 @@ pub fn text_summary(results: &[StageResult]) -> String {
             let _ = write!(s, "; models part from {t:.2} s");
         }
         s.push('\n');
-        let _ = writeln!(s, "  {:<11} {:>10} {:>10} {:>10} {:>10}  collision intervals: pseudo (joints) / pseudo (arm) / exact", "model", "rms err m", "max err m", "max |P|", "max |L|");
+        let _ = writeln!(
+            s,
+            "  {:<11} {:>10} {:>10} {:>10} {:>10}  collision intervals: pseudo (joints) / pseudo (arm) / exact",
+            "model", "rms err m", "max err m", "max |P|", "max |L|"
+        );
         for (label, sum) in [("bond graph", &r.bondgraph_summary), ("rapier", &r.rapier_summary)] {
             let f = |v: Option<f64>| v.map_or("—".to_string(), |v| format!("{v:.2e}"));
             let iv: Vec<String> = sum
                 .obstacles
                 .iter()
-                .map(|o| {
-                    format!("{}: {} / {} / {}", o.name, describe(&o.pseudo), describe(&o.pseudo_arm), describe(&o.clearance))
-                })
+                .map(|o| format!("{}: {} / {} / {}", o.name, describe(&o.pseudo), describe(&o.pseudo_arm), describe(&o.clearance)))
                 .collect();
             let _ = writeln!(
                 s,
@@ -234,7 +251,16 @@ pub fn text_summary(results: &[StageResult]) -> String {
         }
         for k in &c.criteria {
             let v = k.value.map_or("—".to_string(), |v| format!("{v:.3e}"));
-            let _ = writeln!(s, "  {} {:<55} {:>10} ≤ {:<8} {}  {}", if k.pass { "ok  " } else { "FAIL" }, k.name, v, k.tolerance, k.unit, k.detail);
+            let _ = writeln!(
+                s,
+                "  {} {:<55} {:>10} ≤ {:<8} {}  {}",
+                if k.pass { "ok  " } else { "FAIL" },
+                k.name,
+                v,
+                k.tolerance,
+                k.unit,
+                k.detail
+            );
         }
     }
     s

@@ -74,7 +74,8 @@ impl StudyPlan {
     /// The full study of BENCHMARKS.md on stage `stage`.
     pub fn full(stage: &str) -> Self {
         let tol = |rtol: Real| Tolerances { rtol, atol: rtol * 1e-2 };
-        let mut settings: Vec<Setting> = [1e-4, 1e-5, 1e-6, 1e-7, 1e-8, 1e-9, 1e-10].iter().map(|&r| Setting::BondGraph(Method::Bdf(tol(r)))).collect();
+        let mut settings: Vec<Setting> =
+            [1e-4, 1e-5, 1e-6, 1e-7, 1e-8, 1e-9, 1e-10].iter().map(|&r| Setting::BondGraph(Method::Bdf(tol(r)))).collect();
         settings.extend([1e-4, 1e-5, 1e-6, 1e-7, 1e-8].iter().map(|&r| Setting::BondGraph(Method::Esdirk34(tol(r)))));
         settings.extend([1e-4, 1e-7].iter().map(|&r| Setting::BondGraph(Method::Tsit45(tol(r)))));
         settings.extend([5e-6, 2.5e-6].iter().map(|&dt| Setting::BondGraph(Method::Rk4 { dt })));
@@ -215,12 +216,23 @@ pub fn run_study(s: &Scenario, plan: &StudyPlan, progress: &dyn Fn(usize, &str))
 impl Study {
     /// The points as CSV.
     pub fn to_csv(&self) -> String {
-        let mut s = String::from("family,method,wall_time_s,integration_time_s,real_time_factor,steps,rhs_evals,max_tip_error_m,max_linear_momentum,max_angular_momentum\n");
+        let mut s = String::from(
+            "family,method,wall_time_s,integration_time_s,real_time_factor,steps,rhs_evals,max_tip_error_m,max_linear_momentum,max_angular_momentum\n",
+        );
         for p in &self.points {
             let _ = writeln!(
                 s,
                 "{},{},{},{},{},{},{},{},{},{}",
-                p.family, p.method, p.wall_time, p.integration_time, p.real_time_factor, p.steps, p.rhs_evals, p.max_tip_error, p.max_linear_momentum, p.max_angular_momentum
+                p.family,
+                p.method,
+                p.wall_time,
+                p.integration_time,
+                p.real_time_factor,
+                p.steps,
+                p.rhs_evals,
+                p.max_tip_error,
+                p.max_linear_momentum,
+                p.max_angular_momentum
             );
         }
         s
@@ -230,7 +242,13 @@ impl Study {
     pub fn to_markdown(&self) -> String {
         let mut s = format!(
             "Stage {} of scenario `{}`, {} s simulated. Reference: {} ({:.3} s); its check, {}, differs from it by {:.2e} m at most. Wall time includes the output rows (kinematics, pseudo-distances, exact clearances at every 0.01 s sample), the same work for every method; integration time is the rest.\n\n",
-            self.stage, self.scenario, self.duration, self.reference, self.reference_wall_time, self.reference_check, self.reference_check_difference
+            self.stage,
+            self.scenario,
+            self.duration,
+            self.reference,
+            self.reference_wall_time,
+            self.reference_check,
+            self.reference_check_difference
         );
         s.push_str("| method | wall time (s) | integration (s) | real-time factor | steps | RHS evals | max tip error (m) | max \\|P\\| (kg m/s) | max \\|L\\| (kg m²/s) |\n");
         s.push_str("| --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: |\n");
@@ -238,7 +256,15 @@ impl Study {
             let _ = writeln!(
                 s,
                 "| {} | {:.4} | {:.4} | {:.0} | {} | {} | {:.2e} | {:.2e} | {:.2e} |",
-                p.method, p.wall_time, p.integration_time, p.real_time_factor, p.steps, p.rhs_evals, p.max_tip_error, p.max_linear_momentum, p.max_angular_momentum
+                p.method,
+                p.wall_time,
+                p.integration_time,
+                p.real_time_factor,
+                p.steps,
+                p.rhs_evals,
+                p.max_tip_error,
+                p.max_linear_momentum,
+                p.max_angular_momentum
             );
         }
         s
@@ -300,8 +326,11 @@ impl Figure for WorkPrecision<'_> {
     fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> DrawResult {
         let pts = &self.study.points;
         let floor = 1e-14;
-        let (tmin, tmax) = pts.iter().fold((Real::INFINITY, 0.0 as Real), |(a, b), p| (a.min(p.integration_time), b.max(p.integration_time)));
-        let (emin, emax) = pts.iter().fold((Real::INFINITY, 0.0 as Real), |(a, b), p| (a.min(p.max_tip_error.max(floor)), b.max(p.max_tip_error.max(floor))));
+        let (tmin, tmax) =
+            pts.iter().fold((Real::INFINITY, 0.0 as Real), |(a, b), p| (a.min(p.integration_time), b.max(p.integration_time)));
+        let (emin, emax) = pts
+            .iter()
+            .fold((Real::INFINITY, 0.0 as Real), |(a, b), p| (a.min(p.max_tip_error.max(floor)), b.max(p.max_tip_error.max(floor))));
         let mut chart = ChartBuilder::on(root)
             .caption(format!("Work-precision, stage {} ({} s simulated)", self.study.stage, self.study.duration), ("sans-serif", 18))
             .margin(10)
@@ -318,15 +347,12 @@ impl Figure for WorkPrecision<'_> {
             .draw()
             .s()?;
         for (family, color) in FAMILY_COLORS {
-            let line: Vec<(Real, Real)> = pts.iter().filter(|p| p.family == family).map(|p| (p.integration_time, p.max_tip_error.max(floor))).collect();
+            let line: Vec<(Real, Real)> =
+                pts.iter().filter(|p| p.family == family).map(|p| (p.integration_time, p.max_tip_error.max(floor))).collect();
             if line.is_empty() {
                 continue;
             }
-            chart
-                .draw_series(LineSeries::new(line.clone(), color.stroke_width(2)))
-                .s()?
-                .label(family)
-                .legend(legend_line(color, 2));
+            chart.draw_series(LineSeries::new(line.clone(), color.stroke_width(2))).s()?.label(family).legend(legend_line(color, 2));
             chart.draw_series(line.into_iter().map(|p| Circle::new(p, 4, color.filled()))).s()?;
         }
         draw_legend(&mut chart, SeriesLabelPosition::UpperRight, 12)?;

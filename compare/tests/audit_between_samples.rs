@@ -16,7 +16,8 @@ fn swing(model: &Model, from_deg: f64, to_deg: f64) -> Trajectory {
         q[0] = d.to_radians();
         q
     };
-    let rows: Vec<Row> = vec![exact::row(model, 0.0, Vec2::zeros(), 0.0, &q(from_deg)), exact::row(model, 0.01, Vec2::zeros(), 0.0, &q(to_deg))];
+    let rows: Vec<Row> =
+        vec![exact::row(model, 0.0, Vec2::zeros(), 0.0, &q(from_deg)), exact::row(model, 0.01, Vec2::zeros(), 0.0, &q(to_deg))];
     Trajectory { rows, ..Default::default() }
 }
 
@@ -50,7 +51,10 @@ fn contact_between_two_clear_samples_is_found() {
         let s = i as f64 / n as f64;
         let mut q = vec![0.0; model.robot.n];
         q[0] = (30.0 + 60.0 * s).to_radians();
-        let d = exact::body_polygons(&model, Vec2::zeros(), 0.0, &q).iter().map(|p| exact::signed_distance(p, &hexv)).fold(f64::INFINITY, f64::min);
+        let d = exact::body_polygons(&model, Vec2::zeros(), 0.0, &q)
+            .iter()
+            .map(|p| exact::signed_distance(p, &hexv))
+            .fold(f64::INFINITY, f64::min);
         deepest = deepest.min(d);
         if d < 0.0 {
             first.get_or_insert(0.01 * s);

@@ -14,7 +14,9 @@ fn run(dip: Option<(f64, f64)>) -> Trajectory {
             let t = k as f64 * 0.01;
             let c = match dip {
                 // A V-shaped dip crossing zero exactly at the ends.
-                Some((a, b)) if t > a - 0.5 && t < b + 0.5 => ((t - a).abs().min((t - b).abs()) * if t > a && t < b { -1.0 } else { 1.0 }).clamp(-0.05, 0.05),
+                Some((a, b)) if t > a - 0.5 && t < b + 0.5 => {
+                    ((t - a).abs().min((t - b).abs()) * if t > a && t < b { -1.0 } else { 1.0 }).clamp(-0.05, 0.05)
+                }
                 _ => 0.05,
             };
             let tip = Vec2::new(1.0 + 0.1 * t, 0.5);

@@ -25,7 +25,18 @@ fn short_stage_one_agrees_and_writes_everything() {
     let dir = std::env::temp_dir().join(format!("compare-harness-test-{}", std::process::id()));
     let _ = std::fs::remove_dir_all(&dir);
     let files = write_outputs(&dir, &s, std::slice::from_ref(&r)).unwrap();
-    for f in ["report.json", "report.html", "I/bondgraph.csv", "I/rapier.csv", "I/tip_path.svg", "I/tip_path.png", "I/distances.png", "I/joints.svg", "I/drift.png", "I/animation.svg"] {
+    for f in [
+        "report.json",
+        "report.html",
+        "I/bondgraph.csv",
+        "I/rapier.csv",
+        "I/tip_path.svg",
+        "I/tip_path.png",
+        "I/distances.png",
+        "I/joints.svg",
+        "I/drift.png",
+        "I/animation.svg",
+    ] {
         assert!(dir.join(f).is_file(), "{f} missing");
         assert!(files.contains(&dir.join(f)));
     }

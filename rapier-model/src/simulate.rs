@@ -80,7 +80,12 @@ fn check_finite(t: Real, s: &MultibodyState) -> Result<(), SimulationError> {
 }
 
 /// Runs `stage` with Rapier from the initial state to the scenario's duration.
-pub fn simulate(rm: &RapierModel, stage: &StageParams, settings: StepSettings, progress: &dyn Progress) -> Result<RunOutput, SimulationError> {
+pub fn simulate(
+    rm: &RapierModel,
+    stage: &StageParams,
+    settings: StepSettings,
+    progress: &dyn Progress,
+) -> Result<RunOutput, SimulationError> {
     let m = &rm.model;
     let sc = &m.scenario;
     if !(settings.dt > 0.0 && settings.dt.is_finite()) {
@@ -150,11 +155,12 @@ pub fn simulate(rm: &RapierModel, stage: &StageParams, settings: StepSettings, p
         stats.steps += 1;
         check_finite(t, &state)?;
         if let Some(&(ts, pair)) = switches.get(next_switch)
-            && (ts - t).abs() <= 1e-12 {
-                modes.switch_to(pair, &state.q);
-                apply_modes(&mut world, m, &modes);
-                next_switch += 1;
-            }
+            && (ts - t).abs() <= 1e-12
+        {
+            modes.switch_to(pair, &state.q);
+            apply_modes(&mut world, m, &modes);
+            next_switch += 1;
+        }
         if k.is_multiple_of(per_sample) {
             record((k / per_sample) as Real * sc.sample_interval, &state, &modes, &mut kin);
         }

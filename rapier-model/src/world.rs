@@ -55,9 +55,11 @@ impl RobotWorld {
 
         let mut bodies = Vec::with_capacity(robot.n + 1);
         for k in 0..=robot.n {
-            let rb = RigidBodyBuilder::dynamic()
-                .can_sleep(false)
-                .additional_mass_properties(MassProperties::new(Vector::ZERO, robot.body_mass(k), robot.body_inertia(k)));
+            let rb = RigidBodyBuilder::dynamic().can_sleep(false).additional_mass_properties(MassProperties::new(
+                Vector::ZERO,
+                robot.body_mass(k),
+                robot.body_inertia(k),
+            ));
             let h = world.bodies.insert(rb);
             let half = if k == 0 {
                 Vec2::new(robot.base_size[0], robot.base_size[1]) / 2.0

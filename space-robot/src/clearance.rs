@@ -39,9 +39,7 @@ impl Shapes {
     /// scenario validation guarantees).
     pub fn new(robot: &Robot, obstacles: &[Obstacle]) -> Self {
         let mut bodies = vec![Cuboid::new(to_glam(Vec2::new(robot.base_size[0], robot.base_size[1]) / 2.0))];
-        bodies.extend(
-            robot.length.iter().map(|&l| Cuboid::new(to_glam(Vec2::new(l / 2.0, robot.link_width / 2.0)))),
-        );
+        bodies.extend(robot.length.iter().map(|&l| Cuboid::new(to_glam(Vec2::new(l / 2.0, robot.link_width / 2.0)))));
         Self {
             bodies,
             obstacles: obstacles.iter().map(|o| polygon(&o.vertices)).collect(),

@@ -80,11 +80,7 @@ impl Controller {
     pub fn from_scenario(s: &Scenario) -> Self {
         let c = &s.trajectory.control_points;
         let p = |i: usize| Vec2::new(c[i][0], c[i][1]);
-        Self {
-            pid: s.tip_pid,
-            lock: s.lock,
-            reference: Bezier3::new([p(0), p(1), p(2), p(3)], s.trajectory.travel_time),
-        }
+        Self { pid: s.tip_pid, lock: s.lock, reference: Bezier3::new([p(0), p(1), p(2), p(3)], s.trajectory.travel_time) }
     }
 
     /// The PD torque that holds a locked joint at `theta_lock`, N m.
@@ -95,14 +91,7 @@ impl Controller {
 
     /// The tip PID and its mapping to the active pair. Reads `kin`, which must hold the
     /// forward kinematics of `m`; allocates nothing.
-    pub fn active_torques(
-        &self,
-        t: Real,
-        m: &Measured,
-        z: Vec2,
-        active: [usize; 2],
-        kin: &Kinematics,
-    ) -> ControlOutput {
+    pub fn active_torques(&self, t: Real, m: &Measured, z: Vec2, active: [usize; 2], kin: &Kinematics) -> ControlOutput {
         let tip = kin.tip();
         let v_tip = kin.tip_velocity(m.v_base, m.omega, m.qdot);
         let reference = self.reference.position(t);
@@ -110,13 +99,7 @@ impl Controller {
         let e_v = self.reference.velocity(t) - v_tip;
         let force = self.pid.kp * e_p + self.pid.ki * z + self.pid.kd * e_v;
         let tau = kin.two_joint_arm(active).jacobian().transpose() * force;
-        ControlOutput {
-            z_dot: e_p,
-            force,
-            active_torque: [tau.x, tau.y],
-            reference,
-            tracking_error: e_p.norm(),
-        }
+        ControlOutput { z_dot: e_p, force, active_torque: [tau.x, tau.y], reference, tracking_error: e_p.norm() }
     }
 
     /// Every joint's control torque into `torques` (`torques[j - 1]` for joint j): the

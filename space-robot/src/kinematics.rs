@@ -33,13 +33,7 @@ pub struct Kinematics {
 impl Kinematics {
     /// A workspace for `n` links.
     pub fn new(n: usize) -> Self {
-        Self {
-            base: Vec2::zeros(),
-            phi: 0.0,
-            points: vec![Vec2::zeros(); n + 1],
-            psi: vec![0.0; n],
-            link_cm: vec![Vec2::zeros(); n],
-        }
+        Self { base: Vec2::zeros(), phi: 0.0, points: vec![Vec2::zeros(); n + 1], psi: vec![0.0; n], link_cm: vec![Vec2::zeros(); n] }
     }
 
     /// The rigid forward kinematics of base pose (`base`, `phi`) and joint angles `q`.
@@ -116,15 +110,7 @@ impl Kinematics {
         let (a, b) = (pair[0].min(pair[1]), pair[0].max(pair[1]));
         let (pa, pb, tip) = (self.joint(a), self.joint(b), self.tip());
         let (dab, dbt) = (pb - pa, tip - pb);
-        TwoJointArm {
-            a,
-            b,
-            origin: pa,
-            l_ab: dab.norm(),
-            l_bt: dbt.norm(),
-            alpha: dab.y.atan2(dab.x),
-            beta: dbt.y.atan2(dbt.x),
-        }
+        TwoJointArm { a, b, origin: pa, l_ab: dab.norm(), l_bt: dbt.norm(), alpha: dab.y.atan2(dab.x), beta: dbt.y.atan2(dbt.x) }
     }
 }
 

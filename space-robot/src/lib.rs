@@ -20,8 +20,8 @@ pub mod reference;
 pub mod robot;
 pub mod run;
 pub mod scenario;
-pub mod summary;
 pub mod schedule;
+pub mod summary;
 pub mod trajectory;
 mod validate;
 

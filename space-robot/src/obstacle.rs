@@ -24,12 +24,7 @@ impl Obstacle {
             (None, Some(v)) => v.iter().map(|v| Vec2::new(v[0], v[1])).collect(),
             (None, None) => Vec::new(),
         };
-        Self {
-            name: p.name.clone(),
-            center: Vec2::new(p.center[0], p.center[1]),
-            barrier_radius: p.barrier_radius,
-            vertices,
-        }
+        Self { name: p.name.clone(), center: Vec2::new(p.center[0], p.center[1]), barrier_radius: p.barrier_radius, vertices }
     }
 
     /// Every obstacle of a scenario, in order.
@@ -53,7 +48,5 @@ impl Obstacle {
 pub fn regular_polygon(sides: usize, side: Real, rotation: Real) -> Vec<Vec2> {
     let n = sides as Real;
     let circumradius = side / (2.0 * (std::f64::consts::PI / n).sin());
-    (0..sides)
-        .map(|k| circumradius * unit(rotation + 2.0 * std::f64::consts::PI * k as Real / n))
-        .collect()
+    (0..sides).map(|k| circumradius * unit(rotation + 2.0 * std::f64::consts::PI * k as Real / n)).collect()
 }

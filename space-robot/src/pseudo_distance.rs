@@ -28,10 +28,7 @@ pub fn closest_on_segment(p: Vec2, q: Vec2, c: Vec2) -> Vec2 {
 
 /// Least pseudo-distance over the joint points j1..jn and the tip, m².
 pub fn at_joints(kin: &Kinematics, obstacle: &Obstacle) -> Real {
-    kin.points
-        .iter()
-        .map(|&p| at_point(p, obstacle.center, obstacle.barrier_radius))
-        .fold(Real::INFINITY, Real::min)
+    kin.points.iter().map(|&p| at_point(p, obstacle.center, obstacle.barrier_radius)).fold(Real::INFINITY, Real::min)
 }
 
 /// Pseudo-distance of one joint point (1-based j, or n + 1 for the tip), m².

@@ -49,8 +49,7 @@ impl Bezier3 {
         match self.param(t) {
             Some(s) => {
                 let r = 1.0 - s;
-                (3.0 * r * r * (p1 - p0) + 6.0 * r * s * (p2 - p1) + 3.0 * s * s * (p3 - p2))
-                    / self.travel_time
+                (3.0 * r * r * (p1 - p0) + 6.0 * r * s * (p2 - p1) + 3.0 * s * s * (p3 - p2)) / self.travel_time
             }
             None => Vec2::zeros(),
         }

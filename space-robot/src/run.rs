@@ -67,7 +67,8 @@ pub fn check_value(t: f64, variable: impl FnOnce() -> String, value: f64, bound:
     if value.is_finite() && value.abs() <= bound {
         return Ok(());
     }
-    let reason = if value.is_finite() { format!("reached {value:e}, beyond the blow-up bound {bound:e}") } else { format!("became {value}") };
+    let reason =
+        if value.is_finite() { format!("reached {value:e}, beyond the blow-up bound {bound:e}") } else { format!("became {value}") };
     Err(SimulationError::Diverged { t, variable: variable(), reason })
 }
 

@@ -285,10 +285,12 @@ mod schedule_or_auto {
             Ok(Spec::List(v)) if v.is_empty() => Err(serde::de::Error::custom("schedule = []: needs at least one entry, or \"auto\"")),
             Ok(Spec::List(v)) => Ok(v),
             Ok(Spec::Word(w)) if w == "auto" => Ok(Vec::new()),
-            Ok(Spec::Word(w)) => Err(serde::de::Error::custom(format!("schedule = {w:?}: expected \"auto\" or a list of {{ time, active }}"))),
-            Err(_) => Err(serde::de::Error::custom(
-                "schedule: expected \"auto\" or a list of { time = s, active = [a, b] } with no other keys",
-            )),
+            Ok(Spec::Word(w)) => {
+                Err(serde::de::Error::custom(format!("schedule = {w:?}: expected \"auto\" or a list of {{ time, active }}")))
+            }
+            Err(_) => {
+                Err(serde::de::Error::custom("schedule: expected \"auto\" or a list of { time = s, active = [a, b] } with no other keys"))
+            }
         }
     }
 }
@@ -326,10 +328,8 @@ impl Scenario {
 
     /// Reads, parses and validates a file.
     pub fn from_file(path: &Path) -> Result<Self, ScenarioError> {
-        let text = std::fs::read_to_string(path).map_err(|e| ScenarioError::Io {
-            path: path.display().to_string(),
-            message: e.to_string(),
-        })?;
+        let text =
+            std::fs::read_to_string(path).map_err(|e| ScenarioError::Io { path: path.display().to_string(), message: e.to_string() })?;
         Self::from_toml_str(&text).map_err(|e| e.in_file(path))
     }
 

@@ -16,13 +16,7 @@ impl Schedule {
     /// first; its schedule is empty until then).
     pub fn from_stage(stage: &StageParams) -> Self {
         assert!(!stage.is_auto(), "stage {} has schedule = \"auto\": plan it first", stage.name);
-        Self {
-            switches: stage
-                .schedule
-                .iter()
-                .map(|s| (s.time, sorted(s.active)))
-                .collect(),
-        }
+        Self { switches: stage.schedule.iter().map(|s| (s.time, sorted(s.active))).collect() }
     }
 
     /// The active pair at time t (a switch at exactly t already counts).

@@ -128,8 +128,8 @@ impl Trajectory {
 
     /// Reads a CSV of SPEC §10 for `n` links and `n_obstacles` obstacles.
     pub fn read_csv(path: &Path, n: usize, n_obstacles: usize) -> Result<Self, TrajectoryError> {
-        let text = std::fs::read_to_string(path)
-            .map_err(|e| TrajectoryError::Io { path: path.display().to_string(), message: e.to_string() })?;
+        let text =
+            std::fs::read_to_string(path).map_err(|e| TrajectoryError::Io { path: path.display().to_string(), message: e.to_string() })?;
         Self::parse_csv(&text, n, n_obstacles)
     }
 
@@ -140,10 +140,8 @@ impl Trajectory {
         let want = header(n, n_obstacles, false);
         let mut index = Vec::with_capacity(want.len());
         for w in &want {
-            let i = head.iter().position(|h| h == w).ok_or_else(|| TrajectoryError::MissingColumn {
-                column: w.clone(),
-                found: head.len(),
-            })?;
+            let i =
+                head.iter().position(|h| h == w).ok_or_else(|| TrajectoryError::MissingColumn { column: w.clone(), found: head.len() })?;
             index.push(i);
         }
         if let Some(extra) = head.iter().find(|h| h.starts_with('q') && h[1..].parse::<usize>().is_ok_and(|k| k > n)) {
@@ -165,15 +163,11 @@ impl Trajectory {
                     _ => Err(TrajectoryError::BadValue { line: line_no + 2, column: name.to_string(), value: s.to_string() }),
                 }
             };
-            let vals: Vec<Real> = want[..want.len() - 1]
-                .iter()
-                .zip(&index)
-                .map(|(name, &i)| num(i, name))
-                .collect::<Result<_, _>>()?;
+            let vals: Vec<Real> = want[..want.len() - 1].iter().zip(&index).map(|(name, &i)| num(i, name)).collect::<Result<_, _>>()?;
             let active_s = f.get(*index.last().unwrap()).copied().unwrap_or("");
-            let active = parse_pair(active_s).filter(|p| p[0] != p[1] && p.iter().all(|&j| (1..=n).contains(&j))).ok_or_else(|| {
-                TrajectoryError::BadValue { line: line_no + 2, column: "active".into(), value: active_s.into() }
-            })?;
+            let active = parse_pair(active_s)
+                .filter(|p| p[0] != p[1] && p.iter().all(|&j| (1..=n).contains(&j)))
+                .ok_or_else(|| TrajectoryError::BadValue { line: line_no + 2, column: "active".into(), value: active_s.into() })?;
             let e: Vec<Option<Real>> = extras
                 .iter()
                 .zip(["momentum_x", "momentum_y", "angular_momentum"])

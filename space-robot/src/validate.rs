@@ -38,7 +38,11 @@ pub fn validate(s: &Scenario) -> Result {
     positive("sample_interval", s.sample_interval)?;
     let ratio = s.duration / s.sample_interval;
     if (ratio - ratio.round()).abs() > 1e-9 * ratio.max(1.0) {
-        return Err(ScenarioError::invalid("duration", s.duration, format!("must be a whole number of sample_interval ({})", s.sample_interval)));
+        return Err(ScenarioError::invalid(
+            "duration",
+            s.duration,
+            format!("must be a whole number of sample_interval ({})", s.sample_interval),
+        ));
     }
 
     let b = &s.base;
@@ -83,7 +87,11 @@ fn validate_trajectory(s: &Scenario) -> Result {
         return Err(ScenarioError::invalid("trajectory.kind", &tr.kind, "the only kind is \"bezier3\""));
     }
     if tr.control_points.len() != 4 {
-        return Err(ScenarioError::invalid("trajectory.control_points", &tr.control_points, format!("a cubic Bézier needs 4 control points, not {}", tr.control_points.len())));
+        return Err(ScenarioError::invalid(
+            "trajectory.control_points",
+            &tr.control_points,
+            format!("a cubic Bézier needs 4 control points, not {}", tr.control_points.len()),
+        ));
     }
     finite("trajectory.control_points", &tr.control_points.concat())?;
     positive("trajectory.travel_time", tr.travel_time)?;
@@ -111,7 +119,13 @@ fn validate_trajectory(s: &Scenario) -> Result {
             return Err(ScenarioError::invalid(
                 "trajectory.control_points",
                 &tr.control_points,
-                format!("the path reaches ({:.3}, {:.3}) at t = {t:.2} s, {:.3} m from joint 1, beyond the arm's reach of {:.3} m", p.x, p.y, (p - j1).norm(), robot.reach()),
+                format!(
+                    "the path reaches ({:.3}, {:.3}) at t = {t:.2} s, {:.3} m from joint 1, beyond the arm's reach of {:.3} m",
+                    p.x,
+                    p.y,
+                    (p - j1).norm(),
+                    robot.reach()
+                ),
             ));
         }
     }
@@ -138,8 +152,16 @@ fn validate_obstacles(s: &Scenario) -> Result {
                 finite(&key("polygon.rotation"), &[p.rotation])?;
             }
             (None, Some(v)) => check_convex_ccw(&key("vertices"), v)?,
-            (Some(_), Some(_)) => return Err(ScenarioError::invalid(key("polygon"), "polygon and vertices", "give one or the other, not both")),
-            (None, None) => return Err(ScenarioError::invalid(key("polygon"), "nothing", "give either polygon = { sides, side, rotation } or vertices = [[x, y], ...]")),
+            (Some(_), Some(_)) => {
+                return Err(ScenarioError::invalid(key("polygon"), "polygon and vertices", "give one or the other, not both"));
+            }
+            (None, None) => {
+                return Err(ScenarioError::invalid(
+                    key("polygon"),
+                    "nothing",
+                    "give either polygon = { sides, side, rotation } or vertices = [[x, y], ...]",
+                ));
+            }
         }
     }
     Ok(())
@@ -154,7 +176,11 @@ fn check_convex_ccw(key: &str, v: &[[Real; 2]]) -> Result {
     for k in 0..p.len() {
         let (a, b, c) = (p[k], p[(k + 1) % p.len()], p[(k + 2) % p.len()]);
         if cross(b - a, c - b) <= 0.0 {
-            return Err(ScenarioError::invalid(key, v, format!("must be counter-clockwise and strictly convex (turn at vertex {} is not to the left)", (k + 1) % p.len())));
+            return Err(ScenarioError::invalid(
+                key,
+                v,
+                format!("must be counter-clockwise and strictly convex (turn at vertex {} is not to the left)", (k + 1) % p.len()),
+            ));
         }
     }
     Ok(())
@@ -188,13 +214,25 @@ fn validate_stages(s: &Scenario, n: usize) -> Result {
         for (k, sw) in st.schedule.iter().enumerate() {
             let [a, b] = sw.active;
             if a == b || !(1..=n).contains(&a) || !(1..=n).contains(&b) {
-                return Err(ScenarioError::invalid(key(&format!("schedule[{k}].active")), sw.active, format!("must be two distinct joints in 1..{n}")));
+                return Err(ScenarioError::invalid(
+                    key(&format!("schedule[{k}].active")),
+                    sw.active,
+                    format!("must be two distinct joints in 1..{n}"),
+                ));
             }
             if !sw.time.is_finite() || sw.time >= s.duration {
-                return Err(ScenarioError::invalid(key(&format!("schedule[{k}].time")), sw.time, format!("must lie in [0, duration = {})", s.duration)));
+                return Err(ScenarioError::invalid(
+                    key(&format!("schedule[{k}].time")),
+                    sw.time,
+                    format!("must lie in [0, duration = {})", s.duration),
+                ));
             }
             if k > 0 && sw.time <= st.schedule[k - 1].time {
-                return Err(ScenarioError::invalid(key(&format!("schedule[{k}].time")), sw.time, format!("times must increase strictly (the entry before is at {})", st.schedule[k - 1].time)));
+                return Err(ScenarioError::invalid(
+                    key(&format!("schedule[{k}].time")),
+                    sw.time,
+                    format!("times must increase strictly (the entry before is at {})", st.schedule[k - 1].time),
+                ));
             }
         }
     }
@@ -213,7 +251,11 @@ fn validate_strategy(s: &Scenario, key: &dyn Fn(&str) -> String, sp: &crate::sce
     non_negative(&key("strategy.min_dwell"), sp.min_dwell)?;
     let r = sp.check_interval / s.sample_interval;
     if (r - r.round()).abs() > 1e-9 * r.max(1.0) || r.round() < 1.0 {
-        return Err(ScenarioError::invalid(key("strategy.check_interval"), sp.check_interval, format!("must be a whole number of sample_interval ({})", s.sample_interval)));
+        return Err(ScenarioError::invalid(
+            key("strategy.check_interval"),
+            sp.check_interval,
+            format!("must be a whole number of sample_interval ({})", s.sample_interval),
+        ));
     }
     Ok(())
 }

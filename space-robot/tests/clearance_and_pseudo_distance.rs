@@ -1,13 +1,13 @@
 //! Guards pseudo-distance and exact clearance on cases computed by hand.
 
 use approx::assert_abs_diff_eq;
+use parry2d_f64::shape::Cuboid;
 use space_robot::clearance::{polygon, signed_distance};
 use space_robot::glam_adapter::pose;
+use space_robot::kinematics::Kinematics;
 use space_robot::math::Vec2;
 use space_robot::obstacle::{Obstacle, regular_polygon};
 use space_robot::pseudo_distance::{along_arm, at_point};
-use space_robot::kinematics::Kinematics;
-use parry2d_f64::shape::Cuboid;
 
 fn hexagon() -> Obstacle {
     Obstacle { name: "hexagon".into(), center: Vec2::new(0.9, 0.72), barrier_radius: 0.24, vertices: regular_polygon(6, 0.2, 0.0) }

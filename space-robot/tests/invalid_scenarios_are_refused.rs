@@ -60,17 +60,26 @@ fn wrong_number_of_masses() {
 
 #[test]
 fn wrong_number_of_initial_angles() {
-    assert_says(&with("initial_angles = [10.0, 30.0, 30.0, -30.0, -30.0, -30.0]", "initial_angles = [10.0, 30.0]"), &["links.initial_angles"]);
+    assert_says(
+        &with("initial_angles = [10.0, 30.0, 30.0, -30.0, -30.0, -30.0]", "initial_angles = [10.0, 30.0]"),
+        &["links.initial_angles"],
+    );
 }
 
 #[test]
 fn active_pair_not_distinct() {
-    assert_says(&with("schedule = [{ time = 0.0, active = [1, 4] }]", "schedule = [{ time = 0.0, active = [4, 4] }]"), &["stages[0].schedule[0].active", "[4, 4]", "distinct"]);
+    assert_says(
+        &with("schedule = [{ time = 0.0, active = [1, 4] }]", "schedule = [{ time = 0.0, active = [4, 4] }]"),
+        &["stages[0].schedule[0].active", "[4, 4]", "distinct"],
+    );
 }
 
 #[test]
 fn active_joint_out_of_range() {
-    assert_says(&with("schedule = [{ time = 0.0, active = [1, 4] }]", "schedule = [{ time = 0.0, active = [1, 7] }]"), &["active", "[1, 7]", "1..6"]);
+    assert_says(
+        &with("schedule = [{ time = 0.0, active = [1, 4] }]", "schedule = [{ time = 0.0, active = [1, 7] }]"),
+        &["active", "[1, 7]", "1..6"],
+    );
 }
 
 #[test]
@@ -81,7 +90,10 @@ fn schedule_not_sorted() {
 
 #[test]
 fn schedule_not_starting_at_zero() {
-    assert_says(&with("schedule = [{ time = 0.0, active = [1, 4] }]", "schedule = [{ time = 1.0, active = [1, 4] }]"), &["schedule[0].time", "1"]);
+    assert_says(
+        &with("schedule = [{ time = 0.0, active = [1, 4] }]", "schedule = [{ time = 1.0, active = [1, 4] }]"),
+        &["schedule[0].time", "1"],
+    );
 }
 
 #[test]
@@ -101,12 +113,21 @@ fn path_out_of_reach() {
 
 #[test]
 fn obstacle_with_both_shapes() {
-    assert_says(&with("polygon = { sides = 6, side = 0.20, rotation = 0.0 }", "polygon = { sides = 6, side = 0.20, rotation = 0.0 }\nvertices = [[0.0, 0.0], [1.0, 0.0], [0.0, 1.0]]"), &["obstacles[0]", "not both"]);
+    assert_says(
+        &with(
+            "polygon = { sides = 6, side = 0.20, rotation = 0.0 }",
+            "polygon = { sides = 6, side = 0.20, rotation = 0.0 }\nvertices = [[0.0, 0.0], [1.0, 0.0], [0.0, 1.0]]",
+        ),
+        &["obstacles[0]", "not both"],
+    );
 }
 
 #[test]
 fn clockwise_vertices() {
-    assert_says(&with("polygon = { sides = 6, side = 0.20, rotation = 0.0 }", "vertices = [[0.0, 0.0], [0.0, 0.1], [0.1, 0.0]]"), &["obstacles[0].vertices", "counter-clockwise"]);
+    assert_says(
+        &with("polygon = { sides = 6, side = 0.20, rotation = 0.0 }", "vertices = [[0.0, 0.0], [0.0, 0.1], [0.1, 0.0]]"),
+        &["obstacles[0].vertices", "counter-clockwise"],
+    );
 }
 
 #[test]

@@ -81,4 +81,3 @@ pub fn body_polygons(model: &Model, base: Vec2, phi: f64, q: &[f64]) -> Vec<Vec<
     }
     v
 }
-
