@@ -411,7 +411,13 @@ fn compare(a: &CompareArgs) -> Result<i32, Failure> {
     bars.iter().for_each(|(_, pb)| pb.finish_and_clear());
     let results = results.map_err(compare_failure)?;
     print!("{}", compare::report::text_summary(&results));
-    let files = compare::harness::write_outputs(&a.out, &s, &results).map_err(compare_failure)?;
+    let mut files = compare::harness::write_outputs(&a.out, &s, &results).map_err(compare_failure)?;
+    if !plans.is_empty() {
+        // How each automatic schedule was chosen: decisions and every candidate's scores.
+        let path = a.out.join("plans.json");
+        space_robot::trajectory::write_atomically(&path, &serde_json::to_string_pretty(&plans)?)?;
+        files.push(path);
+    }
     println!("wrote {} files; open {}", files.len(), a.out.join("report.html").display());
     Ok(compare::harness::exit_code(&results))
 }
