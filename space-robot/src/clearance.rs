@@ -32,6 +32,10 @@ pub struct Shapes {
     pub obstacles: Vec<ConvexPolygon>,
     /// Obstacle centres, m.
     pub obstacle_centers: Vec<Vec2>,
+    /// Radius of each body's bounding circle about its CM, m.
+    pub body_radii: Vec<Real>,
+    /// Radius of each obstacle's bounding circle about its centre, m.
+    pub obstacle_radii: Vec<Real>,
 }
 
 impl Shapes {
@@ -41,9 +45,11 @@ impl Shapes {
         let mut bodies = vec![Cuboid::new(to_glam(Vec2::new(robot.base_size[0], robot.base_size[1]) / 2.0))];
         bodies.extend(robot.length.iter().map(|&l| Cuboid::new(to_glam(Vec2::new(l / 2.0, robot.link_width / 2.0)))));
         Self {
+            body_radii: bodies.iter().map(|b| b.half_extents.length()).collect(),
             bodies,
             obstacles: obstacles.iter().map(|o| polygon(&o.vertices)).collect(),
             obstacle_centers: obstacles.iter().map(|o| o.center).collect(),
+            obstacle_radii: obstacles.iter().map(|o| o.vertices.iter().map(|v| v.norm()).fold(0.0, Real::max)).collect(),
         }
     }
 
@@ -64,8 +70,20 @@ impl Shapes {
     }
 
     /// Least signed clearance over every body (base and links) to obstacle i, m.
+    ///
+    /// Bodies whose bounding circle is farther from the obstacle's than the least clearance
+    /// found so far cannot be the nearest and are skipped: the gap between two shapes is at
+    /// least the gap between their bounding circles.
     pub fn robot_clearance(&self, kin: &Kinematics, i: usize) -> Real {
-        (0..self.bodies.len()).map(|k| self.body_clearance(kin, k, i)).fold(Real::INFINITY, Real::min)
+        let mut least = Real::INFINITY;
+        for k in 0..self.bodies.len() {
+            let (c, _) = kin.body_pose(k);
+            let bound = (c - self.obstacle_centers[i]).norm() - self.body_radii[k] - self.obstacle_radii[i];
+            if bound < least {
+                least = least.min(self.body_clearance(kin, k, i));
+            }
+        }
+        least
     }
 
     /// Signed clearance between two robot bodies, m.

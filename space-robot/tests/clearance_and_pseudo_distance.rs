@@ -68,3 +68,21 @@ fn pseudo_distance_is_eq_28() {
     assert_abs_diff_eq!(at_point(Vec2::new(0.9 + 0.3, 0.72 + 0.4), Vec2::new(0.9, 0.72), 0.24), 0.25 - 0.0576, epsilon = 1e-15);
     assert_eq!(at_point(Vec2::new(0.24, 0.0), Vec2::zeros(), 0.24), 0.0);
 }
+
+proptest::proptest! {
+    /// The bounding-circle pruning of `robot_clearance` never changes the answer: it equals
+    /// the least clearance over every body, computed one by one.
+    #[test]
+    fn robot_clearance_is_the_least_over_all_bodies(
+        base in (-0.5..0.5f64, -0.5..0.5f64), phi in -3.0..3.0f64, q in proptest::collection::vec(-3.0..3.0f64, 6)
+    ) {
+        let s = space_robot::Scenario::paper();
+        let m = space_robot::Model::new(&s);
+        let mut kin = Kinematics::new(6);
+        kin.update(&m.robot, Vec2::new(base.0, base.1), phi, &q);
+        for i in 0..m.obstacles.len() {
+            let brute = (0..=6).map(|k| m.shapes.body_clearance(&kin, k, i)).fold(f64::INFINITY, f64::min);
+            proptest::prop_assert_eq!(m.shapes.robot_clearance(&kin, i), brute);
+        }
+    }
+}
