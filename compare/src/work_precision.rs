@@ -129,6 +129,29 @@ pub struct StudyPoint {
     pub max_angular_momentum: Real,
 }
 
+impl StudyPoint {
+    /// Method, times, factor, counts, errors and drifts, in table order: rounded for
+    /// reading (`rounded`) or in full for the CSV.
+    fn cells(&self, rounded: bool) -> Vec<String> {
+        let f = |v: f64, prec: usize, sci: bool| match (rounded, sci) {
+            (false, _) => v.to_string(),
+            (true, false) => format!("{v:.prec$}"),
+            (true, true) => format!("{v:.prec$e}"),
+        };
+        vec![
+            self.method.clone(),
+            f(self.wall_time, 4, false),
+            f(self.integration_time, 4, false),
+            f(self.real_time_factor, 0, false),
+            self.steps.to_string(),
+            self.rhs_evals.to_string(),
+            f(self.max_tip_error, 2, true),
+            f(self.max_linear_momentum, 2, true),
+            f(self.max_angular_momentum, 2, true),
+        ]
+    }
+}
+
 /// The whole study.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Study {
@@ -220,20 +243,7 @@ impl Study {
             "family,method,wall_time_s,integration_time_s,real_time_factor,steps,rhs_evals,max_tip_error_m,max_linear_momentum,max_angular_momentum\n",
         );
         for p in &self.points {
-            let _ = writeln!(
-                s,
-                "{},{},{},{},{},{},{},{},{},{}",
-                p.family,
-                p.method,
-                p.wall_time,
-                p.integration_time,
-                p.real_time_factor,
-                p.steps,
-                p.rhs_evals,
-                p.max_tip_error,
-                p.max_linear_momentum,
-                p.max_angular_momentum
-            );
+            let _ = writeln!(s, "{},{}", p.family, p.cells(false).join(","));
         }
         s
     }
@@ -253,19 +263,7 @@ impl Study {
         s.push_str("| method | wall time (s) | integration (s) | real-time factor | steps | RHS evals | max tip error (m) | max \\|P\\| (kg m/s) | max \\|L\\| (kg m²/s) |\n");
         s.push_str("| --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: |\n");
         for p in &self.points {
-            let _ = writeln!(
-                s,
-                "| {} | {:.4} | {:.4} | {:.0} | {} | {} | {:.2e} | {:.2e} | {:.2e} |",
-                p.method,
-                p.wall_time,
-                p.integration_time,
-                p.real_time_factor,
-                p.steps,
-                p.rhs_evals,
-                p.max_tip_error,
-                p.max_linear_momentum,
-                p.max_angular_momentum
-            );
+            let _ = writeln!(s, "| {} |", p.cells(true).join(" | "));
         }
         s
     }

@@ -142,7 +142,7 @@ pub fn simulate(
             if ts < t_next - 1e-12 {
                 step(&mut world, m, &mut kin, &mut z, &state, &modes, t, ts - t);
                 t = ts;
-                state = world.state();
+                world.read_state(&mut state);
                 stats.steps += 1;
                 check_finite(t, &state)?;
                 continue;
@@ -151,7 +151,7 @@ pub fn simulate(
         step(&mut world, m, &mut kin, &mut z, &state, &modes, t, t_next - t);
         k += 1;
         t = t_next;
-        state = world.state();
+        world.read_state(&mut state);
         stats.steps += 1;
         check_finite(t, &state)?;
         if let Some(&(ts, pair)) = switches.get(next_switch)

@@ -120,18 +120,25 @@ impl RobotWorld {
 
     /// Base pose and rates and joint angles and rates from the generalised coordinates.
     pub fn state(&self) -> MultibodyState {
+        let n = self.joints.len();
+        let mut st =
+            MultibodyState { base: Vec2::zeros(), phi: 0.0, v_base: Vec2::zeros(), omega: 0.0, q: vec![0.0; n], qdot: vec![0.0; n] };
+        self.read_state(&mut st);
+        st
+    }
+
+    /// [`Self::state`] into an existing buffer, without allocating (for the step loop).
+    pub fn read_state(&self, st: &mut MultibodyState) {
         let mb = self.multibody();
         let root = mb.root().joint().coords();
         let gv = mb.generalized_velocity();
-        let n = self.joints.len();
-        let q = (1..=n).map(|j| mb.link(j).expect("link j").joint().coords()[ANGULAR_AXIS]).collect();
-        MultibodyState {
-            base: Vec2::new(root[0], root[1]),
-            phi: root[ANGULAR_AXIS],
-            v_base: Vec2::new(gv[0], gv[1]),
-            omega: gv[2],
-            q,
-            qdot: (0..n).map(|j| gv[ROOT_DOFS + j]).collect(),
+        st.base = Vec2::new(root[0], root[1]);
+        st.phi = root[ANGULAR_AXIS];
+        st.v_base = Vec2::new(gv[0], gv[1]);
+        st.omega = gv[2];
+        for j in 1..=self.joints.len() {
+            st.q[j - 1] = mb.link(j).expect("link j").joint().coords()[ANGULAR_AXIS];
+            st.qdot[j - 1] = gv[ROOT_DOFS + j - 1];
         }
     }
 
