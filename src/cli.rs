@@ -239,8 +239,7 @@ pub fn run() -> i32 {
 pub fn plan_stages(s: &Scenario, only: Option<&str>) -> Result<Vec<bondgraph_model::planner::Plan>, Failure> {
     let m = bondgraph_model::BondGraphModel::new(s);
     let mut plans = Vec::new();
-    for st in s.stages.iter().filter(|st| st.is_auto() && only.is_none_or(|o| o == st.name)) {
-        let strategy = st.strategy.as_ref().expect("validated: an auto stage has a strategy");
+    for (st, strategy) in s.stages.iter().filter_map(|st| Some((st, st.strategy()?))).filter(|(st, _)| only.is_none_or(|o| o == st.name)) {
         let pb = progress_bar(s.duration, &format!("planning {}", st.name));
         let progress = |t: f64| pb.set_position((t * 100.0).round() as u64);
         let p = bondgraph_model::planner::plan(&m, &st.name, strategy, bondgraph_model::Method::default(), &progress);

@@ -40,7 +40,7 @@ fn the_automatic_schedule_is_clear_tracks_and_both_models_agree() {
     let s = Scenario::paper_auto();
     let m = BondGraphModel::new(&s);
     let st = s.stage("auto").unwrap();
-    let p = plan(&m, "auto", st.strategy.as_ref().unwrap(), Method::default(), &NoProgress).unwrap();
+    let p = plan(&m, "auto", st.strategy().unwrap(), Method::default(), &NoProgress).unwrap();
     assert!(p.schedule.len() >= 2, "the planner reconfigures: {:?}", p.schedule);
     let mut planned = s.clone();
     *planned.stages.iter_mut().find(|x| x.name == "auto").unwrap() = p.stage();

@@ -205,7 +205,7 @@ impl InitialCondition {
 /// Runs `stage` of the model with `method`, from the initial state to the scenario's
 /// duration.
 pub fn simulate(m: &BondGraphModel, stage: &StageParams, method: Method, progress: &dyn Progress) -> Result<RunOutput, SimulationError> {
-    let schedule = Schedule::from_stage(stage);
+    let schedule = Schedule::from_stage(stage).ok_or_else(|| SimulationError::unplanned(&stage.name))?;
     let ic = InitialCondition::start(m, &schedule);
     Ok(simulate_span(m, &ic, &schedule, m.model.scenario.duration, method, progress)?.0)
 }

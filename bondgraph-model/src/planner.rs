@@ -21,7 +21,7 @@ use space_robot::kinematics::Kinematics;
 use space_robot::math::Real;
 use space_robot::pseudo_distance::{at_point, closest_on_segment};
 use space_robot::run::{NoProgress, Progress, SimulationError};
-use space_robot::scenario::{Criterion, Monitor, StageParams, StrategyParams, SwitchParams};
+use space_robot::scenario::{Criterion, Monitor, StageParams, StageSchedule, StrategyParams, SwitchParams};
 use space_robot::schedule::{JointModes, Schedule, sorted};
 
 use crate::equations::BondGraphModel;
@@ -80,8 +80,7 @@ impl Plan {
     pub fn stage(&self) -> StageParams {
         StageParams {
             name: self.stage.clone(),
-            schedule: self.schedule.iter().map(|&(time, active)| SwitchParams { time, active }).collect(),
-            strategy: None,
+            schedule: StageSchedule::Given(self.schedule.iter().map(|&(time, active)| SwitchParams { time, active }).collect()),
         }
     }
 

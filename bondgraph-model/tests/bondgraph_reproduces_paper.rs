@@ -120,7 +120,7 @@ fn a_run_continues_across_spans() {
     use bondgraph_model::{InitialCondition, simulate_span};
     use space_robot::schedule::Schedule;
     let m = BondGraphModel::new(&Scenario::paper());
-    let schedule = Schedule::from_stage(m.model.scenario.stage("III").unwrap());
+    let schedule = Schedule::from_stage(m.model.scenario.stage("III").unwrap()).unwrap();
     let ic = InitialCondition::start(&m, &schedule);
     let method = Method::default();
     let (whole, _) = simulate_span(&m, &ic, &schedule, 30.0, method, &NoProgress).unwrap();

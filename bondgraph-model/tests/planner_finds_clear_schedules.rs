@@ -20,7 +20,7 @@ fn with_hexagon_at(center: [f64; 2]) -> Scenario {
 fn plan_and_run(s: &Scenario) -> RunSummary {
     let m = BondGraphModel::new(s);
     let st = s.stage("auto").unwrap();
-    let p = plan(&m, "auto", st.strategy.as_ref().unwrap(), Method::default(), &NoProgress).unwrap();
+    let p = plan(&m, "auto", st.strategy().unwrap(), Method::default(), &NoProgress).unwrap();
     // The plan is an ordinary schedule: it validates when pasted back into the scenario.
     let mut pasted = s.clone();
     *pasted.stages.iter_mut().find(|x| x.name == "auto").unwrap() = p.stage();
@@ -62,7 +62,7 @@ fn an_obstacle_on_the_arm_is_reported_with_time_and_name() {
     let s = with_hexagon_at([1.4, 0.72]);
     let m = BondGraphModel::new(&s);
     let st = s.stage("auto").unwrap();
-    match plan(&m, "auto", st.strategy.as_ref().unwrap(), Method::default(), &NoProgress) {
+    match plan(&m, "auto", st.strategy().unwrap(), Method::default(), &NoProgress) {
         Err(PlanError::NoAdmissiblePair { t, obstacle, best_clearance, .. }) => {
             assert_eq!(t, 0.0);
             assert_eq!(obstacle, "hexagon");

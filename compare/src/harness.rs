@@ -108,7 +108,7 @@ pub fn compare_stage_with(
         rayon::join(|| audit_model(model, &bondgraph.trajectory, &opts.audit), || audit_model(model, &rapier.trajectory, &opts.audit));
     Ok(StageResult {
         stage: stage.to_string(),
-        schedule: Schedule::from_stage(&params).switches,
+        schedule: Schedule::from_stage(&params).map(|s| s.switches).unwrap_or_default(),
         bondgraph_summary: RunSummary::of(&bondgraph.trajectory, &names),
         rapier_summary: RunSummary::of(&rapier.trajectory, &names),
         comparison: compare_trajectories(stage, &bondgraph.trajectory, &rapier.trajectory, &names, &opts.tolerances),
@@ -248,7 +248,7 @@ pub fn write_outputs(dir: &Path, scenario: &Scenario, results: &[StageResult]) -
     let outcome = (|| -> Result<(), CompareError> {
         let mut stage_plots = Vec::new();
         for r in results {
-            let sdir = dir.join(sanitize(&r.stage));
+            let sdir = dir.join(scenario.stage(&r.stage).map_or_else(|_| "stage".into(), |s| s.folder_name()));
             std::fs::create_dir_all(&sdir).map_err(|e| CompareError::io(&sdir, e))?;
             pending.push(Pending::Text(sdir.join("bondgraph.csv"), r.bondgraph.trajectory.to_csv()?));
             pending.push(Pending::Text(sdir.join("rapier.csv"), r.rapier.trajectory.to_csv()?));
@@ -298,10 +298,4 @@ pub fn write_outputs(dir: &Path, scenario: &Scenario, results: &[StageResult]) -
 pub(crate) fn temp_name(path: &Path) -> PathBuf {
     let name = path.file_name().map_or_else(|| "out".into(), |n| n.to_string_lossy().into_owned());
     path.with_file_name(format!(".partial-{}-{name}", std::process::id()))
-}
-
-/// A stage name usable as a directory name.
-pub fn sanitize(name: &str) -> String {
-    let s: String = name.chars().map(|c| if c.is_alphanumeric() || c == '-' || c == '_' { c } else { '_' }).collect();
-    if s.is_empty() { "stage".into() } else { s }
 }

@@ -99,7 +99,7 @@ pub fn simulate(
         return Err(bad("--substeps", 0, "must be at least 1"));
     }
     let per_sample = per_sample.round() as u64;
-    let schedule = Schedule::from_stage(stage);
+    let schedule = Schedule::from_stage(stage).ok_or_else(|| SimulationError::unplanned(&stage.name))?;
     let mut world = RobotWorld::new(m, settings.dt, settings.substeps);
     let mut modes = JointModes::initial(schedule.switches[0].1, &m.robot.initial_q);
     apply_modes(&mut world, m, &modes);

@@ -81,9 +81,7 @@ impl RobotWorld {
         }
         let fixed = world.bodies.insert(RigidBodyBuilder::fixed());
         for o in &model.obstacles {
-            let pts: Vec<Vector> = o.vertices.iter().map(|&v| to_glam(v)).collect();
-            let c = ColliderBuilder::convex_polyline(pts)
-                .expect("validated obstacle polygon")
+            let c = ColliderBuilder::new(SharedShape::new(o.shape.clone()))
                 .translation(to_glam(o.center))
                 .sensor(true)
                 .collision_groups(obstacle_groups);

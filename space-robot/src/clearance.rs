@@ -47,7 +47,7 @@ impl Shapes {
         Self {
             body_radii: bodies.iter().map(|b| b.half_extents.length()).collect(),
             bodies,
-            obstacles: obstacles.iter().map(|o| polygon(&o.vertices)).collect(),
+            obstacles: obstacles.iter().map(|o| o.shape.clone()).collect(),
             obstacle_centers: obstacles.iter().map(|o| o.center).collect(),
             obstacle_radii: obstacles.iter().map(|o| o.vertices.iter().map(|v| v.norm()).fold(0.0, Real::max)).collect(),
         }
@@ -90,12 +90,6 @@ impl Shapes {
     pub fn body_body_clearance(&self, kin: &Kinematics, k1: usize, k2: usize) -> Real {
         signed_distance(&self.body_pose(kin, k1), &self.bodies[k1], &self.body_pose(kin, k2), &self.bodies[k2])
     }
-}
-
-/// A parry convex polygon from counter-clockwise vertices.
-pub fn polygon(vertices: &[Vec2]) -> ConvexPolygon {
-    ConvexPolygon::from_convex_polyline_unmodified(vertices.iter().map(|&v| to_glam(v)).collect())
-        .expect("validated obstacle vertices form a convex polygon")
 }
 
 /// Signed distance between two convex shapes: the gap when apart, minus the penetration

@@ -12,9 +12,11 @@ pub enum ScenarioError {
         message: String,
     },
     /// Not TOML, or not of the scenario's shape (unknown, missing or mistyped key).
-    #[error("{}{message}", location_prefix(.location))]
+    #[error("{}{}{message}", location_prefix(.location), key_prefix(.key))]
     Parse {
-        /// The parser's message, which names the key.
+        /// Dotted path of the offending key (e.g. `base.size[2]`); empty when unknown.
+        key: String,
+        /// The parser's message.
         message: String,
         /// 1-based line and column of the offending text.
         location: Option<(usize, usize)>,
@@ -37,6 +39,10 @@ pub enum ScenarioError {
         /// What is wrong in it.
         inner: Box<ScenarioError>,
     },
+}
+
+fn key_prefix(key: &str) -> String {
+    if key.is_empty() { String::new() } else { format!("{key}: ") }
 }
 
 fn location_prefix(location: &Option<(usize, usize)>) -> String {

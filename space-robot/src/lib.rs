@@ -11,6 +11,7 @@ pub mod error;
 pub mod glam_adapter;
 pub mod intervals;
 pub mod kinematics;
+pub mod limits;
 pub mod math;
 pub mod model;
 pub mod momentum;
@@ -26,5 +27,6 @@ pub mod trajectory;
 mod validate;
 
 pub use error::{ScenarioError, TrajectoryError};
+pub use limits::Limits;
 pub use model::Model;
 pub use scenario::Scenario;

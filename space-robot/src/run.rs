@@ -56,6 +56,17 @@ pub enum SimulationError {
     },
 }
 
+impl SimulationError {
+    /// A stage with `schedule = "auto"` handed to a model before it was planned.
+    pub fn unplanned(stage: &str) -> Self {
+        Self::BadSetting {
+            key: "--stage".into(),
+            value: stage.into(),
+            reason: "has schedule = \"auto\": plan it first (xcheck plan)".into(),
+        }
+    }
+}
+
 /// Speed (m/s) or rate (rad/s) past which a run counts as blown up: the paper's arm moves
 /// at centimetres per second, so this is far outside any meaningful motion.
 pub const MAX_RATE: f64 = 1e3;

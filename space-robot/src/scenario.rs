@@ -15,6 +15,7 @@ use std::path::Path;
 use serde::{Deserialize, Serialize};
 
 use crate::error::ScenarioError;
+use crate::limits::Limits;
 use crate::math::Real;
 
 /// The built-in paper scenario (SPEC §9), as TOML text.
@@ -65,8 +66,10 @@ pub struct BaseParams {
     /// Rotary inertia about the CM, kg m²; paper 40.
     pub inertia: Real,
     /// Collision rectangle (width, height), m; default 1 × 1.
+    #[serde(deserialize_with = "exact::array")]
     pub size: [Real; 2],
     /// Initial CM, m.
+    #[serde(deserialize_with = "exact::array")]
     pub position: [Real; 2],
     /// Initial angle φ, deg.
     pub angle: Real,
@@ -131,6 +134,7 @@ pub struct TrajectoryParams {
     /// Only `"bezier3"`.
     pub kind: String,
     /// Four control points, m.
+    #[serde(deserialize_with = "exact::points")]
     pub control_points: Vec<[Real; 2]>,
     /// s; paper 60.
     pub travel_time: Real,
@@ -143,6 +147,7 @@ pub struct ObstacleParams {
     /// Unique name.
     pub name: String,
     /// m.
+    #[serde(deserialize_with = "exact::array")]
     pub center: [Real; 2],
     /// Radius a of the pseudo-distance barrier, m.
     pub barrier_radius: Real,
@@ -150,7 +155,7 @@ pub struct ObstacleParams {
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub polygon: Option<RegularPolygon>,
     /// …or explicit vertices relative to the centre, counter-clockwise, convex, m.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
+    #[serde(default, skip_serializing_if = "Option::is_none", deserialize_with = "some_points")]
     pub vertices: Option<Vec<[Real; 2]>>,
 }
 
@@ -168,24 +173,94 @@ pub struct RegularPolygon {
 }
 
 /// One reconfiguration stage: a named schedule, given or planned.
+///
+/// In the file a stage is `{ name, schedule = [...] }` or `{ name, schedule = "auto",
+/// strategy = {...} }`.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
+#[serde(try_from = "StageFile", into = "StageFile")]
 pub struct StageParams {
-    /// Unique name, used by `--stage`.
+    /// Unique name, used by `--stage` and as the stage's output folder name.
     pub name: String,
-    /// Switches, the first at t = 0, times strictly increasing; written `"auto"` in the
-    /// file (and empty here) when the planner picks them with `strategy`.
-    #[serde(with = "schedule_or_auto")]
-    pub schedule: Vec<SwitchParams>,
-    /// How an automatic schedule is planned; only with `schedule = "auto"`.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub strategy: Option<StrategyParams>,
+    /// The switches, or how the planner picks them.
+    pub schedule: StageSchedule,
+}
+
+/// A stage's schedule: given as (time, active pair) entries, or planned automatically.
+#[derive(Debug, Clone, PartialEq)]
+pub enum StageSchedule {
+    /// Switches, the first at t = 0, times strictly increasing.
+    Given(Vec<SwitchParams>),
+    /// The planner picks the switches with this strategy (`schedule = "auto"`).
+    Auto(StrategyParams),
 }
 
 impl StageParams {
     /// Whether the schedule is to be planned (`schedule = "auto"`).
     pub fn is_auto(&self) -> bool {
-        self.schedule.is_empty()
+        matches!(self.schedule, StageSchedule::Auto(_))
+    }
+
+    /// The planning strategy of an automatic stage.
+    pub fn strategy(&self) -> Option<&StrategyParams> {
+        match &self.schedule {
+            StageSchedule::Auto(s) => Some(s),
+            StageSchedule::Given(_) => None,
+        }
+    }
+
+    /// The stage's output folder name: its name with every character other than a letter,
+    /// a digit, `-` and `_` replaced by `_`. Validation refuses two stages with one folder.
+    ///
+    /// ```
+    /// let mut s = space_robot::Scenario::paper().stages[0].clone();
+    /// s.name = "x.y/z".into();
+    /// assert_eq!(s.folder_name(), "x_y_z");
+    /// ```
+    pub fn folder_name(&self) -> String {
+        self.name.chars().map(|c| if c.is_alphanumeric() || c == '-' || c == '_' { c } else { '_' }).collect()
+    }
+
+    /// The switches of a stage with a given schedule.
+    pub fn switches(&self) -> Option<&[SwitchParams]> {
+        match &self.schedule {
+            StageSchedule::Given(v) => Some(v),
+            StageSchedule::Auto(_) => None,
+        }
+    }
+}
+
+/// The stage as written in a file.
+#[derive(Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct StageFile {
+    name: String,
+    #[serde(with = "schedule_or_auto")]
+    schedule: Option<Vec<SwitchParams>>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    strategy: Option<StrategyParams>,
+}
+
+impl TryFrom<StageFile> for StageParams {
+    type Error = String;
+    fn try_from(f: StageFile) -> Result<Self, String> {
+        let schedule = match (f.schedule, f.strategy) {
+            (Some(v), None) => StageSchedule::Given(v),
+            (None, Some(s)) => StageSchedule::Auto(s),
+            (None, None) => {
+                return Err("schedule = \"auto\" needs a strategy table (strategy = { initial = [a, b], threshold = ... })".into());
+            }
+            (Some(_), Some(_)) => return Err("strategy = a table: only a stage with schedule = \"auto\" takes a strategy".into()),
+        };
+        Ok(Self { name: f.name, schedule })
+    }
+}
+
+impl From<StageParams> for StageFile {
+    fn from(s: StageParams) -> Self {
+        match s.schedule {
+            StageSchedule::Given(v) => Self { name: s.name, schedule: Some(v), strategy: None },
+            StageSchedule::Auto(st) => Self { name: s.name, schedule: None, strategy: Some(st) },
+        }
     }
 }
 
@@ -218,6 +293,7 @@ pub enum Criterion {
 #[serde(deny_unknown_fields)]
 pub struct StrategyParams {
     /// The active pair at t = 0.
+    #[serde(deserialize_with = "exact::array")]
     pub initial: [usize; 2],
     /// δ, m²: when a point moved by the active pair has pseudo-distance below δ to an
     /// obstacle, the pair is reconsidered (its influencing joint gets locked).
@@ -244,6 +320,10 @@ pub struct StrategyParams {
     pub min_dwell: Real,
 }
 
+fn some_points<'de, D: serde::Deserializer<'de>>(d: D) -> Result<Option<Vec<[Real; 2]>>, D::Error> {
+    exact::points(d).map(Some)
+}
+
 fn default_min_dwell() -> Real {
     1.0
 }
@@ -264,7 +344,7 @@ fn default_max_tracking_error() -> Real {
     1e-3
 }
 
-/// `schedule = [...]` or `schedule = "auto"` (an empty list in memory).
+/// `schedule = [...]` or `schedule = "auto"` (`None` in memory).
 mod schedule_or_auto {
     use super::SwitchParams;
     use serde::{Deserialize, Deserializer, Serialize, Serializer};
@@ -276,22 +356,49 @@ mod schedule_or_auto {
         Word(String),
     }
 
-    pub fn serialize<S: Serializer>(v: &Vec<SwitchParams>, s: S) -> Result<S::Ok, S::Error> {
-        if v.is_empty() { "auto".serialize(s) } else { v.serialize(s) }
+    pub fn serialize<S: Serializer>(v: &Option<Vec<SwitchParams>>, s: S) -> Result<S::Ok, S::Error> {
+        match v {
+            None => "auto".serialize(s),
+            Some(v) => v.serialize(s),
+        }
     }
 
-    pub fn deserialize<'de, D: Deserializer<'de>>(d: D) -> Result<Vec<SwitchParams>, D::Error> {
+    pub fn deserialize<'de, D: Deserializer<'de>>(d: D) -> Result<Option<Vec<SwitchParams>>, D::Error> {
         match Spec::deserialize(d) {
             Ok(Spec::List(v)) if v.is_empty() => Err(serde::de::Error::custom("schedule = []: needs at least one entry, or \"auto\"")),
-            Ok(Spec::List(v)) => Ok(v),
-            Ok(Spec::Word(w)) if w == "auto" => Ok(Vec::new()),
+            Ok(Spec::List(v)) => Ok(Some(v)),
+            Ok(Spec::Word(w)) if w == "auto" => Ok(None),
             Ok(Spec::Word(w)) => {
                 Err(serde::de::Error::custom(format!("schedule = {w:?}: expected \"auto\" or a list of {{ time, active }}")))
             }
-            Err(_) => {
-                Err(serde::de::Error::custom("schedule: expected \"auto\" or a list of { time = s, active = [a, b] } with no other keys"))
-            }
+            Err(_) => Err(serde::de::Error::custom(
+                "schedule: expected \"auto\" or a list of { time = s, active = [a, b] } (two joints) with no other keys",
+            )),
         }
+    }
+}
+
+/// Fixed-size arrays that refuse any other length (serde's own ignore extra elements).
+mod exact {
+    use serde::de::{Deserialize, Deserializer, Error};
+
+    /// `[T; N]` from a list of exactly N entries.
+    pub fn array<'de, D: Deserializer<'de>, T: Deserialize<'de>, const N: usize>(d: D) -> Result<[T; N], D::Error> {
+        let v: Vec<T> = Vec::deserialize(d)?;
+        let len = v.len();
+        v.try_into().map_err(|_| D::Error::custom(format!("expected a list of exactly {N} entries, found {len}")))
+    }
+
+    /// A list of points `[[x, y], ...]`, each exactly two numbers.
+    pub fn points<'de, D: Deserializer<'de>>(d: D) -> Result<Vec<[f64; 2]>, D::Error> {
+        let v: Vec<Vec<f64>> = Vec::deserialize(d)?;
+        v.into_iter()
+            .enumerate()
+            .map(|(i, p)| {
+                let len = p.len();
+                p.try_into().map_err(|_| D::Error::custom(format!("point [{i}]: expected [x, y], exactly 2 numbers, found {len}")))
+            })
+            .collect()
     }
 }
 
@@ -302,6 +409,7 @@ pub struct SwitchParams {
     /// s.
     pub time: Real,
     /// Two distinct joints in 1..n, either order.
+    #[serde(deserialize_with = "exact::array")]
     pub active: [usize; 2],
 }
 
@@ -316,21 +424,46 @@ impl Scenario {
         Self::from_toml_str(PAPER_AUTO_TOML).expect("the built-in paper-auto scenario is valid")
     }
 
-    /// Parses and validates TOML text.
+    /// Parses and validates TOML text with the default [`Limits`].
     pub fn from_toml_str(text: &str) -> Result<Self, ScenarioError> {
-        let s: Scenario = toml::from_str(text).map_err(|e| ScenarioError::Parse {
+        Self::from_toml_str_with(text, &Limits::default())
+    }
+
+    /// Parses TOML text and validates it within `limits`. A parse error names the key path
+    /// (e.g. `base.size[2]`), the line and the column.
+    pub fn from_toml_str_with(text: &str, limits: &Limits) -> Result<Self, ScenarioError> {
+        let parse_error = |e: toml::de::Error, key: String| ScenarioError::Parse {
+            key,
             message: e.message().to_string(),
             location: e.span().map(|sp| line_col(text, sp.start)),
+        };
+        let de = toml::Deserializer::parse(text).map_err(|e| parse_error(e, String::new()))?;
+        let s: Scenario = serde_path_to_error::deserialize(de).map_err(|e| {
+            let key = e.path().to_string();
+            parse_error(e.into_inner(), if key == "." { String::new() } else { key })
         })?;
-        s.validate()?;
+        s.validate_with(limits)?;
         Ok(s)
     }
 
-    /// Reads, parses and validates a file.
+    /// Reads, parses and validates a file with the default [`Limits`].
     pub fn from_file(path: &Path) -> Result<Self, ScenarioError> {
-        let text =
-            std::fs::read_to_string(path).map_err(|e| ScenarioError::Io { path: path.display().to_string(), message: e.to_string() })?;
-        Self::from_toml_str(&text).map_err(|e| e.in_file(path))
+        Self::from_file_with(path, &Limits::default())
+    }
+
+    /// Reads, parses and validates a file within `limits`. Files over
+    /// [`crate::limits::MAX_FILE_BYTES`] are refused before they are read.
+    pub fn from_file_with(path: &Path, limits: &Limits) -> Result<Self, ScenarioError> {
+        let io = |e: std::io::Error| ScenarioError::Io { path: path.display().to_string(), message: e.to_string() };
+        let meta = std::fs::metadata(path).map_err(io)?;
+        if meta.is_file() && meta.len() > crate::limits::MAX_FILE_BYTES {
+            return Err(ScenarioError::Io {
+                path: path.display().to_string(),
+                message: format!("{} bytes; a scenario file is at most {} bytes", meta.len(), crate::limits::MAX_FILE_BYTES),
+            });
+        }
+        let text = std::fs::read_to_string(path).map_err(io)?;
+        Self::from_toml_str_with(&text, limits).map_err(|e| e.in_file(path))
     }
 
     /// The scenario as TOML text that [`Scenario::from_toml_str`] reads back.
@@ -360,9 +493,14 @@ impl Scenario {
         })
     }
 
-    /// Checks every value for physical sense (SPEC §9).
+    /// Checks every value for physical sense and against the default [`Limits`].
     pub fn validate(&self) -> Result<(), ScenarioError> {
-        crate::validate::validate(self)
+        self.validate_with(&Limits::default())
+    }
+
+    /// Checks every value for physical sense and against `limits`.
+    pub fn validate_with(&self, limits: &Limits) -> Result<(), ScenarioError> {
+        crate::validate::validate(self, limits)
     }
 }
 

@@ -12,11 +12,10 @@ pub struct Schedule {
 }
 
 impl Schedule {
-    /// The schedule of a stage with a given schedule (an automatic stage must be planned
-    /// first; its schedule is empty until then).
-    pub fn from_stage(stage: &StageParams) -> Self {
-        assert!(!stage.is_auto(), "stage {} has schedule = \"auto\": plan it first", stage.name);
-        Self { switches: stage.schedule.iter().map(|s| (s.time, sorted(s.active))).collect() }
+    /// The schedule of a stage with a given schedule; `None` for an automatic stage, which
+    /// must be planned first.
+    pub fn from_stage(stage: &StageParams) -> Option<Self> {
+        stage.switches().map(|sw| Self { switches: sw.iter().map(|s| (s.time, sorted(s.active))).collect() })
     }
 
     /// The active pair at time t (a switch at exactly t already counts).

@@ -1,27 +1,51 @@
-//! Physical validation of a parsed scenario (SPEC §9). Each check names its key and value.
+//! Physical validation of a parsed scenario. Each check names its key and value; every
+//! bound is a documented constant or budget of [`crate::limits`].
 
 use crate::error::ScenarioError;
 use crate::kinematics::Kinematics;
+use crate::limits::*;
 use crate::math::{Real, Vec2, cross};
+use crate::obstacle::Obstacle;
 use crate::robot::Robot;
-use crate::scenario::{MAX_START_OFFSET, Scenario};
+use crate::scenario::{MAX_START_OFFSET, Scenario, StageSchedule, StrategyParams};
 
 type Result = std::result::Result<(), ScenarioError>;
 
-fn positive(key: &str, v: Real) -> Result {
-    if v.is_finite() && v > 0.0 { Ok(()) } else { Err(ScenarioError::invalid(key, v, "must be a finite number > 0")) }
+/// `lo < v ≤ hi` (or `lo ≤ v` when `inclusive_lo`), finite.
+fn in_range(key: &str, v: Real, lo: Real, hi: Real, unit: &str) -> Result {
+    if v.is_finite() && v >= lo && v <= hi {
+        Ok(())
+    } else {
+        Err(ScenarioError::invalid(key, v, format!("must be a finite number in [{lo:e}, {hi:e}] {unit}")))
+    }
 }
 
-fn non_negative(key: &str, v: Real) -> Result {
-    if v.is_finite() && v >= 0.0 { Ok(()) } else { Err(ScenarioError::invalid(key, v, "must be a finite number >= 0")) }
+fn positive(key: &str, v: Real, hi: Real, unit: &str) -> Result {
+    if v.is_finite() && v > 0.0 && v <= hi {
+        Ok(())
+    } else {
+        Err(ScenarioError::invalid(key, v, format!("must be a finite number > 0 and at most {hi:e} {unit}")))
+    }
 }
 
-fn finite(key: &str, v: &[Real]) -> Result {
-    if v.iter().all(|x| x.is_finite()) { Ok(()) } else { Err(ScenarioError::invalid(key, v, "must be finite")) }
+fn non_negative(key: &str, v: Real, hi: Real, unit: &str) -> Result {
+    in_range(key, v, 0.0, hi, unit)
 }
 
-fn each_positive(key: &str, v: &[Real]) -> Result {
-    v.iter().enumerate().try_for_each(|(i, &x)| positive(&format!("{key}[{i}]"), x))
+fn size(key: &str, v: Real) -> Result {
+    in_range(key, v, MIN_SIZE, MAX_SIZE, "m")
+}
+
+fn position(key: &str, p: &[Real]) -> Result {
+    p.iter().enumerate().try_for_each(|(i, &x)| in_range(&format!("{key}[{i}]"), x, -MAX_POSITION, MAX_POSITION, "m"))
+}
+
+fn angle(key: &str, v: Real) -> Result {
+    in_range(key, v, -MAX_ANGLE_DEG, MAX_ANGLE_DEG, "deg")
+}
+
+fn each(key: &str, v: &[Real], check: impl Fn(&str, Real) -> Result) -> Result {
+    v.iter().enumerate().try_for_each(|(i, &x)| check(&format!("{key}[{i}]"), x))
 }
 
 fn per_link(key: &str, v: &[Real], n: usize) -> Result {
@@ -32,10 +56,24 @@ fn per_link(key: &str, v: &[Real], n: usize) -> Result {
     }
 }
 
-/// Checks every value of `s`.
-pub fn validate(s: &Scenario) -> Result {
-    positive("duration", s.duration)?;
-    positive("sample_interval", s.sample_interval)?;
+fn name(key: &str, v: &str) -> Result {
+    if v.trim().is_empty() {
+        return Err(ScenarioError::invalid(key, v, "must not be empty"));
+    }
+    if v.chars().count() > MAX_NAME_CHARS {
+        return Err(ScenarioError::invalid(key, v, format!("is longer than {MAX_NAME_CHARS} characters")));
+    }
+    if v.chars().any(char::is_control) {
+        return Err(ScenarioError::invalid(key, v, "must not contain control characters"));
+    }
+    Ok(())
+}
+
+/// Checks every value of `s` against physical sense and `limits`.
+pub fn validate(s: &Scenario, limits: &Limits) -> Result {
+    name("name", &s.name)?;
+    in_range("sample_interval", s.sample_interval, MIN_SAMPLE_INTERVAL, MAX_SAMPLE_INTERVAL, "s")?;
+    positive("duration", s.duration, MAX_TIME, "s")?;
     let ratio = s.duration / s.sample_interval;
     if (ratio - ratio.round()).abs() > 1e-9 * ratio.max(1.0) {
         return Err(ScenarioError::invalid(
@@ -44,40 +82,66 @@ pub fn validate(s: &Scenario) -> Result {
             format!("must be a whole number of sample_interval ({})", s.sample_interval),
         ));
     }
+    if ratio.round() < MIN_SAMPLE_INTERVALS as Real {
+        return Err(ScenarioError::invalid(
+            "duration",
+            s.duration,
+            format!("must span at least {MIN_SAMPLE_INTERVALS} sample intervals of {} s", s.sample_interval),
+        ));
+    }
+    if ratio.round() + 1.0 > limits.max_samples as Real {
+        return Err(ScenarioError::invalid(
+            "duration",
+            s.duration,
+            format!(
+                "gives {:.0} samples of {} s, over the limit of {} (raise it with --limit samples=N)",
+                ratio.round() + 1.0,
+                s.sample_interval,
+                limits.max_samples
+            ),
+        ));
+    }
 
     let b = &s.base;
-    positive("base.mass", b.mass)?;
-    positive("base.inertia", b.inertia)?;
-    each_positive("base.size", &b.size)?;
-    finite("base.position", &b.position)?;
-    finite("base.angle", &[b.angle])?;
-    non_negative("base.joint1_offset", b.joint1_offset)?;
+    in_range("base.mass", b.mass, MASS_RANGE.0, MASS_RANGE.1, "kg")?;
+    in_range("base.inertia", b.inertia, INERTIA_RANGE.0, INERTIA_RANGE.1, "kg m²")?;
+    each("base.size", &b.size, size)?;
+    position("base.position", &b.position)?;
+    angle("base.angle", b.angle)?;
+    non_negative("base.joint1_offset", b.joint1_offset, MAX_SIZE, "m")?;
 
     let l = &s.links;
     let n = l.length.len();
     if n < 2 {
         return Err(ScenarioError::invalid("links.length", &l.length, "needs at least 2 links"));
     }
-    each_positive("links.length", &l.length)?;
+    if n > limits.max_links {
+        return Err(ScenarioError::invalid(
+            "links.length",
+            format!("{n} entries"),
+            format!("over the limit of {} links (raise it with --limit links=N)", limits.max_links),
+        ));
+    }
+    each("links.length", &l.length, size)?;
     per_link("links.mass", &l.mass, n)?;
-    each_positive("links.mass", &l.mass)?;
+    each("links.mass", &l.mass, |k, v| in_range(k, v, MASS_RANGE.0, MASS_RANGE.1, "kg"))?;
     per_link("links.inertia", &l.inertia, n)?;
-    each_positive("links.inertia", &l.inertia)?;
-    positive("links.width", l.width)?;
+    each("links.inertia", &l.inertia, |k, v| in_range(k, v, INERTIA_RANGE.0, INERTIA_RANGE.1, "kg m²"))?;
+    size("links.width", l.width)?;
     per_link("links.initial_angles", &l.initial_angles, n)?;
-    finite("links.initial_angles", &l.initial_angles)?;
-    non_negative("links.joint_damping", l.joint_damping)?;
+    each("links.initial_angles", &l.initial_angles, angle)?;
+    non_negative("links.joint_damping", l.joint_damping, MAX_GAIN, "N m s/rad")?;
 
-    positive("lock.kp", s.lock.kp)?;
-    non_negative("lock.kd", s.lock.kd)?;
-    positive("tip_pid.kp", s.tip_pid.kp)?;
-    non_negative("tip_pid.ki", s.tip_pid.ki)?;
-    non_negative("tip_pid.kd", s.tip_pid.kd)?;
-    positive("pads.stiffness", s.pads.stiffness)?;
-    non_negative("pads.damping", s.pads.damping)?;
+    positive("lock.kp", s.lock.kp, MAX_GAIN, "N m/rad")?;
+    non_negative("lock.kd", s.lock.kd, MAX_GAIN, "N m s/rad")?;
+    positive("tip_pid.kp", s.tip_pid.kp, MAX_GAIN, "N/m")?;
+    non_negative("tip_pid.ki", s.tip_pid.ki, MAX_GAIN, "N/(m s)")?;
+    non_negative("tip_pid.kd", s.tip_pid.kd, MAX_GAIN, "N s/m")?;
+    positive("pads.stiffness", s.pads.stiffness, MAX_GAIN, "N/m")?;
+    non_negative("pads.damping", s.pads.damping, MAX_GAIN, "N s/m")?;
 
     validate_trajectory(s)?;
-    validate_obstacles(s)?;
+    validate_obstacles(s, limits)?;
     validate_stages(s, n)
 }
 
@@ -93,8 +157,10 @@ fn validate_trajectory(s: &Scenario) -> Result {
             format!("a cubic Bézier needs 4 control points, not {}", tr.control_points.len()),
         ));
     }
-    finite("trajectory.control_points", &tr.control_points.concat())?;
-    positive("trajectory.travel_time", tr.travel_time)?;
+    for (i, p) in tr.control_points.iter().enumerate() {
+        position(&format!("trajectory.control_points[{i}]"), p)?;
+    }
+    positive("trajectory.travel_time", tr.travel_time, MAX_TIME, "s")?;
 
     let robot = Robot::from_scenario(s);
     let mut kin = Kinematics::new(robot.n);
@@ -132,26 +198,46 @@ fn validate_trajectory(s: &Scenario) -> Result {
     Ok(())
 }
 
-fn validate_obstacles(s: &Scenario) -> Result {
+fn validate_obstacles(s: &Scenario, limits: &Limits) -> Result {
+    if s.obstacles.len() > MAX_OBSTACLES {
+        return Err(ScenarioError::invalid("obstacles", format!("{} entries", s.obstacles.len()), format!("at most {MAX_OBSTACLES}")));
+    }
     for (i, o) in s.obstacles.iter().enumerate() {
         let key = |k: &str| format!("obstacles[{i}].{k}");
-        if o.name.trim().is_empty() {
-            return Err(ScenarioError::invalid(key("name"), &o.name, "must not be empty"));
-        }
+        name(&key("name"), &o.name)?;
         if s.obstacles[..i].iter().any(|p| p.name == o.name) {
             return Err(ScenarioError::invalid(key("name"), &o.name, "is used by an earlier obstacle"));
         }
-        finite(&key("center"), &o.center)?;
-        positive(&key("barrier_radius"), o.barrier_radius)?;
+        position(&key("center"), &o.center)?;
+        size(&key("barrier_radius"), o.barrier_radius)?;
         match (&o.polygon, &o.vertices) {
             (Some(p), None) => {
-                if p.sides < 3 {
-                    return Err(ScenarioError::invalid(key("polygon.sides"), p.sides, "a polygon needs at least 3 sides"));
+                if p.sides < 3 || p.sides > limits.max_polygon_vertices {
+                    return Err(ScenarioError::invalid(
+                        key("polygon.sides"),
+                        p.sides,
+                        format!(
+                            "a polygon needs 3 to {} sides (raise the upper limit with --limit vertices=N)",
+                            limits.max_polygon_vertices
+                        ),
+                    ));
                 }
-                positive(&key("polygon.side"), p.side)?;
-                finite(&key("polygon.rotation"), &[p.rotation])?;
+                size(&key("polygon.side"), p.side)?;
+                angle(&key("polygon.rotation"), p.rotation)?;
             }
-            (None, Some(v)) => check_convex_ccw(&key("vertices"), v)?,
+            (None, Some(v)) => {
+                if v.len() > limits.max_polygon_vertices {
+                    return Err(ScenarioError::invalid(
+                        key("vertices"),
+                        format!("{} vertices", v.len()),
+                        format!("at most {} (raise it with --limit vertices=N)", limits.max_polygon_vertices),
+                    ));
+                }
+                for (k, p) in v.iter().enumerate() {
+                    position(&key(&format!("vertices[{k}]")), p)?;
+                }
+                check_convex_ccw(&key("vertices"), v)?;
+            }
             (Some(_), Some(_)) => {
                 return Err(ScenarioError::invalid(key("polygon"), "polygon and vertices", "give one or the other, not both"));
             }
@@ -163,6 +249,9 @@ fn validate_obstacles(s: &Scenario) -> Result {
                 ));
             }
         }
+        // The exact shape is built here once, by the same code every model and the audit
+        // use, so that a shape parry refuses is refused up front.
+        Obstacle::from_params(o).map_err(|reason| ScenarioError::invalid(key("polygon"), &o.name, reason))?;
     }
     Ok(())
 }
@@ -171,7 +260,6 @@ fn check_convex_ccw(key: &str, v: &[[Real; 2]]) -> Result {
     if v.len() < 3 {
         return Err(ScenarioError::invalid(key, v, "a polygon needs at least 3 vertices"));
     }
-    finite(key, &v.concat())?;
     let p: Vec<Vec2> = v.iter().map(|a| Vec2::new(a[0], a[1])).collect();
     for k in 0..p.len() {
         let (a, b, c) = (p[k], p[(k + 1) % p.len()], p[(k + 2) % p.len()]);
@@ -186,69 +274,75 @@ fn check_convex_ccw(key: &str, v: &[[Real; 2]]) -> Result {
     Ok(())
 }
 
+fn check_pair(key: &str, pair: [usize; 2], n: usize) -> Result {
+    let [a, b] = pair;
+    if a == b || !(1..=n).contains(&a) || !(1..=n).contains(&b) {
+        return Err(ScenarioError::invalid(key, pair, format!("must be two distinct joints in 1..{n}")));
+    }
+    Ok(())
+}
+
 fn validate_stages(s: &Scenario, n: usize) -> Result {
     if s.stages.is_empty() {
         return Err(ScenarioError::invalid("stages", "[]", "needs at least one stage"));
     }
     for (i, st) in s.stages.iter().enumerate() {
         let key = |k: &str| format!("stages[{i}].{k}");
-        if st.name.trim().is_empty() || st.name == "all" {
-            return Err(ScenarioError::invalid(key("name"), &st.name, "must be a non-empty name other than \"all\""));
+        name(&key("name"), &st.name)?;
+        if st.name == "all" {
+            return Err(ScenarioError::invalid(key("name"), &st.name, "\"all\" is reserved (--stage all)"));
         }
-        if s.stages[..i].iter().any(|p| p.name == st.name) {
-            return Err(ScenarioError::invalid(key("name"), &st.name, "is used by an earlier stage"));
+        if let Some(p) = s.stages[..i].iter().find(|p| p.name == st.name || p.folder_name() == st.folder_name()) {
+            return Err(ScenarioError::invalid(
+                key("name"),
+                &st.name,
+                format!("is used by an earlier stage, or maps to the same output folder '{}' as stage {:?}", st.folder_name(), p.name),
+            ));
         }
-        if let Some(sp) = &st.strategy {
-            if !st.is_auto() {
-                return Err(ScenarioError::invalid(key("strategy"), "a table", "only a stage with schedule = \"auto\" takes a strategy"));
-            }
-            validate_strategy(s, &key, sp, n)?;
-            continue;
-        }
-        let Some(first) = st.schedule.first() else {
-            return Err(ScenarioError::invalid(key("schedule"), "auto", "schedule = \"auto\" needs a strategy table ([stages.strategy])"));
-        };
-        if first.time != 0.0 {
-            return Err(ScenarioError::invalid(key("schedule[0].time"), first.time, "the first entry must be at time 0"));
-        }
-        for (k, sw) in st.schedule.iter().enumerate() {
-            let [a, b] = sw.active;
-            if a == b || !(1..=n).contains(&a) || !(1..=n).contains(&b) {
-                return Err(ScenarioError::invalid(
-                    key(&format!("schedule[{k}].active")),
-                    sw.active,
-                    format!("must be two distinct joints in 1..{n}"),
-                ));
-            }
-            if !sw.time.is_finite() || sw.time >= s.duration {
-                return Err(ScenarioError::invalid(
-                    key(&format!("schedule[{k}].time")),
-                    sw.time,
-                    format!("must lie in [0, duration = {})", s.duration),
-                ));
-            }
-            if k > 0 && sw.time <= st.schedule[k - 1].time {
-                return Err(ScenarioError::invalid(
-                    key(&format!("schedule[{k}].time")),
-                    sw.time,
-                    format!("times must increase strictly (the entry before is at {})", st.schedule[k - 1].time),
-                ));
+        match &st.schedule {
+            StageSchedule::Auto(sp) => validate_strategy(s, &key, sp, n)?,
+            StageSchedule::Given(schedule) => {
+                if schedule.len() > MAX_SWITCHES {
+                    return Err(ScenarioError::invalid(
+                        key("schedule"),
+                        format!("{} entries", schedule.len()),
+                        format!("at most {MAX_SWITCHES}"),
+                    ));
+                }
+                let first = &schedule[0];
+                if first.time != 0.0 {
+                    return Err(ScenarioError::invalid(key("schedule[0].time"), first.time, "the first entry must be at time 0"));
+                }
+                for (k, sw) in schedule.iter().enumerate() {
+                    check_pair(&key(&format!("schedule[{k}].active")), sw.active, n)?;
+                    if !sw.time.is_finite() || sw.time < 0.0 || sw.time >= s.duration {
+                        return Err(ScenarioError::invalid(
+                            key(&format!("schedule[{k}].time")),
+                            sw.time,
+                            format!("must lie in [0, duration = {})", s.duration),
+                        ));
+                    }
+                    if k > 0 && sw.time <= schedule[k - 1].time {
+                        return Err(ScenarioError::invalid(
+                            key(&format!("schedule[{k}].time")),
+                            sw.time,
+                            format!("times must increase strictly (the entry before is at {})", schedule[k - 1].time),
+                        ));
+                    }
+                }
             }
         }
     }
     Ok(())
 }
 
-fn validate_strategy(s: &Scenario, key: &dyn Fn(&str) -> String, sp: &crate::scenario::StrategyParams, n: usize) -> Result {
-    let [a, b] = sp.initial;
-    if a == b || !(1..=n).contains(&a) || !(1..=n).contains(&b) {
-        return Err(ScenarioError::invalid(key("strategy.initial"), sp.initial, format!("must be two distinct joints in 1..{n}")));
-    }
-    positive(&key("strategy.threshold"), sp.threshold)?;
-    positive(&key("strategy.horizon"), sp.horizon)?;
-    positive(&key("strategy.check_interval"), sp.check_interval)?;
-    positive(&key("strategy.max_tracking_error"), sp.max_tracking_error)?;
-    non_negative(&key("strategy.min_dwell"), sp.min_dwell)?;
+fn validate_strategy(s: &Scenario, key: &dyn Fn(&str) -> String, sp: &StrategyParams, n: usize) -> Result {
+    check_pair(&key("strategy.initial"), sp.initial, n)?;
+    positive(&key("strategy.threshold"), sp.threshold, MAX_SIZE * MAX_SIZE, "m²")?;
+    positive(&key("strategy.horizon"), sp.horizon, MAX_TIME, "s")?;
+    positive(&key("strategy.check_interval"), sp.check_interval, MAX_TIME, "s")?;
+    positive(&key("strategy.max_tracking_error"), sp.max_tracking_error, MAX_SIZE, "m")?;
+    non_negative(&key("strategy.min_dwell"), sp.min_dwell, MAX_TIME, "s")?;
     let r = sp.check_interval / s.sample_interval;
     if (r - r.round()).abs() > 1e-9 * r.max(1.0) || r.round() < 1.0 {
         return Err(ScenarioError::invalid(

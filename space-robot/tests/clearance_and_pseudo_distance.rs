@@ -1,16 +1,25 @@
 //! Guards pseudo-distance and exact clearance on cases computed by hand.
 
 use approx::assert_abs_diff_eq;
+use parry2d_f64::shape::ConvexPolygon;
 use parry2d_f64::shape::Cuboid;
-use space_robot::clearance::{polygon, signed_distance};
+use space_robot::clearance::signed_distance;
 use space_robot::glam_adapter::pose;
 use space_robot::kinematics::Kinematics;
 use space_robot::math::Vec2;
 use space_robot::obstacle::{Obstacle, regular_polygon};
 use space_robot::pseudo_distance::{along_arm, at_point};
+use space_robot::scenario::{ObstacleParams, RegularPolygon};
+
+/// A parry polygon from counter-clockwise vertices.
+fn polygon(v: &[Vec2]) -> ConvexPolygon {
+    ConvexPolygon::from_convex_polyline_unmodified(v.iter().map(|&p| space_robot::glam_adapter::to_glam(p)).collect()).unwrap()
+}
 
 fn hexagon() -> Obstacle {
-    Obstacle { name: "hexagon".into(), center: Vec2::new(0.9, 0.72), barrier_radius: 0.24, vertices: regular_polygon(6, 0.2, 0.0) }
+    let polygon = Some(RegularPolygon { sides: 6, side: 0.2, rotation: 0.0 });
+    Obstacle::from_params(&ObstacleParams { name: "hexagon".into(), center: [0.9, 0.72], barrier_radius: 0.24, polygon, vertices: None })
+        .unwrap()
 }
 
 fn link_rect() -> Cuboid {

@@ -1,0 +1,100 @@
+//! Budgets and magnitude bounds that every accepted scenario and setting stays within, so
+//! that every run ends in bounded time and memory and no computation loses its precision.
+//!
+//! Two kinds:
+//!
+//! * [`Limits`]: work budgets (samples, links, polygon vertices, steps). A real study may
+//!   need more, so each can be raised on the command line with `--limit KEY=VALUE`; the
+//!   refusal message names the key.
+//! * Magnitude bounds (constants): positions, sizes, angles, masses, gains. They are
+//!   physical sanity, not budgets: beyond them f64 kinematics lose sub-micrometre precision
+//!   or squared distances overflow, so they are fixed.
+//!
+//! ```
+//! use space_robot::limits::Limits;
+//! let mut l = Limits::default();
+//! l.set("samples=500000").unwrap();
+//! assert_eq!(l.max_samples, 500_000);
+//! assert!(l.set("colour=3").is_err());
+//! ```
+
+use crate::error::ScenarioError;
+use crate::math::Real;
+
+/// Work budgets; [`Default`] gives the documented defaults.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Limits {
+    /// Rows per stage, `duration / sample_interval + 1`; default 200 000 (the paper's stage
+    /// has 6 001). A row costs about 0.3 kB per model in memory. Key `samples`.
+    pub max_samples: usize,
+    /// Links n; default 128 (the scaling study goes to 96). Key `links`.
+    pub max_links: usize,
+    /// Vertices of one obstacle polygon; default 1 000. Key `vertices`.
+    pub max_polygon_vertices: usize,
+    /// Fixed steps of one run (Rapier: steps × substeps; RK4: steps); default 5e7, about
+    /// 6 min of Rapier at 7.5 µs a step (RK4 on the paper stage needs 1.2e7). Key `steps`.
+    pub max_steps: u64,
+}
+
+impl Default for Limits {
+    fn default() -> Self {
+        Self { max_samples: 200_000, max_links: 128, max_polygon_vertices: 1_000, max_steps: 50_000_000 }
+    }
+}
+
+impl Limits {
+    /// Raises (or lowers) one budget from `KEY=VALUE` (`samples`, `links`, `vertices`,
+    /// `steps`).
+    pub fn set(&mut self, spec: &str) -> Result<(), ScenarioError> {
+        let bad = |reason: &str| ScenarioError::invalid("--limit", spec, reason);
+        let (key, value) = spec.split_once('=').ok_or_else(|| bad("expected KEY=VALUE, e.g. samples=500000"))?;
+        let v: u64 = value.trim().parse().map_err(|_| bad("VALUE must be a whole number"))?;
+        if v == 0 {
+            return Err(bad("VALUE must be at least 1"));
+        }
+        let small = |v: u64| usize::try_from(v).map_err(|_| bad("VALUE is too large"));
+        match key.trim() {
+            "samples" => self.max_samples = small(v)?,
+            "links" => self.max_links = small(v)?,
+            "vertices" => self.max_polygon_vertices = small(v)?,
+            "steps" => self.max_steps = v,
+            _ => return Err(bad("KEY must be one of samples, links, vertices, steps")),
+        }
+        Ok(())
+    }
+}
+
+/// Largest scenario file read, bytes (the paper's is 2 kB).
+pub const MAX_FILE_BYTES: u64 = 1 << 20;
+/// Largest |coordinate| of any position (base, obstacle centre, path point), m. At 1 km an
+/// f64 still resolves 1e-13 m.
+pub const MAX_POSITION: Real = 1e3;
+/// Largest length, width, size, side or radius, m.
+pub const MAX_SIZE: Real = 1e3;
+/// Smallest length, width, size, side or radius, m: below 0.1 mm the shapes are degenerate
+/// for the collision queries (parry's tolerances are about 1e-7 m).
+pub const MIN_SIZE: Real = 1e-4;
+/// Largest |angle| in a file, degrees (ten turns); beyond it radians lose precision in
+/// sin/cos for no physical reason.
+pub const MAX_ANGLE_DEG: Real = 3600.0;
+/// Mass bounds, kg.
+pub const MASS_RANGE: (Real, Real) = (1e-6, 1e9);
+/// Rotary inertia bounds, kg m².
+pub const INERTIA_RANGE: (Real, Real) = (1e-9, 1e12);
+/// Largest gain, stiffness or damping (N/m, N m/rad, N s/m, …).
+pub const MAX_GAIN: Real = 1e12;
+/// Smallest sample interval, s (a row every 10 µs).
+pub const MIN_SAMPLE_INTERVAL: Real = 1e-5;
+/// Largest sample interval, s: the collision-interval tolerance (0.1 s) cannot be judged
+/// on a coarser grid.
+pub const MAX_SAMPLE_INTERVAL: Real = 0.1;
+/// Fewest sample intervals per run: fewer cannot show an interval of contact.
+pub const MIN_SAMPLE_INTERVALS: usize = 10;
+/// Most switches in one schedule (each restarts the integrator).
+pub const MAX_SWITCHES: usize = 10_000;
+/// Most obstacles.
+pub const MAX_OBSTACLES: usize = 100;
+/// Longest name (scenario, stage, obstacle), characters.
+pub const MAX_NAME_CHARS: usize = 100;
+/// Largest time value (travel time, horizon, dwell), s.
+pub const MAX_TIME: Real = 1e6;
