@@ -11,11 +11,22 @@ use space_robot::summary::RunSummary;
 
 /// Cross-check a bond-graph and a Rapier model of a reconfigurable free-floating space robot.
 #[derive(Parser)]
-#[command(name = "xcheck", version, about)]
+#[command(name = "xcheck", version, about, after_help = EXIT_CODES)]
 struct Cli {
+    /// Raise a work budget, KEY=VALUE: samples (rows per stage, default 200000), links
+    /// (128), vertices (per obstacle polygon, 1000), steps (fixed steps per run, 5e7).
+    #[arg(long = "limit", global = true, value_name = "KEY=VALUE")]
+    limits: Vec<String>,
     #[command(subcommand)]
     command: Command,
 }
+
+/// The exit-code scheme of every command.
+pub const EXIT_CODES: &str = "Exit codes (every command):
+  0  success: models agree, no contact, planned, valid
+  1  a negative finding: models disagree, a contact found, no clear plan
+  2  bad input: scenario, trajectory, flag, unusable output path
+  3  runtime failure: a simulation diverged, an I/O error while writing";
 
 #[derive(Subcommand)]
 enum Command {
@@ -116,9 +127,9 @@ struct ScenarioArgs {
 }
 
 impl ScenarioArgs {
-    fn load(&self) -> Result<Scenario, space_robot::ScenarioError> {
+    fn load(&self) -> Result<Scenario, Failure> {
         match &self.scenario {
-            Some(p) => Scenario::from_file(p),
+            Some(p) => load(p),
             None => Ok(Scenario::paper()),
         }
     }
@@ -183,15 +194,20 @@ struct CompareArgs {
     interval_tol: Option<f64>,
 }
 
-/// Failure classes, mapped to exit codes.
+/// Failure classes, mapped to exit codes (a negative finding is not a failure: the command
+/// returns `Ok(1)`).
 pub enum Failure {
+    /// Exit 2.
     BadInput(anyhow::Error),
-    Failed(anyhow::Error),
+    /// Exit 3.
+    Runtime(anyhow::Error),
+    /// Exit 1, with a message: e.g. no clear plan.
+    Negative(anyhow::Error),
 }
 
 impl<E: Into<anyhow::Error>> From<E> for Failure {
     fn from(e: E) -> Self {
-        Failure::Failed(e.into())
+        Failure::Runtime(e.into())
     }
 }
 
@@ -209,6 +225,14 @@ pub fn run() -> i32 {
             return code;
         }
     };
+    let mut limits = space_robot::Limits::default();
+    for l in &cli.limits {
+        if let Err(e) = limits.set(l) {
+            eprintln!("error: {e}");
+            return 2;
+        }
+    }
+    LIMITS.set(limits).ok();
     let result = match cli.command {
         Command::Scenario { auto } => {
             print!("{}", if auto { space_robot::scenario::PAPER_AUTO_TOML } else { space_robot::scenario::PAPER_TOML });
@@ -228,11 +252,27 @@ pub fn run() -> i32 {
             eprintln!("error: {e:#}");
             2
         }
-        Err(Failure::Failed(e)) => {
+        Err(Failure::Runtime(e)) => {
             eprintln!("error: {e:#}");
+            3
+        }
+        Err(Failure::Negative(e)) => {
+            eprintln!("{e:#}");
             1
         }
     }
+}
+
+/// The budgets of this invocation (`--limit`).
+static LIMITS: std::sync::OnceLock<space_robot::Limits> = std::sync::OnceLock::new();
+
+fn limits() -> space_robot::Limits {
+    LIMITS.get().copied().unwrap_or_default()
+}
+
+/// Loads a scenario file within this invocation's limits.
+fn load(path: &Path) -> Result<Scenario, Failure> {
+    Scenario::from_file_with(path, &limits()).map_err(bad)
 }
 
 /// Plans every automatic stage of `s` (or only `only`), printing progress and the result.
@@ -244,7 +284,12 @@ pub fn plan_stages(s: &Scenario, only: Option<&str>) -> Result<Vec<bondgraph_mod
         let progress = |t: f64| pb.set_position((t * 100.0).round() as u64);
         let p = bondgraph_model::planner::plan(&m, &st.name, strategy, bondgraph_model::Method::default(), &progress);
         pb.finish_and_clear();
-        let p = p.map_err(|e| Failure::Failed(anyhow::Error::new(e).context(format!("planning stage {}", st.name))))?;
+        let p = p.map_err(|e| match e {
+            bondgraph_model::planner::PlanError::NoAdmissiblePair { .. } => {
+                Failure::Negative(anyhow::Error::new(e).context(format!("no clear plan for stage {}", st.name)))
+            }
+            e => Failure::Runtime(anyhow::Error::new(e).context(format!("planning stage {}", st.name))),
+        })?;
         println!("stage {}: planned in {:.2} s ({} look-ahead simulations)", st.name, p.wall_time, p.simulations);
         for d in &p.decisions {
             println!("  {:6.2} s: {}-{} -> {}-{} ({})", d.t, d.from[0], d.from[1], d.to[0], d.to[1], d.reason);
@@ -268,7 +313,7 @@ pub fn with_plans(s: &Scenario, plans: &[bondgraph_model::planner::Plan]) -> Sce
 
 fn plan(scenario: Option<&Path>, stage: Option<&str>, json: Option<&Path>) -> Result<i32, Failure> {
     let s = match scenario {
-        Some(p) => Scenario::from_file(p).map_err(bad)?,
+        Some(p) => load(p)?,
         None => Scenario::paper_auto(),
     };
     if let Some(name) = stage {
@@ -290,7 +335,7 @@ fn plan(scenario: Option<&Path>, stage: Option<&str>, json: Option<&Path>) -> Re
 }
 
 fn bondgraph(scenario: &ScenarioArgs, dot: bool, joint: Option<usize>) -> Result<i32, Failure> {
-    let s = scenario.load().map_err(bad)?;
+    let s = scenario.load()?;
     let robot = space_robot::robot::Robot::from_scenario(&s);
     let mut g = bondgraph_model::graph::BondGraph::of_robot(&robot, s.pads.stiffness, s.pads.damping);
     g.check_causality()?;
@@ -312,7 +357,7 @@ fn bondgraph(scenario: &ScenarioArgs, dot: bool, joint: Option<usize>) -> Result
 }
 
 fn check(file: &Path) -> Result<i32, Failure> {
-    let s = Scenario::from_file(file).map_err(bad)?;
+    let s = load(file)?;
     println!(
         "{}: valid scenario '{}' ({} links, {} obstacles, stages {})",
         file.display(),
@@ -345,8 +390,11 @@ fn bar_in(multi: Option<&indicatif::MultiProgress>, duration: f64, label: &str) 
     }
 }
 
-/// The bond-graph method and Rapier step of the command line.
-fn methods(solver: &SolverArgs) -> (bondgraph_model::Method, rapier_model::StepSettings) {
+/// The bond-graph method and Rapier step of the command line for a stage of `s`: Rapier's
+/// default step comes from the scenario ([`rapier_model::StepSettings::for_stage`]); a given
+/// step beyond the explicit stability limit is warned about. Fixed-step work beyond the
+/// `steps` budget is refused.
+fn methods(solver: &SolverArgs, s: &Scenario, stage: Option<&str>) -> Result<(bondgraph_model::Method, rapier_model::StepSettings), Failure> {
     let tol = bondgraph_model::Tolerances { rtol: solver.rtol, atol: solver.atol };
     let method = match solver.integrator {
         IntegratorKind::Bdf => bondgraph_model::Method::Bdf(tol),
@@ -354,31 +402,84 @@ fn methods(solver: &SolverArgs) -> (bondgraph_model::Method, rapier_model::StepS
         IntegratorKind::Tsit45 => bondgraph_model::Method::Tsit45(tol),
         IntegratorKind::Rk4 => bondgraph_model::Method::Rk4 { dt: solver.dt.unwrap_or(5e-6) },
     };
-    let step = rapier_model::StepSettings {
-        dt: if solver.integrator == IntegratorKind::Rk4 { None } else { solver.dt }.unwrap_or(rapier_model::StepSettings::default().dt),
-        substeps: solver.substeps,
-    };
-    (method, step)
+    let max_steps = limits().max_steps;
+    if let bondgraph_model::Method::Rk4 { dt } = method {
+        if dt > 0.0 && s.duration / dt > max_steps as f64 {
+            return Err(bad(anyhow::anyhow!(
+                "--dt = {dt}: RK4 needs {:.3e} steps for {} s, over the limit of {max_steps} (raise it with --limit steps=N)",
+                s.duration / dt,
+                s.duration
+            )));
+        }
+    }
+    let model = space_robot::Model::new(s);
+    let pairs = stage_pairs(s, stage);
+    let mut step = rapier_model::StepSettings::for_stage(&model, &pairs);
+    step.substeps = solver.substeps;
+    step.max_steps = max_steps;
+    if let Some(dt) = if solver.integrator == IntegratorKind::Rk4 { None } else { solver.dt } {
+        let limit = rapier_model::stability_limit(&model, &pairs);
+        if dt > limit {
+            eprintln!(
+                "warning: --dt = {dt} s is beyond the explicit tip controller's stability limit 2 m_eff/K_D = {limit:.3e} s of this scenario; Rapier will likely diverge (default here: {:.3e} s)",
+                step.dt
+            );
+        }
+        step.dt = dt;
+    }
+    Ok((method, step))
 }
 
-/// Maps a comparison error to an exit class: bad input (2) or a failed run (1).
+/// Every active pair the stage (or, with `None`, every stage) can drive: its schedule's
+/// pairs, or every pair for an automatic stage.
+fn stage_pairs(s: &Scenario, stage: Option<&str>) -> Vec<[usize; 2]> {
+    let n = s.n_links();
+    let all: Vec<[usize; 2]> = (1..=n).flat_map(|a| (a + 1..=n).map(move |b| [a, b])).collect();
+    let mut pairs = Vec::new();
+    for st in s.stages.iter().filter(|st| stage.is_none_or(|name| name == st.name)) {
+        match st.switches() {
+            Some(sw) => pairs.extend(sw.iter().map(|e| space_robot::schedule::sorted(e.active))),
+            None => pairs.extend(all.iter().copied()),
+        }
+    }
+    pairs.sort();
+    pairs.dedup();
+    pairs
+}
+
+/// Maps a comparison error to an exit class: bad input (2) or a runtime failure (3).
 fn compare_failure(e: compare::CompareError) -> Failure {
     match &e {
         compare::CompareError::Simulation { source: space_robot::run::SimulationError::Diverged { .. }, .. }
-        | compare::CompareError::Plot { .. } => Failure::Failed(e.into()),
+        | compare::CompareError::Plot { .. }
+        | compare::CompareError::Io { .. } => Failure::Runtime(e.into()),
         _ => bad(e),
     }
 }
 
+/// Refuses an output folder that cannot be created or written, before any work is done.
+fn check_output_dir(dir: &Path) -> Result<(), Failure> {
+    let fail = |e: std::io::Error| bad(anyhow::anyhow!("--out = {}: {e}", dir.display()));
+    if dir.exists() && !dir.is_dir() {
+        return Err(bad(anyhow::anyhow!("--out = {}: exists and is not a folder", dir.display())));
+    }
+    std::fs::create_dir_all(dir).map_err(fail)?;
+    let probe = dir.join(format!(".xcheck-probe-{}", std::process::id()));
+    std::fs::write(&probe, b"").map_err(fail)?;
+    let _ = std::fs::remove_file(&probe);
+    Ok(())
+}
+
 fn compare(a: &CompareArgs) -> Result<i32, Failure> {
-    let s = a.scenario.load().map_err(bad)?;
+    let s = a.scenario.load()?;
     let stages: Option<Vec<String>> = (a.stage != "all").then(|| vec![a.stage.clone()]);
     if let Some(names) = &stages {
         s.stage(&names[0]).map_err(bad)?;
     }
+    check_output_dir(&a.out)?;
+    let (method, step) = methods(&a.solver, &s, stages.as_ref().map(|v| v[0].as_str()))?;
     let plans = plan_stages(&s, stages.as_ref().map(|v| v[0].as_str()))?;
     let s = with_plans(&s, &plans);
-    let (method, step) = methods(&a.solver);
     if a.solver.integrator == IntegratorKind::Rk4 && a.solver.dt.is_some() {
         eprintln!("note: --dt sets RK4's step; Rapier keeps its default {} s", step.dt);
     }
@@ -423,7 +524,7 @@ fn compare(a: &CompareArgs) -> Result<i32, Failure> {
 
 fn bench(scenario: &ScenarioArgs, stage: &str, out: &Path, repeats: usize, quick: bool) -> Result<i32, Failure> {
     use compare::work_precision::{StudyPlan, run_study};
-    let s = scenario.load().map_err(bad)?;
+    let s = scenario.load()?;
     if s.stage(stage).map_err(bad)?.is_auto() {
         return Err(bad(anyhow::anyhow!("--stage = {stage}: plan it first (xcheck plan) and paste the schedule into the scenario")));
     }
@@ -452,7 +553,7 @@ fn bench(scenario: &ScenarioArgs, stage: &str, out: &Path, repeats: usize, quick
 }
 
 fn audit(trajectory: &Path, scenario: &ScenarioArgs, json: Option<&Path>) -> Result<i32, Failure> {
-    let s = scenario.load().map_err(bad)?;
+    let s = scenario.load()?;
     let report = compare::audit::audit_csv(&s, trajectory, &compare::audit::AuditSettings::default()).map_err(compare_failure)?;
     print!("{}", report.text());
     if let Some(path) = json {
@@ -468,19 +569,19 @@ fn run_model(model: ModelKind, s: &Scenario, stage: &str, solver: &SolverArgs, p
         pb.set_position((t * 100.0).round() as u64);
         pb.set_message(format!("t = {t:5.2} s"));
     };
-    let (method, step) = methods(solver);
+    let (method, step) = methods(solver, s, Some(stage))?;
     let out = match model {
         ModelKind::Bondgraph => bondgraph_model::simulate(&bondgraph_model::BondGraphModel::new(s), st, method, &progress),
         ModelKind::Rapier => rapier_model::simulate(&rapier_model::RapierModel::new(s), st, step, &progress),
     };
     out.map_err(|e| match e {
         space_robot::run::SimulationError::BadSetting { .. } => bad(e),
-        e => Failure::Failed(anyhow::Error::new(e).context(format!("{model:?} model, stage {stage}"))),
+        e => Failure::Runtime(anyhow::Error::new(e).context(format!("{model:?} model, stage {stage}"))),
     })
 }
 
 fn simulate(a: &SimulateArgs) -> Result<i32, Failure> {
-    let s = a.scenario.load().map_err(bad)?;
+    let s = a.scenario.load()?;
     let stage = a.stage.clone().unwrap_or_else(|| s.stages[0].name.clone());
     let s = if s.stage(&stage).map_err(bad)?.is_auto() { with_plans(&s, &plan_stages(&s, Some(&stage))?) } else { s };
     let label = format!("{} {stage}", format!("{:?}", a.model).to_lowercase());

@@ -79,8 +79,8 @@ impl StudyPlan {
         settings.extend([1e-4, 1e-5, 1e-6, 1e-7, 1e-8].iter().map(|&r| Setting::BondGraph(Method::Esdirk34(tol(r)))));
         settings.extend([1e-4, 1e-7].iter().map(|&r| Setting::BondGraph(Method::Tsit45(tol(r)))));
         settings.extend([5e-6, 2.5e-6].iter().map(|&dt| Setting::BondGraph(Method::Rk4 { dt })));
-        settings.extend([1e-3, 5e-4, 2.5e-4, 1e-4].iter().map(|&dt| Setting::Rapier(StepSettings { dt, substeps: 1 })));
-        settings.extend([2, 4].iter().map(|&substeps| Setting::Rapier(StepSettings { dt: 1e-3, substeps })));
+        settings.extend([1e-3, 5e-4, 2.5e-4, 1e-4].iter().map(|&dt| Setting::Rapier(StepSettings { dt, ..StepSettings::default() })));
+        settings.extend([2, 4].iter().map(|&substeps| Setting::Rapier(StepSettings { dt: 1e-3, substeps, ..StepSettings::default() })));
         Self { stage: stage.into(), repeats: 3, reference: tol(1e-12), reference_check_dt: 2.5e-6, settings }
     }
 
@@ -97,8 +97,8 @@ impl StudyPlan {
                 Setting::BondGraph(Method::Bdf(tol(1e-8))),
                 Setting::BondGraph(Method::Esdirk34(tol(1e-6))),
                 Setting::BondGraph(Method::Rk4 { dt: 5e-6 }),
-                Setting::Rapier(StepSettings { dt: 1e-3, substeps: 1 }),
-                Setting::Rapier(StepSettings { dt: 5e-4, substeps: 1 }),
+                Setting::Rapier(StepSettings { dt: 1e-3, ..StepSettings::default() }),
+                Setting::Rapier(StepSettings { dt: 5e-4, ..StepSettings::default() }),
             ],
         }
     }

@@ -5,5 +5,5 @@
 pub mod simulate;
 pub mod world;
 
-pub use simulate::{RapierModel, StepSettings, simulate};
+pub use simulate::{RapierModel, STABILITY_MARGIN, StepSettings, simulate, stability_limit};
 pub use world::RobotWorld;

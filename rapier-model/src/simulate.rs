@@ -22,16 +22,50 @@ use crate::world::{MultibodyState, RobotWorld};
 /// Rapier's time stepping.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct StepSettings {
-    /// Time step, s; default 1e-3. The explicit tip controller needs dt < 2 m_eff / K_D
-    /// ≈ 1.6 ms; `sample_interval` must be a whole number of steps.
+    /// Time step, s; default [`StepSettings::for_stage`]: 1 ms where that is stable.
+    /// `sample_interval` must be a whole number of steps.
     pub dt: Real,
     /// Solver substeps per step (`num_solver_iterations`); default 1.
     pub substeps: usize,
+    /// Most steps × substeps of one run; default [`space_robot::Limits`]' `max_steps` (5e7).
+    pub max_steps: u64,
 }
 
 impl Default for StepSettings {
     fn default() -> Self {
-        Self { dt: 1e-3, substeps: 1 }
+        Self { dt: 1e-3, substeps: 1, max_steps: space_robot::Limits::default().max_steps }
+    }
+}
+
+/// Fraction of the explicit stability limit the default step stays under: the limit is
+/// evaluated at the initial configuration and the effective mass changes along the path
+/// (on the paper's stages by less than 20 %).
+pub const STABILITY_MARGIN: Real = 0.65;
+
+/// The explicit tip controller's stability limit for the pairs a stage drives, s:
+/// 2 m_eff / K_D with m_eff the smallest effective tip mass of those pairs at the initial
+/// configuration (Rapier integrates the controller's velocity feedback explicitly). Infinite
+/// when K_D = 0. The paper's stage III: 1.63 ms (pair 4-6).
+pub fn stability_limit(m: &Model, pairs: &[[usize; 2]]) -> Real {
+    let kd = m.controller.pid.kd;
+    if kd <= 0.0 {
+        return Real::INFINITY;
+    }
+    let mut kin = Kinematics::new(m.robot.n);
+    kin.update(&m.robot, m.robot.initial_base, m.robot.initial_phi, &m.robot.initial_q);
+    let m_eff = pairs.iter().map(|&p| space_robot::inertia::tip_effective_mass(&m.robot, &kin, p)).fold(Real::INFINITY, Real::min);
+    2.0 * m_eff / kd
+}
+
+impl StepSettings {
+    /// The default for a stage driving `pairs`: the largest whole fraction of the sample
+    /// interval at most 1 ms and at most [`STABILITY_MARGIN`] × [`stability_limit`]. The
+    /// paper gives 1 ms; two links of 1.5 m give 0.53 ms.
+    pub fn for_stage(m: &Model, pairs: &[[usize; 2]]) -> Self {
+        let cap = (STABILITY_MARGIN * stability_limit(m, pairs)).min(1e-3);
+        let si = m.scenario.sample_interval;
+        let k = (si / cap - 1e-9).ceil().max(1.0);
+        Self { dt: si / k, ..Self::default() }
     }
 }
 
@@ -97,6 +131,17 @@ pub fn simulate(
     }
     if settings.substeps == 0 {
         return Err(bad("--substeps", 0, "must be at least 1"));
+    }
+    let work = (sc.n_samples() as Real - 1.0) * per_sample.round() * settings.substeps as Real;
+    if work > settings.max_steps as Real {
+        return Err(bad(
+            "--dt",
+            settings.dt,
+            &format!(
+                "with --substeps {} needs {work:.3e} solver steps, over the limit of {:.0e} (raise it with --limit steps=N)",
+                settings.substeps, settings.max_steps as Real
+            ),
+        ));
     }
     let per_sample = per_sample.round() as u64;
     let schedule = Schedule::from_stage(stage).ok_or_else(|| SimulationError::unplanned(&stage.name))?;

@@ -111,7 +111,7 @@ fn stage_three_tracks_and_stays_clear_and_stage_two_runs_to_the_end() {
 fn a_step_that_does_not_divide_the_sample_interval_is_refused() {
     let rm = RapierModel::new(&Scenario::paper());
     let st = rm.model.scenario.stages[0].clone();
-    let e = simulate(&rm, &st, StepSettings { dt: 3e-3, substeps: 1 }, &NoProgress).unwrap_err().to_string();
+    let e = simulate(&rm, &st, StepSettings { dt: 3e-3, ..StepSettings::default() }, &NoProgress).unwrap_err().to_string();
     assert!(e.contains("--dt") && e.contains("0.003"), "{e}");
 }
 
@@ -121,7 +121,7 @@ fn a_step_that_does_not_divide_the_sample_interval_is_refused() {
 fn a_step_past_the_stability_limit_is_reported_as_a_blow_up() {
     let rm = RapierModel::new(&Scenario::paper());
     let st = rm.model.scenario.stages[0].clone();
-    match simulate(&rm, &st, StepSettings { dt: 2e-3, substeps: 1 }, &NoProgress) {
+    match simulate(&rm, &st, StepSettings { dt: 2e-3, ..StepSettings::default() }, &NoProgress) {
         Err(space_robot::run::SimulationError::Diverged { t, variable, .. }) => {
             assert!(t > 0.0 && t < 5.0, "t = {t}");
             assert!(variable.starts_with('q') || variable.starts_with("base"), "{variable}");

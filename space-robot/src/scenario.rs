@@ -349,13 +349,6 @@ mod schedule_or_auto {
     use super::SwitchParams;
     use serde::{Deserialize, Deserializer, Serialize, Serializer};
 
-    #[derive(Deserialize)]
-    #[serde(untagged)]
-    enum Spec {
-        List(Vec<SwitchParams>),
-        Word(String),
-    }
-
     pub fn serialize<S: Serializer>(v: &Option<Vec<SwitchParams>>, s: S) -> Result<S::Ok, S::Error> {
         match v {
             None => "auto".serialize(s),
@@ -363,17 +356,27 @@ mod schedule_or_auto {
         }
     }
 
+    /// Reads the value first, so that an error in one entry names the entry and its key.
     pub fn deserialize<'de, D: Deserializer<'de>>(d: D) -> Result<Option<Vec<SwitchParams>>, D::Error> {
-        match Spec::deserialize(d) {
-            Ok(Spec::List(v)) if v.is_empty() => Err(serde::de::Error::custom("schedule = []: needs at least one entry, or \"auto\"")),
-            Ok(Spec::List(v)) => Ok(Some(v)),
-            Ok(Spec::Word(w)) if w == "auto" => Ok(None),
-            Ok(Spec::Word(w)) => {
-                Err(serde::de::Error::custom(format!("schedule = {w:?}: expected \"auto\" or a list of {{ time, active }}")))
-            }
-            Err(_) => Err(serde::de::Error::custom(
-                "schedule: expected \"auto\" or a list of { time = s, active = [a, b] } (two joints) with no other keys",
-            )),
+        use serde::de::Error;
+        match toml::Value::deserialize(d)? {
+            toml::Value::String(w) if w == "auto" => Ok(None),
+            toml::Value::Array(v) if v.is_empty() => Err(D::Error::custom("schedule = []: needs at least one entry, or \"auto\"")),
+            toml::Value::Array(v) => v
+                .into_iter()
+                .enumerate()
+                .map(|(k, entry)| {
+                    serde_path_to_error::deserialize(entry).map_err(|e| {
+                        let key = e.path().to_string();
+                        let key = if key == "." { String::new() } else { format!(".{key}") };
+                        D::Error::custom(format!("entry [{k}]{key}: {}", e.into_inner().message()))
+                    })
+                })
+                .collect::<Result<Vec<SwitchParams>, _>>()
+                .map(Some),
+            other => Err(D::Error::custom(format!(
+                "schedule = {other}: expected \"auto\" or a list of {{ time = s, active = [a, b] }}"
+            ))),
         }
     }
 }

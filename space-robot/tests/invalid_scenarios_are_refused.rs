@@ -149,3 +149,98 @@ fn unknown_trajectory_kind() {
 fn negative_barrier() {
     assert_says(&with("barrier_radius = 0.24", "barrier_radius = -0.24"), &["obstacles[0].barrier_radius", "-0.24"]);
 }
+
+// The classes of hostile values found by trying the tool as a new user would: each was
+// accepted by `check` and then hung, ate memory, panicked or gave a wrong verdict.
+
+#[test]
+fn a_duration_beyond_the_sample_budget_is_refused_naming_the_flag() {
+    assert_says(&with("duration = 60.0", "duration = 1e6"), &["duration", "1000000", "--limit samples="]);
+    assert_says(&with("duration = 60.0", "duration = 1e300"), &["duration", "1e300"]);
+}
+
+#[test]
+fn the_sample_budget_can_be_raised() {
+    let text = with("duration = 60.0", "duration = 3000.0");
+    assert!(Scenario::from_toml_str(&text).is_err());
+    let mut limits = space_robot::Limits::default();
+    limits.set("samples=400000").unwrap();
+    Scenario::from_toml_str_with(&text, &limits).expect("within the raised budget");
+}
+
+#[test]
+fn a_sample_interval_too_fine_or_too_coarse_is_refused() {
+    assert_says(&with("sample_interval = 0.01", "sample_interval = 1e-300"), &["sample_interval", "1e-300"]);
+    // Coarser than the 0.1 s interval tolerance cannot judge what compare judges.
+    assert_says(&with("sample_interval = 0.01", "sample_interval = 1e300"), &["sample_interval", "1e300"]);
+    assert_says(&with("sample_interval = 0.01", "sample_interval = 0.2"), &["sample_interval", "0.2"]);
+}
+
+#[test]
+fn fewer_than_ten_sample_intervals_are_refused() {
+    assert_says(&with("duration = 60.0", "duration = 0.05"), &["duration", "at least 10"]);
+}
+
+#[test]
+fn a_polygon_with_a_billion_sides_is_refused_naming_the_flag() {
+    assert_says(&with("sides = 6", "sides = 1000000000"), &["obstacles[0].polygon.sides", "1000000000", "--limit vertices="]);
+}
+
+#[test]
+fn a_huge_polygon_rotation_is_refused() {
+    assert_says(&with("rotation = 0.0 }", "rotation = 1e20 }"), &["obstacles[0].polygon.rotation", "1e20"]);
+}
+
+#[test]
+fn an_obstacle_far_away_is_refused() {
+    assert_says(&with("center = [0.90, 0.72]", "center = [1e155, 0.72]"), &["obstacles[0].center[0]", "1e155"]);
+}
+
+#[test]
+fn fixed_size_arrays_take_exactly_their_size() {
+    assert_says(&with("size = [1.0, 1.0]", "size = [1.0, 1.0, 2.0]"), &["base.size", "exactly 2", "found 3"]);
+    assert_says(&with("size = [1.0, 1.0]", "size = [1.0, 1.0, \"junk\", nan]"), &["base.size"]);
+    assert_says(&with("center = [0.90, 0.72]", "center = [0.90, 0.72, 0.0]"), &["obstacles[0].center", "exactly 2"]);
+    assert_says(&with("[[2.892, 1.115]", "[[2.892, 1.115, 7.0]"), &["trajectory.control_points", "point [0]"]);
+    assert_says(&with("active = [1, 4] }]\n", "active = [1, 4, 5] }]\n"), &["stages[0].schedule", "entry [0].active", "exactly 2"]);
+}
+
+#[test]
+fn a_wrong_type_names_the_key_path() {
+    assert_says(&with("duration = 60.0", "duration = \"sixty\""), &["duration", "sixty", "line 2"]);
+    assert_says(&with("kp = 3000.0", "kp = [1]"), &["tip_pid.kp"]);
+}
+
+#[test]
+fn not_a_number_and_infinities_are_refused() {
+    assert_says(&with("mass = 200.0", "mass = nan"), &["base.mass", "NaN"]);
+    assert_says(&with("inertia = 40.0", "inertia = inf"), &["base.inertia", "inf"]);
+    assert_says(&with("kp = 5.0e4", "kp = -inf"), &["lock.kp", "-inf"]);
+}
+
+#[test]
+fn stage_names_that_share_an_output_folder_are_refused() {
+    let text = with("name = \"I\"\n", "name = \"x.y\"\n").replacen("name = \"II\"", "name = \"x_y\"", 1);
+    assert_says(&text, &["stages[1].name", "x_y", "same output folder"]);
+}
+
+#[test]
+fn too_many_links_are_refused_naming_the_flag() {
+    let n = 200;
+    let list = |v: &str| format!("[{}]", vec![v; n].join(", "));
+    let text = space_robot::scenario::PAPER_TOML
+        .replace("length = [0.5, 0.5, 0.5, 0.5, 0.5, 0.5]", &format!("length = {}", list("0.5")))
+        .replace("mass = [1.0, 1.0, 1.0, 1.0, 1.0, 1.0]", &format!("mass = {}", list("1.0")))
+        .replace("inertia = [0.5, 0.5, 0.5, 0.5, 0.5, 0.5]", &format!("inertia = {}", list("0.5")));
+    assert_says(&text, &["links.length", "200", "--limit links="]);
+}
+
+#[test]
+fn an_auto_stage_without_strategy_is_refused() {
+    assert_says(&with("schedule = [{ time = 0.0, active = [1, 4] }]", "schedule = \"auto\""), &["stages[0]", "strategy"]);
+}
+
+#[test]
+fn names_with_control_characters_are_refused() {
+    assert_says(&with("name = \"hexagon\"", "name = \"hex\\u0007agon\""), &["obstacles[0].name", "control"]);
+}
