@@ -394,7 +394,11 @@ fn bar_in(multi: Option<&indicatif::MultiProgress>, duration: f64, label: &str) 
 /// default step comes from the scenario ([`rapier_model::StepSettings::for_stage`]); a given
 /// step beyond the explicit stability limit is warned about. Fixed-step work beyond the
 /// `steps` budget is refused.
-fn methods(solver: &SolverArgs, s: &Scenario, stage: Option<&str>) -> Result<(bondgraph_model::Method, rapier_model::StepSettings), Failure> {
+fn methods(
+    solver: &SolverArgs,
+    s: &Scenario,
+    stage: Option<&str>,
+) -> Result<(bondgraph_model::Method, rapier_model::StepSettings), Failure> {
     let tol = bondgraph_model::Tolerances { rtol: solver.rtol, atol: solver.atol };
     let method = match solver.integrator {
         IntegratorKind::Bdf => bondgraph_model::Method::Bdf(tol),

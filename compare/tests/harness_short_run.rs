@@ -78,7 +78,8 @@ fn unknown_stage_is_a_scenario_error() {
 
 #[test]
 fn bad_step_is_a_simulation_error_naming_the_model() {
-    let e = compare_stage(&short(), "I", Method::default(), StepSettings { dt: 3e-3, ..StepSettings::default() }, &NoProgress, &NoProgress).unwrap_err();
+    let e = compare_stage(&short(), "I", Method::default(), StepSettings { dt: 3e-3, ..StepSettings::default() }, &NoProgress, &NoProgress)
+        .unwrap_err();
     match &e {
         CompareError::Simulation { model, .. } => assert_eq!(model, "rapier"),
         other => panic!("{other}"),

@@ -64,7 +64,9 @@ fn the_derived_step_runs_where_1_ms_diverges() {
 fn a_step_budget_refuses_tiny_steps_up_front() {
     let s = Scenario::paper();
     let rm = RapierModel::new(&s);
-    for settings in [StepSettings { dt: 1e-9, ..StepSettings::default() }, StepSettings { substeps: 99_999_999_999, ..StepSettings::default() }] {
+    for settings in
+        [StepSettings { dt: 1e-9, ..StepSettings::default() }, StepSettings { substeps: 99_999_999_999, ..StepSettings::default() }]
+    {
         let t0 = std::time::Instant::now();
         let e = simulate(&rm, &s.stages[0], settings, &NoProgress).unwrap_err().to_string();
         assert!(e.contains("--limit steps="), "{e}");

@@ -64,7 +64,8 @@ pub fn tip_effective_mass(robot: &Robot, kin: &Kinematics, pair: [usize; 2]) -> 
     let idx = [0, 1, 2, joint_index(pair[0]), joint_index(pair[1])];
     let mr = DMatrix::from_fn(5, 5, |a, b| m[(idx[a], idx[b])]);
     let tip = kin.tip();
-    let cols = [Vec2::new(1.0, 0.0), Vec2::new(0.0, 1.0), perp(tip - kin.base), perp(tip - kin.joint(pair[0])), perp(tip - kin.joint(pair[1]))];
+    let cols =
+        [Vec2::new(1.0, 0.0), Vec2::new(0.0, 1.0), perp(tip - kin.base), perp(tip - kin.joint(pair[0])), perp(tip - kin.joint(pair[1]))];
     let j = DMatrix::from_fn(2, 5, |r, c| cols[c][r]);
     let Some(minv) = mr.try_inverse() else { return 0.0 };
     let lam_inv = &j * minv * j.transpose();

@@ -96,5 +96,8 @@ pub const MAX_SWITCHES: usize = 10_000;
 pub const MAX_OBSTACLES: usize = 100;
 /// Longest name (scenario, stage, obstacle), characters.
 pub const MAX_NAME_CHARS: usize = 100;
+/// Fastest reference path, m/s (the paper's peaks at about 0.1 m/s): a faster one asks the
+/// arm for motion its controller cannot give and the runs only diverge.
+pub const MAX_PATH_SPEED: Real = 10.0;
 /// Largest time value (travel time, horizon, dwell), s.
 pub const MAX_TIME: Real = 1e6;

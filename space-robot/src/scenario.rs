@@ -374,9 +374,7 @@ mod schedule_or_auto {
                 })
                 .collect::<Result<Vec<SwitchParams>, _>>()
                 .map(Some),
-            other => Err(D::Error::custom(format!(
-                "schedule = {other}: expected \"auto\" or a list of {{ time = s, active = [a, b] }}"
-            ))),
+            other => Err(D::Error::custom(format!("schedule = {other}: expected \"auto\" or a list of {{ time = s, active = [a, b] }}"))),
         }
     }
 }

@@ -175,6 +175,14 @@ fn validate_trajectory(s: &Scenario) -> Result {
             format!("is {offset:.3} m from the initial tip ({:.4}, {:.4}); the limit is {MAX_START_OFFSET} m", kin.tip().x, kin.tip().y),
         ));
     }
+    let peak = (0..=200).map(|k| reference.velocity(tr.travel_time * k as Real / 200.0).norm()).fold(0.0, Real::max);
+    if peak > MAX_PATH_SPEED {
+        return Err(ScenarioError::invalid(
+            "trajectory.travel_time",
+            tr.travel_time,
+            format!("makes the path's peak speed {peak:.3e} m/s, over {MAX_PATH_SPEED} m/s"),
+        ));
+    }
     // The base moves little (it is much heavier than the arm), so reach is judged from the
     // initial joint 1; a path point beyond the sum of the link lengths cannot be reached.
     let j1 = kin.joint(1);

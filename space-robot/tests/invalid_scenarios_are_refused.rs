@@ -244,3 +244,8 @@ fn an_auto_stage_without_strategy_is_refused() {
 fn names_with_control_characters_are_refused() {
     assert_says(&with("name = \"hexagon\"", "name = \"hex\\u0007agon\""), &["obstacles[0].name", "control"]);
 }
+
+#[test]
+fn a_path_travelled_impossibly_fast_is_refused() {
+    assert_says(&with("travel_time = 60.0", "travel_time = 1e-300"), &["trajectory.travel_time", "1e-300", "peak speed"]);
+}
