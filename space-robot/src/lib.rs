@@ -9,6 +9,7 @@ pub mod clearance;
 pub mod controller;
 pub mod error;
 pub mod glam_adapter;
+pub mod integrate;
 pub mod intervals;
 pub mod kinematics;
 pub mod math;

@@ -1,0 +1,160 @@
+//! diffsol's Tsit45, BDF and ESDIRK34, stopped at every switch and sampled by interpolation.
+
+use std::cell::{Cell, RefCell};
+
+use diffsol::{
+    NalgebraLU, NalgebraMat, NalgebraVec, NonLinearOp, OdeBuilder, OdeEquations, OdeSolverMethod, OdeSolverProblem, OdeSolverStopReason,
+    VectorCommon,
+};
+
+use super::{InitialCondition, Method, OdeModel, Recorder, Segment, TIME_EPS, Tolerances};
+use crate::math::Real;
+use crate::run::{RunStats, SimulationError};
+use crate::schedule::JointModes;
+
+type M = NalgebraMat<f64>;
+type V = NalgebraVec<f64>;
+type LS = NalgebraLU<f64>;
+
+pub(super) fn run<Mo: OdeModel + ?Sized>(
+    m: &Mo,
+    ic: &InitialCondition,
+    segs: &[Segment],
+    method: Method,
+    tol: Tolerances,
+    rec: &mut Recorder<Mo>,
+) -> Result<(RunStats, InitialCondition), SimulationError> {
+    let n = m.state_len();
+    let x0 = ic.x.clone();
+    let modes = RefCell::new(ic.modes.clone());
+    let ws = RefCell::new(m.workspace());
+    let rhs_count = Cell::new(0u64);
+    let jvp_count = Cell::new(0u64);
+    // Forward-difference Jacobian–vector products reuse f(x) while x is unchanged.
+    let fd = RefCell::new((vec![Real::NAN; n], vec![0.0; n], vec![0.0; n], vec![0.0; n]));
+    let rhs = |x: &[Real], _p: &[Real], t: Real, y: &mut [Real]| {
+        rhs_count.set(rhs_count.get() + 1);
+        m.rhs(t, x, &modes.borrow(), &mut ws.borrow_mut(), y);
+    };
+    let jac_mul = |x: &[Real], _p: &[Real], t: Real, v: &[Real], y: &mut [Real]| {
+        jvp_count.set(jvp_count.get() + 1);
+        let mut fd = fd.borrow_mut();
+        let (x_cached, f0, xp, f1) = &mut *fd;
+        let mut ws = ws.borrow_mut();
+        let modes = modes.borrow();
+        if x_cached.as_slice() != x {
+            x_cached.copy_from_slice(x);
+            m.rhs(t, x, &modes, &mut ws, f0);
+            rhs_count.set(rhs_count.get() + 1);
+        }
+        let vnorm = v.iter().fold(0.0, |a: Real, b| a.max(b.abs()));
+        if vnorm == 0.0 {
+            y.fill(0.0);
+            return;
+        }
+        let xnorm = x.iter().zip(v).fold(0.0, |a: Real, (xi, vi)| a.max((xi * vi).abs() / vnorm));
+        let eps = Real::EPSILON.sqrt() * xnorm.max(1e-6) / vnorm;
+        for i in 0..n {
+            xp[i] = x[i] + eps * v[i];
+        }
+        m.rhs(t, xp, &modes, &mut ws, f1);
+        rhs_count.set(rhs_count.get() + 1);
+        for i in 0..n {
+            y[i] = (f1[i] - f0[i]) / eps;
+        }
+    };
+    let init = |_p: &[Real], _t: Real, y: &mut [Real]| y.copy_from_slice(&x0);
+    let solver_error = |t: Real, e: diffsol::error::DiffsolError| SimulationError::Diverged {
+        t,
+        variable: "the integrator".into(),
+        reason: e.to_string(),
+    };
+    let mut problem = OdeBuilder::<M>::new()
+        .t0(ic.t)
+        .h0(1e-6)
+        .rtol(tol.rtol)
+        .atol([tol.atol])
+        .rhs_implicit(rhs, jac_mul)
+        .init(init, n)
+        .build()
+        .map_err(|e| solver_error(0.0, e))?;
+    problem.ode_options.max_number_timesteps = 100_000_000;
+    let stats = match method {
+        Method::Bdf(_) => drive(&problem, problem.bdf::<LS>().map_err(|e| solver_error(ic.t, e))?, m, segs, &modes, rec)?,
+        Method::Esdirk34(_) => drive(&problem, problem.esdirk34::<LS>().map_err(|e| solver_error(ic.t, e))?, m, segs, &modes, rec)?,
+        Method::Tsit45(_) => drive(&problem, problem.tsit45().map_err(|e| solver_error(ic.t, e))?, m, segs, &modes, rec)?,
+        Method::Rk4 { .. } => unreachable!("RK4 is not a diffsol method"),
+    };
+    let (mut stats, t_end, x_end) = stats;
+    stats.rhs_evals = rhs_count.get();
+    stats.jacobian_evals = jvp_count.get() / n as u64;
+    Ok((stats, InitialCondition { t: t_end, x: x_end, modes: modes.into_inner() }))
+}
+
+fn drive<'a, Eqn, S, Mo>(
+    problem: &'a OdeSolverProblem<Eqn>,
+    mut solver: S,
+    m: &Mo,
+    segs: &[Segment],
+    modes: &RefCell<JointModes>,
+    rec: &mut Recorder<Mo>,
+) -> Result<(RunStats, Real, Vec<Real>), SimulationError>
+where
+    Eqn: OdeEquations<T = Real, V = V> + 'a,
+    S: OdeSolverMethod<'a, Eqn>,
+    Mo: OdeModel + ?Sized,
+{
+    let mut buf = solver.state().y.clone();
+    for &(t_end, switch, last) in segs {
+        if let Some(pair) = switch {
+            let q = m.joint_angles(slice(solver.state().y));
+            modes.borrow_mut().switch_to(pair, &q);
+            let st = solver.state_mut();
+            problem.eqn.rhs().call_inplace(st.y, *st.t, st.dy);
+        }
+        // Samples at the segment's start (a switch already shows the new pair).
+        while let Some(s) = rec.due(solver.state().t, true) {
+            rec.record(s, slice(solver.state().y), &modes.borrow())?;
+        }
+        solver.set_stop_time(t_end).map_err(|e| diverged(m, &solver, e))?;
+        loop {
+            let reason = solver.step().map_err(|e| diverged(m, &solver, e))?;
+            let t = solver.state().t;
+            m.check_state(t, slice(solver.state().y))?;
+            while let Some(s) = rec.due(t, last || t < t_end - TIME_EPS).filter(|&s| s < t_end - TIME_EPS || last) {
+                solver.interpolate_inplace(s.min(t), &mut buf).map_err(|e| diverged(m, &solver, e))?;
+                rec.record(s, slice(&buf), &modes.borrow())?;
+            }
+            if reason == OdeSolverStopReason::TstopReached {
+                break;
+            }
+        }
+    }
+    let s = solver.get_statistics();
+    let stats = RunStats { steps: s.number_of_steps as u64, rejected_steps: s.number_of_error_test_failures as u64, ..RunStats::default() };
+    Ok((stats, solver.state().t, slice(solver.state().y).to_vec()))
+}
+
+/// A solver failure as a divergence at the solver's last good time.
+fn diverged<'a, Eqn, S, Mo>(m: &Mo, solver: &S, e: diffsol::error::DiffsolError) -> SimulationError
+where
+    Eqn: OdeEquations<T = Real, V = V> + 'a,
+    S: OdeSolverMethod<'a, Eqn>,
+    Mo: OdeModel + ?Sized,
+{
+    let st = solver.state();
+    let (y, dy) = (slice(st.y), slice(st.dy));
+    // The entry whose rate is largest relative to its size is the likeliest culprit.
+    let worst = (0..y.len())
+        .max_by(|&a, &b| {
+            let r = |i: usize| if dy[i].is_finite() { dy[i].abs() / (1.0 + y[i].abs()) } else { Real::INFINITY };
+            r(a).total_cmp(&r(b))
+        })
+        .unwrap_or(0);
+    SimulationError::Diverged { t: st.t, variable: m.state_name(worst), reason: e.to_string() }
+}
+
+/// A diffsol vector's entries.
+fn slice(v: &V) -> &[Real] {
+    v.inner().as_slice()
+}

@@ -1,0 +1,94 @@
+//! Integration methods and their settings.
+
+use crate::math::Real;
+use crate::run::SimulationError;
+
+/// Integration method and its parameters.
+///
+/// ```
+/// use space_robot::integrate::Method;
+/// assert_eq!(Method::default().label(), "bdf rtol=1e-8 atol=1e-10");
+/// ```
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Method {
+    /// Fixed-step RK4; `dt` in s. Stable only below about 2.8/|λ_max| of the model (the
+    /// bond graph's stiffest eigenvalue is about −3.8e5 1/s, so 7e-6 s there).
+    Rk4 {
+        /// Step, s.
+        dt: Real,
+    },
+    /// Adaptive explicit Tsit5(4).
+    Tsit45(Tolerances),
+    /// Adaptive variable-order BDF (stiff).
+    Bdf(Tolerances),
+    /// Adaptive ESDIRK3(4) (stiff).
+    Esdirk34(Tolerances),
+}
+
+/// Error tolerances of an adaptive method.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Tolerances {
+    /// Relative tolerance; default 1e-8.
+    pub rtol: Real,
+    /// Absolute tolerance (state units: m, rad, kg m/s …); default 1e-10.
+    pub atol: Real,
+}
+
+impl Default for Tolerances {
+    fn default() -> Self {
+        Self { rtol: 1e-8, atol: 1e-10 }
+    }
+}
+
+impl Default for Method {
+    /// BDF at the default tolerances.
+    fn default() -> Self {
+        Method::Bdf(Tolerances::default())
+    }
+}
+
+impl Method {
+    /// Short label, e.g. `bdf rtol=1e-8 atol=1e-10`.
+    pub fn label(&self) -> String {
+        match self {
+            Method::Rk4 { dt } => format!("rk4 dt={}", sci(*dt)),
+            Method::Tsit45(t) => format!("tsit45 rtol={} atol={}", sci(t.rtol), sci(t.atol)),
+            Method::Bdf(t) => format!("bdf rtol={} atol={}", sci(t.rtol), sci(t.atol)),
+            Method::Esdirk34(t) => format!("esdirk34 rtol={} atol={}", sci(t.rtol), sci(t.atol)),
+        }
+    }
+
+    /// Refuses settings that cannot work with rows every `sample_interval` s.
+    pub(crate) fn check(&self, sample_interval: Real) -> Result<(), SimulationError> {
+        let bad =
+            |key: &str, v: Real, reason: &str| SimulationError::BadSetting { key: key.into(), value: v.to_string(), reason: reason.into() };
+        match *self {
+            Method::Rk4 { dt } if !(dt > 0.0 && dt.is_finite()) => Err(bad("--dt", dt, "must be > 0")),
+            Method::Rk4 { dt } if dt > sample_interval => Err(bad("--dt", dt, "must not exceed sample_interval")),
+            Method::Tsit45(t) | Method::Bdf(t) | Method::Esdirk34(t) => {
+                if !(t.rtol > 0.0 && t.rtol < 1.0) {
+                    Err(bad("--rtol", t.rtol, "must lie in (0, 1)"))
+                } else if !(t.atol > 0.0 && t.atol.is_finite()) {
+                    Err(bad("--atol", t.atol, "must be > 0"))
+                } else {
+                    Ok(())
+                }
+            }
+            Method::Rk4 { .. } => Ok(()),
+        }
+    }
+}
+
+/// `v` in scientific notation to 10 significant digits, trailing zeros dropped: 1e-13
+/// rather than 9.999999999999999e-14.
+///
+/// ```
+/// assert_eq!(space_robot::integrate::sci(9.999999999999999e-14), "1e-13");
+/// ```
+pub fn sci(v: Real) -> String {
+    let s = format!("{v:.9e}");
+    match s.split_once('e') {
+        Some((m, e)) => format!("{}e{e}", m.trim_end_matches('0').trim_end_matches('.')),
+        None => s,
+    }
+}
