@@ -93,6 +93,8 @@ pub enum ModelKind {
     Bondgraph,
     /// The rapier2d-f64 multibody.
     Rapier,
+    /// The rigid reference: reduced coordinates, no pads (CRBA + RNEA).
+    Rigid,
 }
 
 /// Bond-graph integrators.
@@ -473,6 +475,7 @@ fn run_model(model: ModelKind, s: &Scenario, stage: &str, solver: &SolverArgs, p
     let out = match model {
         ModelKind::Bondgraph => bondgraph_model::simulate(&bondgraph_model::BondGraphModel::new(s), st, method, &progress),
         ModelKind::Rapier => rapier_model::simulate(&rapier_model::RapierModel::new(s), st, step, &progress),
+        ModelKind::Rigid => space_robot::integrate::simulate(&rigid_model::RigidModel::new(s), st, method, &progress),
     };
     out.map_err(|e| match e {
         space_robot::run::SimulationError::BadSetting { .. } => bad(e),
