@@ -10,6 +10,7 @@ pub mod controller;
 pub mod error;
 pub mod glam_adapter;
 pub mod inertia;
+pub mod integrate;
 pub mod intervals;
 pub mod kinematics;
 pub mod limits;
