@@ -7,12 +7,20 @@
 //! * `drift`: tip difference between the models and both models' momentum drifts (log).
 //!
 //! Text is drawn with DejaVu Sans, shipped in `assets/` and registered on first use.
+//!
+//! Axis ranges come from the data ([`stage_plot_axes`] gives them): nothing is clipped
+//! silently. A log axis spans at most [`LOG_DECADES`] decades; values below it (zeros, exact
+//! agreement) are drawn on its bottom edge and the plot says how many.
+//! Lines wider than a pixel are drawn with [`JoinedPath`], which joins the segments.
 
 use std::path::{Path, PathBuf};
 use std::sync::Once;
 
+use plotters::backend::{PixelFormat, SVGBackend};
 use plotters::coord::Shift;
+use plotters::element::{Drawable, PointCollection};
 use plotters::prelude::*;
+use plotters_backend::{BackendCoord, DrawingErrorKind};
 use space_robot::Model;
 use space_robot::kinematics::Kinematics;
 use space_robot::math::{Real, Vec2, rotate};
@@ -97,10 +105,227 @@ impl<T, E: std::fmt::Display> Ctx<T> for Result<T, E> {
     }
 }
 
-/// A figure that can be drawn on any plotters backend.
+/// A figure that can be drawn on the SVG and the bitmap backend.
 pub(crate) trait Figure {
     fn size(&self) -> (u32, u32);
-    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> DrawResult;
+    fn draw<DB: JoinedStroke>(&self, root: &DrawingArea<DB, Shift>) -> DrawResult;
+}
+
+/// A backend that strokes a polyline wider than a pixel without gaps at its vertices.
+pub(crate) trait JoinedStroke: DrawingBackend {
+    /// Strokes the polyline `pts` with `style`.
+    fn stroke_joined(&mut self, pts: &[BackendCoord], style: &ShapeStyle) -> Result<(), DrawingErrorKind<Self::ErrorType>>;
+}
+
+impl JoinedStroke for SVGBackend<'_> {
+    /// One `<polyline>`: the viewer joins its segments.
+    fn stroke_joined(&mut self, pts: &[BackendCoord], style: &ShapeStyle) -> Result<(), DrawingErrorKind<Self::ErrorType>> {
+        self.draw_path(pts.iter().copied(), style)
+    }
+}
+
+impl<P: PixelFormat> JoinedStroke for BitMapBackend<'_, P> {
+    /// plotters fills a wide path as one polygon of offset vertices; where segments are
+    /// shorter than the width or turn sharply that polygon crosses itself and its fill
+    /// leaves notches. Here each segment is its own quadrilateral and a disc of the line's
+    /// width at each inner vertex makes a round join.
+    fn stroke_joined(&mut self, pts: &[BackendCoord], style: &ShapeStyle) -> Result<(), DrawingErrorKind<Self::ErrorType>> {
+        if style.stroke_width <= 1 || pts.len() < 3 {
+            return self.draw_path(pts.iter().copied(), style);
+        }
+        let mut kept: Vec<BackendCoord> = Vec::with_capacity(pts.len());
+        for &p in pts {
+            if kept.last() != Some(&p) {
+                kept.push(p);
+            }
+        }
+        for seg in kept.windows(2) {
+            self.draw_path(seg.iter().copied(), style)?;
+        }
+        let radius = style.stroke_width / 2;
+        for &p in kept.iter().skip(1).take(kept.len().saturating_sub(2)) {
+            self.draw_circle(p, radius, &style.color, true)?;
+        }
+        Ok(())
+    }
+}
+
+/// A polyline drawn by [`JoinedStroke`]: one series element, usable with a legend.
+///
+/// ```ignore
+/// chart.draw_series(JoinedPath::series(points, BLUE.stroke_width(3)))?.label("tip");
+/// ```
+pub(crate) struct JoinedPath<C> {
+    points: Vec<C>,
+    style: ShapeStyle,
+}
+
+impl<C> JoinedPath<C> {
+    /// The path as a one-element series.
+    pub(crate) fn series(points: Vec<C>, style: impl Into<ShapeStyle>) -> std::iter::Once<Self> {
+        std::iter::once(Self { points, style: style.into() })
+    }
+}
+
+impl<'a, C> PointCollection<'a, C> for &'a JoinedPath<C> {
+    type Point = &'a C;
+    type IntoIter = &'a [C];
+    fn point_iter(self) -> &'a [C] {
+        &self.points
+    }
+}
+
+impl<C, DB: JoinedStroke> Drawable<DB> for JoinedPath<C> {
+    fn draw<I: Iterator<Item = BackendCoord>>(&self, pos: I, backend: &mut DB, _: (u32, u32)) -> Result<(), DrawingErrorKind<DB::ErrorType>> {
+        let pts: Vec<BackendCoord> = pos.collect();
+        backend.stroke_joined(&pts, &self.style)
+    }
+}
+
+/// Most decades a log axis spans below its top.
+pub const LOG_DECADES: Real = 12.0;
+
+/// A closed axis interval in data units.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct AxisRange {
+    /// Lower end.
+    pub lo: Real,
+    /// Upper end.
+    pub hi: Real,
+}
+
+impl AxisRange {
+    /// The least range holding every finite value of `values` (and zero when `with_zero`);
+    /// a single value gets a span of 1e-3 around it, no value gives 0..1.
+    ///
+    /// ```
+    /// use compare::plots::AxisRange;
+    /// let r = AxisRange::of_values([0.2, 0.85, f64::NAN], true);
+    /// assert_eq!((r.lo, r.hi), (0.0, 0.85));
+    /// ```
+    pub fn of_values(values: impl IntoIterator<Item = Real>, with_zero: bool) -> Self {
+        let start = if with_zero { (0.0, 0.0) } else { (Real::INFINITY, Real::NEG_INFINITY) };
+        let (lo, hi) = values.into_iter().filter(|v| v.is_finite()).fold(start, |(a, b), v| (a.min(v), b.max(v)));
+        if lo > hi {
+            Self { lo: 0.0, hi: 1.0 }
+        } else if hi - lo < 1e-12 {
+            Self { lo: lo - 5e-4, hi: hi + 5e-4 }
+        } else {
+            Self { lo, hi }
+        }
+    }
+
+    /// Widened by `below` and `above` times its span at the two ends.
+    pub fn padded(self, below: Real, above: Real) -> Self {
+        let span = self.hi - self.lo;
+        Self { lo: self.lo - below * span, hi: self.hi + above * span }
+    }
+
+    /// Whether `v` lies in the range.
+    pub fn contains(&self, v: Real) -> bool {
+        self.lo <= v && v <= self.hi
+    }
+}
+
+/// A logarithmic axis from the positive values: a factor of 3 beyond the extremes, at most
+/// [`LOG_DECADES`] decades deep. Values below `range.lo` are drawn on the bottom edge.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct LogAxis {
+    /// The axis's ends.
+    pub range: AxisRange,
+    /// How many of the values lie below `range.lo` (zeros included).
+    pub below: usize,
+}
+
+impl LogAxis {
+    /// The axis of `values`.
+    ///
+    /// ```
+    /// use compare::plots::LogAxis;
+    /// let a = LogAxis::of_values([0.0, 1e-4, 1e-2]);
+    /// assert!((a.range.lo - 1e-4 / 3.0).abs() < 1e-18 && (a.range.hi - 3e-2).abs() < 1e-15);
+    /// assert_eq!(a.below, 1); // the zero
+    /// ```
+    pub fn of_values(values: impl IntoIterator<Item = Real> + Clone) -> Self {
+        let pos = values.clone().into_iter().filter(|v| v.is_finite() && *v > 0.0);
+        let (lo, hi) = pos.fold((Real::INFINITY, 0.0), |(a, b): (Real, Real), v| (a.min(v), b.max(v)));
+        let (lo, hi) = if hi > 0.0 { (lo / 3.0, hi * 3.0) } else { (1e-3, 1.0) };
+        let lo = lo.max(hi * 10.0_f64.powf(-LOG_DECADES));
+        let below = values.into_iter().filter(|v| !(*v >= lo)).count();
+        Self { range: AxisRange { lo, hi }, below }
+    }
+
+    /// Where `v` is drawn: on the bottom edge when below it.
+    pub fn place(&self, v: Real) -> Real {
+        if v >= self.range.lo { v } else { self.range.lo }
+    }
+
+    /// A visible note when values sit on the bottom edge.
+    fn note(&self) -> Option<String> {
+        (self.below > 0).then(|| format!("▼ {} values below {:.0e} drawn on the bottom edge", self.below, self.range.lo))
+    }
+}
+
+/// The axes of one panel of a stage's plot.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PanelAxes {
+    /// The plot's file stem, e.g. `distances`.
+    pub plot: &'static str,
+    /// Which panel, e.g. `square: exact clearance`.
+    pub panel: String,
+    /// The x axis.
+    pub x: AxisRange,
+    /// The y axis (for a log axis its ends, not their logarithms).
+    pub y: AxisRange,
+    /// Values drawn on the bottom edge of a log axis (0 for linear axes).
+    pub y_below: usize,
+}
+
+/// The axes of every panel of a stage's plots, as [`stage_plots`] draws them.
+pub fn stage_plot_axes(model: &Model, r: &StageResult) -> Vec<PanelAxes> {
+    let mut v = vec![TipPath { model, r }.axes()];
+    v.extend(Distances { model, r }.axes());
+    v.push(Joints { r }.axes());
+    v.extend(Drift { r }.axes().map(|(p, _)| p));
+    v
+}
+
+/// A number in plain decimal when ordinary, scientific otherwise, without trailing zeros.
+///
+/// ```ignore
+/// assert_eq!(fmt_num(0.1), "0.1");
+/// assert_eq!(fmt_num(1e-6), "1e-6");
+/// ```
+pub(crate) fn fmt_num(x: Real) -> String {
+    if x == 0.0 || (x.abs() >= 1e-3 && x.abs() < 1e5) {
+        let s = format!("{x:.4}");
+        s.trim_end_matches('0').trim_end_matches('.').to_string()
+    } else {
+        format!("{x:e}")
+    }
+}
+
+/// A length in m, mm or µm, whichever reads best, e.g. `1 mm`.
+pub(crate) fn fmt_length(m: Real) -> String {
+    let a = m.abs();
+    if a >= 1.0 || a == 0.0 {
+        format!("{} m", fmt_num(m))
+    } else if a >= 1e-3 {
+        format!("{} mm", fmt_num(m * 1e3))
+    } else if a >= 1e-6 {
+        format!("{} µm", fmt_num(m * 1e6))
+    } else {
+        format!("{m:e} m")
+    }
+}
+
+/// Last sample time over both runs, s (at least 1e-9).
+fn end_time(r: &StageResult) -> Real {
+    [&r.bondgraph.trajectory, &r.rapier.trajectory].iter().filter_map(|tr| tr.rows.last()).map(|x| x.t).fold(1e-9, Real::max)
+}
+
+fn time_axis(r: &StageResult) -> AxisRange {
+    AxisRange { lo: 0.0, hi: end_time(r) }
 }
 
 pub(crate) fn render<F: Figure>(
@@ -144,8 +369,19 @@ pub fn stage_plots(model: &Model, r: &StageResult, png_dir: Option<&Path>, temps
         render(&TipPath { model, r }, "tip_path", format!("Stage {}: tip paths, obstacles and the arm", r.stage), png_dir, temps)?,
         render(&Distances { model, r }, "distances", format!("Stage {}: pseudo-distance and exact clearance", r.stage), png_dir, temps)?,
         render(&Joints { r }, "joints", format!("Stage {}: joint angles and the active pair", r.stage), png_dir, temps)?,
-        render(&Drift { r }, "drift", format!("Stage {}: model difference and momentum drift", r.stage), png_dir, temps)?,
+        render(&Drift { r }, "drift", drift_caption(r), png_dir, temps)?,
     ])
+}
+
+/// The drift plot's caption, saying which panel draws values on its bottom edge.
+fn drift_caption(r: &StageResult) -> String {
+    let mut s = format!("Stage {}: model difference and momentum drift", r.stage);
+    for (ax, log) in (Drift { r }).axes() {
+        if let Some(note) = log.note() {
+            s += &format!("; {}: {}", ax.panel, note.trim_start_matches("▼ "));
+        }
+    }
+    s
 }
 
 /// Every k-th row so that at most `max` remain (the last row always kept).
@@ -191,52 +427,38 @@ struct TipPath<'a> {
 }
 
 impl TipPath<'_> {
-    fn bounds(&self) -> (Real, Real, Real, Real) {
-        let (mut x0, mut x1, mut y0, mut y1) = (Real::INFINITY, Real::NEG_INFINITY, Real::INFINITY, Real::NEG_INFINITY);
-        let mut add = |p: Vec2| {
-            x0 = x0.min(p.x);
-            x1 = x1.max(p.x);
-            y0 = y0.min(p.y);
-            y1 = y1.max(p.y);
-        };
+    /// Least box holding the tip paths, the reference, the arm at the drawn instants and the
+    /// obstacles' barrier circles.
+    fn bounds(&self) -> (AxisRange, AxisRange) {
+        let mut pts: Vec<Vec2> = Vec::new();
         let mut kin = Kinematics::new(self.model.robot.n);
         for tr in [&self.r.bondgraph.trajectory, &self.r.rapier.trajectory] {
-            for row in decimate(&tr.rows, 300) {
-                add(row.tip);
-                add(row.reference);
+            for row in decimate(&tr.rows, 1500) {
+                pts.push(row.tip);
+                pts.push(row.reference);
             }
             for t in instants(self.r) {
                 if let Some(row) = row_at(&tr.rows, t) {
-                    let (pts, sq) = arm_points(self.model, &mut kin, row);
-                    pts.into_iter().chain(sq).for_each(&mut add);
+                    let (p, sq) = arm_points(self.model, &mut kin, row);
+                    pts.extend(p);
+                    pts.extend(sq);
                 }
             }
         }
         for o in &self.model.obstacles {
             let a = o.barrier_radius;
-            add(o.center + Vec2::new(a, a));
-            add(o.center - Vec2::new(a, a));
+            pts.push(o.center + Vec2::new(a, a));
+            pts.push(o.center - Vec2::new(a, a));
         }
-        (x0, x1, y0, y1)
-    }
-}
-
-impl Figure for TipPath<'_> {
-    fn size(&self) -> (u32, u32) {
-        let (x0, x1, y0, y1) = self.bounds();
-        let w = 1000u32;
-        let aspect = ((y1 - y0) / (x1 - x0)).clamp(0.3, 2.0);
-        (w, (70.0 + (w as Real - 90.0) * aspect * 1.0) as u32)
+        (AxisRange::of_values(pts.iter().map(|p| p.x), false), AxisRange::of_values(pts.iter().map(|p| p.y), false))
     }
 
-    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> DrawResult {
-        let (mut x0, mut x1, mut y0, mut y1) = self.bounds();
-        let pad = 0.05 * (x1 - x0).max(y1 - y0);
-        x0 -= pad;
-        x1 += pad;
-        y0 -= pad;
-        y1 += pad;
-        // Equal scales: widen the short side to the plot area's aspect.
+    /// The drawn ranges: the bounds padded by 5 % of the longer side, the shorter side
+    /// widened so that both axes have the same scale.
+    fn axes(&self) -> PanelAxes {
+        let (x, y) = self.bounds();
+        let pad = 0.05 * (x.hi - x.lo).max(y.hi - y.lo);
+        let (mut x0, mut x1, mut y0, mut y1) = (x.lo - pad, x.hi + pad, y.lo - pad, y.hi + pad);
         let (w, h) = self.size();
         let (pw, ph) = ((w - 20 - 60) as Real, (h - 20 - 40 - 30) as Real);
         let (sx, sy) = ((x1 - x0) / pw, (y1 - y0) / ph);
@@ -249,12 +471,26 @@ impl Figure for TipPath<'_> {
             x0 -= extra / 2.0;
             x1 += extra / 2.0;
         }
+        PanelAxes { plot: "tip_path", panel: "tip paths".into(), x: AxisRange { lo: x0, hi: x1 }, y: AxisRange { lo: y0, hi: y1 }, y_below: 0 }
+    }
+}
+
+impl Figure for TipPath<'_> {
+    fn size(&self) -> (u32, u32) {
+        let (x, y) = self.bounds();
+        let w = 1000u32;
+        let aspect = ((y.hi - y.lo) / (x.hi - x.lo)).clamp(0.3, 2.0);
+        (w, (70.0 + (w as Real - 90.0) * aspect) as u32)
+    }
+
+    fn draw<DB: JoinedStroke>(&self, root: &DrawingArea<DB, Shift>) -> DrawResult {
+        let ax = self.axes();
         let mut chart = ChartBuilder::on(root)
             .caption(format!("Stage {} — tip paths (equal axis scales)", self.r.stage), ("sans-serif", 20))
             .margin(10)
             .x_label_area_size(40)
             .y_label_area_size(60)
-            .build_cartesian_2d(x0..x1, y0..y1)
+            .build_cartesian_2d(ax.x.lo..ax.x.hi, ax.y.lo..ax.y.hi)
             .s()?;
         chart.configure_mesh().x_desc("x, m").y_desc("y, m").light_line_style(WHITE.mix(0.0)).draw().s()?;
         for (i, o) in self.model.obstacles.iter().enumerate() {
@@ -283,9 +519,9 @@ impl Figure for TipPath<'_> {
                 let style = color.mix(alpha).stroke_width(if dashed { 1 } else { 3 });
                 let mut outline: Vec<(Real, Real)> = sq.iter().map(|p| (p.x, p.y)).collect();
                 outline.push(outline[0]);
-                chart.draw_series(std::iter::once(PathElement::new(outline, style))).s()?;
+                chart.draw_series(JoinedPath::series(outline, style)).s()?;
                 let arm: Vec<(Real, Real)> = pts.iter().map(|p| (p.x, p.y)).collect();
-                chart.draw_series(std::iter::once(PathElement::new(arm.clone(), style))).s()?;
+                chart.draw_series(JoinedPath::series(arm.clone(), style)).s()?;
                 chart.draw_series(arm.iter().map(|&p| Circle::new(p, 3, color.mix(alpha).filled()))).s()?;
                 for &j in &row.active {
                     let p = pts[j - 1];
@@ -299,13 +535,13 @@ impl Figure for TipPath<'_> {
         }
         let reference: Vec<(Real, Real)> =
             decimate(&self.r.bondgraph.trajectory.rows, 1500).iter().map(|r| (r.reference.x, r.reference.y)).collect();
-        chart.draw_series(LineSeries::new(reference, REF_COLOR.stroke_width(5))).s()?.label("reference").legend(legend_line(REF_COLOR, 4));
+        chart.draw_series(JoinedPath::series(reference, REF_COLOR.stroke_width(5))).s()?.label("reference").legend(legend_line(REF_COLOR, 4));
         for (tr, color, label) in
             [(&self.r.bondgraph.trajectory, BG_COLOR, "bond graph tip"), (&self.r.rapier.trajectory, RP_COLOR, "Rapier tip")]
         {
             let path: Vec<(Real, Real)> = decimate(&tr.rows, 1500).iter().map(|r| (r.tip.x, r.tip.y)).collect();
             chart
-                .draw_series(LineSeries::new(path, color.stroke_width(2)))
+                .draw_series(JoinedPath::series(path, color.stroke_width(2)))
                 .s()?
                 .label(format!("{label} (arm: {})", if color == BG_COLOR { "thick" } else { "thin" }))
                 .legend(legend_line(color, 2));
@@ -325,9 +561,25 @@ struct Distances<'a> {
     r: &'a StageResult,
 }
 
-/// Clamps a value into a plotting range (off-scale values sit on the edge).
-fn clamp_to(v: Real, lo: Real, hi: Real) -> Real {
-    v.clamp(lo, hi)
+impl Distances<'_> {
+    /// Pseudo-distance along the arm (`col` 0) or exact clearance (1) of obstacle `k`.
+    fn value(row: &Row, k: usize, col: usize) -> Real {
+        if col == 0 { row.obstacles[k].pseudo_arm } else { row.obstacles[k].clearance }
+    }
+
+    /// Per obstacle, the pseudo-distance panel then the clearance panel: every sample of
+    /// both runs and zero in view, 5 % padding.
+    fn axes(&self) -> Vec<PanelAxes> {
+        let mut v = Vec::new();
+        for (k, o) in self.model.obstacles.iter().enumerate() {
+            for (col, what) in [(0, "pseudo-distance along the arm"), (1, "exact clearance")] {
+                let rows = self.r.bondgraph.trajectory.rows.iter().chain(&self.r.rapier.trajectory.rows);
+                let y = AxisRange::of_values(rows.map(|row| Self::value(row, k, col)), true).padded(0.05, 0.05);
+                v.push(PanelAxes { plot: "distances", panel: format!("{}: {what}", o.name), x: time_axis(self.r), y, y_below: 0 });
+            }
+        }
+        v
+    }
 }
 
 impl Figure for Distances<'_> {
@@ -335,55 +587,47 @@ impl Figure for Distances<'_> {
         (1000, 300 * self.model.obstacles.len().max(1) as u32)
     }
 
-    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> DrawResult {
+    fn draw<DB: JoinedStroke>(&self, root: &DrawingArea<DB, Shift>) -> DrawResult {
         let n_obs = self.model.obstacles.len().max(1);
-        let rows_area = root.split_evenly((n_obs, 2));
-        let end = self.r.bondgraph.trajectory.rows.last().map_or(1.0, |x| x.t).max(1e-9);
-        for (k, o) in self.model.obstacles.iter().enumerate() {
-            for (col, area) in rows_area[2 * k..2 * k + 2].iter().enumerate() {
-                let get = |row: &Row| if col == 0 { row.obstacles[k].pseudo_arm } else { row.obstacles[k].clearance };
-                let all = self.r.bondgraph.trajectory.rows.iter().chain(&self.r.rapier.trajectory.rows).map(get);
-                let (lo, hi) = all.fold((Real::INFINITY, Real::NEG_INFINITY), |(a, b), v| (a.min(v), b.max(v)));
-                // Keep zero in view and the interesting part near it readable.
-                let lo_plot = lo.min(0.0) - 0.05 * (hi - lo).abs().max(1e-3);
-                let cap: Real = if col == 0 { 1.0 } else { 0.6 };
-                let hi_plot = hi.min(cap.max(-3.0 * lo)).max(0.05);
-                let (title, unit) = if col == 0 {
-                    (format!("{}: pseudo-distance along the arm", o.name), "d, m²")
-                } else {
-                    (format!("{}: exact clearance (least over bodies)", o.name), "clearance, m")
-                };
-                let mut chart = ChartBuilder::on(area)
-                    .caption(title, ("sans-serif", 15))
-                    .margin(8)
-                    .x_label_area_size(30)
-                    .y_label_area_size(55)
-                    .build_cartesian_2d(0.0..end, lo_plot..hi_plot)
-                    .s()?;
-                chart.configure_mesh().x_desc("t, s").y_desc(unit).label_style(("sans-serif", 11)).draw().s()?;
-                // Shade where each model's quantity is negative.
-                for (tr, color) in [(&self.r.bondgraph.trajectory, BG_COLOR), (&self.r.rapier.trajectory, RP_COLOR)] {
-                    let t: Vec<Real> = tr.rows.iter().map(|r| r.t).collect();
-                    let v: Vec<Real> = tr.rows.iter().map(get).collect();
-                    for iv in space_robot::intervals::negative_intervals(&t, &v, 0.1) {
-                        chart
-                            .draw_series(std::iter::once(Rectangle::new(
-                                [(iv.start, lo_plot), (iv.end.max(iv.start + end * 1e-3), hi_plot)],
-                                color.mix(0.12).filled(),
-                            )))
-                            .s()?;
-                    }
+        let areas = root.split_evenly((n_obs, 2));
+        for (i, (area, ax)) in areas.iter().zip(self.axes()).enumerate() {
+            let (k, col) = (i / 2, i % 2);
+            let get = |row: &Row| Self::value(row, k, col);
+            let (x, y) = (ax.x, ax.y);
+            let (title, unit) = if col == 0 {
+                (format!("{}: pseudo-distance along the arm", self.model.obstacles[k].name), "d, m²")
+            } else {
+                (format!("{}: exact clearance (least over bodies)", self.model.obstacles[k].name), "clearance, m")
+            };
+            let mut chart = ChartBuilder::on(area)
+                .caption(title, ("sans-serif", 15))
+                .margin(8)
+                .x_label_area_size(30)
+                .y_label_area_size(55)
+                .build_cartesian_2d(x.lo..x.hi, y.lo..y.hi)
+                .s()?;
+            chart.configure_mesh().x_desc("t, s").y_desc(unit).label_style(("sans-serif", 11)).draw().s()?;
+            // Shade where each model's quantity is negative.
+            for (tr, color) in [(&self.r.bondgraph.trajectory, BG_COLOR), (&self.r.rapier.trajectory, RP_COLOR)] {
+                let t: Vec<Real> = tr.rows.iter().map(|r| r.t).collect();
+                let v: Vec<Real> = tr.rows.iter().map(get).collect();
+                for iv in space_robot::intervals::negative_intervals(&t, &v, 0.1) {
+                    chart
+                        .draw_series(std::iter::once(Rectangle::new(
+                            [(iv.start, y.lo), (iv.end.max(iv.start + x.hi * 1e-3), y.hi)],
+                            color.mix(0.12).filled(),
+                        )))
+                        .s()?;
                 }
-                chart.draw_series(LineSeries::new(vec![(0.0, 0.0), (end, 0.0)], BLACK.stroke_width(1))).s()?;
-                for (tr, color, label, width) in
-                    [(&self.r.bondgraph.trajectory, BG_COLOR, "bond graph", 3), (&self.r.rapier.trajectory, RP_COLOR, "Rapier", 1)]
-                {
-                    let pts: Vec<(Real, Real)> =
-                        decimate(&tr.rows, 1500).iter().map(|r| (r.t, clamp_to(get(r), lo_plot, hi_plot))).collect();
-                    chart.draw_series(LineSeries::new(pts, color.stroke_width(width))).s()?.label(label).legend(legend_line(color, 2));
-                }
-                draw_legend(&mut chart, SeriesLabelPosition::UpperRight, 11)?;
             }
+            chart.draw_series(LineSeries::new(vec![(x.lo, 0.0), (x.hi, 0.0)], BLACK.stroke_width(1))).s()?;
+            for (tr, color, label, width) in
+                [(&self.r.bondgraph.trajectory, BG_COLOR, "bond graph", 3), (&self.r.rapier.trajectory, RP_COLOR, "Rapier", 1)]
+            {
+                let pts: Vec<(Real, Real)> = decimate(&tr.rows, 1500).iter().map(|r| (r.t, get(r))).collect();
+                chart.draw_series(JoinedPath::series(pts, color.stroke_width(width))).s()?.label(label).legend(legend_line(color, 2));
+            }
+            draw_legend(&mut chart, SeriesLabelPosition::UpperRight, 11)?;
         }
         Ok(())
     }
@@ -393,28 +637,32 @@ struct Joints<'a> {
     r: &'a StageResult,
 }
 
+impl Joints<'_> {
+    /// Every joint angle of both runs, 8 % below and 12 % above (room for the labels).
+    fn axes(&self) -> PanelAxes {
+        let rows = self.r.bondgraph.trajectory.rows.iter().chain(&self.r.rapier.trajectory.rows);
+        let y = AxisRange::of_values(rows.flat_map(|r| r.q.iter().map(|q| q.to_degrees())), false);
+        let y = if y.hi - y.lo < 1.0 { AxisRange { lo: y.lo - 0.5, hi: y.hi + 0.5 } } else { y };
+        PanelAxes { plot: "joints", panel: "joint angles".into(), x: time_axis(self.r), y: y.padded(0.08, 0.12), y_below: 0 }
+    }
+}
+
 impl Figure for Joints<'_> {
     fn size(&self) -> (u32, u32) {
         (1000, 450)
     }
 
-    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> DrawResult {
+    fn draw<DB: JoinedStroke>(&self, root: &DrawingArea<DB, Shift>) -> DrawResult {
         let bg = &self.r.bondgraph.trajectory.rows;
         let rp = &self.r.rapier.trajectory.rows;
-        let end = bg.last().map_or(1.0, |x| x.t).max(1e-9);
-        let (lo, hi) = bg
-            .iter()
-            .chain(rp)
-            .flat_map(|r| r.q.iter().map(|q| q.to_degrees()))
-            .fold((Real::INFINITY, Real::NEG_INFINITY), |(a, b), v| (a.min(v), b.max(v)));
-        let span = (hi - lo).max(1.0);
-        let (lo, hi) = (lo - 0.08 * span, hi + 0.12 * span);
+        let ax = self.axes();
+        let (end, lo, hi) = (ax.x.hi, ax.y.lo, ax.y.hi);
         let mut chart = ChartBuilder::on(root)
             .caption(format!("Stage {} — joint angles (bond graph thick, Rapier thin)", self.r.stage), ("sans-serif", 18))
             .margin(10)
             .x_label_area_size(35)
             .y_label_area_size(55)
-            .build_cartesian_2d(0.0..end, lo..hi)
+            .build_cartesian_2d(ax.x.lo..end, lo..hi)
             .s()?;
         chart.configure_mesh().x_desc("t, s").y_desc("θ, deg").draw().s()?;
         let shades = [RGBColor(255, 245, 200), RGBColor(215, 235, 255), RGBColor(225, 250, 220), RGBColor(245, 225, 245)];
@@ -437,7 +685,7 @@ impl Figure for Joints<'_> {
             let c = JOINT_COLORS[j % JOINT_COLORS.len()];
             let active_in = |r: &Row| r.active.contains(&(j + 1));
             let pts: Vec<(Real, Real)> = decimate(bg, 1500).iter().map(|r| (r.t, r.q[j].to_degrees())).collect();
-            chart.draw_series(LineSeries::new(pts, c.stroke_width(3))).s()?.label(format!("q{}", j + 1)).legend(legend_line(c, 3));
+            chart.draw_series(JoinedPath::series(pts, c.stroke_width(3))).s()?.label(format!("q{}", j + 1)).legend(legend_line(c, 3));
             // Mark the stretches where this joint is active with dots on the curve.
             let act: Vec<(Real, Real)> = decimate(bg, 120).iter().filter(|r| active_in(r)).map(|r| (r.t, r.q[j].to_degrees())).collect();
             chart.draw_series(act.into_iter().map(|p| Circle::new(p, 3, c.filled()))).s()?;
@@ -458,102 +706,154 @@ struct Drift<'a> {
     r: &'a StageResult,
 }
 
-const FLOOR: Real = 1e-16;
+/// One drawn line of a log panel: label, colour, width, (t, value) points.
+type LogSeries = (String, RGBColor, u32, Vec<(Real, Real)>);
+
+/// A horizontal tolerance line: value and label.
+type Level = (Real, String);
+
+impl Drift<'_> {
+    /// Tip difference between the models and each model's tracking error.
+    fn tip_series(&self) -> Vec<LogSeries> {
+        let (bg, rp) = (&self.r.bondgraph.trajectory.rows, &self.r.rapier.trajectory.rows);
+        let n = bg.len().min(rp.len());
+        let diff = (0..n).step_by(n.div_ceil(1500).max(1)).map(|i| (bg[i].t, (bg[i].tip - rp[i].tip).norm())).collect();
+        let track = |rows: &[Row]| decimate(rows, 1500).iter().map(|r| (r.t, (r.tip - r.reference).norm())).collect();
+        vec![
+            ("|tip_bg − tip_rapier|".into(), BLACK, 2, diff),
+            ("tracking error, bond graph".into(), BG_COLOR, 1, track(bg)),
+            ("tracking error, Rapier".into(), RP_COLOR, 1, track(rp)),
+        ]
+    }
+
+    /// |p| and |L| of each model (rows without momentum columns are left out).
+    fn momentum_series(&self) -> Vec<LogSeries> {
+        let series = |rows: &[Row], angular: bool| -> Vec<(Real, Real)> {
+            decimate(rows, 1500)
+                .iter()
+                .filter_map(|r| if angular { r.angular_momentum.map(Real::abs) } else { r.momentum.map(|p| p.norm()) }.map(|v| (r.t, v)))
+                .collect()
+        };
+        let (bg, rp) = (&self.r.bondgraph.trajectory.rows, &self.r.rapier.trajectory.rows);
+        vec![
+            ("|p| bond graph".into(), BG_COLOR, 2, series(bg, false)),
+            ("|L| bond graph".into(), RGBColor(23, 190, 207), 2, series(bg, true)),
+            ("|p| Rapier".into(), RP_COLOR, 2, series(rp, false)),
+            ("|L| Rapier".into(), RGBColor(255, 127, 14), 2, series(rp, true)),
+        ]
+    }
+
+    /// The tolerance lines of the tip panel.
+    fn tip_levels(&self) -> Vec<Level> {
+        let t = &self.r.comparison.tolerances;
+        vec![(t.tip, format!("tip tolerance {}", fmt_length(t.tip))), (t.lost_tracking, format!("tracking lost above {}", fmt_length(t.lost_tracking)))]
+    }
+
+    /// The tolerance lines of the momentum panel; one line where |p| and |L| share a value.
+    fn momentum_levels(&self) -> Vec<Level> {
+        let t = &self.r.comparison.tolerances;
+        let mut v = Vec::new();
+        for (model, p, l) in
+            [("bond graph", t.momentum_bondgraph, t.angular_momentum_bondgraph), ("Rapier", t.momentum_rapier, t.angular_momentum_rapier)]
+        {
+            if p == l {
+                v.push((p, format!("{model} tolerance {}", fmt_num(p))));
+            } else {
+                v.push((p, format!("{model} |p| tolerance {}", fmt_num(p))));
+                v.push((l, format!("{model} |L| tolerance {}", fmt_num(l))));
+            }
+        }
+        v
+    }
+
+    /// The two panels' axes: every value and tolerance in view on a log axis.
+    fn axes(&self) -> [(PanelAxes, LogAxis); 2] {
+        let panel = |name: &str, series: Vec<LogSeries>, levels: Vec<Level>| {
+            let values: Vec<Real> = series.iter().flat_map(|s| s.3.iter().map(|p| p.1)).chain(levels.iter().map(|l| l.0)).collect();
+            let log = LogAxis::of_values(values.iter().copied());
+            (PanelAxes { plot: "drift", panel: name.into(), x: time_axis(self.r), y: log.range, y_below: log.below }, log)
+        };
+        [
+            panel("tip difference and tracking errors", self.tip_series(), self.tip_levels()),
+            panel("momentum drift", self.momentum_series(), self.momentum_levels()),
+        ]
+    }
+
+    /// One log panel: its lines, tolerance levels and a note for values on the bottom edge.
+    fn draw_panel<DB: JoinedStroke>(
+        &self,
+        area: &DrawingArea<DB, Shift>,
+        caption: String,
+        y_desc: &str,
+        (ax, log): (PanelAxes, LogAxis),
+        series: Vec<LogSeries>,
+        levels: Vec<Level>,
+        legend_levels: bool,
+    ) -> DrawResult {
+        let c = &self.r.comparison;
+        let (x, y) = (ax.x, ax.y);
+        let mut chart = ChartBuilder::on(area)
+            .caption(caption, ("sans-serif", 16))
+            .margin(8)
+            .x_label_area_size(30)
+            .y_label_area_size(60)
+            .build_cartesian_2d(x.lo..x.hi, (y.lo..y.hi).log_scale())
+            .s()?;
+        chart.configure_mesh().x_desc("t, s").y_desc(y_desc).y_label_formatter(&|v| format!("{v:.0e}")).draw().s()?;
+        if legend_levels && c.cut_short {
+            chart.draw_series(std::iter::once(Rectangle::new([(c.judged_until, y.lo), (x.hi, y.hi)], BLACK.mix(0.07).filled()))).s()?;
+            chart
+                .draw_series(std::iter::once(Text::new(
+                    format!("not judged: tracking lost at {:.2} s", c.judged_until),
+                    (c.judged_until + 0.01 * x.hi, y.hi / 2.0),
+                    ("sans-serif", 12),
+                )))
+                .s()?;
+        }
+        for (v, label) in levels {
+            let line = chart.draw_series(DashedLineSeries::new(vec![(x.lo, v), (x.hi, v)], 6, 4, BLACK.stroke_width(1))).s()?;
+            if legend_levels {
+                line.label(label).legend(legend_line(BLACK, 1));
+            } else {
+                chart.draw_series(std::iter::once(Text::new(label, (x.lo + 0.01 * (x.hi - x.lo), v * 1.4), ("sans-serif", 11)))).s()?;
+            }
+        }
+        for (label, color, width, pts) in series {
+            let pts: Vec<(Real, Real)> = pts.into_iter().map(|(t, v)| (t, log.place(v))).collect();
+            chart.draw_series(JoinedPath::series(pts, color.stroke_width(width))).s()?.label(label).legend(legend_line(color, 2));
+        }
+        if let Some(note) = log.note() {
+            chart.draw_series(std::iter::once(Text::new(note, (x.lo + 0.01 * (x.hi - x.lo), y.lo * 2.5), ("sans-serif", 11)))).s()?;
+        }
+        draw_legend(&mut chart, SeriesLabelPosition::LowerRight, 11)
+    }
+}
 
 impl Figure for Drift<'_> {
     fn size(&self) -> (u32, u32) {
         (1000, 640)
     }
 
-    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> DrawResult {
-        let bg = &self.r.bondgraph.trajectory.rows;
-        let rp = &self.r.rapier.trajectory.rows;
-        let end = bg.last().map_or(1.0, |x| x.t).max(1e-9);
+    fn draw<DB: JoinedStroke>(&self, root: &DrawingArea<DB, Shift>) -> DrawResult {
         let (top, bottom) = root.split_vertically(300);
-        let c = &self.r.comparison;
-        // Tip difference.
-        let n = bg.len().min(rp.len());
-        let diff: Vec<(Real, Real)> =
-            (0..n).step_by(n.div_ceil(1500).max(1)).map(|i| (bg[i].t, (bg[i].tip - rp[i].tip).norm().max(FLOOR))).collect();
-        let track: Vec<(Real, Real)> = decimate(bg, 1500).iter().map(|r| (r.t, (r.tip - r.reference).norm().max(FLOOR))).collect();
-        let track_rp: Vec<(Real, Real)> = decimate(rp, 1500).iter().map(|r| (r.t, (r.tip - r.reference).norm().max(FLOOR))).collect();
-        let hi = diff.iter().chain(&track).chain(&track_rp).map(|p| p.1).fold(1e-2, Real::max) * 3.0;
-        let lo = diff.iter().chain(&track).map(|p| p.1).fold(hi, Real::min).max(1e-12) / 3.0;
-        let mut chart = ChartBuilder::on(&top)
-            .caption(format!("Stage {} — tip difference between the models and tracking errors", self.r.stage), ("sans-serif", 16))
-            .margin(8)
-            .x_label_area_size(30)
-            .y_label_area_size(60)
-            .build_cartesian_2d(0.0..end, (lo..hi).log_scale())
-            .s()?;
-        chart.configure_mesh().x_desc("t, s").y_desc("m").y_label_formatter(&|v| format!("{v:.0e}")).draw().s()?;
-        if c.cut_short {
-            chart.draw_series(std::iter::once(Rectangle::new([(c.judged_until, lo), (end, hi)], BLACK.mix(0.07).filled()))).s()?;
-            chart
-                .draw_series(std::iter::once(Text::new(
-                    format!("not judged: tracking lost at {:.2} s", c.judged_until),
-                    (c.judged_until + 0.01 * end, hi / 2.0),
-                    ("sans-serif", 12),
-                )))
-                .s()?;
-        }
-        let tol = c.tolerances.tip;
-        chart
-            .draw_series(DashedLineSeries::new(vec![(0.0, tol), (end, tol)], 6, 4, BLACK.stroke_width(1)))
-            .s()?
-            .label("tip tolerance 1 mm")
-            .legend(legend_line(BLACK, 1));
-        chart
-            .draw_series(LineSeries::new(diff, RGBColor(0, 0, 0).stroke_width(2)))
-            .s()?
-            .label("|tip_bg − tip_rapier|")
-            .legend(legend_line(BLACK, 2));
-        chart
-            .draw_series(LineSeries::new(track, BG_COLOR.stroke_width(1)))
-            .s()?
-            .label("tracking error, bond graph")
-            .legend(legend_line(BG_COLOR, 2));
-        chart
-            .draw_series(LineSeries::new(track_rp, RP_COLOR.stroke_width(1)))
-            .s()?
-            .label("tracking error, Rapier")
-            .legend(legend_line(RP_COLOR, 2));
-        draw_legend(&mut chart, SeriesLabelPosition::LowerRight, 11)?;
-
-        // Momentum drift.
-        let series = |rows: &[Row], angular: bool| -> Vec<(Real, Real)> {
-            decimate(rows, 1500)
-                .iter()
-                .filter_map(|r| {
-                    if angular { r.angular_momentum.map(Real::abs) } else { r.momentum.map(|p| p.norm()) }.map(|v| (r.t, v.max(FLOOR)))
-                })
-                .collect()
-        };
-        let all = [series(bg, false), series(bg, true), series(rp, false), series(rp, true)];
-        let hi = all.iter().flatten().map(|p| p.1).fold(2e-3, Real::max) * 3.0;
-        let lo = all.iter().flatten().map(|p| p.1).fold(hi, Real::min).max(1e-16) / 3.0;
-        let mut chart = ChartBuilder::on(&bottom)
-            .caption("momentum drift (should be zero)", ("sans-serif", 16))
-            .margin(8)
-            .x_label_area_size(30)
-            .y_label_area_size(60)
-            .build_cartesian_2d(0.0..end, (lo..hi).log_scale())
-            .s()?;
-        chart.configure_mesh().x_desc("t, s").y_desc("kg m/s, kg m²/s").y_label_formatter(&|v| format!("{v:.0e}")).draw().s()?;
-        for (v, label) in [(c.tolerances.momentum_bondgraph, "bond-graph tolerance"), (c.tolerances.momentum_rapier, "Rapier tolerance")] {
-            chart.draw_series(DashedLineSeries::new(vec![(0.0, v), (end, v)], 6, 4, BLACK.stroke_width(1))).s()?;
-            chart.draw_series(std::iter::once(Text::new(label.to_string(), (0.01 * end, v * 1.4), ("sans-serif", 11)))).s()?;
-        }
-        let styles = [
-            ("|p| bond graph", BG_COLOR, 2),
-            ("|L| bond graph", RGBColor(23, 190, 207), 2),
-            ("|p| Rapier", RP_COLOR, 2),
-            ("|L| Rapier", RGBColor(255, 127, 14), 2),
-        ];
-        for (pts, (label, color, w)) in all.into_iter().zip(styles) {
-            chart.draw_series(LineSeries::new(pts, color.stroke_width(w))).s()?.label(label).legend(legend_line(color, 2));
-        }
-        draw_legend(&mut chart, SeriesLabelPosition::LowerRight, 11)?;
-        Ok(())
+        let [tip_ax, mom_ax] = self.axes();
+        self.draw_panel(
+            &top,
+            format!("Stage {} — tip difference between the models and tracking errors", self.r.stage),
+            "m",
+            tip_ax,
+            self.tip_series(),
+            self.tip_levels(),
+            true,
+        )?;
+        self.draw_panel(
+            &bottom,
+            "momentum drift (should be zero)".into(),
+            "kg m/s, kg m²/s",
+            mom_ax,
+            self.momentum_series(),
+            self.momentum_levels(),
+            false,
+        )
     }
 }

@@ -1,33 +1,51 @@
 //! `report.html`: one self-contained page (no external file, script or font) with, per
-//! stage, the verdict, the criteria table with pass/fail, a summary table of both runs,
+//! stage, the verdict, the criteria table with pass/fail, a summary table of every run,
 //! the collision audit of each run and the plots as inline SVG.
+//!
+//! The page is rendered by minijinja from `templates/report.html.j2`, which escapes every
+//! value as HTML; only the SVGs (escaped as XML when drawn) are marked safe. The tables are
+//! built from a list of runs ([`runs`]), one column each.
 
 use std::fmt::Write as _;
 
+use minijinja::value::Serde;
+use minijinja::{Environment, UndefinedBehavior, Value};
+use serde::Serialize;
 use space_robot::Scenario;
-use space_robot::intervals::{Interval, describe};
+use space_robot::intervals::describe;
+use space_robot::run::RunOutput;
+use space_robot::summary::RunSummary;
 
-use crate::animation::xml_escape;
-use crate::audit::AuditReport;
+use crate::audit::{AuditReport, ObstacleAudit, body_label};
+use crate::criteria::{Criterion, StageComparison, Tolerances};
 use crate::harness::StageResult;
-use crate::plots::Plot;
+use crate::plots::{Plot, fmt_length, fmt_num};
 
-const STYLE: &str = r#"
-body { font-family: "DejaVu Sans", Arial, sans-serif; margin: 24px; color: #222; max-width: 1100px; }
-h1 { font-size: 24px; } h2 { font-size: 20px; border-bottom: 2px solid #ccc; padding-bottom: 4px; margin-top: 36px; }
-h3 { font-size: 16px; margin-top: 22px; }
-table { border-collapse: collapse; margin: 8px 0 16px 0; font-size: 13px; }
-th, td { border: 1px solid #bbb; padding: 3px 8px; text-align: left; vertical-align: top; }
-th { background: #f0f0f0; }
-td.num { text-align: right; font-variant-numeric: tabular-nums; white-space: nowrap; }
-.pass { background: #dff5df; color: #145214; font-weight: bold; }
-.fail { background: #fbdcdc; color: #8a1111; font-weight: bold; }
-.verdict { font-size: 16px; padding: 6px 10px; display: inline-block; border-radius: 4px; }
-figure { margin: 12px 0 24px 0; } figcaption { font-size: 13px; color: #555; margin-top: 4px; }
-svg { max-width: 100%; height: auto; }
-.note { font-size: 13px; color: #444; }
-"#;
+const TEMPLATE: &str = include_str!("../templates/report.html.j2");
+const TEMPLATE_NAME: &str = "report.html.j2";
 
+/// One model's run of a stage, as the report shows it: one column of its tables.
+#[derive(Debug, Clone, Copy)]
+pub struct RunRef<'a> {
+    /// Column heading, e.g. `bond graph`.
+    pub label: &'a str,
+    /// The run.
+    pub run: &'a RunOutput,
+    /// Its summary.
+    pub summary: &'a RunSummary,
+    /// Its exact collision audit.
+    pub audit: &'a AuditReport,
+}
+
+/// The runs of a stage in column order.
+pub fn runs(r: &StageResult) -> Vec<RunRef<'_>> {
+    vec![
+        RunRef { label: "bond graph", run: &r.bondgraph, summary: &r.bondgraph_summary, audit: &r.bondgraph_audit },
+        RunRef { label: "Rapier", run: &r.rapier, summary: &r.rapier_summary, audit: &r.rapier_audit },
+    ]
+}
+
+/// A number for a table cell: fixed for ordinary magnitudes, scientific otherwise.
 fn fmt_val(v: Option<f64>) -> String {
     match v {
         Some(0.0) => "0".into(),
@@ -41,170 +59,222 @@ fn opt_t(t: Option<f64>) -> String {
     t.map_or("—".into(), |t| format!("{t:.2} s"))
 }
 
-fn ivs(iv: &[Interval]) -> String {
-    xml_escape(&describe(iv))
+/// The tolerances a stage was judged with, as one sentence.
+///
+/// ```
+/// let s = compare::report::tolerance_sentence(&compare::Tolerances::default());
+/// assert!(s.starts_with("tip 1 mm, joint angles 0.1°"));
+/// ```
+pub fn tolerance_sentence(t: &Tolerances) -> String {
+    format!(
+        "tip {}, joint angles {}°, interval ends ±{} s (intervals merged across gaps < {} s), \
+         bond graph |p| ≤ {} kg m/s and |L| ≤ {} kg m²/s, Rapier |p| ≤ {} kg m/s and |L| ≤ {} kg m²/s, \
+         tracking lost beyond {} (both models within {} s of each other)",
+        fmt_length(t.tip),
+        fmt_num(t.joint_angle_deg),
+        fmt_num(t.interval_end),
+        fmt_num(t.merge_gap),
+        fmt_num(t.momentum_bondgraph),
+        fmt_num(t.angular_momentum_bondgraph),
+        fmt_num(t.momentum_rapier),
+        fmt_num(t.angular_momentum_rapier),
+        fmt_length(t.lost_tracking),
+        fmt_num(t.lost_tracking_time),
+    )
 }
 
-fn pass_cell(p: bool) -> &'static str {
-    if p { r#"<td class="pass">pass</td>"# } else { r#"<td class="fail">FAIL</td>"# }
+#[derive(Serialize)]
+struct Page<'a> {
+    scenario: &'a str,
+    agree: bool,
+    stages: Vec<StageView>,
 }
 
-/// The whole page. `plots[i]` are the static plots and the animation of `results[i]`.
-pub fn html(scenario: &Scenario, results: &[StageResult], plots: &[(Vec<Plot>, String)]) -> String {
-    let all = !results.is_empty() && results.iter().all(|r| r.agree());
-    let mut h = String::new();
-    let _ = write!(
-        h,
-        "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>xcheck compare: {}</title><style>{STYLE}</style></head><body>",
-        xml_escape(&scenario.name)
-    );
-    let _ = write!(h, "<h1>Bond graph vs Rapier — scenario “{}”</h1>", xml_escape(&scenario.name));
-    let _ = write!(
-        h,
-        r#"<p><span class="verdict {}">{}</span></p>"#,
-        if all { "pass" } else { "fail" },
-        if all { "The models agree on every stage (within the judged windows)." } else { "The models disagree on at least one stage." }
-    );
-    // Overview.
-    h.push_str("<table><tr><th>stage</th><th>verdict</th><th>judged until</th><th>tracking lost</th><th>models part at</th><th>failing criteria</th></tr>");
-    for r in results {
-        let c = &r.comparison;
-        let _ = write!(
-            h,
-            "<tr><td><a href=\"#stage-{0}\">{0}</a></td>{1}<td class=\"num\">{2:.2} s</td><td>{3}</td><td>{4}</td><td>{5}</td></tr>",
-            xml_escape(&r.stage),
-            pass_cell(c.agree),
-            c.judged_until,
-            c.tracking_lost_at.map_or("no".into(), |t| format!("{t:.2} s ({})", c.tracking_lost_by.as_deref().unwrap_or(""))),
-            opt_t(c.parted_at),
-            xml_escape(&c.failing().join("; "))
-        );
-    }
-    h.push_str("</table>");
-    h.push_str(r#"<p class="note">SPEC §7 tolerances: tip 1 mm, joint angles 0.1°, interval ends ±0.1 s (intervals merged across gaps &lt; 0.1 s), momentum 1e-6 (bond graph) and 1e-3 (Rapier). A stage that loses tracking (tip more than 1 cm from the reference, in either model) is judged only up to that sample (SPEC §8).</p>"#);
+#[derive(Serialize)]
+struct StageView {
+    /// Anchor id, from the stage's position (names may hold any character).
+    id: String,
+    name: String,
+    agree: bool,
+    judged_until: String,
+    tracking_lost: String,
+    tracking_lost_by: String,
+    cut_short: bool,
+    parted_at: String,
+    /// Empty when the tips never part.
+    parted_at_time: String,
+    max_tip_difference: String,
+    failing: String,
+    schedule: String,
+    tolerances: String,
+    criteria: Vec<CriterionView>,
+    tables: Vec<Table>,
+    figures: Vec<FigureView>,
+}
 
-    for (r, (figs, anim)) in results.iter().zip(plots) {
-        let c = &r.comparison;
-        let _ = write!(h, "<h2 id=\"stage-{0}\">Stage {0}</h2>", xml_escape(&r.stage));
-        let sched: Vec<String> = r.schedule.iter().map(|(t, p)| format!("{t} s: {{{}, {}}}", p[0], p[1])).collect();
-        let _ = write!(h, "<p>Schedule: {}. ", xml_escape(&sched.join("; ")));
-        if c.cut_short {
-            let _ = write!(
-                h,
-                "Tracking lost at <b>{:.2} s</b> ({}); agreement judged up to then. ",
-                c.judged_until,
-                c.tracking_lost_by.as_deref().unwrap_or("")
-            );
-        }
-        match c.parted_at {
-            Some(t) => {
-                let _ = write!(
-                    h,
-                    "The tips differ by more than the tolerance from <b>{t:.2} s</b> on (max {:.3e} m over the run).",
-                    c.max_tip_difference_full_run
-                );
-            }
-            None => {
-                let _ = write!(h, "The tips stay within the tolerance over the whole run (max {:.3e} m).", c.max_tip_difference_full_run);
-            }
-        }
-        h.push_str("</p>");
+#[derive(Serialize)]
+struct CriterionView {
+    name: String,
+    value: String,
+    tolerance: String,
+    unit: String,
+    at: String,
+    pass: bool,
+    detail: String,
+}
 
-        h.push_str("<h3>Criteria</h3><table><tr><th>criterion</th><th>value</th><th>tolerance</th><th>unit</th><th>worst at</th><th>result</th><th>detail</th></tr>");
-        for k in &c.criteria {
-            let _ = write!(
-                h,
-                "<tr><td>{}</td><td class=\"num\">{}</td><td class=\"num\">{}</td><td>{}</td><td class=\"num\">{}</td>{}<td>{}</td></tr>",
-                xml_escape(&k.name),
-                fmt_val(k.value),
-                fmt_val(Some(k.tolerance)),
-                xml_escape(&k.unit),
-                opt_t(k.at),
-                pass_cell(k.pass),
-                xml_escape(&k.detail)
-            );
-        }
-        h.push_str("</table>");
+#[derive(Serialize)]
+struct Table {
+    title: &'static str,
+    numeric: bool,
+    columns: Vec<String>,
+    rows: Vec<TableRow>,
+}
 
-        h.push_str("<h3>Runs</h3><table><tr><th></th><th>bond graph</th><th>Rapier</th></tr>");
-        let (a, b) = (&r.bondgraph, &r.rapier);
-        let (sa, sb) = (&r.bondgraph_summary, &r.rapier_summary);
-        let row = |h: &mut String, name: &str, x: String, y: String| {
-            let _ = write!(h, "<tr><th>{name}</th><td class=\"num\">{}</td><td class=\"num\">{}</td></tr>", xml_escape(&x), xml_escape(&y));
+#[derive(Serialize)]
+struct TableRow {
+    label: String,
+    cells: Vec<String>,
+}
+
+#[derive(Serialize)]
+struct FigureView {
+    /// The SVG, marked safe: its text was escaped as XML when it was drawn.
+    svg: Value,
+    caption: String,
+}
+
+fn row(label: impl Into<String>, runs: &[RunRef], cell: impl Fn(&RunRef) -> String) -> TableRow {
+    TableRow { label: label.into(), cells: runs.iter().map(cell).collect() }
+}
+
+/// Name of obstacle `k` as the runs' summaries give it.
+fn obstacle_name(runs: &[RunRef], k: usize) -> String {
+    runs.iter().find_map(|r| r.summary.obstacles.get(k)).map_or_else(|| format!("obstacle {}", k + 1), |o| o.name.clone())
+}
+
+fn obstacle_count(runs: &[RunRef]) -> usize {
+    runs.iter().map(|r| r.summary.obstacles.len().max(r.audit.obstacles.len())).max().unwrap_or(0)
+}
+
+fn runs_table(runs: &[RunRef]) -> Table {
+    let mut rows = vec![
+        row("method", runs, |r| r.run.method.clone()),
+        row("steps", runs, |r| r.run.stats.steps.to_string()),
+        row("rhs / Jacobian evals", runs, |r| format!("{} / {}", r.run.stats.rhs_evals, r.run.stats.jacobian_evals)),
+        row("wall time", runs, |r| format!("{:.3} s", r.run.stats.wall_time)),
+        row("tracking error RMS", runs, |r| format!("{:.3e} m", r.summary.tracking_rms)),
+        row("tracking error max", runs, |r| format!("{:.3e} m", r.summary.tracking_max)),
+        row("tracking lost at", runs, |r| opt_t(r.summary.tracking_lost_at)),
+        row("max |p|", runs, |r| fmt_val(r.summary.max_linear_momentum) + " kg m/s"),
+        row("max |L|", runs, |r| fmt_val(r.summary.max_angular_momentum) + " kg m²/s"),
+    ];
+    for k in 0..obstacle_count(runs) {
+        let name = obstacle_name(runs, k);
+        let cell = |f: fn(&space_robot::summary::ObstacleSummary) -> String| {
+            move |r: &RunRef| r.summary.obstacles.get(k).map_or("—".into(), f)
         };
-        row(&mut h, "method", a.method.clone(), b.method.clone());
-        row(&mut h, "steps", a.stats.steps.to_string(), b.stats.steps.to_string());
-        row(
-            &mut h,
-            "rhs / Jacobian evals",
-            format!("{} / {}", a.stats.rhs_evals, a.stats.jacobian_evals),
-            format!("{} / {}", b.stats.rhs_evals, b.stats.jacobian_evals),
-        );
-        row(&mut h, "wall time", format!("{:.3} s", a.stats.wall_time), format!("{:.3} s", b.stats.wall_time));
-        row(&mut h, "tracking error RMS", format!("{:.3e} m", sa.tracking_rms), format!("{:.3e} m", sb.tracking_rms));
-        row(&mut h, "tracking error max", format!("{:.3e} m", sa.tracking_max), format!("{:.3e} m", sb.tracking_max));
-        row(&mut h, "tracking lost at", opt_t(sa.tracking_lost_at), opt_t(sb.tracking_lost_at));
-        row(&mut h, "max |p|", fmt_val(sa.max_linear_momentum) + " kg m/s", fmt_val(sb.max_linear_momentum) + " kg m/s");
-        row(&mut h, "max |L|", fmt_val(sa.max_angular_momentum) + " kg m²/s", fmt_val(sb.max_angular_momentum) + " kg m²/s");
-        for (oa, ob) in sa.obstacles.iter().zip(&sb.obstacles) {
-            row(&mut h, &format!("{}: pseudo &lt; 0 (joints)", oa.name), describe(&oa.pseudo), describe(&ob.pseudo));
-            row(&mut h, &format!("{}: pseudo &lt; 0 (arm)", oa.name), describe(&oa.pseudo_arm), describe(&ob.pseudo_arm));
-            row(&mut h, &format!("{}: clearance &lt; 0", oa.name), describe(&oa.clearance), describe(&ob.clearance));
-            row(
-                &mut h,
-                &format!("{}: least clearance", oa.name),
-                format!("{:.4} m", oa.min_clearance),
-                format!("{:.4} m", ob.min_clearance),
-            );
-        }
-        h.push_str("</table>");
-
-        h.push_str("<h3>Exact collision audit</h3>");
-        audit_table(&mut h, &r.bondgraph_audit, &r.rapier_audit);
-
-        for p in figs {
-            let _ = write!(h, "<figure>{}<figcaption>{}</figcaption></figure>", strip_xml_decl(&p.svg), xml_escape(&p.title));
-        }
-        let _ =
-            write!(h, "<figure>{anim}<figcaption>Stage {}: animation of both arms (loops).</figcaption></figure>", xml_escape(&r.stage));
+        rows.push(row(format!("{name}: pseudo < 0 (joints)"), runs, cell(|o| describe(&o.pseudo))));
+        rows.push(row(format!("{name}: pseudo < 0 (arm)"), runs, cell(|o| describe(&o.pseudo_arm))));
+        rows.push(row(format!("{name}: clearance < 0"), runs, cell(|o| describe(&o.clearance))));
+        rows.push(row(format!("{name}: least clearance"), runs, cell(|o| format!("{:.4} m", o.min_clearance))));
     }
-    h.push_str("</body></html>\n");
-    h
+    Table { title: "Runs", numeric: true, columns: runs.iter().map(|r| r.label.to_string()).collect(), rows }
 }
 
-fn audit_table(h: &mut String, a: &AuditReport, b: &AuditReport) {
-    h.push_str("<table><tr><th></th><th>bond graph</th><th>Rapier</th></tr>");
-    let row = |h: &mut String, name: String, x: String, y: String| {
-        let _ = write!(h, "<tr><th>{}</th><td>{x}</td><td>{y}</td></tr>", xml_escape(&name));
-    };
-    for (oa, ob) in a.obstacles.iter().zip(&b.obstacles) {
-        row(h, format!("{}: contacts (exact, continuous)", oa.name), ivs(&oa.contacts), ivs(&ob.contacts));
-        row(
-            h,
-            format!("{}: least clearance", oa.name),
-            format!("{:.4} m at {:.2} s ({})", oa.min_clearance, oa.min_at, crate::audit::body_label(oa.closest_body)),
-            format!("{:.4} m at {:.2} s ({})", ob.min_clearance, ob.min_at, crate::audit::body_label(ob.closest_body)),
-        );
-        row(h, format!("{}: barrier (arm) < 0", oa.name), ivs(&oa.barrier.barrier), ivs(&ob.barrier.barrier));
-        row(h, format!("{}: barrier false alarms", oa.name), ivs(&oa.barrier.false_alarms), ivs(&ob.barrier.false_alarms));
-        row(h, format!("{}: barrier misses", oa.name), ivs(&oa.barrier.misses), ivs(&ob.barrier.misses));
-        let between = |o: &crate::audit::ObstacleAudit| o.bodies.iter().map(|b| b.between_samples.len()).sum::<usize>().to_string();
-        row(h, format!("{}: contacts found only between samples", oa.name), between(oa), between(ob));
+fn audit_table(runs: &[RunRef]) -> Table {
+    let mut rows = Vec::new();
+    for k in 0..obstacle_count(runs) {
+        let name = obstacle_name(runs, k);
+        let cell = |f: fn(&ObstacleAudit) -> String| move |r: &RunRef| r.audit.obstacles.get(k).map_or("—".into(), f);
+        rows.push(row(format!("{name}: contacts (exact, continuous)"), runs, cell(|o| describe(&o.contacts))));
+        rows.push(row(
+            format!("{name}: least clearance"),
+            runs,
+            cell(|o| format!("{:.4} m at {:.2} s ({})", o.min_clearance, o.min_at, body_label(o.closest_body))),
+        ));
+        rows.push(row(format!("{name}: barrier (arm) < 0"), runs, cell(|o| describe(&o.barrier.barrier))));
+        rows.push(row(format!("{name}: barrier false alarms"), runs, cell(|o| describe(&o.barrier.false_alarms))));
+        rows.push(row(format!("{name}: barrier misses"), runs, cell(|o| describe(&o.barrier.misses))));
+        rows.push(row(
+            format!("{name}: contacts found only between samples"),
+            runs,
+            cell(|o| o.bodies.iter().map(|b| b.between_samples.len()).sum::<usize>().to_string()),
+        ));
     }
-    let self_min = |r: &AuditReport| {
-        r.min_self_clearance.as_ref().map_or("—".into(), |(c, l, t)| xml_escape(&format!("{c:.4} m ({l}) at {t:.2} s")))
-    };
-    row(h, "self-collision (non-adjacent bodies)".into(), ivs(&a.self_contacts), ivs(&b.self_contacts));
-    row(h, "least self-clearance".into(), self_min(a), self_min(b));
-    let cs = |r: &AuditReport| {
-        let c = &r.continuous;
+    rows.push(row("self-collision (non-adjacent bodies)", runs, |r| describe(&r.audit.self_contacts)));
+    rows.push(row("least self-clearance", runs, |r| {
+        r.audit.min_self_clearance.as_ref().map_or("—".into(), |(c, l, t)| format!("{c:.4} m ({l}) at {t:.2} s"))
+    }));
+    rows.push(row("between-sample check", runs, |r| {
+        let c = &r.audit.continuous;
         format!(
             "{} intervals, {} certified at once, {} casts ({} hits, {} confirmed), {} found, {} unresolved",
             c.intervals, c.certified_at_once, c.casts, c.cast_hits, c.cast_hits_confirmed, c.contacts_found, c.unresolved
         )
+    }));
+    Table { title: "Exact collision audit", numeric: false, columns: runs.iter().map(|r| r.label.to_string()).collect(), rows }
+}
+
+fn criterion_view(k: &Criterion) -> CriterionView {
+    CriterionView {
+        name: k.name.clone(),
+        value: fmt_val(k.value),
+        tolerance: fmt_val(Some(k.tolerance)),
+        unit: k.unit.clone(),
+        at: opt_t(k.at),
+        pass: k.pass,
+        detail: k.detail.clone(),
+    }
+}
+
+fn schedule_text(schedule: &[(f64, [usize; 2])]) -> String {
+    schedule.iter().map(|(t, p)| format!("{t} s: {{{}, {}}}", p[0], p[1])).collect::<Vec<_>>().join("; ")
+}
+
+fn stage_view(index: usize, r: &StageResult, figs: &[Plot], anim: &str) -> StageView {
+    let c: &StageComparison = &r.comparison;
+    let runs = runs(r);
+    let mut figures: Vec<FigureView> =
+        figs.iter().map(|p| FigureView { svg: Value::from_safe_string(strip_xml_decl(&p.svg).to_string()), caption: p.title.clone() }).collect();
+    figures.push(FigureView {
+        svg: Value::from_safe_string(strip_xml_decl(anim).to_string()),
+        caption: format!("Stage {}: animation of every arm (loops).", r.stage),
+    });
+    StageView {
+        id: format!("stage-{}", index + 1),
+        name: r.stage.clone(),
+        agree: c.agree,
+        judged_until: format!("{:.2} s", c.judged_until),
+        tracking_lost: c.tracking_lost_at.map_or("no".into(), |t| format!("{t:.2} s ({})", c.tracking_lost_by.as_deref().unwrap_or(""))),
+        tracking_lost_by: c.tracking_lost_by.clone().unwrap_or_default(),
+        cut_short: c.cut_short,
+        parted_at: opt_t(c.parted_at),
+        parted_at_time: c.parted_at.map_or(String::new(), |t| format!("{t:.2} s")),
+        max_tip_difference: format!("{:.3e} m", c.max_tip_difference_full_run),
+        failing: c.failing().join("; "),
+        schedule: schedule_text(&r.schedule),
+        tolerances: tolerance_sentence(&c.tolerances),
+        criteria: c.criteria.iter().map(criterion_view).collect(),
+        tables: vec![runs_table(&runs), audit_table(&runs)],
+        figures,
+    }
+}
+
+/// The whole page. `plots[i]` are the static plots and the animation of `results[i]`.
+///
+/// Every string from the scenario or the results is escaped by the template; the template
+/// is compiled in, so rendering fails only if it is broken (the crate's tests render it).
+pub fn html(scenario: &Scenario, results: &[StageResult], plots: &[(Vec<Plot>, String)]) -> String {
+    let page = Page {
+        scenario: &scenario.name,
+        agree: !results.is_empty() && results.iter().all(|r| r.agree()),
+        stages: results.iter().zip(plots).enumerate().map(|(i, (r, (figs, anim)))| stage_view(i, r, figs, anim)).collect(),
     };
-    row(h, "between-sample check".into(), cs(a), cs(b));
-    h.push_str("</table>");
+    let mut env = Environment::new();
+    env.set_undefined_behavior(UndefinedBehavior::Strict);
+    env.add_template(TEMPLATE_NAME, TEMPLATE).expect("the report template parses");
+    env.get_template(TEMPLATE_NAME).and_then(|t| t.render(Value::from(Serde(&page)))).expect("the report template renders")
 }
 
 /// An SVG document without its XML declaration, for inlining in HTML.
@@ -231,7 +301,8 @@ pub fn text_summary(results: &[StageResult]) -> String {
             "  {:<11} {:>10} {:>10} {:>10} {:>10}  collision intervals: pseudo (joints) / pseudo (arm) / exact",
             "model", "rms err m", "max err m", "max |P|", "max |L|"
         );
-        for (label, sum) in [("bond graph", &r.bondgraph_summary), ("rapier", &r.rapier_summary)] {
+        for run in runs(r) {
+            let sum = run.summary;
             let f = |v: Option<f64>| v.map_or("—".to_string(), |v| format!("{v:.2e}"));
             let iv: Vec<String> = sum
                 .obstacles
@@ -241,7 +312,7 @@ pub fn text_summary(results: &[StageResult]) -> String {
             let _ = writeln!(
                 s,
                 "  {:<11} {:>10} {:>10} {:>10} {:>10}  {}",
-                label,
+                run.label,
                 format!("{:.2e}", sum.tracking_rms),
                 format!("{:.2e}", sum.tracking_max),
                 f(sum.max_linear_momentum),
