@@ -81,6 +81,50 @@ pub(crate) fn draw_legend<'a, DB: DrawingBackend + 'a, CT: plotters::coord::Coor
         .s()
 }
 
+/// Width of the strip right of a chart that holds its legend, px.
+pub(crate) const LEGEND_W: u32 = 210;
+
+/// How a legend entry is marked.
+pub(crate) enum Mark {
+    /// A line of this colour and width.
+    Line(RGBColor, u32),
+    /// A dashed black line.
+    Dashed,
+    /// A filled box, half transparent.
+    Box(RGBColor),
+    /// A black ring (active joints).
+    Ring,
+    /// A black dot.
+    Dot,
+}
+
+/// The chart's area and the legend strip right of it.
+pub(crate) fn split_legend<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>) -> (DrawingArea<DB, Shift>, DrawingArea<DB, Shift>) {
+    let w = area.dim_in_pixel().0;
+    area.split_horizontally(w.saturating_sub(LEGEND_W))
+}
+
+/// Draws `entries` top down in `strip` (from [`split_legend`]), where they hide no data.
+pub(crate) fn draw_legend_beside<DB: DrawingBackend>(strip: &DrawingArea<DB, Shift>, top: i32, entries: &[(String, Mark)], font: u32) -> DrawResult {
+    let step = font as i32 + 7;
+    for (i, (label, mark)) in entries.iter().enumerate() {
+        let y = top + i as i32 * step + step / 2;
+        match mark {
+            Mark::Line(c, w) => strip.draw(&PathElement::new(vec![(6, y), (28, y)], c.stroke_width(*w))).s()?,
+            Mark::Dashed => {
+                for x in [6, 15, 24] {
+                    strip.draw(&PathElement::new(vec![(x, y), (x + 5, y)], BLACK.stroke_width(1))).s()?;
+                }
+            }
+            Mark::Box(c) => strip.draw(&Rectangle::new([(6, y - 5), (28, y + 5)], c.mix(0.5).filled())).s()?,
+            Mark::Ring => strip.draw(&Circle::new((17, y), 6, BLACK.stroke_width(2))).s()?,
+            Mark::Dot => strip.draw(&Circle::new((17, y), 3, BLACK.filled())).s()?,
+        }
+        strip.draw(&Text::new(label.clone(), (34, y - font as i32 / 2), ("sans-serif", font))).s()?;
+    }
+    Ok(())
+}
+
 /// One rendered plot.
 #[derive(Debug, Clone)]
 pub struct Plot {
@@ -183,7 +227,7 @@ impl<C, DB: JoinedStroke> Drawable<DB> for JoinedPath<C> {
 }
 
 /// Most decades a log axis spans below its top.
-pub const LOG_DECADES: Real = 12.0;
+pub const LOG_DECADES: Real = 16.0;
 
 /// A closed axis interval in data units.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -262,7 +306,10 @@ impl LogAxis {
 
     /// A visible note when values sit on the bottom edge.
     fn note(&self) -> Option<String> {
-        (self.below > 0).then(|| format!("▼ {} values below {:.0e} drawn on the bottom edge", self.below, self.range.lo))
+        (self.below > 0).then(|| {
+            let what = if self.below == 1 { "value" } else { "values" };
+            format!("▼ {} {what} below {:.0e} drawn on the bottom edge", self.below, self.range.lo)
+        })
     }
 }
 
@@ -305,11 +352,13 @@ pub(crate) fn fmt_num(x: Real) -> String {
     }
 }
 
-/// A length in m, mm or µm, whichever reads best, e.g. `1 mm`.
+/// A length in m, cm, mm or µm, whichever reads best, e.g. `1 mm`.
 pub(crate) fn fmt_length(m: Real) -> String {
     let a = m.abs();
     if a >= 1.0 || a == 0.0 {
         format!("{} m", fmt_num(m))
+    } else if a >= 1e-2 {
+        format!("{} cm", fmt_num(m * 1e2))
     } else if a >= 1e-3 {
         format!("{} mm", fmt_num(m * 1e3))
     } else if a >= 1e-6 {
@@ -460,7 +509,7 @@ impl TipPath<'_> {
         let pad = 0.05 * (x.hi - x.lo).max(y.hi - y.lo);
         let (mut x0, mut x1, mut y0, mut y1) = (x.lo - pad, x.hi + pad, y.lo - pad, y.hi + pad);
         let (w, h) = self.size();
-        let (pw, ph) = ((w - 20 - 60) as Real, (h - 20 - 40 - 30) as Real);
+        let (pw, ph) = ((w - 20 - 60 - LEGEND_W) as Real, (h - 20 - 40 - 30) as Real);
         let (sx, sy) = ((x1 - x0) / pw, (y1 - y0) / ph);
         if sx > sy {
             let extra = sx * ph - (y1 - y0);
@@ -480,12 +529,14 @@ impl Figure for TipPath<'_> {
         let (x, y) = self.bounds();
         let w = 1000u32;
         let aspect = ((y.hi - y.lo) / (x.hi - x.lo)).clamp(0.3, 2.0);
-        (w, (70.0 + (w as Real - 90.0) * aspect) as u32)
+        (w, (70.0 + (w as Real - 90.0 - LEGEND_W as Real) * aspect) as u32)
     }
 
     fn draw<DB: JoinedStroke>(&self, root: &DrawingArea<DB, Shift>) -> DrawResult {
         let ax = self.axes();
-        let mut chart = ChartBuilder::on(root)
+        let (plot, strip) = split_legend(root);
+        let mut legend: Vec<(String, Mark)> = Vec::new();
+        let mut chart = ChartBuilder::on(&plot)
             .caption(format!("Stage {} — tip paths (equal axis scales)", self.r.stage), ("sans-serif", 20))
             .margin(10)
             .x_label_area_size(40)
@@ -503,11 +554,8 @@ impl Figure for TipPath<'_> {
                     (o.center.x + o.barrier_radius * a.cos(), o.center.y + o.barrier_radius * a.sin())
                 })
                 .collect();
-            chart
-                .draw_series(DashedLineSeries::new(circle, 6, 4, c.stroke_width(2)))
-                .s()?
-                .label(format!("{} (barrier a = {} m)", o.name, o.barrier_radius))
-                .legend(move |(x, y)| Rectangle::new([(x, y - 5), (x + 18, y + 5)], c.mix(0.5).filled()));
+            chart.draw_series(DashedLineSeries::new(circle, 6, 4, c.stroke_width(2))).s()?;
+            legend.push((format!("{} (barrier a = {} m)", o.name, o.barrier_radius), Mark::Box(c)));
         }
         let mut kin = Kinematics::new(self.model.robot.n);
         let inst = instants(self.r);
@@ -535,24 +583,17 @@ impl Figure for TipPath<'_> {
         }
         let reference: Vec<(Real, Real)> =
             decimate(&self.r.bondgraph.trajectory.rows, 1500).iter().map(|r| (r.reference.x, r.reference.y)).collect();
-        chart.draw_series(JoinedPath::series(reference, REF_COLOR.stroke_width(5))).s()?.label("reference").legend(legend_line(REF_COLOR, 4));
+        chart.draw_series(JoinedPath::series(reference, REF_COLOR.stroke_width(5))).s()?;
+        legend.push(("reference".into(), Mark::Line(REF_COLOR, 4)));
         for (tr, color, label) in
             [(&self.r.bondgraph.trajectory, BG_COLOR, "bond graph tip"), (&self.r.rapier.trajectory, RP_COLOR, "Rapier tip")]
         {
             let path: Vec<(Real, Real)> = decimate(&tr.rows, 1500).iter().map(|r| (r.tip.x, r.tip.y)).collect();
-            chart
-                .draw_series(JoinedPath::series(path, color.stroke_width(2)))
-                .s()?
-                .label(format!("{label} (arm: {})", if color == BG_COLOR { "thick" } else { "thin" }))
-                .legend(legend_line(color, 2));
+            chart.draw_series(JoinedPath::series(path, color.stroke_width(2))).s()?;
+            legend.push((format!("{label} (arm: {})", if color == BG_COLOR { "thick" } else { "thin" }), Mark::Line(color, 2)));
         }
-        chart
-            .draw_series(std::iter::empty::<Circle<(Real, Real), i32>>())
-            .s()?
-            .label("active joints")
-            .legend(|(x, y)| Circle::new((x + 9, y), 6, BLACK.stroke_width(2)));
-        draw_legend(&mut chart, SeriesLabelPosition::UpperLeft, 13)?;
-        Ok(())
+        legend.push(("active joints".into(), Mark::Ring));
+        draw_legend_beside(&strip, 40, &legend, 13)
     }
 }
 
@@ -568,13 +609,13 @@ impl Distances<'_> {
     }
 
     /// Per obstacle, the pseudo-distance panel then the clearance panel: every sample of
-    /// both runs and zero in view, 5 % padding.
+    /// both runs and zero in view, 5 % padding below and 30 % above, where the legend sits.
     fn axes(&self) -> Vec<PanelAxes> {
         let mut v = Vec::new();
         for (k, o) in self.model.obstacles.iter().enumerate() {
             for (col, what) in [(0, "pseudo-distance along the arm"), (1, "exact clearance")] {
                 let rows = self.r.bondgraph.trajectory.rows.iter().chain(&self.r.rapier.trajectory.rows);
-                let y = AxisRange::of_values(rows.map(|row| Self::value(row, k, col)), true).padded(0.05, 0.05);
+                let y = AxisRange::of_values(rows.map(|row| Self::value(row, k, col)), true).padded(0.05, 0.3);
                 v.push(PanelAxes { plot: "distances", panel: format!("{}: {what}", o.name), x: time_axis(self.r), y, y_below: 0 });
             }
         }
@@ -657,7 +698,9 @@ impl Figure for Joints<'_> {
         let rp = &self.r.rapier.trajectory.rows;
         let ax = self.axes();
         let (end, lo, hi) = (ax.x.hi, ax.y.lo, ax.y.hi);
-        let mut chart = ChartBuilder::on(root)
+        let (plot, strip) = split_legend(root);
+        let mut legend: Vec<(String, Mark)> = Vec::new();
+        let mut chart = ChartBuilder::on(&plot)
             .caption(format!("Stage {} — joint angles (bond graph thick, Rapier thin)", self.r.stage), ("sans-serif", 18))
             .margin(10)
             .x_label_area_size(35)
@@ -685,20 +728,17 @@ impl Figure for Joints<'_> {
             let c = JOINT_COLORS[j % JOINT_COLORS.len()];
             let active_in = |r: &Row| r.active.contains(&(j + 1));
             let pts: Vec<(Real, Real)> = decimate(bg, 1500).iter().map(|r| (r.t, r.q[j].to_degrees())).collect();
-            chart.draw_series(JoinedPath::series(pts, c.stroke_width(3))).s()?.label(format!("q{}", j + 1)).legend(legend_line(c, 3));
+            chart.draw_series(JoinedPath::series(pts, c.stroke_width(3))).s()?;
+            legend.push((format!("q{}", j + 1), Mark::Line(c, 3)));
             // Mark the stretches where this joint is active with dots on the curve.
             let act: Vec<(Real, Real)> = decimate(bg, 120).iter().filter(|r| active_in(r)).map(|r| (r.t, r.q[j].to_degrees())).collect();
             chart.draw_series(act.into_iter().map(|p| Circle::new(p, 3, c.filled()))).s()?;
             let pr: Vec<(Real, Real)> = decimate(rp, 1500).iter().map(|r| (r.t, r.q[j].to_degrees())).collect();
             chart.draw_series(LineSeries::new(pr, BLACK.mix(0.6).stroke_width(1))).s()?;
         }
-        chart
-            .draw_series(std::iter::empty::<Circle<(Real, Real), i32>>())
-            .s()?
-            .label("● joint active")
-            .legend(|(x, y)| Circle::new((x + 9, y), 3, BLACK.filled()));
-        draw_legend(&mut chart, SeriesLabelPosition::LowerRight, 12)?;
-        Ok(())
+        legend.push(("Rapier (each joint)".into(), Mark::Line(RGBColor(102, 102, 102), 1)));
+        legend.push(("joint active".into(), Mark::Dot));
+        draw_legend_beside(&strip, 40, &legend, 12)
     }
 }
 
@@ -792,7 +832,9 @@ impl Drift<'_> {
     ) -> DrawResult {
         let c = &self.r.comparison;
         let (x, y) = (ax.x, ax.y);
-        let mut chart = ChartBuilder::on(area)
+        let (plot, strip) = split_legend(area);
+        let mut legend: Vec<(String, Mark)> = Vec::new();
+        let mut chart = ChartBuilder::on(&plot)
             .caption(caption, ("sans-serif", 16))
             .margin(8)
             .x_label_area_size(30)
@@ -811,21 +853,22 @@ impl Drift<'_> {
                 .s()?;
         }
         for (v, label) in levels {
-            let line = chart.draw_series(DashedLineSeries::new(vec![(x.lo, v), (x.hi, v)], 6, 4, BLACK.stroke_width(1))).s()?;
+            chart.draw_series(DashedLineSeries::new(vec![(x.lo, v), (x.hi, v)], 6, 4, BLACK.stroke_width(1))).s()?;
             if legend_levels {
-                line.label(label).legend(legend_line(BLACK, 1));
+                legend.push((label, Mark::Dashed));
             } else {
                 chart.draw_series(std::iter::once(Text::new(label, (x.lo + 0.01 * (x.hi - x.lo), v * 1.4), ("sans-serif", 11)))).s()?;
             }
         }
         for (label, color, width, pts) in series {
             let pts: Vec<(Real, Real)> = pts.into_iter().map(|(t, v)| (t, log.place(v))).collect();
-            chart.draw_series(JoinedPath::series(pts, color.stroke_width(width))).s()?.label(label).legend(legend_line(color, 2));
+            chart.draw_series(JoinedPath::series(pts, color.stroke_width(width))).s()?;
+            legend.push((label, Mark::Line(color, 2)));
         }
         if let Some(note) = log.note() {
             chart.draw_series(std::iter::once(Text::new(note, (x.lo + 0.01 * (x.hi - x.lo), y.lo * 2.5), ("sans-serif", 11)))).s()?;
         }
-        draw_legend(&mut chart, SeriesLabelPosition::LowerRight, 11)
+        draw_legend_beside(&strip, 30, &legend, 11)
     }
 }
 
