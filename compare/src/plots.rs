@@ -105,7 +105,12 @@ pub(crate) fn split_legend<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>) ->
 }
 
 /// Draws `entries` top down in `strip` (from [`split_legend`]), where they hide no data.
-pub(crate) fn draw_legend_beside<DB: DrawingBackend>(strip: &DrawingArea<DB, Shift>, top: i32, entries: &[(String, Mark)], font: u32) -> DrawResult {
+pub(crate) fn draw_legend_beside<DB: DrawingBackend>(
+    strip: &DrawingArea<DB, Shift>,
+    top: i32,
+    entries: &[(String, Mark)],
+    font: u32,
+) -> DrawResult {
     let step = font as i32 + 7;
     for (i, (label, mark)) in entries.iter().enumerate() {
         let y = top + i as i32 * step + step / 2;
@@ -220,7 +225,12 @@ impl<'a, C> PointCollection<'a, C> for &'a JoinedPath<C> {
 }
 
 impl<C, DB: JoinedStroke> Drawable<DB> for JoinedPath<C> {
-    fn draw<I: Iterator<Item = BackendCoord>>(&self, pos: I, backend: &mut DB, _: (u32, u32)) -> Result<(), DrawingErrorKind<DB::ErrorType>> {
+    fn draw<I: Iterator<Item = BackendCoord>>(
+        &self,
+        pos: I,
+        backend: &mut DB,
+        _: (u32, u32),
+    ) -> Result<(), DrawingErrorKind<DB::ErrorType>> {
         let pts: Vec<BackendCoord> = pos.collect();
         backend.stroke_joined(&pts, &self.style)
     }
@@ -520,7 +530,13 @@ impl TipPath<'_> {
             x0 -= extra / 2.0;
             x1 += extra / 2.0;
         }
-        PanelAxes { plot: "tip_path", panel: "tip paths".into(), x: AxisRange { lo: x0, hi: x1 }, y: AxisRange { lo: y0, hi: y1 }, y_below: 0 }
+        PanelAxes {
+            plot: "tip_path",
+            panel: "tip paths".into(),
+            x: AxisRange { lo: x0, hi: x1 },
+            y: AxisRange { lo: y0, hi: y1 },
+            y_below: 0,
+        }
     }
 }
 
@@ -786,7 +802,10 @@ impl Drift<'_> {
     /// The tolerance lines of the tip panel.
     fn tip_levels(&self) -> Vec<Level> {
         let t = &self.r.comparison.tolerances;
-        vec![(t.tip, format!("tip tolerance {}", fmt_length(t.tip))), (t.lost_tracking, format!("tracking lost above {}", fmt_length(t.lost_tracking)))]
+        vec![
+            (t.tip, format!("tip tolerance {}", fmt_length(t.tip))),
+            (t.lost_tracking, format!("tracking lost above {}", fmt_length(t.lost_tracking))),
+        ]
     }
 
     /// The tolerance lines of the momentum panel; one line where |p| and |L| share a value.
@@ -898,5 +917,83 @@ impl Figure for Drift<'_> {
             self.momentum_levels(),
             false,
         )
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn numbers_and_lengths_read_plainly() {
+        assert_eq!(fmt_num(0.1), "0.1");
+        assert_eq!(fmt_num(1e-6), "1e-6");
+        assert_eq!(fmt_num(0.001), "0.001");
+        assert_eq!(fmt_length(1e-3), "1 mm");
+        assert_eq!(fmt_length(0.01), "1 cm");
+        assert_eq!(fmt_length(2.5e-4), "250 µm");
+        assert_eq!(fmt_length(0.85), "85 cm");
+    }
+
+    /// (unfilled pixels within `width / 2 - 1` px of the polyline, butt ends aside; painted
+    /// pixels farther than `width / 2 + 1.5` px) after stroking `pts` `width` wide with the
+    /// joined stroke or plotters' own wide path.
+    fn defects(pts: &[BackendCoord], width: u32, joined: bool) -> (usize, usize) {
+        let (w, h) = (240u32, 160u32);
+        let style = ShapeStyle { color: BLACK.to_rgba(), filled: false, stroke_width: width };
+        let mut buf = vec![255u8; (w * h * 3) as usize];
+        {
+            let mut b = BitMapBackend::with_buffer(&mut buf, (w, h));
+            if joined {
+                b.stroke_joined(pts, &style).unwrap()
+            } else {
+                b.draw_path(pts.iter().copied(), &style).unwrap()
+            }
+            b.present().unwrap();
+        }
+        let last = pts.len() - 2;
+        // Distance to the polyline; `inner` is false where the nearest point is a butt end.
+        let dist = |x: f64, y: f64| {
+            pts.windows(2).enumerate().fold((f64::INFINITY, true), |best, (i, s)| {
+                let (ax, ay, bx, by) = (s[0].0 as f64, s[0].1 as f64, s[1].0 as f64, s[1].1 as f64);
+                let (dx, dy) = (bx - ax, by - ay);
+                let t = (((x - ax) * dx + (y - ay) * dy) / (dx * dx + dy * dy).max(1e-12)).clamp(0.0, 1.0);
+                let d = ((x - ax - t * dx).powi(2) + (y - ay - t * dy).powi(2)).sqrt();
+                let inner = !((i == 0 && t == 0.0) || (i == last && t == 1.0));
+                if d < best.0 { (d, inner) } else { best }
+            })
+        };
+        let (mut holes, mut stray) = (0, 0);
+        let r = width as f64 / 2.0;
+        for y in 0..h {
+            for x in 0..w {
+                let (d, inner) = dist(x as f64, y as f64);
+                let painted = buf[((y * w + x) * 3) as usize] < 128;
+                holes += usize::from(!painted && inner && d <= r - 1.0);
+                stray += usize::from(painted && d > r + 1.5);
+            }
+        }
+        (holes, stray)
+    }
+
+    /// A thick line doubling back on itself (the arm drawn at a sharp joint, a tip path
+    /// reversing): plotters fills the whole wide path as one polygon, which spikes out at
+    /// such a vertex; the joined stroke covers the line and nothing else.
+    #[test]
+    fn a_thick_bitmap_line_is_covered_without_spikes() {
+        let hairpin: Vec<BackendCoord> = vec![(120, 20), (200, 60), (121, 24), (200, 100), (120, 140)];
+        let circle: Vec<BackendCoord> = (0..=300)
+            .map(|k| {
+                let a = std::f64::consts::TAU * k as f64 / 300.0;
+                ((60.0 + 40.0 * a.cos()).round() as i32, (80.0 + 40.0 * a.sin()).round() as i32)
+            })
+            .collect();
+        for (name, pts) in [("hairpin", &hairpin), ("circle of 1-px segments", &circle)] {
+            for width in [2, 3, 5] {
+                assert_eq!(defects(pts, width, true), (0, 0), "{name}, width {width}");
+            }
+        }
+        let (_, stray) = defects(&hairpin, 5, false);
+        assert!(stray > 20, "plotters' own wide path no longer spikes ({stray} px): the test guards nothing");
     }
 }

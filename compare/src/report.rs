@@ -171,9 +171,8 @@ fn runs_table(runs: &[RunRef]) -> Table {
     ];
     for k in 0..obstacle_count(runs) {
         let name = obstacle_name(runs, k);
-        let cell = |f: fn(&space_robot::summary::ObstacleSummary) -> String| {
-            move |r: &RunRef| r.summary.obstacles.get(k).map_or("—".into(), f)
-        };
+        let cell =
+            |f: fn(&space_robot::summary::ObstacleSummary) -> String| move |r: &RunRef| r.summary.obstacles.get(k).map_or("—".into(), f);
         rows.push(row(format!("{name}: pseudo < 0 (joints)"), runs, cell(|o| describe(&o.pseudo))));
         rows.push(row(format!("{name}: pseudo < 0 (arm)"), runs, cell(|o| describe(&o.pseudo_arm))));
         rows.push(row(format!("{name}: clearance < 0"), runs, cell(|o| describe(&o.clearance))));
@@ -235,8 +234,10 @@ fn schedule_text(schedule: &[(f64, [usize; 2])]) -> String {
 fn stage_view(index: usize, r: &StageResult, figs: &[Plot], anim: &str) -> StageView {
     let c: &StageComparison = &r.comparison;
     let runs = runs(r);
-    let mut figures: Vec<FigureView> =
-        figs.iter().map(|p| FigureView { svg: Value::from_safe_string(strip_xml_decl(&p.svg).to_string()), caption: p.title.clone() }).collect();
+    let mut figures: Vec<FigureView> = figs
+        .iter()
+        .map(|p| FigureView { svg: Value::from_safe_string(strip_xml_decl(&p.svg).to_string()), caption: p.title.clone() })
+        .collect();
     figures.push(FigureView {
         svg: Value::from_safe_string(strip_xml_decl(anim).to_string()),
         caption: format!("Stage {}: animation of every arm (loops).", r.stage),

@@ -26,9 +26,13 @@ fn hostile() -> Scenario {
 fn entities_ok(text: &str) -> Result<(), String> {
     for (i, _) in text.match_indices('&') {
         let rest = &text[i + 1..];
-        let end = rest.find(';').filter(|&e| e > 0 && e < 10).ok_or_else(|| format!("bare & at {i}: {:?}", &text[i..(i + 20).min(text.len())]))?;
+        let end = rest
+            .find(';')
+            .filter(|&e| e > 0 && e < 10)
+            .ok_or_else(|| format!("bare & at {i}: {:?}", &text[i..(i + 20).min(text.len())]))?;
         let name = &rest[..end];
-        let ok = name.chars().all(|c| c.is_ascii_alphanumeric()) || (name.starts_with('#') && name[1..].trim_start_matches('x').chars().all(|c| c.is_ascii_hexdigit()));
+        let ok = name.chars().all(|c| c.is_ascii_alphanumeric())
+            || (name.starts_with('#') && name[1..].trim_start_matches('x').chars().all(|c| c.is_ascii_hexdigit()));
         if !ok {
             return Err(format!("bad entity &{name};"));
         }

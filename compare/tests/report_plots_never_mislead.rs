@@ -60,7 +60,9 @@ fn every_axis_of_paper_stage_one_holds_its_data() {
     }
     for o in &model.obstacles {
         let b = o.barrier_radius;
-        assert!(a.x.contains(o.center.x - b) && a.x.contains(o.center.x + b) && a.y.contains(o.center.y - b) && a.y.contains(o.center.y + b));
+        assert!(
+            a.x.contains(o.center.x - b) && a.x.contains(o.center.x + b) && a.y.contains(o.center.y - b) && a.y.contains(o.center.y + b)
+        );
     }
 
     // Log panels: the largest drawn value is inside; those below the bottom are counted.
@@ -94,7 +96,13 @@ fn tolerance_lines_are_labelled_with_the_tolerances_in_force() {
     (t.tip, t.lost_tracking, t.momentum_bondgraph, t.angular_momentum_bondgraph) = (2.5e-3, 0.05, 3e-7, 4e-7);
     let plots = stage_plots(&Model::new(&s), &r, None, &mut Vec::new()).unwrap();
     let drift = &plots.iter().find(|p| p.name == "drift").unwrap().svg;
-    for label in ["tip tolerance 2.5 mm", "tracking lost above 5 cm", "bond graph |p| tolerance 3e-7", "bond graph |L| tolerance 4e-7", "Rapier tolerance 0.001"] {
+    for label in [
+        "tip tolerance 2.5 mm",
+        "tracking lost above 5 cm",
+        "bond graph |p| tolerance 3e-7",
+        "bond graph |L| tolerance 4e-7",
+        "Rapier tolerance 0.001",
+    ] {
         assert!(drift.contains(label), "drift.svg lacks {label:?}");
     }
     assert!(!drift.contains("1 mm"), "a literal 1 mm label survives");
