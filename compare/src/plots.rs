@@ -305,7 +305,7 @@ impl LogAxis {
         let (lo, hi) = pos.fold((Real::INFINITY, 0.0), |(a, b): (Real, Real), v| (a.min(v), b.max(v)));
         let (lo, hi) = if hi > 0.0 { (lo / 3.0, hi * 3.0) } else { (1e-3, 1.0) };
         let lo = lo.max(hi * 10.0_f64.powf(-LOG_DECADES));
-        let below = values.into_iter().filter(|v| !(*v >= lo)).count();
+        let below = values.into_iter().filter(|v| v.is_nan() || *v < lo).count();
         Self { range: AxisRange { lo, hi }, below }
     }
 
@@ -838,17 +838,15 @@ impl Drift<'_> {
         ]
     }
 
-    /// One log panel: its lines, tolerance levels and a note for values on the bottom edge.
-    fn draw_panel<DB: JoinedStroke>(
-        &self,
-        area: &DrawingArea<DB, Shift>,
-        caption: String,
-        y_desc: &str,
-        (ax, log): (PanelAxes, LogAxis),
-        series: Vec<LogSeries>,
-        levels: Vec<Level>,
-        legend_levels: bool,
-    ) -> DrawResult {
+    /// One log panel (the tip panel when `top`): its lines, tolerance levels and a note for
+    /// values on the bottom edge.
+    fn draw_panel<DB: JoinedStroke>(&self, area: &DrawingArea<DB, Shift>, top: bool, (ax, log): (PanelAxes, LogAxis)) -> DrawResult {
+        let (caption, y_desc, series, levels, legend_levels) = if top {
+            let caption = format!("Stage {} — tip difference between the models and tracking errors", self.r.stage);
+            (caption, "m", self.tip_series(), self.tip_levels(), true)
+        } else {
+            ("momentum drift (should be zero)".to_string(), "kg m/s, kg m²/s", self.momentum_series(), self.momentum_levels(), false)
+        };
         let c = &self.r.comparison;
         let (x, y) = (ax.x, ax.y);
         let (plot, strip) = split_legend(area);
@@ -899,24 +897,8 @@ impl Figure for Drift<'_> {
     fn draw<DB: JoinedStroke>(&self, root: &DrawingArea<DB, Shift>) -> DrawResult {
         let (top, bottom) = root.split_vertically(300);
         let [tip_ax, mom_ax] = self.axes();
-        self.draw_panel(
-            &top,
-            format!("Stage {} — tip difference between the models and tracking errors", self.r.stage),
-            "m",
-            tip_ax,
-            self.tip_series(),
-            self.tip_levels(),
-            true,
-        )?;
-        self.draw_panel(
-            &bottom,
-            "momentum drift (should be zero)".into(),
-            "kg m/s, kg m²/s",
-            mom_ax,
-            self.momentum_series(),
-            self.momentum_levels(),
-            false,
-        )
+        self.draw_panel(&top, true, tip_ax)?;
+        self.draw_panel(&bottom, false, mom_ax)
     }
 }
 

@@ -80,7 +80,7 @@ fn every_axis_of_paper_stage_one_holds_its_data() {
         .collect();
     let (_, hi) = extremes(drawn.iter().copied());
     assert!(a.y.hi >= hi && a.y.hi >= r.comparison.tolerances.momentum_rapier);
-    assert_eq!(a.y_below, drawn.iter().filter(|&&v| !(v >= a.y.lo)).count(), "values below {:e}", a.y.lo);
+    assert_eq!(a.y_below, drawn.iter().filter(|&&v| v.is_nan() || v < a.y.lo).count(), "values below {:e}", a.y.lo);
     // The bond graph's drawn |p| (about 1e-15) sits on the axis, not on its edge.
     let (bg_p_lo, _) = extremes(decimate(bg, 1500).iter().filter_map(|row| row.momentum.map(|p| p.norm())).filter(|&v| v > 0.0));
     assert!(a.y.lo <= bg_p_lo, "bond-graph |p| from {bg_p_lo:e} under the axis' bottom {:e}", a.y.lo);
