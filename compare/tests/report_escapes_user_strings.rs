@@ -101,7 +101,7 @@ fn hostile_names_are_escaped_in_the_page_and_every_svg() {
     }
     // The stage name is in every plot's caption and the animation's title, as XML text.
     for name in ["tip_path", "distances", "joints", "drift", "animation"] {
-        let svg = std::fs::read_to_string(dir.join(compare::harness::sanitize(&stage)).join(format!("{name}.svg"))).unwrap();
+        let svg = std::fs::read_to_string(dir.join(s.stages[0].folder_name()).join(format!("{name}.svg"))).unwrap();
         assert!(svg.contains("&lt;script&gt;"), "{name}.svg lacks the escaped stage name");
     }
     let _ = std::fs::remove_dir_all(&dir);
