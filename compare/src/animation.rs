@@ -176,7 +176,11 @@ pub fn animated_svg(model: &Model, r: &StageResult) -> String {
     s
 }
 
-/// Escapes text for XML/HTML.
+/// Escapes text for XML/HTML, in text and in quoted attributes.
+///
+/// ```
+/// assert_eq!(compare::animation::xml_escape("<a b='c'>&\""), "&lt;a b=&apos;c&apos;&gt;&amp;&quot;");
+/// ```
 pub fn xml_escape(s: &str) -> String {
-    s.replace('&', "&amp;").replace('<', "&lt;").replace('>', "&gt;").replace('"', "&quot;")
+    s.replace('&', "&amp;").replace('<', "&lt;").replace('>', "&gt;").replace('"', "&quot;").replace('\'', "&apos;")
 }

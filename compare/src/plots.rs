@@ -199,11 +199,8 @@ impl<P: PixelFormat> JoinedStroke for BitMapBackend<'_, P> {
     }
 }
 
-/// A polyline drawn by [`JoinedStroke`]: one series element, usable with a legend.
-///
-/// ```ignore
-/// chart.draw_series(JoinedPath::series(points, BLUE.stroke_width(3)))?.label("tip");
-/// ```
+/// A polyline drawn by [`JoinedStroke`], as one series element:
+/// `chart.draw_series(JoinedPath::series(points, BLUE.stroke_width(3)))`.
 pub(crate) struct JoinedPath<C> {
     points: Vec<C>,
     style: ShapeStyle,
@@ -347,12 +344,8 @@ pub fn stage_plot_axes(model: &Model, r: &StageResult) -> Vec<PanelAxes> {
     v
 }
 
-/// A number in plain decimal when ordinary, scientific otherwise, without trailing zeros.
-///
-/// ```ignore
-/// assert_eq!(fmt_num(0.1), "0.1");
-/// assert_eq!(fmt_num(1e-6), "1e-6");
-/// ```
+/// A number in plain decimal when ordinary, scientific otherwise, without trailing zeros:
+/// `0.1`, `1e-6` (tested below).
 pub(crate) fn fmt_num(x: Real) -> String {
     if x == 0.0 || (x.abs() >= 1e-3 && x.abs() < 1e5) {
         let s = format!("{x:.4}");
