@@ -1,6 +1,6 @@
 //! Scenario, stage and obstacle names are the user's text: the report and every SVG must
 //! show them escaped, never as markup (a name could otherwise put a working `<script>` in
-//! the page), and the page must stay well formed.
+//! the page), and the page must stay well formed and self-contained.
 
 use bondgraph_model::Method;
 use compare::harness::{compare_stage, write_outputs};
@@ -90,6 +90,12 @@ fn hostile_names_are_escaped_in_the_page_and_every_svg() {
     for i in 0..s.obstacles.len() {
         assert!(html.contains(&format!("<th>{escaped} {i}: pseudo &lt; 0 (joints)</th>")), "obstacle {i} row");
     }
+
+    // Self-contained: nothing is fetched (links only to anchors in the page).
+    for needle in ["src=", "<link", "@import", "url(", "<iframe", "<object"] {
+        assert!(!html.contains(needle), "report.html contains {needle}");
+    }
+    assert!(html.match_indices("href=\"").all(|(i, _)| html[i + 6..].starts_with('#')), "a link leaves the page");
 
     let svgs: Vec<_> = files.iter().filter(|f| f.extension().is_some_and(|e| e == "svg")).collect();
     assert_eq!(svgs.len(), 5, "four plots and the animation: {svgs:?}");
