@@ -155,7 +155,7 @@ struct SimulateArgs {
     stage: Option<String>,
     #[command(flatten)]
     solver: SolverArgs,
-    /// Output CSV (default: out/<stage>-<model>.csv).
+    /// Output CSV (default: out/<stage>-<model>.csv; `-`: standard output, without the summary).
     #[arg(long)]
     out: Option<PathBuf>,
 }
@@ -187,6 +187,8 @@ struct CompareArgs {
 pub enum Failure {
     BadInput(anyhow::Error),
     Failed(anyhow::Error),
+    /// Writing an output failed midway (exit 3).
+    Runtime(anyhow::Error),
 }
 
 impl<E: Into<anyhow::Error>> From<E> for Failure {
@@ -197,6 +199,11 @@ impl<E: Into<anyhow::Error>> From<E> for Failure {
 
 fn bad(e: impl Into<anyhow::Error>) -> Failure {
     Failure::BadInput(e.into())
+}
+
+/// An unusable output path is bad input (2); writing failing midway is a runtime failure (3).
+fn write_failure(e: space_robot::OutputError) -> Failure {
+    if e.is_bad_input() { bad(e) } else { Failure::Runtime(e.into()) }
 }
 
 /// Runs the command line; returns the exit code.
@@ -231,6 +238,10 @@ pub fn run() -> i32 {
         Err(Failure::Failed(e)) => {
             eprintln!("error: {e:#}");
             1
+        }
+        Err(Failure::Runtime(e)) => {
+            eprintln!("error: {e:#}");
+            3
         }
     }
 }
@@ -278,14 +289,19 @@ fn plan(scenario: Option<&Path>, stage: Option<&str>, json: Option<&Path>) -> Re
             return Err(bad(anyhow::anyhow!("--stage = {name}: that stage has a given schedule, not schedule = \"auto\"")));
         }
     }
+    if let Some(path) = json {
+        space_robot::check_target(path).map_err(write_failure)?;
+    }
     let plans = plan_stages(&s, stage)?;
     if plans.is_empty() {
         return Err(bad(anyhow::anyhow!("the scenario has no stage with schedule = \"auto\"")));
     }
     if let Some(path) = json {
         let text = serde_json::to_string_pretty(&plans)?;
-        space_robot::trajectory::write_atomically(path, &text)?;
-        println!("wrote {}", path.display());
+        space_robot::write_file(path, text.as_bytes()).map_err(write_failure)?;
+        if !is_stdout(path) {
+            println!("wrote {}", path.display());
+        }
     }
     Ok(0)
 }
@@ -362,9 +378,17 @@ fn methods(solver: &SolverArgs) -> (bondgraph_model::Method, rapier_model::StepS
     (method, step)
 }
 
-/// Maps a comparison error to an exit class: bad input (2) or a failed run (1).
+/// Maps a comparison error to an exit class: bad input (2), a failed run (1) or a failed
+/// write (3).
 fn compare_failure(e: compare::CompareError) -> Failure {
     match &e {
+        compare::CompareError::Output(o) | compare::CompareError::Trajectory(space_robot::TrajectoryError::Output(o)) => {
+            if o.is_bad_input() {
+                bad(e)
+            } else {
+                Failure::Runtime(e.into())
+            }
+        }
         compare::CompareError::Simulation { source: space_robot::run::SimulationError::Diverged { .. }, .. }
         | compare::CompareError::Plot { .. } => Failure::Failed(e.into()),
         _ => bad(e),
@@ -373,6 +397,7 @@ fn compare_failure(e: compare::CompareError) -> Failure {
 
 fn compare(a: &CompareArgs) -> Result<i32, Failure> {
     let s = a.scenario.load().map_err(bad)?;
+    space_robot::check_target(&a.out.join("report.json")).map_err(write_failure)?;
     let stages: Option<Vec<String>> = (a.stage != "all").then(|| vec![a.stage.clone()]);
     if let Some(names) = &stages {
         s.stage(&names[0]).map_err(bad)?;
@@ -411,13 +436,13 @@ fn compare(a: &CompareArgs) -> Result<i32, Failure> {
     bars.iter().for_each(|(_, pb)| pb.finish_and_clear());
     let results = results.map_err(compare_failure)?;
     print!("{}", compare::report::text_summary(&results));
-    let mut files = compare::harness::write_outputs(&a.out, &s, &results).map_err(compare_failure)?;
+    let mut set = space_robot::OutputSet::new();
+    compare::harness::stage_outputs(&mut set, &a.out, &s, &results).map_err(compare_failure)?;
     if !plans.is_empty() {
         // How each automatic schedule was chosen: decisions and every candidate's scores.
-        let path = a.out.join("plans.json");
-        space_robot::trajectory::write_atomically(&path, &serde_json::to_string_pretty(&plans)?)?;
-        files.push(path);
+        set.add(&a.out.join("plans.json"), serde_json::to_string_pretty(&plans)?.into_bytes()).map_err(write_failure)?;
     }
+    let files = set.commit().map_err(write_failure)?;
     println!("wrote {} files; open {}", files.len(), a.out.join("report.html").display());
     Ok(compare::harness::exit_code(&results))
 }
@@ -433,6 +458,7 @@ fn bench(scenario: &ScenarioArgs, stage: &str, out: &Path, repeats: usize, quick
         return Err(bad(anyhow::anyhow!("--repeats = 0: needs at least one run per setting")));
     }
     plan.repeats = repeats;
+    space_robot::check_target(&out.join("study.csv")).map_err(write_failure)?;
     let pb = ProgressBar::new(plan.settings.len() as u64 + 1);
     pb.set_style(
         ProgressStyle::with_template("{prefix:>12} [{bar:40}] {pos}/{len} {msg} ({elapsed})")
@@ -454,11 +480,16 @@ fn bench(scenario: &ScenarioArgs, stage: &str, out: &Path, repeats: usize, quick
 
 fn audit(trajectory: &Path, scenario: &ScenarioArgs, json: Option<&Path>) -> Result<i32, Failure> {
     let s = scenario.load().map_err(bad)?;
+    if let Some(path) = json {
+        space_robot::check_target(path).map_err(write_failure)?;
+    }
     let report = compare::audit::audit_csv(&s, trajectory, &compare::audit::AuditSettings::default()).map_err(compare_failure)?;
     print!("{}", report.text());
     if let Some(path) = json {
         report.write_json(path).map_err(compare_failure)?;
-        println!("wrote {}", path.display());
+        if !is_stdout(path) {
+            println!("wrote {}", path.display());
+        }
     }
     Ok(report.exit_code())
 }
@@ -485,16 +516,25 @@ fn simulate(a: &SimulateArgs) -> Result<i32, Failure> {
     let stage = a.stage.clone().unwrap_or_else(|| s.stages[0].name.clone());
     let s = if s.stage(&stage).map_err(bad)?.is_auto() { with_plans(&s, &plan_stages(&s, Some(&stage))?) } else { s };
     let label = format!("{} {stage}", format!("{:?}", a.model).to_lowercase());
+    let path = a.out.clone().unwrap_or_else(|| PathBuf::from(format!("out/{stage}-{}.csv", format!("{:?}", a.model).to_lowercase())));
+    space_robot::check_target(&path).map_err(write_failure)?;
     let pb = progress_bar(s.duration, &label);
     let out = run_model(a.model, &s, &stage, &a.solver, &pb);
     pb.finish_and_clear();
     let out = out?;
-    let path = a.out.clone().unwrap_or_else(|| PathBuf::from(format!("out/{stage}-{}.csv", format!("{:?}", a.model).to_lowercase())));
-    out.trajectory.write_csv(&path).with_context(|| format!("writing {}", path.display()))?;
-    let names: Vec<String> = s.obstacles.iter().map(|o| o.name.clone()).collect();
-    print_summary(&label, &out, &RunSummary::of(&out.trajectory, &names));
-    println!("wrote {}", path.display());
+    let csv = out.trajectory.to_csv().with_context(|| format!("writing {}", path.display()))?;
+    space_robot::write_file(&path, csv.as_bytes()).map_err(write_failure)?;
+    if !is_stdout(&path) {
+        let names: Vec<String> = s.obstacles.iter().map(|o| o.name.clone()).collect();
+        print_summary(&label, &out, &RunSummary::of(&out.trajectory, &names));
+        println!("wrote {}", path.display());
+    }
     Ok(0)
+}
+
+/// `-`: the output goes to standard output, which then carries nothing else of ours.
+fn is_stdout(path: &Path) -> bool {
+    path.as_os_str() == "-"
 }
 
 /// One screen of numbers about a run.

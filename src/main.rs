@@ -1,9 +1,12 @@
 //! `xcheck`: cross-check a bond-graph and a Rapier model of the reconfigurable space robot.
 //!
 //! Exit codes: 0 success (and, for `compare`, agreement), 1 a simulation failed or the models
-//! disagree, 2 bad input.
+//! disagree, 2 bad input, 3 writing an output failed, 130 / 143 interrupted by SIGINT / SIGTERM
+//! (with every temporary output file removed).
 
 mod cli;
+
+use signal_hook::consts::{SIGINT, SIGTERM};
 
 fn main() {
     // Die quietly on a closed pipe (`xcheck compare | head`), as command-line tools do,
@@ -12,5 +15,22 @@ fn main() {
     unsafe {
         libc::signal(libc::SIGPIPE, libc::SIG_DFL);
     }
+    remove_temps_on_signals();
     std::process::exit(cli::run());
+}
+
+/// On SIGINT or SIGTERM, a thread removes every live temporary output file and exits with
+/// 128 + the signal's number. If the handler cannot be installed the signals keep their
+/// default action (no cleanup), which is no reason to refuse to run.
+fn remove_temps_on_signals() {
+    match signal_hook::iterator::Signals::new([SIGINT, SIGTERM]) {
+        Ok(mut signals) => {
+            std::thread::spawn(move || {
+                if let Some(sig) = signals.forever().next() {
+                    space_robot::exit_removing_temps(128 + sig);
+                }
+            });
+        }
+        Err(e) => eprintln!("warning: cannot handle SIGINT/SIGTERM ({e}); an interrupted run may leave temporary files"),
+    }
 }

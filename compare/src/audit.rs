@@ -645,14 +645,9 @@ impl AuditReport {
         serde_json::to_string_pretty(self).expect("an audit report serialises")
     }
 
-    /// Writes the JSON report through a temporary file and a rename.
+    /// Writes the JSON report through [`space_robot::write_file`] (whole or not at all).
     pub fn write_json(&self, path: &std::path::Path) -> Result<(), CompareError> {
-        let tmp = crate::harness::temp_name(path);
-        std::fs::write(&tmp, self.to_json()).map_err(|e| CompareError::io(&tmp, e))?;
-        std::fs::rename(&tmp, path).map_err(|e| {
-            let _ = std::fs::remove_file(&tmp);
-            CompareError::io(path, e)
-        })
+        Ok(space_robot::write_file(path, self.to_json().as_bytes())?)
     }
 
     /// A few lines for a terminal: contacts per obstacle, barrier check, self-collision.

@@ -1,7 +1,7 @@
 //! The one error type of the crate: what went wrong while comparing, auditing or writing.
 
 use space_robot::run::SimulationError;
-use space_robot::{ScenarioError, TrajectoryError};
+use space_robot::{OutputError, ScenarioError, TrajectoryError};
 
 /// Why a comparison, an audit or writing its outputs failed.
 #[derive(Debug, thiserror::Error)]
@@ -31,6 +31,9 @@ pub enum CompareError {
         /// Why it does not fit.
         reason: String,
     },
+    /// An output file could not be written, or its path is unusable.
+    #[error(transparent)]
+    Output(#[from] OutputError),
     /// Writing a report, plot or directory failed.
     #[error("{path}: {source}")]
     Io {

@@ -2,9 +2,9 @@
 //! outputs: `DIR/<stage>/{bondgraph,rapier}.csv`, the plots (PNG and SVG) beside them,
 //! `DIR/report.json` and `DIR/report.html`.
 //!
-//! Writing is all-or-nothing per file and nearly so per call: every file is rendered
-//! first (in memory, PNGs to hidden temporary files), then all are renamed into place;
-//! on any error the temporary files are removed and no final name is touched.
+//! Writing goes through one [`OutputSet`]: every file is rendered in memory and staged as a
+//! temporary file, then all are put in place; on any error before that the temporary files
+//! are removed and no final name is touched.
 
 use std::path::{Path, PathBuf};
 
@@ -14,7 +14,7 @@ use serde::Serialize;
 use space_robot::run::{Progress, RunOutput};
 use space_robot::schedule::Schedule;
 use space_robot::summary::RunSummary;
-use space_robot::{Model, Scenario};
+use space_robot::{Model, OutputSet, Scenario};
 
 use crate::audit::{AuditReport, AuditSettings, audit_model};
 use crate::criteria::{StageComparison, Tolerances, compare_trajectories};
@@ -233,71 +233,39 @@ pub fn report<'a>(scenario: &'a Scenario, results: &'a [StageResult]) -> Report<
     }
 }
 
-/// A file ready to be put in place: its final path and either its contents or the
-/// temporary file that already holds them.
-enum Pending {
-    Text(PathBuf, String),
-    Temp(PathBuf, PathBuf),
-}
-
-/// Writes every output of `results` under `dir` and returns the paths written.
+/// Writes every output of `results` under `dir`, all or nothing, and returns the paths
+/// written.
 pub fn write_outputs(dir: &Path, scenario: &Scenario, results: &[StageResult]) -> Result<Vec<PathBuf>, CompareError> {
-    let model = Model::new(scenario);
-    let mut pending: Vec<Pending> = Vec::new();
-    let mut temps: Vec<PathBuf> = Vec::new();
-    let outcome = (|| -> Result<(), CompareError> {
-        let mut stage_plots = Vec::new();
-        for r in results {
-            let sdir = dir.join(sanitize(&r.stage));
-            std::fs::create_dir_all(&sdir).map_err(|e| CompareError::io(&sdir, e))?;
-            pending.push(Pending::Text(sdir.join("bondgraph.csv"), r.bondgraph.trajectory.to_csv()?));
-            pending.push(Pending::Text(sdir.join("rapier.csv"), r.rapier.trajectory.to_csv()?));
-            let plots = crate::plots::stage_plots(&model, r, Some(&sdir), &mut temps)?;
-            for p in &plots {
-                pending.push(Pending::Text(sdir.join(format!("{}.svg", p.name)), p.svg.clone()));
-                if let Some((tmp, fin)) = &p.png {
-                    pending.push(Pending::Temp(fin.clone(), tmp.clone()));
-                }
-            }
-            let anim = crate::animation::animated_svg(&model, r);
-            pending.push(Pending::Text(sdir.join("animation.svg"), anim.clone()));
-            stage_plots.push((plots, anim));
-        }
-        let json = serde_json::to_string_pretty(&report(scenario, results)).expect("the report serialises");
-        pending.push(Pending::Text(dir.join("report.json"), json));
-        let html = crate::report::html(scenario, results, &stage_plots);
-        pending.push(Pending::Text(dir.join("report.html"), html));
-        // Text files to temporaries.
-        for p in &mut pending {
-            if let Pending::Text(fin, text) = p {
-                let tmp = temp_name(fin);
-                std::fs::write(&tmp, text.as_bytes()).map_err(|e| CompareError::io(&tmp, e))?;
-                temps.push(tmp.clone());
-                *p = Pending::Temp(fin.clone(), tmp);
-            }
-        }
-        Ok(())
-    })();
-    if let Err(e) = outcome {
-        for t in &temps {
-            let _ = std::fs::remove_file(t);
-        }
-        return Err(e);
-    }
-    let mut written = Vec::new();
-    for p in pending {
-        if let Pending::Temp(fin, tmp) = p {
-            std::fs::rename(&tmp, &fin).map_err(|e| CompareError::io(&fin, e))?;
-            written.push(fin);
-        }
-    }
-    Ok(written)
+    let mut set = OutputSet::new();
+    stage_outputs(&mut set, dir, scenario, results)?;
+    Ok(set.commit()?)
 }
 
-/// A hidden temporary name beside `path` keeping its extension (the PNG encoder needs it).
-pub(crate) fn temp_name(path: &Path) -> PathBuf {
-    let name = path.file_name().map_or_else(|| "out".into(), |n| n.to_string_lossy().into_owned());
-    path.with_file_name(format!(".partial-{}-{name}", std::process::id()))
+/// Renders every output of `results` (in memory) and stages each in `set` under `dir`;
+/// nothing is in place until the set is committed.
+pub fn stage_outputs(set: &mut OutputSet, dir: &Path, scenario: &Scenario, results: &[StageResult]) -> Result<(), CompareError> {
+    let model = Model::new(scenario);
+    let mut stage_plots = Vec::new();
+    for r in results {
+        let sdir = dir.join(sanitize(&r.stage));
+        set.add(&sdir.join("bondgraph.csv"), r.bondgraph.trajectory.to_csv()?.into_bytes())?;
+        set.add(&sdir.join("rapier.csv"), r.rapier.trajectory.to_csv()?.into_bytes())?;
+        let plots = crate::plots::stage_plots(&model, r, true)?;
+        for p in &plots {
+            set.add(&sdir.join(format!("{}.svg", p.name)), p.svg.clone().into_bytes())?;
+            if let Some(png) = &p.png {
+                set.add(&sdir.join(format!("{}.png", p.name)), png.clone())?;
+            }
+        }
+        let anim = crate::animation::animated_svg(&model, r);
+        set.add(&sdir.join("animation.svg"), anim.clone().into_bytes())?;
+        stage_plots.push((plots, anim));
+    }
+    let json = serde_json::to_string_pretty(&report(scenario, results)).expect("the report serialises");
+    set.add(&dir.join("report.json"), json.into_bytes())?;
+    let html = crate::report::html(scenario, results, &stage_plots);
+    set.add(&dir.join("report.html"), html.into_bytes())?;
+    Ok(())
 }
 
 /// A stage name usable as a directory name.

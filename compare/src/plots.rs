@@ -8,7 +8,6 @@
 //!
 //! Text is drawn with DejaVu Sans, shipped in `assets/` and registered on first use.
 
-use std::path::{Path, PathBuf};
 use std::sync::Once;
 
 use plotters::coord::Shift;
@@ -19,7 +18,7 @@ use space_robot::math::{Real, Vec2, rotate};
 use space_robot::trajectory::Row;
 
 use crate::error::CompareError;
-use crate::harness::{StageResult, temp_name};
+use crate::harness::StageResult;
 
 static FONT: &[u8] = include_bytes!("../assets/DejaVuSans.ttf");
 static REGISTER: Once = Once::new();
@@ -82,8 +81,8 @@ pub struct Plot {
     pub title: String,
     /// The SVG document.
     pub svg: String,
-    /// (temporary file, final path) of the PNG, when one was asked for.
-    pub png: Option<(PathBuf, PathBuf)>,
+    /// The PNG file's bytes, when one was asked for.
+    pub png: Option<Vec<u8>>,
 }
 
 pub(crate) type DrawResult = Result<(), String>;
@@ -103,13 +102,7 @@ pub(crate) trait Figure {
     fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> DrawResult;
 }
 
-pub(crate) fn render<F: Figure>(
-    fig: &F,
-    name: &'static str,
-    title: String,
-    png_dir: Option<&Path>,
-    temps: &mut Vec<PathBuf>,
-) -> Result<Plot, CompareError> {
+pub(crate) fn render<F: Figure>(fig: &F, name: &'static str, title: String, png: bool) -> Result<Plot, CompareError> {
     register_font();
     let err = |message: String| CompareError::Plot { name: name.into(), message };
     let mut svg = String::new();
@@ -119,32 +112,35 @@ pub(crate) fn render<F: Figure>(
         fig.draw(&root).map_err(err)?;
         root.present().s().map_err(err)?;
     }
-    let png = match png_dir {
-        Some(dir) => {
-            let fin = dir.join(format!("{name}.png"));
-            let tmp = temp_name(&fin);
-            temps.push(tmp.clone());
-            {
-                let root = BitMapBackend::new(&tmp, fig.size()).into_drawing_area();
-                root.fill(&WHITE).s().map_err(err)?;
-                fig.draw(&root).map_err(err)?;
-                root.present().s().map_err(err)?;
-            }
-            Some((tmp, fin))
-        }
-        None => None,
-    };
+    let png = if png { Some(png_bytes(fig).map_err(err)?) } else { None };
     Ok(Plot { name, title, svg, png })
 }
 
-/// Every static plot of a stage; PNGs go to temporary files in `png_dir` (recorded in
-/// `temps`) when it is given.
-pub fn stage_plots(model: &Model, r: &StageResult, png_dir: Option<&Path>, temps: &mut Vec<PathBuf>) -> Result<Vec<Plot>, CompareError> {
+/// Draws `fig` into an RGB buffer in memory and encodes it as PNG.
+fn png_bytes<F: Figure>(fig: &F) -> Result<Vec<u8>, String> {
+    let (w, h) = fig.size();
+    let mut rgb = vec![0u8; 3 * w as usize * h as usize];
+    {
+        let root = BitMapBackend::with_buffer(&mut rgb, (w, h)).into_drawing_area();
+        root.fill(&WHITE).s()?;
+        fig.draw(&root)?;
+        root.present().s()?;
+    }
+    let mut out = Vec::new();
+    let mut enc = png::Encoder::new(&mut out, w, h);
+    enc.set_color(png::ColorType::Rgb);
+    enc.set_depth(png::BitDepth::Eight);
+    enc.write_header().and_then(|mut wr| wr.write_image_data(&rgb)).s()?;
+    Ok(out)
+}
+
+/// Every static plot of a stage, each with its PNG bytes when `png` is set.
+pub fn stage_plots(model: &Model, r: &StageResult, png: bool) -> Result<Vec<Plot>, CompareError> {
     Ok(vec![
-        render(&TipPath { model, r }, "tip_path", format!("Stage {}: tip paths, obstacles and the arm", r.stage), png_dir, temps)?,
-        render(&Distances { model, r }, "distances", format!("Stage {}: pseudo-distance and exact clearance", r.stage), png_dir, temps)?,
-        render(&Joints { r }, "joints", format!("Stage {}: joint angles and the active pair", r.stage), png_dir, temps)?,
-        render(&Drift { r }, "drift", format!("Stage {}: model difference and momentum drift", r.stage), png_dir, temps)?,
+        render(&TipPath { model, r }, "tip_path", format!("Stage {}: tip paths, obstacles and the arm", r.stage), png)?,
+        render(&Distances { model, r }, "distances", format!("Stage {}: pseudo-distance and exact clearance", r.stage), png)?,
+        render(&Joints { r }, "joints", format!("Stage {}: joint angles and the active pair", r.stage), png)?,
+        render(&Drift { r }, "drift", format!("Stage {}: model difference and momentum drift", r.stage), png)?,
     ])
 }
 

@@ -19,7 +19,8 @@ use serde::Serialize;
 use space_robot::Scenario;
 use space_robot::math::Real;
 use space_robot::run::{NoProgress, RunOutput};
-use space_robot::trajectory::{Trajectory, write_atomically};
+use space_robot::OutputSet;
+use space_robot::trajectory::Trajectory;
 
 use crate::error::CompareError;
 use crate::plots::{Ctx, DrawResult, Figure, draw_legend, legend_line, render};
@@ -270,34 +271,20 @@ impl Study {
 
     /// Writes `study.csv`, `study.md`, `study.json`, `work_precision.png` and `.svg` into `dir`.
     pub fn write(&self, dir: &Path) -> Result<Vec<PathBuf>, CompareError> {
-        std::fs::create_dir_all(dir).map_err(|source| CompareError::Io { path: dir.display().to_string(), source })?;
-        let mut temps = Vec::new();
-        let plot = render(&WorkPrecision { study: self }, "work_precision", "Work-precision".into(), Some(dir), &mut temps);
-        let plot = match plot {
-            Ok(p) => p,
-            Err(e) => {
-                temps.iter().for_each(|t| {
-                    let _ = std::fs::remove_file(t);
-                });
-                return Err(e);
-            }
-        };
-        let mut files = Vec::new();
-        for (name, text) in [
-            ("study.csv", self.to_csv()),
-            ("study.md", self.to_markdown()),
-            ("study.json", serde_json::to_string_pretty(self).expect("a study serialises")),
-            ("work_precision.svg", plot.svg.clone()),
+        let plot = render(&WorkPrecision { study: self }, "work_precision", "Work-precision".into(), true)?;
+        let mut set = OutputSet::new();
+        for (name, bytes) in [
+            ("study.csv", self.to_csv().into_bytes()),
+            ("study.md", self.to_markdown().into_bytes()),
+            ("study.json", serde_json::to_string_pretty(self).expect("a study serialises").into_bytes()),
+            ("work_precision.svg", plot.svg.into_bytes()),
         ] {
-            let path = dir.join(name);
-            write_atomically(&path, &text)?;
-            files.push(path);
+            set.add(&dir.join(name), bytes)?;
         }
-        if let Some((tmp, fin)) = plot.png {
-            std::fs::rename(&tmp, &fin).map_err(|source| CompareError::Io { path: fin.display().to_string(), source })?;
-            files.push(fin);
+        if let Some(png) = plot.png {
+            set.add(&dir.join("work_precision.png"), png)?;
         }
-        Ok(files)
+        Ok(set.commit()?)
     }
 }
 

@@ -65,7 +65,7 @@ fn writing_into_a_file_fails_cleanly() {
     let file = std::env::temp_dir().join(format!("compare-harness-file-{}", std::process::id()));
     std::fs::write(&file, "not a directory").unwrap();
     let e = write_outputs(&file, &s, std::slice::from_ref(&r)).unwrap_err();
-    assert!(matches!(e, CompareError::Io { .. }), "{e}");
+    assert!(matches!(&e, CompareError::Output(o) if o.is_bad_input()), "{e}");
     assert_eq!(std::fs::read_to_string(&file).unwrap(), "not a directory");
     std::fs::remove_file(&file).unwrap();
 }

@@ -98,6 +98,9 @@ pub enum TrajectoryError {
         /// The text found.
         value: String,
     },
+    /// Writing the file failed, or its path cannot be written.
+    #[error(transparent)]
+    Output(#[from] crate::output::OutputError),
     /// A value to write is NaN or infinite.
     #[error("non-finite value in column `{column}` at t = {t} s: refusing to write it")]
     NonFinite {

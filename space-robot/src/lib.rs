@@ -1,6 +1,6 @@
 //! What both models must use identically (SPEC §1–§5, §9–§10): the scenario, the robot's
 //! kinematics, the reference path, the controller and schedules, pseudo-distances, the exact
-//! shapes and clearances, momenta, and the trajectory CSV.
+//! shapes and clearances, momenta, the trajectory CSV, and the one writer of every output file.
 //!
 //! Read-only data ([`model::Model`], [`robot::Robot`], [`controller::Controller`], …) is built
 //! once; mutable workspaces ([`kinematics::Kinematics`]) are allocated once and overwritten.
@@ -15,6 +15,7 @@ pub mod math;
 pub mod model;
 pub mod momentum;
 pub mod obstacle;
+mod output;
 pub mod pseudo_distance;
 pub mod reference;
 pub mod robot;
@@ -27,4 +28,5 @@ mod validate;
 
 pub use error::{ScenarioError, TrajectoryError};
 pub use model::Model;
+pub use output::{OutputError, OutputSet, TEMP_PREFIX, check_target, exit_removing_temps, write_file};
 pub use scenario::Scenario;

@@ -1,4 +1,4 @@
-//! The trajectory CSV of SPEC §10: one row per sample, written atomically, read back for
+//! The trajectory CSV of SPEC §10: one row per sample, written whole or not at all, read back for
 //! the audit.
 //!
 //! Columns, in order: `t, base_x, base_y, base_angle, q1 … qn, tip_x, tip_y, ref_x, ref_y`,
@@ -120,10 +120,10 @@ impl Trajectory {
         Ok(out)
     }
 
-    /// Writes the CSV atomically: to a temporary file beside `path`, then renamed, so a
-    /// failure leaves nothing half-written.
+    /// Writes the CSV through [`crate::write_file`]: a whole file or nothing (a FIFO, a
+    /// device or `-` is streamed into); refuses non-finite values before touching `path`.
     pub fn write_csv(&self, path: &Path) -> Result<(), TrajectoryError> {
-        write_atomically(path, &self.to_csv()?)
+        Ok(crate::output::write_file(path, self.to_csv()?.as_bytes())?)
     }
 
     /// Reads a CSV of SPEC §10 for `n` links and `n_obstacles` obstacles.
@@ -208,15 +208,4 @@ impl Trajectory {
 fn parse_pair(s: &str) -> Option<[usize; 2]> {
     let (a, b) = s.split_once('-')?;
     Some([a.trim().parse().ok()?, b.trim().parse().ok()?])
-}
-
-/// Writes `contents` to `path` through a temporary file and a rename.
-pub fn write_atomically(path: &Path, contents: &str) -> Result<(), TrajectoryError> {
-    let io = |e: std::io::Error| TrajectoryError::Io { path: path.display().to_string(), message: e.to_string() };
-    if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
-        std::fs::create_dir_all(dir).map_err(io)?;
-    }
-    let tmp = path.with_extension("partial");
-    std::fs::write(&tmp, contents).map_err(io)?;
-    std::fs::rename(&tmp, path).map_err(io)
 }

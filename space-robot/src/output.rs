@@ -1,0 +1,484 @@
+//! The one writer of every output file (CSV, JSON, HTML, PNG, SVG, Markdown).
+//!
+//! * A regular file or a new path is written to a unique temporary file in the same folder,
+//!   then renamed over it, so a reader sees the old file or the whole new one, never a mix.
+//! * A symbolic link is followed: its target is written (the temporary file beside the
+//!   target) and the link stays a link.
+//! * A FIFO, a character device (`/dev/null`, a terminal) or `-` (standard output) is
+//!   streamed into, never replaced.
+//! * A directory, a socket or a block device is refused: [`OutputError::NotAFile`].
+//!
+//! Every live temporary file (and every folder created for one) is recorded in a
+//! process-wide registry; [`exit_removing_temps`] removes them, for a signal handler.
+//!
+//! ```
+//! let dir = tempfile::tempdir().unwrap();
+//! let path = dir.path().join("out/run.csv");
+//! space_robot::write_file(&path, b"t\n0\n").unwrap();
+//! assert_eq!(std::fs::read(&path).unwrap(), b"t\n0\n");
+//! ```
+
+use std::fs::{self, OpenOptions, Permissions};
+use std::io::{self, Write};
+use std::os::unix::fs::{FileTypeExt, PermissionsExt};
+use std::path::{Path, PathBuf};
+use std::sync::{Mutex, MutexGuard, PoisonError};
+
+use tempfile::NamedTempFile;
+
+/// Every temporary file's name starts with this (then the final name and a random part).
+pub const TEMP_PREFIX: &str = ".partial-";
+
+/// Why an output could not be written.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+pub enum OutputError {
+    /// The path names something that cannot hold an output: a directory, a socket, a block
+    /// device. Bad input.
+    #[error("{path}: is {kind}, not a file: refusing to write there")]
+    NotAFile {
+        /// The path as given.
+        path: String,
+        /// What it is, e.g. `a directory`.
+        kind: &'static str,
+    },
+    /// The path cannot be written: its folder cannot be created, access is denied, a loop of
+    /// symbolic links. Bad input.
+    #[error("{path}: cannot write there: {message}")]
+    Unusable {
+        /// The path (or the folder) that failed.
+        path: String,
+        /// The operating system's reason.
+        message: String,
+    },
+    /// Writing failed midway: disk full, an I/O error, a reader that went away. A runtime
+    /// failure.
+    #[error("{path}: writing failed: {message}")]
+    Io {
+        /// The path that failed.
+        path: String,
+        /// The operating system's reason.
+        message: String,
+    },
+}
+
+impl OutputError {
+    /// Whether the path itself is unusable (bad input), rather than the writing failing.
+    pub fn is_bad_input(&self) -> bool {
+        !matches!(self, Self::Io { .. })
+    }
+}
+
+/// Writes `bytes` to `path` (see the module documentation for what each kind of path gets).
+///
+/// ```
+/// let dir = tempfile::tempdir().unwrap();
+/// let e = space_robot::write_file(dir.path(), b"x").unwrap_err();
+/// assert!(e.is_bad_input() && e.to_string().contains("is a directory"));
+/// ```
+pub fn write_file(path: &Path, bytes: &[u8]) -> Result<(), OutputError> {
+    let mut set = OutputSet::new();
+    set.add(path, bytes.to_vec())?;
+    set.commit().map(drop)
+}
+
+/// Checks, creating nothing, that `path` could be written: it is `-`, a new path whose
+/// existing ancestors are folders, a regular file, a FIFO or a character device (through
+/// any symbolic links). For refusing a bad `--out` before a long run.
+pub fn check_target(path: &Path) -> Result<(), OutputError> {
+    match resolve(path)? {
+        Target::Replace { path: target, .. } => {
+            let mut dir = target.parent();
+            while let Some(d) = dir.filter(|d| !d.as_os_str().is_empty()) {
+                match fs::metadata(d) {
+                    Ok(m) if m.is_dir() => return Ok(()),
+                    Ok(_) => return Err(OutputError::Unusable { path: d.display().to_string(), message: "not a directory".into() }),
+                    Err(e) if e.kind() == io::ErrorKind::NotFound => dir = d.parent(),
+                    Err(e) => return Err(unusable(d, &e)),
+                }
+            }
+            Ok(())
+        }
+        Target::Stdout | Target::Stream(_) => Ok(()),
+    }
+}
+
+/// Several outputs written all or nothing: [`OutputSet::add`] stages each (a temporary file
+/// beside its final name), [`OutputSet::commit`] puts all in place. Dropping a set that was
+/// not committed removes its temporary files and the folders it created, touching no final
+/// name.
+///
+/// ```
+/// use space_robot::OutputSet;
+/// let dir = tempfile::tempdir().unwrap();
+/// let mut set = OutputSet::new();
+/// set.add(&dir.path().join("a.txt"), b"a".to_vec()).unwrap();
+/// assert!(set.add(dir.path(), b"b".to_vec()).is_err()); // a directory
+/// drop(set);
+/// assert_eq!(std::fs::read_dir(dir.path()).unwrap().count(), 0);
+/// ```
+#[derive(Default)]
+pub struct OutputSet {
+    staged: Vec<Staged>,
+    created_dirs: Vec<PathBuf>,
+}
+
+enum Staged {
+    /// A temporary file to rename to `target`; `shown` is the path as given.
+    Temp { shown: PathBuf, target: PathBuf, temp: LiveTemp },
+    /// Bytes to stream into a FIFO, a character device or standard output (`None`).
+    Stream { shown: PathBuf, target: Option<PathBuf>, bytes: Vec<u8> },
+}
+
+impl OutputSet {
+    /// An empty set.
+    pub fn new() -> Self {
+        Self::default()
+    }
+
+    /// Stages `bytes` for `path`: for a file, creates its folder and a temporary file beside
+    /// it holding the bytes; for a stream, keeps the bytes until [`OutputSet::commit`].
+    pub fn add(&mut self, path: &Path, bytes: Vec<u8>) -> Result<(), OutputError> {
+        let staged = match resolve(path)? {
+            Target::Stdout => Staged::Stream { shown: path.into(), target: None, bytes },
+            Target::Stream(target) => Staged::Stream { shown: path.into(), target: Some(target), bytes },
+            Target::Replace { path: target, mode } => {
+                self.create_parents(&target)?;
+                let mut temp = LiveTemp::beside(&target, mode)?;
+                temp.write(&bytes).map_err(|e| io_error(&target, &e))?;
+                Staged::Temp { shown: path.into(), target, temp }
+            }
+        };
+        self.staged.push(staged);
+        Ok(())
+    }
+
+    /// Streams every stream target, then renames every temporary file into place; returns
+    /// the paths as given. An error while streaming touches no final file name.
+    pub fn commit(mut self) -> Result<Vec<PathBuf>, OutputError> {
+        let mut written = Vec::with_capacity(self.staged.len());
+        for s in &self.staged {
+            if let Staged::Stream { shown, target, bytes } = s {
+                stream(target.as_deref(), bytes).map_err(|e| io_error(shown, &e))?;
+            }
+        }
+        for s in std::mem::take(&mut self.staged) {
+            match s {
+                Staged::Stream { shown, .. } => written.push(shown),
+                Staged::Temp { shown, target, temp } => {
+                    temp.persist(&target).map_err(|e| io_error(&target, &e))?;
+                    written.push(shown);
+                }
+            }
+        }
+        let mut live = registry();
+        live.dirs.retain(|d| !self.created_dirs.contains(d));
+        self.created_dirs.clear();
+        Ok(written)
+    }
+
+    /// Creates the missing folders above `file`, recording them (deepest last).
+    fn create_parents(&mut self, file: &Path) -> Result<(), OutputError> {
+        let Some(dir) = file.parent().filter(|d| !d.as_os_str().is_empty()) else { return Ok(()) };
+        let mut missing = Vec::new();
+        let mut d = Some(dir);
+        while let Some(p) = d.filter(|p| !p.as_os_str().is_empty() && fs::symlink_metadata(p).is_err()) {
+            missing.push(p.to_path_buf());
+            d = p.parent();
+        }
+        if missing.is_empty() {
+            return Ok(());
+        }
+        let mut live = registry();
+        for p in missing.into_iter().rev() {
+            match fs::create_dir(&p) {
+                Ok(()) => {
+                    live.dirs.push(p.clone());
+                    self.created_dirs.push(p);
+                }
+                Err(e) if e.kind() == io::ErrorKind::AlreadyExists && p.is_dir() => {}
+                Err(e) => return Err(unusable(&p, &e)),
+            }
+        }
+        Ok(())
+    }
+}
+
+impl Drop for OutputSet {
+    fn drop(&mut self) {
+        self.staged.clear(); // removes the temporary files
+        let mut live = registry();
+        for d in self.created_dirs.iter().rev() {
+            let _ = fs::remove_dir(d); // only if empty
+            live.dirs.retain(|x| x != d);
+        }
+    }
+}
+
+/// What writing a path means.
+enum Target {
+    Stdout,
+    Stream(PathBuf),
+    /// A regular file (its mode) or a new path (`None`), after following symbolic links.
+    Replace { path: PathBuf, mode: Option<u32> },
+}
+
+/// Follows symbolic links from `path` and says how to write what it ends at.
+fn resolve(path: &Path) -> Result<Target, OutputError> {
+    if path.as_os_str() == "-" {
+        return Ok(Target::Stdout);
+    }
+    if path.as_os_str().is_empty() {
+        return Err(OutputError::Unusable { path: String::new(), message: "empty path".into() });
+    }
+    let mut p = path.to_path_buf();
+    for _ in 0..40 {
+        let meta = match fs::symlink_metadata(&p) {
+            Ok(m) => m,
+            Err(e) if e.kind() == io::ErrorKind::NotFound => return Ok(Target::Replace { path: p, mode: None }),
+            Err(e) => return Err(unusable(&p, &e)),
+        };
+        let ft = meta.file_type();
+        if ft.is_symlink() {
+            let to = fs::read_link(&p).map_err(|e| unusable(&p, &e))?;
+            p = p.parent().map_or_else(|| to.clone(), |d| d.join(&to));
+            continue;
+        }
+        if ft.is_file() {
+            return Ok(Target::Replace { path: p, mode: Some(meta.permissions().mode() & 0o7777) });
+        }
+        if ft.is_fifo() || ft.is_char_device() {
+            return Ok(Target::Stream(p));
+        }
+        let kind = if ft.is_dir() {
+            "a directory"
+        } else if ft.is_block_device() {
+            "a block device"
+        } else if ft.is_socket() {
+            "a socket"
+        } else {
+            "not a regular file"
+        };
+        return Err(OutputError::NotAFile { path: path.display().to_string(), kind });
+    }
+    Err(OutputError::Unusable { path: path.display().to_string(), message: "too many levels of symbolic links".into() })
+}
+
+/// Writes `bytes` into an existing FIFO or character device, or standard output (`None`).
+fn stream(target: Option<&Path>, bytes: &[u8]) -> io::Result<()> {
+    match target {
+        None => {
+            let mut out = io::stdout().lock();
+            out.write_all(bytes)?;
+            out.flush()
+        }
+        Some(p) => {
+            let mut f = OpenOptions::new().write(true).open(p)?;
+            f.write_all(bytes)?;
+            f.flush()
+        }
+    }
+}
+
+/// A temporary file recorded in the registry until it is renamed or dropped (removed).
+struct LiveTemp {
+    file: Option<NamedTempFile>,
+}
+
+impl LiveTemp {
+    /// Creates a temporary file in `target`'s folder, with `mode` (else 0666 less the umask).
+    fn beside(target: &Path, mode: Option<u32>) -> Result<Self, OutputError> {
+        let dir = target.parent().filter(|d| !d.as_os_str().is_empty()).unwrap_or(Path::new("."));
+        let name = target.file_name().map_or_else(|| "out".into(), |n| n.to_string_lossy().into_owned());
+        let prefix = format!("{TEMP_PREFIX}{name}.");
+        // Held from creation to registration, so a signal sees every temporary file.
+        let mut live = registry();
+        let file = tempfile::Builder::new()
+            .prefix(&prefix)
+            .permissions(Permissions::from_mode(mode.unwrap_or(0o666)))
+            .tempfile_in(dir)
+            .map_err(|e| if e.kind() == io::ErrorKind::StorageFull { io_error(dir, &e) } else { unusable(dir, &e) })?;
+        live.files.push(file.path().to_path_buf());
+        drop(live);
+        let temp = Self { file: Some(file) };
+        if let (Some(m), Some(f)) = (mode, &temp.file) {
+            // The umask narrowed it at creation; a replaced file keeps its exact mode.
+            f.as_file().set_permissions(Permissions::from_mode(m)).map_err(|e| io_error(target, &e))?;
+        }
+        Ok(temp)
+    }
+
+    fn write(&mut self, bytes: &[u8]) -> io::Result<()> {
+        let Some(f) = self.file.as_mut() else { return Ok(()) };
+        f.write_all(bytes)?;
+        f.as_file().sync_data()
+    }
+
+    /// Renames the file to `to` and forgets it.
+    fn persist(mut self, to: &Path) -> io::Result<()> {
+        let Some(file) = self.file.take() else { return Ok(()) };
+        let path = file.path().to_path_buf();
+        let mut live = registry();
+        let result = file.persist(to).map(drop).map_err(|e| e.error); // on error the file is removed
+        live.files.retain(|p| *p != path);
+        result
+    }
+}
+
+impl Drop for LiveTemp {
+    fn drop(&mut self) {
+        if let Some(file) = self.file.take() {
+            let path = file.path().to_path_buf();
+            let mut live = registry();
+            drop(file); // removes it
+            live.files.retain(|p| *p != path);
+        }
+    }
+}
+
+/// Live temporary files and the folders created for them.
+#[derive(Default)]
+struct Live {
+    files: Vec<PathBuf>,
+    dirs: Vec<PathBuf>,
+}
+
+static LIVE: Mutex<Live> = Mutex::new(Live { files: Vec::new(), dirs: Vec::new() });
+
+fn registry() -> MutexGuard<'static, Live> {
+    LIVE.lock().unwrap_or_else(PoisonError::into_inner)
+}
+
+/// Removes every live temporary file (and every folder created for one, if empty) and exits
+/// the process with `code`. Holds the registry to the end, so no other thread can create or
+/// rename a temporary file meanwhile. Meant for a signal-handling thread (not a handler).
+pub fn exit_removing_temps(code: i32) -> ! {
+    let live = registry();
+    for f in &live.files {
+        let _ = fs::remove_file(f);
+    }
+    for d in live.dirs.iter().rev() {
+        let _ = fs::remove_dir(d);
+    }
+    std::process::exit(code)
+}
+
+fn unusable(path: &Path, e: &io::Error) -> OutputError {
+    OutputError::Unusable { path: path.display().to_string(), message: e.to_string() }
+}
+
+fn io_error(path: &Path, e: &io::Error) -> OutputError {
+    OutputError::Io { path: path.display().to_string(), message: e.to_string() }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn temps_in(dir: &Path) -> Vec<String> {
+        fs::read_dir(dir)
+            .unwrap()
+            .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+            .filter(|n| n.starts_with(TEMP_PREFIX))
+            .collect()
+    }
+
+    #[test]
+    fn a_regular_file_is_replaced_whole_keeping_its_mode() {
+        let dir = tempfile::tempdir().unwrap();
+        let p = dir.path().join("a.csv");
+        fs::write(&p, "old contents, longer than the new").unwrap();
+        fs::set_permissions(&p, Permissions::from_mode(0o640)).unwrap();
+        write_file(&p, b"new").unwrap();
+        assert_eq!(fs::read(&p).unwrap(), b"new");
+        assert_eq!(fs::metadata(&p).unwrap().permissions().mode() & 0o777, 0o640);
+        assert!(temps_in(dir.path()).is_empty());
+    }
+
+    #[test]
+    fn missing_folders_are_created_and_removed_again_on_error() {
+        let dir = tempfile::tempdir().unwrap();
+        let mut set = OutputSet::new();
+        set.add(&dir.path().join("x/y/a.txt"), b"a".to_vec()).unwrap();
+        assert!(dir.path().join("x/y").is_dir());
+        let e = set.add(&dir.path().join("x"), b"b".to_vec()).unwrap_err();
+        assert!(matches!(e, OutputError::NotAFile { kind: "a directory", .. }), "{e}");
+        drop(set);
+        assert_eq!(fs::read_dir(dir.path()).unwrap().count(), 0, "the set left something");
+    }
+
+    #[test]
+    fn a_file_as_folder_is_bad_input_and_check_target_agrees() {
+        let dir = tempfile::tempdir().unwrap();
+        let f = dir.path().join("file");
+        fs::write(&f, "x").unwrap();
+        let p = f.join("a.csv");
+        let e = write_file(&p, b"a").unwrap_err();
+        assert!(e.is_bad_input(), "{e}");
+        assert!(check_target(&p).is_err());
+        assert!(check_target(&dir.path().join("new/deeper/a.csv")).is_ok());
+        assert!(!dir.path().join("new").exists(), "check_target created something");
+        assert!(check_target(dir.path()).unwrap_err().to_string().contains("is a directory"));
+        assert_eq!(fs::read(&f).unwrap(), b"x");
+    }
+
+    #[test]
+    fn a_symlink_loop_is_refused() {
+        let dir = tempfile::tempdir().unwrap();
+        let a = dir.path().join("a");
+        std::os::unix::fs::symlink("b", &a).unwrap();
+        std::os::unix::fs::symlink("a", dir.path().join("b")).unwrap();
+        let e = write_file(&a, b"x").unwrap_err();
+        assert!(e.to_string().contains("symbolic links"), "{e}");
+    }
+
+    #[test]
+    fn a_dangling_symlink_gets_its_target_created() {
+        let dir = tempfile::tempdir().unwrap();
+        let link = dir.path().join("link.csv");
+        std::os::unix::fs::symlink("sub/target.csv", &link).unwrap();
+        write_file(&link, b"data").unwrap();
+        assert!(fs::symlink_metadata(&link).unwrap().file_type().is_symlink());
+        assert_eq!(fs::read(dir.path().join("sub/target.csv")).unwrap(), b"data");
+    }
+
+    #[test]
+    fn a_committed_set_leaves_no_record() {
+        let dir = tempfile::tempdir().unwrap();
+        let mut set = OutputSet::new();
+        set.add(&dir.path().join("n/a.txt"), b"a".to_vec()).unwrap();
+        set.add(&dir.path().join("n/b.txt"), b"b".to_vec()).unwrap();
+        let written = set.commit().unwrap();
+        assert_eq!(written, [dir.path().join("n/a.txt"), dir.path().join("n/b.txt")]);
+        let live = registry();
+        assert!(!live.dirs.iter().any(|d| d.starts_with(dir.path())));
+        assert!(!live.files.iter().any(|f| f.starts_with(dir.path())));
+    }
+
+    /// Threads writing different contents to one path: every read sees one whole content.
+    /// A fixed temporary name (the old writer) fails this within a few rounds.
+    #[test]
+    fn concurrent_writers_never_mix() {
+        let dir = tempfile::tempdir().unwrap();
+        let p = dir.path().join("shared.csv");
+        let contents: Vec<Vec<u8>> = (0..4u8).map(|k| vec![b'a' + k; 64 * 1024 + usize::from(k) * 1000]).collect();
+        write_file(&p, &contents[0]).unwrap();
+        std::thread::scope(|s| {
+            for c in &contents {
+                let p = &p;
+                s.spawn(move || {
+                    for _ in 0..50 {
+                        write_file(p, c).unwrap();
+                    }
+                });
+            }
+            s.spawn(|| {
+                for _ in 0..200 {
+                    let got = fs::read(&p).unwrap();
+                    assert!(contents.contains(&got), "a mixed file of {} bytes", got.len());
+                }
+            });
+        });
+        assert!(contents.contains(&fs::read(&p).unwrap()));
+        assert!(temps_in(dir.path()).is_empty());
+    }
+}
