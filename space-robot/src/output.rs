@@ -296,7 +296,7 @@ impl LiveTemp {
             .prefix(&prefix)
             .permissions(Permissions::from_mode(mode.unwrap_or(0o666)))
             .tempfile_in(dir)
-            .map_err(|e| if e.kind() == io::ErrorKind::StorageFull { io_error(dir, &e) } else { unusable(dir, &e) })?;
+            .map_err(|e| unusable(dir, &e))?;
         live.files.push(file.path().to_path_buf());
         drop(live);
         let temp = Self { file: Some(file) };
@@ -362,8 +362,25 @@ pub fn exit_removing_temps(code: i32) -> ! {
     std::process::exit(code)
 }
 
+/// An error at a path before any byte is written: bad input when it says the path is unusable
+/// (missing, not a folder, no permission, read-only, a loop, too long), else a runtime failure.
 fn unusable(path: &Path, e: &io::Error) -> OutputError {
-    OutputError::Unusable { path: path.display().to_string(), message: e.to_string() }
+    use io::ErrorKind as K;
+    let bad_path = matches!(
+        e.kind(),
+        K::NotFound
+            | K::NotADirectory
+            | K::PermissionDenied
+            | K::ReadOnlyFilesystem
+            | K::InvalidFilename
+            | K::IsADirectory
+            | K::AlreadyExists
+    ) || e.raw_os_error() == Some(40); // ELOOP on Linux: its ErrorKind is not stable yet
+    if bad_path {
+        OutputError::Unusable { path: path.display().to_string(), message: e.to_string() }
+    } else {
+        io_error(path, e)
+    }
 }
 
 fn io_error(path: &Path, e: &io::Error) -> OutputError {

@@ -1,0 +1,243 @@
+//! Guards how `xcheck` writes its outputs: a symlink is followed, a FIFO, a device or `-` is
+//! streamed into and never replaced, a directory is refused before the run, an error or a
+//! signal leaves no temporary file, and two runs on one path never leave a mixed file.
+
+use std::os::unix::fs::FileTypeExt;
+use std::path::{Path, PathBuf};
+use std::process::{Child, Command, Output, Stdio};
+use std::time::{Duration, Instant};
+
+fn xcheck(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_xcheck")).args(args).stdin(Stdio::null()).output().expect("xcheck runs")
+}
+
+fn spawn(args: &[&str]) -> Child {
+    Command::new(env!("CARGO_BIN_EXE_xcheck"))
+        .args(args)
+        .stdin(Stdio::null())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .expect("xcheck starts")
+}
+
+fn stderr(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stderr).into_owned()
+}
+
+/// The paper scenario cut to 2 s, with stage I and a stage J locking a different pair.
+fn short_scenario(dir: &Path) -> PathBuf {
+    let paper = String::from_utf8(xcheck(&["scenario"]).stdout).unwrap();
+    let head = &paper[..paper.find("[[stages]]").expect("the paper scenario has stages")];
+    assert!(head.contains("duration = 60.0"), "the paper scenario changed; adapt this test");
+    let text = head.replace("duration = 60.0", "duration = 2.0")
+        + "[[stages]]\nname = \"I\"\nschedule = [{ time = 0.0, active = [1, 4] }]\n\n"
+        + "[[stages]]\nname = \"J\"\nschedule = [{ time = 0.0, active = [4, 6] }]\n";
+    let path = dir.join("short.toml");
+    std::fs::write(&path, text).unwrap();
+    path
+}
+
+/// `simulate --model bondgraph` of `stage` onto `out`.
+fn simulate(scenario: &Path, stage: &str, out: &Path) -> Output {
+    xcheck(&["simulate", "--model", "bondgraph", "--scenario", scenario.to_str().unwrap(), "--stage", stage, "--out", out.to_str().unwrap()])
+}
+
+/// The CSV of `stage` written to a plain new file, for comparing bytes (runs are deterministic).
+fn reference(scenario: &Path, stage: &str) -> Vec<u8> {
+    let dir = scenario.parent().unwrap().join(format!("reference-{stage}"));
+    let path = dir.join("run.csv");
+    let o = simulate(scenario, stage, &path);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let bytes = std::fs::read(&path).unwrap();
+    assert!(bytes.starts_with(b"t,base_x") && bytes.len() > 10_000, "{} bytes", bytes.len());
+    bytes
+}
+
+/// Every temporary output file below `dir`.
+fn temps_below(dir: &Path) -> Vec<PathBuf> {
+    let mut out = Vec::new();
+    if let Ok(entries) = std::fs::read_dir(dir) {
+        for e in entries {
+            let p = e.unwrap().path();
+            if p.is_dir() && !p.is_symlink() {
+                out.extend(temps_below(&p));
+            } else if p.file_name().unwrap().to_string_lossy().starts_with(space_robot::TEMP_PREFIX) {
+                out.push(p);
+            }
+        }
+    }
+    out
+}
+
+fn mkfifo(path: &Path) {
+    let c = std::ffi::CString::new(path.to_str().unwrap()).unwrap();
+    // SAFETY: a valid NUL-terminated path.
+    assert_eq!(unsafe { libc::mkfifo(c.as_ptr(), 0o644) }, 0, "mkfifo {}", path.display());
+}
+
+#[test]
+fn a_symlink_is_followed_and_stays_a_link() {
+    let dir = tempfile::tempdir().unwrap();
+    let scenario = short_scenario(dir.path());
+    let want = reference(&scenario, "I");
+    std::fs::create_dir(dir.path().join("real")).unwrap();
+    let target = dir.path().join("real/target.csv");
+    std::fs::write(&target, "old").unwrap();
+    let link = dir.path().join("link.csv");
+    std::os::unix::fs::symlink("real/target.csv", &link).unwrap();
+    let o = simulate(&scenario, "I", &link);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(std::fs::symlink_metadata(&link).unwrap().file_type().is_symlink(), "the link was replaced by a file");
+    assert_eq!(std::fs::read(&target).unwrap(), want);
+    assert!(temps_below(dir.path()).is_empty());
+}
+
+#[test]
+fn a_fifo_is_streamed_into() {
+    let dir = tempfile::tempdir().unwrap();
+    let scenario = short_scenario(dir.path());
+    let want = reference(&scenario, "I");
+    let fifo = dir.path().join("pipe.csv");
+    mkfifo(&fifo);
+    let reader = {
+        let fifo = fifo.clone();
+        std::thread::spawn(move || std::fs::read(fifo).unwrap())
+    };
+    let o = simulate(&scenario, "I", &fifo);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert_eq!(reader.join().unwrap(), want);
+    assert!(std::fs::symlink_metadata(&fifo).unwrap().file_type().is_fifo(), "the FIFO was replaced");
+    assert!(temps_below(dir.path()).is_empty());
+}
+
+#[test]
+fn dev_null_is_written_not_replaced_and_dev_full_is_a_runtime_failure() {
+    let dir = tempfile::tempdir().unwrap();
+    let scenario = short_scenario(dir.path());
+    let o = simulate(&scenario, "I", Path::new("/dev/null"));
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(std::fs::symlink_metadata("/dev/null").unwrap().file_type().is_char_device(), "/dev/null was replaced");
+    // Writing into a full device fails midway: exit 3, one line naming the path.
+    let o = simulate(&scenario, "I", Path::new("/dev/full"));
+    assert_eq!(o.status.code(), Some(3), "{}", stderr(&o));
+    let err = stderr(&o);
+    assert!(err.contains("/dev/full") && err.trim().lines().count() == 1, "{err}");
+    assert!(std::fs::symlink_metadata("/dev/full").unwrap().file_type().is_char_device());
+}
+
+#[test]
+fn dash_writes_the_csv_alone_to_stdout() {
+    let dir = tempfile::tempdir().unwrap();
+    let scenario = short_scenario(dir.path());
+    let want = reference(&scenario, "I");
+    let o = simulate(&scenario, "I", Path::new("-"));
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert_eq!(o.stdout, want);
+    assert!(!Path::new("-").exists());
+}
+
+#[test]
+fn an_existing_directory_is_refused_before_the_run() {
+    let dir = tempfile::tempdir().unwrap();
+    let target = dir.path().join("outdir");
+    std::fs::create_dir(&target).unwrap();
+    // The whole 60 s paper stage: refused at once, so it must not take a run's time.
+    let start = Instant::now();
+    let o = xcheck(&["simulate", "--model", "bondgraph", "--stage", "III", "--out", target.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert!(start.elapsed() < Duration::from_secs(5), "it ran before refusing: {:?}", start.elapsed());
+    let err = stderr(&o);
+    assert!(err.contains(target.to_str().unwrap()) && err.contains("is a directory"), "{err}");
+    assert_eq!(err.trim().lines().count(), 1, "{err}");
+    assert_eq!(std::fs::read_dir(&target).unwrap().count(), 0);
+    let mut names: Vec<String> = std::fs::read_dir(dir.path()).unwrap().map(|e| e.unwrap().file_name().into_string().unwrap()).collect();
+    names.sort();
+    assert_eq!(names, ["outdir"], "something was created beside it");
+}
+
+#[test]
+fn a_failing_compare_leaves_no_temp_and_no_output() {
+    let dir = tempfile::tempdir().unwrap();
+    let scenario = short_scenario(dir.path());
+    let out = dir.path().join("cmp");
+    // report.html is staged last, after every CSV, plot and report.json.
+    std::fs::create_dir_all(out.join("report.html")).unwrap();
+    let o = xcheck(&["compare", "--scenario", scenario.to_str().unwrap(), "--stage", "I", "--out", out.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert!(stderr(&o).contains("report.html") && stderr(&o).contains("is a directory"), "{}", stderr(&o));
+    assert!(temps_below(&out).is_empty(), "{:?}", temps_below(&out));
+    let left: Vec<_> = std::fs::read_dir(&out).unwrap().map(|e| e.unwrap().file_name()).collect();
+    assert_eq!(left, ["report.html"], "outputs or folders were left");
+}
+
+/// Runs `compare` into a folder whose report.json is a FIFO nobody reads: every other file
+/// is staged as a temporary file and the run waits. Then `signal` must remove them all.
+fn interrupted_compare(signal: i32) -> (Option<i32>, Vec<PathBuf>, Vec<std::ffi::OsString>) {
+    let dir = tempfile::tempdir().unwrap();
+    let scenario = short_scenario(dir.path());
+    let out = dir.path().join("cmp");
+    std::fs::create_dir(&out).unwrap();
+    mkfifo(&out.join("report.json"));
+    let mut child = spawn(&["compare", "--scenario", scenario.to_str().unwrap(), "--stage", "I", "--out", out.to_str().unwrap()]);
+    let start = Instant::now();
+    // Stage I: two CSVs, four SVG and four PNG plots, the animation; then report.html.
+    while temps_below(&out).len() < 12 {
+        assert!(child.try_wait().unwrap().is_none(), "compare ended before staging its outputs");
+        assert!(start.elapsed() < Duration::from_secs(300), "compare staged nothing in 300 s");
+        std::thread::sleep(Duration::from_millis(50));
+    }
+    // The writer now waits on the FIFO with every temporary file in place.
+    std::thread::sleep(Duration::from_millis(200));
+    assert!(child.try_wait().unwrap().is_none());
+    // SAFETY: sending a signal to our own child process.
+    assert_eq!(unsafe { libc::kill(child.id() as libc::pid_t, signal) }, 0);
+    let status = child.wait().unwrap();
+    let mut left: Vec<_> = std::fs::read_dir(&out).unwrap().map(|e| e.unwrap().file_name()).collect();
+    left.sort();
+    (status.code(), temps_below(&out), left)
+}
+
+#[test]
+fn sigint_removes_every_temp_file_and_exits_130() {
+    let (code, temps, left) = interrupted_compare(libc::SIGINT);
+    assert_eq!(code, Some(130));
+    assert!(temps.is_empty(), "{temps:?}");
+    assert_eq!(left, ["report.json"], "outputs or folders were left");
+}
+
+#[test]
+fn sigterm_removes_every_temp_file_and_exits_143() {
+    let (code, temps, left) = interrupted_compare(libc::SIGTERM);
+    assert_eq!(code, Some(143));
+    assert!(temps.is_empty(), "{temps:?}");
+    assert_eq!(left, ["report.json"], "outputs or folders were left");
+}
+
+#[test]
+fn two_runs_on_one_path_leave_one_whole_file() {
+    let dir = tempfile::tempdir().unwrap();
+    let scenario = short_scenario(dir.path());
+    let (i, j) = (reference(&scenario, "I"), reference(&scenario, "J"));
+    assert_ne!(i, j, "the two stages must differ for this test to mean anything");
+    let path = dir.path().join("shared.csv");
+    for round in 0..3 {
+        let args = |stage: &'static str| {
+            ["simulate", "--model", "bondgraph", "--scenario", scenario.to_str().unwrap(), "--stage", stage, "--out", path.to_str().unwrap()]
+                .map(String::from)
+        };
+        let runs: Vec<Child> = ["I", "J"].map(|s| spawn(&args(s).each_ref().map(String::as_str))).into();
+        let outs: Vec<Output> = runs.into_iter().map(|c| c.wait_with_output().unwrap()).collect();
+        for o in &outs {
+            let said_wrote = String::from_utf8_lossy(&o.stdout).contains("wrote");
+            assert_eq!(said_wrote, o.status.success(), "round {round}: {}", stderr(o));
+            if !o.status.success() {
+                assert_eq!(stderr(o).trim().lines().count(), 1, "round {round}: {}", stderr(o));
+            }
+        }
+        assert!(outs.iter().any(|o| o.status.success()), "round {round}: both failed");
+        let got = std::fs::read(&path).unwrap();
+        assert!(got == i || got == j, "round {round}: the file is neither run's output ({} bytes)", got.len());
+        assert!(temps_below(dir.path()).is_empty());
+    }
+}
