@@ -383,11 +383,7 @@ fn methods(solver: &SolverArgs) -> (bondgraph_model::Method, rapier_model::StepS
 fn compare_failure(e: compare::CompareError) -> Failure {
     match &e {
         compare::CompareError::Output(o) | compare::CompareError::Trajectory(space_robot::TrajectoryError::Output(o)) => {
-            if o.is_bad_input() {
-                bad(e)
-            } else {
-                Failure::Runtime(e.into())
-            }
+            if o.is_bad_input() { bad(e) } else { Failure::Runtime(e.into()) }
         }
         compare::CompareError::Simulation { source: space_robot::run::SimulationError::Diverged { .. }, .. }
         | compare::CompareError::Plot { .. } => Failure::Failed(e.into()),

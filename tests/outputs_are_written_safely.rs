@@ -40,7 +40,17 @@ fn short_scenario(dir: &Path) -> PathBuf {
 
 /// `simulate --model bondgraph` of `stage` onto `out`.
 fn simulate(scenario: &Path, stage: &str, out: &Path) -> Output {
-    xcheck(&["simulate", "--model", "bondgraph", "--scenario", scenario.to_str().unwrap(), "--stage", stage, "--out", out.to_str().unwrap()])
+    xcheck(&[
+        "simulate",
+        "--model",
+        "bondgraph",
+        "--scenario",
+        scenario.to_str().unwrap(),
+        "--stage",
+        stage,
+        "--out",
+        out.to_str().unwrap(),
+    ])
 }
 
 /// The CSV of `stage` written to a plain new file, for comparing bytes (runs are deterministic).
@@ -223,8 +233,18 @@ fn two_runs_on_one_path_leave_one_whole_file() {
     let path = dir.path().join("shared.csv");
     for round in 0..3 {
         let args = |stage: &'static str| {
-            ["simulate", "--model", "bondgraph", "--scenario", scenario.to_str().unwrap(), "--stage", stage, "--out", path.to_str().unwrap()]
-                .map(String::from)
+            [
+                "simulate",
+                "--model",
+                "bondgraph",
+                "--scenario",
+                scenario.to_str().unwrap(),
+                "--stage",
+                stage,
+                "--out",
+                path.to_str().unwrap(),
+            ]
+            .map(String::from)
         };
         let runs: Vec<Child> = ["I", "J"].map(|s| spawn(&args(s).each_ref().map(String::as_str))).into();
         let outs: Vec<Output> = runs.into_iter().map(|c| c.wait_with_output().unwrap()).collect();

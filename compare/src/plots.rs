@@ -130,6 +130,10 @@ fn png_bytes<F: Figure>(fig: &F) -> Result<Vec<u8>, String> {
     let mut enc = png::Encoder::new(&mut out, w, h);
     enc.set_color(png::ColorType::Rgb);
     enc.set_depth(png::BitDepth::Eight);
+    // Per-row filters and best compression: stage I's distances plot takes 40 kB instead of
+    // 904 kB with the defaults, for some tens of milliseconds more per plot.
+    enc.set_adaptive_filter(png::AdaptiveFilterType::Adaptive);
+    enc.set_compression(png::Compression::Best);
     enc.write_header().and_then(|mut wr| wr.write_image_data(&rgb)).s()?;
     Ok(out)
 }

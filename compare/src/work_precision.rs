@@ -16,10 +16,10 @@ use plotters::coord::Shift;
 use plotters::prelude::*;
 use rapier_model::{RapierModel, StepSettings};
 use serde::Serialize;
+use space_robot::OutputSet;
 use space_robot::Scenario;
 use space_robot::math::Real;
 use space_robot::run::{NoProgress, RunOutput};
-use space_robot::OutputSet;
 use space_robot::trajectory::Trajectory;
 
 use crate::error::CompareError;

@@ -219,7 +219,10 @@ enum Target {
     Stdout,
     Stream(PathBuf),
     /// A regular file (its mode) or a new path (`None`), after following symbolic links.
-    Replace { path: PathBuf, mode: Option<u32> },
+    Replace {
+        path: PathBuf,
+        mode: Option<u32>,
+    },
 }
 
 /// Follows symbolic links from `path` and says how to write what it ends at.
@@ -376,11 +379,7 @@ fn unusable(path: &Path, e: &io::Error) -> OutputError {
             | K::IsADirectory
             | K::AlreadyExists
     ) || e.raw_os_error() == Some(40); // ELOOP on Linux: its ErrorKind is not stable yet
-    if bad_path {
-        OutputError::Unusable { path: path.display().to_string(), message: e.to_string() }
-    } else {
-        io_error(path, e)
-    }
+    if bad_path { OutputError::Unusable { path: path.display().to_string(), message: e.to_string() } } else { io_error(path, e) }
 }
 
 fn io_error(path: &Path, e: &io::Error) -> OutputError {
