@@ -52,7 +52,7 @@ enum Command {
         trajectory: PathBuf,
         #[command(flatten)]
         scenario: ScenarioArgs,
-        /// Write the audit as JSON.
+        /// Write the audit as JSON (`-`: standard output, instead of the text).
         #[arg(long)]
         json: Option<PathBuf>,
     },
@@ -480,7 +480,9 @@ fn audit(trajectory: &Path, scenario: &ScenarioArgs, json: Option<&Path>) -> Res
         space_robot::check_target(path).map_err(write_failure)?;
     }
     let report = compare::audit::audit_csv(&s, trajectory, &compare::audit::AuditSettings::default()).map_err(compare_failure)?;
-    print!("{}", report.text());
+    if !json.is_some_and(is_stdout) {
+        print!("{}", report.text());
+    }
     if let Some(path) = json {
         report.write_json(path).map_err(compare_failure)?;
         if !is_stdout(path) {

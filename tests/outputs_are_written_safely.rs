@@ -145,6 +145,12 @@ fn dash_writes_the_csv_alone_to_stdout() {
     assert!(o.status.success(), "{}", stderr(&o));
     assert_eq!(o.stdout, want);
     assert!(!Path::new("-").exists());
+    // The audit's JSON alone on stdout, parseable, of the run's 201 samples.
+    let csv = dir.path().join("reference-I/run.csv");
+    let o = xcheck(&["audit", csv.to_str().unwrap(), "--scenario", scenario.to_str().unwrap(), "--json", "-"]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let json: serde_json::Value = serde_json::from_slice(&o.stdout).expect("stdout is the JSON alone");
+    assert_eq!(json["samples"], 201);
 }
 
 #[test]

@@ -470,8 +470,36 @@ mod tests {
         assert!(!live.files.iter().any(|f| f.starts_with(dir.path())));
     }
 
-    /// Threads writing different contents to one path: every read sees one whole content.
-    /// A fixed temporary name (the old writer) fails this within a few rounds.
+    proptest::proptest! {
+        // Each case syncs up to five files; 64 cases keep this near a second.
+        #![proptest_config(proptest::prelude::ProptestConfig::with_cases(64))]
+        /// Whatever the bytes and however many files, a committed set holds exactly them and
+        /// no temporary file; an uncommitted one leaves the folder as it was.
+        #[test]
+        fn a_set_writes_exactly_its_bytes(files in proptest::collection::vec(proptest::collection::vec(proptest::num::u8::ANY, 0..2000), 1..6), commit: bool) {
+            let dir = tempfile::tempdir().unwrap();
+            let mut set = OutputSet::new();
+            for (i, bytes) in files.iter().enumerate() {
+                set.add(&dir.path().join(format!("d{}/f{i}.bin", i % 2)), bytes.clone()).unwrap();
+            }
+            if commit {
+                set.commit().unwrap();
+                for (i, bytes) in files.iter().enumerate() {
+                    proptest::prop_assert_eq!(&fs::read(dir.path().join(format!("d{}/f{i}.bin", i % 2))).unwrap(), bytes);
+                }
+                for d in ["d0", "d1"].iter().map(|d| dir.path().join(d)).filter(|d| d.exists()) {
+                    proptest::prop_assert!(temps_in(&d).is_empty());
+                }
+            } else {
+                drop(set);
+                proptest::prop_assert_eq!(fs::read_dir(dir.path()).unwrap().count(), 0);
+            }
+        }
+    }
+
+    /// Threads writing different contents to one path: every write succeeds and every read
+    /// sees one whole content. A fixed temporary name (the old writer) fails this at once: a
+    /// writer's rename finds its temporary file already renamed away by another.
     #[test]
     fn concurrent_writers_never_mix() {
         let dir = tempfile::tempdir().unwrap();
