@@ -34,15 +34,6 @@ pub enum CompareError {
     /// An output file could not be written, or its path is unusable.
     #[error(transparent)]
     Output(#[from] OutputError),
-    /// Writing a report, plot or directory failed.
-    #[error("{path}: {source}")]
-    Io {
-        /// The file or directory.
-        path: String,
-        /// The operating system's reason.
-        #[source]
-        source: std::io::Error,
-    },
     /// Drawing a plot failed.
     #[error("plot {name}: {message}")]
     Plot {
@@ -51,11 +42,4 @@ pub enum CompareError {
         /// The drawing backend's message.
         message: String,
     },
-}
-
-impl CompareError {
-    /// Shorthand for [`CompareError::Io`].
-    pub fn io(path: &std::path::Path, source: std::io::Error) -> Self {
-        Self::Io { path: path.display().to_string(), source }
-    }
 }
