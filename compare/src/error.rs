@@ -1,7 +1,7 @@
 //! The one error type of the crate: what went wrong while comparing, auditing or writing.
 
 use space_robot::run::SimulationError;
-use space_robot::{ScenarioError, TrajectoryError};
+use space_robot::{OutputError, ScenarioError, TrajectoryError};
 
 /// Why a comparison, an audit or writing its outputs failed.
 #[derive(Debug, thiserror::Error)]
@@ -31,15 +31,9 @@ pub enum CompareError {
         /// Why it does not fit.
         reason: String,
     },
-    /// Writing a report, plot or directory failed.
-    #[error("{path}: {source}")]
-    Io {
-        /// The file or directory.
-        path: String,
-        /// The operating system's reason.
-        #[source]
-        source: std::io::Error,
-    },
+    /// An output file could not be written, or its path is unusable.
+    #[error(transparent)]
+    Output(#[from] OutputError),
     /// Drawing a plot failed.
     #[error("plot {name}: {message}")]
     Plot {
@@ -48,11 +42,4 @@ pub enum CompareError {
         /// The drawing backend's message.
         message: String,
     },
-}
-
-impl CompareError {
-    /// Shorthand for [`CompareError::Io`].
-    pub fn io(path: &std::path::Path, source: std::io::Error) -> Self {
-        Self::Io { path: path.display().to_string(), source }
-    }
 }

@@ -94,7 +94,7 @@ fn tolerance_lines_are_labelled_with_the_tolerances_in_force() {
     let mut r = compare_stage(&s, "I", Method::default(), StepSettings::default(), &NoProgress, &NoProgress).unwrap();
     let t = &mut r.comparison.tolerances;
     (t.tip, t.lost_tracking, t.momentum_bondgraph, t.angular_momentum_bondgraph) = (2.5e-3, 0.05, 3e-7, 4e-7);
-    let plots = stage_plots(&Model::new(&s), &r, None, &mut Vec::new()).unwrap();
+    let plots = stage_plots(&Model::new(&s), &r, false).unwrap();
     let drift = &plots.iter().find(|p| p.name == "drift").unwrap().svg;
     for label in [
         "tip tolerance 2.5 mm",
