@@ -46,16 +46,9 @@ enum Command {
     Simulate(SimulateArgs),
     /// Run both models on every stage (or one), compare, audit, and write the report.
     Compare(CompareArgs),
-    /// Audit any trajectory CSV (SPEC §10) with the exact shapes, between samples too.
-    Audit {
-        /// The trajectory.
-        trajectory: PathBuf,
-        #[command(flatten)]
-        scenario: ScenarioArgs,
-        /// Write the audit as JSON.
-        #[arg(long)]
-        json: Option<PathBuf>,
-    },
+    /// Audit any tool's trajectory CSV with the exact shapes, between samples too (exit 0 no
+    /// contact, 1 a contact, 2 bad input, 3 I/O failure).
+    Audit(AuditArgs),
     /// Work-precision study: every integrator and Rapier step against one reference.
     Bench {
         #[command(flatten)]
@@ -161,6 +154,30 @@ struct SimulateArgs {
 }
 
 #[derive(Args)]
+struct AuditArgs {
+    /// The trajectory CSV, or `-` for standard input. Needs `t, base_x, base_y, base_angle,
+    /// q1 … qn`; our other columns (tip_x, clearance_1, …) are checked when present.
+    trajectory: PathBuf,
+    #[command(flatten)]
+    scenario: ScenarioArgs,
+    /// Write the audit as JSON.
+    #[arg(long)]
+    json: Option<PathBuf>,
+    /// Our column name = the file's, e.g. `--column q1=theta1` (repeatable; overrides --columns).
+    #[arg(long = "column", value_name = "OURS=THEIRS")]
+    column: Vec<String>,
+    /// A TOML file of such pairs, one `q1 = "theta1"` per line.
+    #[arg(long, value_name = "FILE")]
+    columns: Option<PathBuf>,
+    /// base_angle and q1 … qn are in degrees.
+    #[arg(long)]
+    degrees: bool,
+    /// q1 … qn are absolute link angles ψ_i = φ + θ_1 + … + θ_i, not relative joint angles.
+    #[arg(long)]
+    absolute_angles: bool,
+}
+
+#[derive(Args)]
 struct CompareArgs {
     #[command(flatten)]
     scenario: ScenarioArgs,
@@ -220,7 +237,7 @@ pub fn run() -> i32 {
         Command::Bondgraph { scenario, dot, joint } => bondgraph(&scenario, dot, joint),
         Command::Compare(a) => compare(&a),
         Command::Bench { scenario, stage, out, repeats, quick } => bench(&scenario, &stage, &out, repeats, quick),
-        Command::Audit { trajectory, scenario, json } => audit(&trajectory, &scenario, json.as_deref()),
+        Command::Audit(a) => audit(&a),
     };
     match result {
         Ok(code) => code,
@@ -452,12 +469,53 @@ fn bench(scenario: &ScenarioArgs, stage: &str, out: &Path, repeats: usize, quick
     Ok(0)
 }
 
-fn audit(trajectory: &Path, scenario: &ScenarioArgs, json: Option<&Path>) -> Result<i32, Failure> {
-    let s = scenario.load().map_err(bad)?;
-    let report = compare::audit::audit_csv(&s, trajectory, &compare::audit::AuditSettings::default()).map_err(compare_failure)?;
+/// `xcheck audit`: streams the trajectory through the audit. I/O failures exit 3, printed
+/// here because [`Failure`] has no such class.
+fn audit(a: &AuditArgs) -> Result<i32, Failure> {
+    use compare::audit::{AuditSettings, audit_reader};
+    use space_robot::trajectory_read::{ReadOptions, SampleReader};
+    let io_failure = |e: &dyn std::fmt::Display| {
+        eprintln!("error: {e}");
+        Ok(3)
+    };
+    let s = a.scenario.load().map_err(bad)?;
+    let mut opts = ReadOptions { degrees: a.degrees, absolute_angles: a.absolute_angles, ..ReadOptions::default() };
+    if let Some(path) = &a.columns {
+        let text = match std::fs::read_to_string(path) {
+            Ok(t) => t,
+            Err(e) => return io_failure(&format!("{}: {e}", path.display())),
+        };
+        opts.add_columns_toml(&text).map_err(|e| bad(anyhow::Error::new(e).context(format!("--columns {}", path.display()))))?;
+    }
+    for c in &a.column {
+        opts.add_column_arg(c).map_err(bad)?;
+    }
+    let (n, n_obs) = (s.n_links(), s.obstacles.len());
+    let model = space_robot::Model::new(&s);
+    let settings = AuditSettings::default();
+    let result = if a.trajectory.as_os_str() == "-" {
+        SampleReader::with_source(std::io::stdin().lock(), "standard input", n, n_obs, &opts)
+            .map_err(compare::CompareError::from)
+            .and_then(|r| audit_reader(&model, r, &settings))
+    } else {
+        let name = a.trajectory.display().to_string();
+        match std::fs::File::open(&a.trajectory) {
+            Ok(f) => SampleReader::with_source(f, &name, n, n_obs, &opts)
+                .map_err(compare::CompareError::from)
+                .and_then(|r| audit_reader(&model, r, &settings)),
+            Err(e) => return io_failure(&format!("{name}: {e}")),
+        }
+    };
+    let report = match result {
+        Ok(r) => r,
+        Err(e @ compare::CompareError::Trajectory(space_robot::TrajectoryError::Io { .. })) => return io_failure(&e),
+        Err(e) => return Err(bad(e)),
+    };
     print!("{}", report.text());
-    if let Some(path) = json {
-        report.write_json(path).map_err(compare_failure)?;
+    if let Some(path) = &a.json {
+        if let Err(e) = report.write_json(path) {
+            return io_failure(&e);
+        }
         println!("wrote {}", path.display());
     }
     Ok(report.exit_code())

@@ -57,12 +57,13 @@ use parry2d_f64::query::{NonlinearRigidMotion, cast_shapes_nonlinear};
 use parry2d_f64::shape::Shape;
 use serde::Serialize;
 use space_robot::glam_adapter::{pose, to_glam};
-use space_robot::intervals::{Interval, MERGE_GAP, negative_intervals};
+use space_robot::intervals::{Interval, MERGE_GAP};
 use space_robot::kinematics::Kinematics;
 use space_robot::math::{Real, Vec2};
 use space_robot::pseudo_distance;
-use space_robot::trajectory::{Row, Trajectory};
-use space_robot::{Model, Scenario};
+use space_robot::trajectory::Trajectory;
+use space_robot::trajectory_read::{ReadOptions, Sample, SampleReader};
+use space_robot::{Model, Scenario, TrajectoryError};
 
 use crate::error::CompareError;
 
@@ -76,11 +77,22 @@ pub struct AuditSettings {
     pub max_depth: u32,
     /// Whether to check between samples at all.
     pub continuous: bool,
+    /// Largest step between samples, as a multiple of the median of the first
+    /// [`MEDIAN_WINDOW`] steps (default 10); a longer step is refused as missing samples,
+    /// since the interpolated motion across it would be a guess.
+    pub max_step_ratio: Real,
+    /// Tolerance of the file's `tip_x, tip_y` against the rigid forward kinematics, m
+    /// (default 1e-3, the models' tip tolerance; the bond graph's tip includes its pads'
+    /// deflection).
+    pub tip_tolerance: Real,
+    /// Tolerance of `ref_x, ref_y`, `clearance_k` (m) and `pseudo_k`, `pseudo_arm_k` (m²)
+    /// against their recomputation (default 1e-6; our own files agree to rounding).
+    pub derived_tolerance: Real,
 }
 
 impl Default for AuditSettings {
     fn default() -> Self {
-        Self { merge_gap: MERGE_GAP, max_depth: 16, continuous: true }
+        Self { merge_gap: MERGE_GAP, max_depth: 16, continuous: true, max_step_ratio: 10.0, tip_tolerance: 1e-3, derived_tolerance: 1e-6 }
     }
 }
 
@@ -223,6 +235,8 @@ pub struct AuditReport {
     pub self_contacts: Vec<Interval>,
     /// Least self-clearance, m, and its pair label and time.
     pub min_self_clearance: Option<(Real, String, Real)>,
+    /// Our derived columns found in the file, checked against the poses.
+    pub column_checks: Vec<ColumnCheck>,
     /// The between-sample check's work.
     pub continuous: ContinuousStats,
     /// The settings used.
@@ -238,9 +252,6 @@ struct Config {
 }
 
 impl Config {
-    fn of(r: &Row) -> Self {
-        Self { base: r.base, phi: r.phi, q: r.q.clone() }
-    }
     /// Linear interpolation at fraction s of the way to `b` (angle differences wrapped).
     fn lerp_into(&self, b: &Config, s: Real, out: &mut Config) {
         out.base = self.base + s * (b.base - self.base);
@@ -501,122 +512,392 @@ pub fn audited_pairs(n_links: usize, n_obstacles: usize) -> (Vec<Vec<PairKind>>,
     (obstacle_pairs, self_pairs)
 }
 
-/// Audits a trajectory against a scenario (the scenario gives the shapes and obstacles).
-pub fn audit(scenario: &Scenario, tr: &Trajectory, settings: &AuditSettings) -> Result<AuditReport, CompareError> {
-    audit_model(&Model::new(scenario), tr, settings)
+/// Steps whose median sets the time scale of the gap check: the first this many.
+pub const MEDIAN_WINDOW: usize = 1000;
+
+/// Zero crossing of the segment (t0, v0)–(t1, v1), as [`space_robot::intervals::negative_intervals`] computes it.
+fn crossing(t0: Real, v0: Real, t1: Real, v1: Real) -> Real {
+    if v0 == v1 { t0 } else { t0 + (t1 - t0) * v0 / (v0 - v1) }
 }
 
-/// [`audit`] with a model already built.
-pub fn audit_model(model: &Model, tr: &Trajectory, settings: &AuditSettings) -> Result<AuditReport, CompareError> {
-    let n = model.robot.n;
-    let n_obs = model.obstacles.len();
-    let mismatch = |reason: String| CompareError::Mismatch { what: "audit".into(), reason };
-    if tr.rows.is_empty() {
-        return Err(mismatch("the trajectory has no rows".into()));
-    }
-    if let Some(r) = tr.rows.iter().find(|r| r.q.len() != n) {
-        return Err(mismatch(format!("row at t = {} has {} joint angles, the scenario has {n} links", r.t, r.q.len())));
-    }
-    if let Some(w) = tr.rows.windows(2).find(|w| w[1].t.partial_cmp(&w[0].t) != Some(std::cmp::Ordering::Greater)) {
-        return Err(mismatch(format!("sample times not increasing: {} then {}", w[0].t, w[1].t)));
-    }
-    let names: Vec<String> = model.obstacles.iter().map(|o| o.name.clone()).collect();
-    let (obstacle_pairs, self_pairs) = audited_pairs(n, n_obs);
-    let times: Vec<Real> = tr.rows.iter().map(|r| r.t).collect();
-    let configs: Vec<Config> = tr.rows.iter().map(Config::of).collect();
-    let mut au = Auditor::new(model, *settings);
+/// [`space_robot::intervals::negative_intervals`] built one sample at a time.
+#[derive(Debug, Clone)]
+pub struct NegativeIntervals {
+    merge_gap: Real,
+    prev: Option<(Real, Real)>,
+    start: Option<Real>,
+    out: Vec<Interval>,
+}
 
-    // Sampled clearances of every pair, and the pseudo-distances along the arm.
-    let all_pairs: Vec<PairKind> = obstacle_pairs.iter().flatten().copied().chain(self_pairs.iter().copied()).collect();
-    let mut series: Vec<Vec<Real>> = vec![Vec::with_capacity(times.len()); all_pairs.len()];
-    let mut pseudo_arm: Vec<Vec<Real>> = vec![Vec::with_capacity(times.len()); n_obs];
-    let mut pseudo_joints: Vec<Vec<Real>> = vec![Vec::with_capacity(times.len()); n_obs];
-    for c in &configs {
-        au.set(c);
-        for (p, s) in all_pairs.iter().zip(series.iter_mut()) {
-            s.push(au.clearance(*p));
-        }
-        for (o, obs) in model.obstacles.iter().enumerate() {
-            pseudo_arm[o].push(pseudo_distance::along_arm(&au.kin, obs));
-            pseudo_joints[o].push(pseudo_distance::at_joints(&au.kin, obs));
-        }
+impl NegativeIntervals {
+    /// An empty builder merging across gaps shorter than `merge_gap`, s.
+    pub fn new(merge_gap: Real) -> Self {
+        Self { merge_gap, prev: None, start: None, out: Vec::new() }
     }
 
-    let mut audits: Vec<PairAudit> = Vec::with_capacity(all_pairs.len());
-    for (p, s) in all_pairs.iter().zip(&series) {
-        let (i_min, &c_min) = s.iter().enumerate().min_by(|a, b| a.1.total_cmp(b.1)).expect("rows are not empty");
-        let label = match *p {
-            PairKind::Obstacle { body, obstacle } => format!("{} – {}", body_label(body), names[obstacle]),
-            PairKind::SelfPair { a, b } => format!("{} – {}", body_label(a), body_label(b)),
+    /// The next sample: value `v` at time `t`.
+    pub fn push(&mut self, t: Real, v: Real) {
+        match (self.start, v < 0.0, self.prev) {
+            (None, true, None) => self.start = Some(t),
+            (None, true, Some((t0, v0))) => self.start = Some(crossing(t0, v0, t, v)),
+            (Some(s), false, Some((t0, v0))) => {
+                self.close(Interval { start: s, end: crossing(t0, v0, t, v) });
+                self.start = None;
+            }
+            _ => {}
+        }
+        self.prev = Some((t, v));
+    }
+
+    fn close(&mut self, iv: Interval) {
+        match self.out.last_mut() {
+            Some(last) if iv.start - last.end < self.merge_gap => last.end = iv.end,
+            _ => self.out.push(iv),
+        }
+    }
+
+    /// The intervals; one still open ends at the last sample.
+    pub fn finish(mut self) -> Vec<Interval> {
+        if let (Some(s), Some((t, _))) = (self.start, self.prev) {
+            self.close(Interval { start: s, end: t });
+        }
+        self.out
+    }
+}
+
+/// One of our derived columns checked against the recomputation from the poses.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct ColumnCheck {
+    /// Our column name(s), e.g. `tip_x,tip_y` or `clearance_1`.
+    pub column: String,
+    /// Against what: `forward kinematics`, `reference path`, `exact clearance`, ….
+    pub against: String,
+    /// Tolerance, m (m² for pseudo-distances).
+    pub tolerance: Real,
+    /// Rows checked.
+    pub rows: u64,
+    /// Rows where the file and the recomputation differ by more than the tolerance.
+    pub disagreeing: u64,
+    /// Largest difference (distance for a point), m or m².
+    pub max_difference: Real,
+    /// 1-based line in the file of the largest difference.
+    pub worst_line: u64,
+    /// Its time, s.
+    pub worst_t: Real,
+}
+
+impl ColumnCheck {
+    fn new(column: String, against: &str, tolerance: Real) -> Self {
+        Self { column, against: against.into(), tolerance, rows: 0, disagreeing: 0, max_difference: 0.0, worst_line: 0, worst_t: 0.0 }
+    }
+
+    fn add(&mut self, diff: Real, line: u64, t: Real) {
+        self.rows += 1;
+        if diff > self.tolerance {
+            self.disagreeing += 1;
+        }
+        if diff > self.max_difference {
+            (self.max_difference, self.worst_line, self.worst_t) = (diff, line, t);
+        }
+    }
+}
+
+/// One audited sample: time, configuration and the sampled clearance of every pair.
+#[derive(Debug, Clone)]
+struct Point {
+    t: Real,
+    cfg: Config,
+    clear: Vec<Real>,
+}
+
+/// Per obstacle, the streamed barrier check and the optional plot series.
+#[derive(Debug, Clone)]
+struct ObstacleStream {
+    barrier: NegativeIntervals,
+    joints: NegativeIntervals,
+    exact: NegativeIntervals,
+    false_alarms: NegativeIntervals,
+    misses: NegativeIntervals,
+    clearance_series: Vec<Real>,
+    pseudo_arm_series: Vec<Real>,
+}
+
+/// The audit fed one sample at a time, in bounded memory: it keeps the previous sample
+/// (the between-sample check needs only two), running minima and interval builders, never
+/// the trajectory. Every entry point ([`audit_model`], [`audit_reader`]) runs through it.
+///
+/// The first [`MEDIAN_WINDOW`] + 1 samples are held back until the median step is known;
+/// then each step is checked against `max_step_ratio` × that median.
+pub struct StreamingAudit<'m> {
+    model: &'m Model,
+    settings: AuditSettings,
+    au: Auditor<'m>,
+    pairs: Vec<PairKind>,
+    audits: Vec<PairAudit>,
+    sampled: Vec<NegativeIntervals>,
+    obstacles: Vec<ObstacleStream>,
+    record_series: bool,
+    checks: Vec<ColumnCheck>,
+    warmup: Vec<Sample>,
+    median_step: Option<Real>,
+    last: Option<(u64, Real)>,
+    prev: Option<Point>,
+    cur: Point,
+    samples: usize,
+    first_t: Real,
+}
+
+impl<'m> StreamingAudit<'m> {
+    /// An audit of `model`'s robot and obstacles; `record_series` keeps the per-sample
+    /// plot series ([`ObstacleAudit::clearance_series`], …), which grow with the trajectory.
+    pub fn new(model: &'m Model, settings: &AuditSettings, record_series: bool) -> Self {
+        let n = model.robot.n;
+        let n_obs = model.obstacles.len();
+        let (obstacle_pairs, self_pairs) = audited_pairs(n, n_obs);
+        let pairs: Vec<PairKind> = obstacle_pairs.iter().flatten().copied().chain(self_pairs).collect();
+        let names: Vec<&str> = model.obstacles.iter().map(|o| o.name.as_str()).collect();
+        let audits = pairs
+            .iter()
+            .map(|p| PairAudit {
+                pair: *p,
+                label: match *p {
+                    PairKind::Obstacle { body, obstacle } => format!("{} – {}", body_label(body), names[obstacle]),
+                    PairKind::SelfPair { a, b } => format!("{} – {}", body_label(a), body_label(b)),
+                },
+                min_clearance: Real::INFINITY,
+                min_at: 0.0,
+                contacts: Vec::new(),
+                between_samples: Vec::new(),
+                unresolved: Vec::new(),
+            })
+            .collect();
+        let g = settings.merge_gap;
+        let obstacles = (0..n_obs)
+            .map(|_| ObstacleStream {
+                barrier: NegativeIntervals::new(g),
+                joints: NegativeIntervals::new(g),
+                exact: NegativeIntervals::new(g),
+                false_alarms: NegativeIntervals::new(g),
+                misses: NegativeIntervals::new(g),
+                clearance_series: Vec::new(),
+                pseudo_arm_series: Vec::new(),
+            })
+            .collect();
+        let mut checks = vec![
+            ColumnCheck::new("tip_x,tip_y".into(), "forward kinematics", settings.tip_tolerance),
+            ColumnCheck::new("ref_x,ref_y".into(), "reference path", settings.derived_tolerance),
+        ];
+        for k in 1..=n_obs {
+            checks.push(ColumnCheck::new(format!("pseudo_{k}"), "pseudo-distance at the joints", settings.derived_tolerance));
+            checks.push(ColumnCheck::new(format!("pseudo_arm_{k}"), "pseudo-distance along the arm", settings.derived_tolerance));
+            checks.push(ColumnCheck::new(format!("clearance_{k}"), "exact clearance", settings.derived_tolerance));
+        }
+        let point = || Point { t: 0.0, cfg: Config { base: Vec2::zeros(), phi: 0.0, q: vec![0.0; n] }, clear: vec![0.0; pairs.len()] };
+        Self {
+            model,
+            settings: *settings,
+            au: Auditor::new(model, *settings),
+            sampled: vec![NegativeIntervals::new(g); pairs.len()],
+            cur: point(),
+            prev: None,
+            pairs,
+            audits,
+            obstacles,
+            record_series,
+            checks,
+            warmup: Vec::new(),
+            median_step: None,
+            last: None,
+            samples: 0,
+            first_t: 0.0,
+        }
+    }
+
+    /// Audits the next sample. Refuses a sample of another robot, a time not after the
+    /// previous one, a gap, and geometry that is not finite.
+    pub fn push(&mut self, s: &Sample) -> Result<(), CompareError> {
+        let n = self.model.robot.n;
+        if s.q.len() != n || s.obstacles.len() != self.model.obstacles.len() {
+            return Err(CompareError::Mismatch {
+                what: "audit".into(),
+                reason: format!(
+                    "line {}: {} joint angles and {} obstacles, the scenario has {n} links and {} obstacles",
+                    s.line,
+                    s.q.len(),
+                    s.obstacles.len(),
+                    self.model.obstacles.len()
+                ),
+            });
+        }
+        if let Some((_, previous)) = self.last.filter(|&(_, t)| s.t.partial_cmp(&t) != Some(std::cmp::Ordering::Greater)) {
+            return Err(TrajectoryError::NotIncreasing { line: s.line, t: s.t, previous }.into());
+        }
+        self.last = Some((s.line, s.t));
+        if self.median_step.is_some() {
+            return self.process(s);
+        }
+        self.warmup.push(s.clone());
+        if self.warmup.len() > MEDIAN_WINDOW { self.flush_warmup() } else { Ok(()) }
+    }
+
+    /// Fixes the median step from the held-back samples and audits them.
+    fn flush_warmup(&mut self) -> Result<(), CompareError> {
+        let mut steps: Vec<Real> = self.warmup.windows(2).map(|w| w[1].t - w[0].t).collect();
+        let median = if steps.is_empty() {
+            Real::INFINITY
+        } else {
+            let mid = (steps.len() - 1) / 2;
+            *steps.select_nth_unstable_by(mid, Real::total_cmp).1
         };
-        let mut pa = PairAudit {
-            pair: *p,
-            label,
-            min_clearance: c_min,
-            min_at: times[i_min],
-            contacts: negative_intervals(&times, s, settings.merge_gap),
-            between_samples: Vec::new(),
-            unresolved: Vec::new(),
-        };
-        if settings.continuous {
-            for i in 0..times.len() - 1 {
-                if s[i] > 0.0 && s[i + 1] > 0.0 {
-                    au.between(&configs[i], &configs[i + 1], times[i], times[i + 1], s[i], s[i + 1], *p, &mut pa);
+        self.median_step = Some(median);
+        let held = std::mem::take(&mut self.warmup);
+        held.iter().try_for_each(|s| self.process(s))
+    }
+
+    fn process(&mut self, s: &Sample) -> Result<(), CompareError> {
+        let median = self.median_step.expect("set before any sample is processed");
+        if let Some(prev) = &self.prev {
+            let step = s.t - prev.t;
+            if step > self.settings.max_step_ratio * median {
+                return Err(TrajectoryError::Gap { line: s.line, previous: prev.t, step, median, ratio: self.settings.max_step_ratio }.into());
+            }
+        } else {
+            self.first_t = s.t;
+        }
+        let geometry = |what: String| CompareError::from(TrajectoryError::NonFiniteGeometry { line: s.line, what });
+        let mut cur = std::mem::replace(&mut self.cur, Point { t: 0.0, cfg: Config { base: Vec2::zeros(), phi: 0.0, q: Vec::new() }, clear: Vec::new() });
+        cur.t = s.t;
+        cur.cfg.base = s.base;
+        cur.cfg.phi = s.phi;
+        cur.cfg.q.copy_from_slice(&s.q);
+        self.au.set(&cur.cfg);
+        if let Some(j) = self.au.kin.points.iter().position(|p| !(p.x.is_finite() && p.y.is_finite())) {
+            return Err(geometry(format!("joint point {}", j + 1)));
+        }
+        for (i, p) in self.pairs.iter().enumerate() {
+            let c = self.au.clearance(*p);
+            if !c.is_finite() {
+                return Err(geometry(format!("the clearance {}", self.audits[i].label)));
+            }
+            cur.clear[i] = c;
+            let a = &mut self.audits[i];
+            if c < a.min_clearance {
+                (a.min_clearance, a.min_at) = (c, s.t);
+            }
+            self.sampled[i].push(s.t, c);
+        }
+        let n_body = self.model.robot.n + 1;
+        for (o, obs) in self.model.obstacles.iter().enumerate() {
+            let c = cur.clear[o * n_body..(o + 1) * n_body].iter().copied().fold(Real::INFINITY, Real::min);
+            let pa = pseudo_distance::along_arm(&self.au.kin, obs);
+            let pj = pseudo_distance::at_joints(&self.au.kin, obs);
+            if !(pa.is_finite() && pj.is_finite()) {
+                return Err(geometry(format!("the pseudo-distance to {}", obs.name)));
+            }
+            let st = &mut self.obstacles[o];
+            st.barrier.push(s.t, pa);
+            st.joints.push(s.t, pj);
+            st.exact.push(s.t, c);
+            st.false_alarms.push(s.t, pa.max(-c));
+            st.misses.push(s.t, if pa >= 0.0 { c } else { c.max(-pa) });
+            if self.record_series {
+                st.clearance_series.push(c);
+                st.pseudo_arm_series.push(pa);
+            }
+            let cols = &s.obstacles[o];
+            for (j, (file, ours)) in [(cols.pseudo, pj), (cols.pseudo_arm, pa), (cols.clearance, c)].into_iter().enumerate() {
+                if let Some(v) = file {
+                    self.checks[2 + 3 * o + j].add((v - ours).abs(), s.line, s.t);
                 }
             }
         }
-        let extra: Vec<Interval> = pa.between_samples.iter().map(|b| Interval { start: b.start, end: b.end }).collect();
-        pa.contacts = union(&pa.contacts, &extra, settings.merge_gap);
-        audits.push(pa);
+        if let Some(tip) = s.tip {
+            self.checks[0].add((tip - self.au.kin.tip()).norm(), s.line, s.t);
+        }
+        if let Some(r) = s.reference {
+            self.checks[1].add((r - self.model.controller.reference.position(s.t)).norm(), s.line, s.t);
+        }
+        if let (Some(prev), true) = (&self.prev, self.settings.continuous) {
+            for (i, p) in self.pairs.iter().enumerate() {
+                if prev.clear[i] > 0.0 && cur.clear[i] > 0.0 {
+                    self.au.between(&prev.cfg, &cur.cfg, prev.t, cur.t, prev.clear[i], cur.clear[i], *p, &mut self.audits[i]);
+                }
+            }
+        }
+        self.samples += 1;
+        self.cur = match self.prev.replace(cur) {
+            Some(old) => old,
+            None => Point { t: 0.0, cfg: Config { base: Vec2::zeros(), phi: 0.0, q: vec![0.0; s.q.len()] }, clear: vec![0.0; self.pairs.len()] },
+        };
+        Ok(())
     }
 
-    let n_body = n + 1;
-    let mut obstacles = Vec::with_capacity(n_obs);
-    for o in 0..n_obs {
-        let bodies: Vec<PairAudit> = audits[o * n_body..(o + 1) * n_body].to_vec();
-        let clearance_series: Vec<Real> =
-            (0..times.len()).map(|i| (0..n_body).map(|k| series[o * n_body + k][i]).fold(Real::INFINITY, Real::min)).collect();
-        let contacts = bodies.iter().fold(Vec::new(), |acc, b| union(&acc, &b.contacts, settings.merge_gap));
-        let closest = bodies.iter().enumerate().min_by(|a, b| a.1.min_clearance.total_cmp(&b.1.min_clearance)).expect("n ≥ 1");
-        let pa = &pseudo_arm[o];
-        let false_alarm: Vec<Real> = pa.iter().zip(&clearance_series).map(|(&p, &c)| p.max(-c)).collect();
-        let miss: Vec<Real> = pa.iter().zip(&clearance_series).map(|(&p, &c)| if p >= 0.0 { c } else { c.max(-p) }).collect();
-        obstacles.push(ObstacleAudit {
-            name: names[o].clone(),
-            contacts,
-            min_clearance: closest.1.min_clearance,
-            min_at: closest.1.min_at,
-            closest_body: closest.0,
-            barrier: BarrierCheck {
-                barrier: negative_intervals(&times, pa, settings.merge_gap),
-                barrier_at_joints: negative_intervals(&times, &pseudo_joints[o], settings.merge_gap),
-                exact: negative_intervals(&times, &clearance_series, settings.merge_gap),
-                false_alarms: negative_intervals(&times, &false_alarm, settings.merge_gap),
-                misses: negative_intervals(&times, &miss, settings.merge_gap),
-            },
-            bodies,
-            clearance_series,
-            pseudo_arm_series: pa.clone(),
-        });
+    /// The report of every sample pushed.
+    pub fn finish(mut self) -> Result<AuditReport, CompareError> {
+        if self.median_step.is_none() {
+            self.flush_warmup()?;
+        }
+        let Some(last) = &self.prev else { return Err(TrajectoryError::Empty.into()) };
+        let span = (self.first_t, last.t);
+        let g = self.settings.merge_gap;
+        let mut audits: Vec<PairAudit> = self
+            .audits
+            .into_iter()
+            .zip(self.sampled)
+            .map(|(mut pa, sampled)| {
+                let extra: Vec<Interval> = pa.between_samples.iter().map(|b| Interval { start: b.start, end: b.end }).collect();
+                pa.contacts = union(&sampled.finish(), &extra, g);
+                pa
+            })
+            .collect();
+        let n_body = self.model.robot.n + 1;
+        let self_collision = audits.split_off(self.model.obstacles.len() * n_body);
+        let obstacles = self
+            .obstacles
+            .into_iter()
+            .zip(audits.chunks(n_body))
+            .zip(&self.model.obstacles)
+            .map(|((st, bodies), obs)| {
+                let contacts = bodies.iter().fold(Vec::new(), |acc, b| union(&acc, &b.contacts, g));
+                let closest = bodies.iter().enumerate().min_by(|a, b| a.1.min_clearance.total_cmp(&b.1.min_clearance)).expect("n ≥ 1");
+                ObstacleAudit {
+                    name: obs.name.clone(),
+                    contacts,
+                    min_clearance: closest.1.min_clearance,
+                    min_at: closest.1.min_at,
+                    closest_body: closest.0,
+                    barrier: BarrierCheck {
+                        barrier: st.barrier.finish(),
+                        barrier_at_joints: st.joints.finish(),
+                        exact: st.exact.finish(),
+                        false_alarms: st.false_alarms.finish(),
+                        misses: st.misses.finish(),
+                    },
+                    bodies: bodies.to_vec(),
+                    clearance_series: st.clearance_series,
+                    pseudo_arm_series: st.pseudo_arm_series,
+                }
+            })
+            .collect::<Vec<_>>();
+        let self_contacts = self_collision.iter().fold(Vec::new(), |acc, b| union(&acc, &b.contacts, g));
+        let min_self_clearance = self_collision
+            .iter()
+            .min_by(|a, b| a.min_clearance.total_cmp(&b.min_clearance))
+            .map(|p| (p.min_clearance, p.label.clone(), p.min_at));
+        let any_contact = !self_contacts.is_empty() || obstacles.iter().any(|o| !o.contacts.is_empty());
+        Ok(AuditReport {
+            samples: self.samples,
+            span,
+            any_contact,
+            obstacles,
+            self_collision,
+            self_contacts,
+            min_self_clearance,
+            column_checks: self.checks.into_iter().filter(|c| c.rows > 0).collect(),
+            continuous: self.au.stats,
+            settings: self.settings,
+        })
     }
-    let self_collision: Vec<PairAudit> = audits[n_obs * n_body..].to_vec();
-    let self_contacts = self_collision.iter().fold(Vec::new(), |acc, b| union(&acc, &b.contacts, settings.merge_gap));
-    let min_self_clearance = self_collision
-        .iter()
-        .min_by(|a, b| a.min_clearance.total_cmp(&b.min_clearance))
-        .map(|p| (p.min_clearance, p.label.clone(), p.min_at));
-    let any_contact = !self_contacts.is_empty() || obstacles.iter().any(|o| !o.contacts.is_empty());
-    Ok(AuditReport {
-        samples: times.len(),
-        span: (times[0], *times.last().expect("rows are not empty")),
-        any_contact,
-        obstacles,
-        self_collision,
-        self_contacts,
-        min_self_clearance,
-        continuous: au.stats,
-        settings: *settings,
-    })
 }
 
 /// Union of two interval sets, merged across gaps shorter than `merge_gap`.
@@ -633,10 +914,37 @@ pub fn union(a: &[Interval], b: &[Interval], merge_gap: Real) -> Vec<Interval> {
     out
 }
 
-/// Reads a trajectory CSV (SPEC §10) sized for `scenario` and audits it.
+/// Audits a trajectory held in memory against a scenario (the scenario gives the shapes and
+/// obstacles), keeping the per-sample plot series.
+pub fn audit(scenario: &Scenario, tr: &Trajectory, settings: &AuditSettings) -> Result<AuditReport, CompareError> {
+    audit_model(&Model::new(scenario), tr, settings)
+}
+
+/// [`audit`] with a model already built.
+pub fn audit_model(model: &Model, tr: &Trajectory, settings: &AuditSettings) -> Result<AuditReport, CompareError> {
+    let mut a = StreamingAudit::new(model, settings, true);
+    let mut s = Sample::default();
+    for (i, r) in tr.rows.iter().enumerate() {
+        s.set_from_row(i, r);
+        a.push(&s)?;
+    }
+    a.finish()
+}
+
+/// Audits samples as they are read, in bounded memory (no plot series).
+pub fn audit_reader<R: std::io::Read>(model: &Model, mut reader: SampleReader<R>, settings: &AuditSettings) -> Result<AuditReport, CompareError> {
+    let mut a = StreamingAudit::new(model, settings, false);
+    while let Some(s) = reader.next_sample()? {
+        a.push(s)?;
+    }
+    a.finish()
+}
+
+/// Reads a trajectory CSV sized for `scenario` (our column names) and audits it, streaming.
 pub fn audit_csv(scenario: &Scenario, path: &std::path::Path, settings: &AuditSettings) -> Result<AuditReport, CompareError> {
-    let tr = Trajectory::read_csv(path, scenario.n_links(), scenario.obstacles.len())?;
-    audit(scenario, &tr, settings)
+    let file = std::fs::File::open(path).map_err(|e| TrajectoryError::Io { path: path.display().to_string(), message: e.to_string() })?;
+    let reader = SampleReader::with_source(file, &path.display().to_string(), scenario.n_links(), scenario.obstacles.len(), &ReadOptions::default())?;
+    audit_reader(&Model::new(scenario), reader, settings)
 }
 
 impl AuditReport {
@@ -675,6 +983,14 @@ impl AuditReport {
         s += &format!("self-collision: {}", describe(&self.self_contacts));
         if let Some((c, l, t)) = &self.min_self_clearance {
             s += &format!("; least {c:.4} m ({l}) at {t:.2} s");
+        }
+        for c in &self.column_checks {
+            if c.disagreeing > 0 {
+                s += &format!(
+                    "\ncolumn {} disagrees with the {} in {} of {} rows (tolerance {:e}; worst {:.3e} at line {}, t = {} s)",
+                    c.column, c.against, c.disagreeing, c.rows, c.tolerance, c.max_difference, c.worst_line, c.worst_t
+                );
+            }
         }
         let c = &self.continuous;
         s += &format!(

@@ -58,27 +58,50 @@ impl ScenarioError {
     }
 }
 
-/// What is wrong with a trajectory CSV, or why one cannot be written.
+/// What is wrong with a trajectory CSV, or why one cannot be written. Row errors name the
+/// 1-based line in the file (the header is line 1) and the file's column.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum TrajectoryError {
     /// Reading or writing failed.
     #[error("{path}: {message}")]
     Io {
-        /// The file.
+        /// The file, or `standard input`.
         path: String,
         /// The operating system's reason.
         message: String,
     },
     /// No header or no rows.
-    #[error("the trajectory has no rows")]
+    #[error("no samples: a header line and at least one row are needed")]
     Empty,
-    /// A column of SPEC §10 is absent.
+    /// Not well-formed CSV (e.g. a row with more or fewer fields than the header).
+    #[error("line {line}: {reason}")]
+    Malformed {
+        /// 1-based line.
+        line: u64,
+        /// What is wrong.
+        reason: String,
+    },
+    /// A required column is absent.
     #[error("missing column `{column}` (the header has {found} columns)")]
     MissingColumn {
-        /// The column's name.
+        /// The column's name in the file.
         column: String,
         /// How many columns the header has.
         found: usize,
+    },
+    /// A column that is read appears twice in the header.
+    #[error("column `{column}` appears more than once in the header")]
+    DuplicateColumn {
+        /// The column's name.
+        column: String,
+    },
+    /// A column map entry (`--column`, `--columns`) that cannot be used.
+    #[error("column map `{key}`: {reason}")]
+    ColumnMap {
+        /// The entry as given.
+        key: String,
+        /// Why it is refused.
+        reason: String,
     },
     /// The file has joint columns beyond the scenario's n.
     #[error("column `{column}` does not fit the scenario's {n} links")]
@@ -91,12 +114,57 @@ pub enum TrajectoryError {
     /// A field that is not a finite number (or, for `active`, not a pair like `1-4`).
     #[error("line {line}, column `{column}`: bad value {value:?}")]
     BadValue {
-        /// 1-based line in the file (0: across rows).
-        line: usize,
+        /// 1-based line in the file.
+        line: u64,
         /// The column's name.
         column: String,
         /// The text found.
         value: String,
+    },
+    /// A finite value beyond the magnitude the audit can compute with to sub-µm precision.
+    #[error("line {line}, column `{column}`: {value:e} is beyond the limit ±{limit}")]
+    OutOfRange {
+        /// 1-based line in the file.
+        line: u64,
+        /// The column's name.
+        column: String,
+        /// The value (in SI units after conversion).
+        value: Real,
+        /// The limit with its unit.
+        limit: String,
+    },
+    /// A sample time not after the one before.
+    #[error("line {line}, column `t`: {t} s is not after the previous sample's {previous} s")]
+    NotIncreasing {
+        /// 1-based line in the file.
+        line: u64,
+        /// The time found, s.
+        t: Real,
+        /// The previous row's, s.
+        previous: Real,
+    },
+    /// A step in time much longer than the typical one: samples are missing.
+    #[error("line {line}, column `t`: a gap of {step} s after {previous} s, more than {ratio} × the median step {median} s")]
+    Gap {
+        /// 1-based line in the file.
+        line: u64,
+        /// The previous sample's time, s.
+        previous: Real,
+        /// The step, s.
+        step: Real,
+        /// The median step, s.
+        median: Real,
+        /// The largest ratio accepted.
+        ratio: Real,
+    },
+    /// Geometry computed from the row is not finite (an f64 overflow in the kinematics or
+    /// the distance).
+    #[error("line {line}: {what} is not finite")]
+    NonFiniteGeometry {
+        /// 1-based line in the file.
+        line: u64,
+        /// What was computed, e.g. `clearance link 3 – hexagon`.
+        what: String,
     },
     /// A value to write is NaN or infinite.
     #[error("non-finite value in column `{column}` at t = {t} s: refusing to write it")]

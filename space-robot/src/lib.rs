@@ -23,6 +23,7 @@ pub mod scenario;
 pub mod schedule;
 pub mod summary;
 pub mod trajectory;
+pub mod trajectory_read;
 mod validate;
 
 pub use error::{ScenarioError, TrajectoryError};

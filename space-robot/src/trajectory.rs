@@ -1,5 +1,5 @@
-//! The trajectory CSV of SPEC §10: one row per sample, written atomically, read back for
-//! the audit.
+//! The trajectory CSV of SPEC §10: one row per sample, written atomically (read back by
+//! [`crate::trajectory_read`]).
 //!
 //! Columns, in order: `t, base_x, base_y, base_angle, q1 … qn, tip_x, tip_y, ref_x, ref_y`,
 //! per obstacle k `pseudo_k, pseudo_arm_k, clearance_k`, then `active`; then the optional
@@ -125,89 +125,6 @@ impl Trajectory {
     pub fn write_csv(&self, path: &Path) -> Result<(), TrajectoryError> {
         write_atomically(path, &self.to_csv()?)
     }
-
-    /// Reads a CSV of SPEC §10 for `n` links and `n_obstacles` obstacles.
-    pub fn read_csv(path: &Path, n: usize, n_obstacles: usize) -> Result<Self, TrajectoryError> {
-        let text =
-            std::fs::read_to_string(path).map_err(|e| TrajectoryError::Io { path: path.display().to_string(), message: e.to_string() })?;
-        Self::parse_csv(&text, n, n_obstacles)
-    }
-
-    /// Parses CSV text; see [`Trajectory::read_csv`].
-    pub fn parse_csv(text: &str, n: usize, n_obstacles: usize) -> Result<Self, TrajectoryError> {
-        let mut lines = text.lines().filter(|l| !l.trim().is_empty());
-        let head: Vec<&str> = lines.next().ok_or(TrajectoryError::Empty)?.split(',').map(str::trim).collect();
-        let want = header(n, n_obstacles, false);
-        let mut index = Vec::with_capacity(want.len());
-        for w in &want {
-            let i =
-                head.iter().position(|h| h == w).ok_or_else(|| TrajectoryError::MissingColumn { column: w.clone(), found: head.len() })?;
-            index.push(i);
-        }
-        if let Some(extra) = head.iter().find(|h| h.starts_with('q') && h[1..].parse::<usize>().is_ok_and(|k| k > n)) {
-            return Err(TrajectoryError::WrongLinks { column: extra.to_string(), n });
-        }
-        let opt = |name: &str| head.iter().position(|h| *h == name);
-        let extras = [opt("momentum_x"), opt("momentum_y"), opt("angular_momentum")];
-        let mut rows = Vec::new();
-        for (line_no, line) in lines.enumerate() {
-            let f: Vec<&str> = line.split(',').map(str::trim).collect();
-            let num = |col: usize, name: &str| -> Result<Real, TrajectoryError> {
-                let s = f.get(col).ok_or_else(|| TrajectoryError::BadValue {
-                    line: line_no + 2,
-                    column: name.to_string(),
-                    value: String::new(),
-                })?;
-                match s.parse::<Real>() {
-                    Ok(v) if v.is_finite() => Ok(v),
-                    _ => Err(TrajectoryError::BadValue { line: line_no + 2, column: name.to_string(), value: s.to_string() }),
-                }
-            };
-            let vals: Vec<Real> = want[..want.len() - 1].iter().zip(&index).map(|(name, &i)| num(i, name)).collect::<Result<_, _>>()?;
-            let active_s = f.get(*index.last().unwrap()).copied().unwrap_or("");
-            let active = parse_pair(active_s)
-                .filter(|p| p[0] != p[1] && p.iter().all(|&j| (1..=n).contains(&j)))
-                .ok_or_else(|| TrajectoryError::BadValue { line: line_no + 2, column: "active".into(), value: active_s.into() })?;
-            let e: Vec<Option<Real>> = extras
-                .iter()
-                .zip(["momentum_x", "momentum_y", "angular_momentum"])
-                .map(|(i, name)| i.map(|i| num(i, name)).transpose())
-                .collect::<Result<_, _>>()?;
-            let q = vals[4..4 + n].to_vec();
-            let o = 4 + n;
-            rows.push(Row {
-                t: vals[0],
-                base: Vec2::new(vals[1], vals[2]),
-                phi: vals[3],
-                q,
-                tip: Vec2::new(vals[o], vals[o + 1]),
-                reference: Vec2::new(vals[o + 2], vals[o + 3]),
-                obstacles: (0..n_obstacles)
-                    .map(|k| ObstacleColumns {
-                        pseudo: vals[o + 4 + 3 * k],
-                        pseudo_arm: vals[o + 5 + 3 * k],
-                        clearance: vals[o + 6 + 3 * k],
-                    })
-                    .collect(),
-                active: crate::schedule::sorted(active),
-                momentum: e[0].zip(e[1]).map(|(x, y)| Vec2::new(x, y)),
-                angular_momentum: e[2],
-                extra: Vec::new(),
-            });
-        }
-        if rows.is_empty() {
-            return Err(TrajectoryError::Empty);
-        }
-        if let Some(w) = rows.windows(2).find(|w| w[1].t <= w[0].t) {
-            return Err(TrajectoryError::BadValue { line: 0, column: "t".into(), value: format!("{} after {}", w[1].t, w[0].t) });
-        }
-        Ok(Self { rows, extra_columns: Vec::new() })
-    }
-}
-
-fn parse_pair(s: &str) -> Option<[usize; 2]> {
-    let (a, b) = s.split_once('-')?;
-    Some([a.trim().parse().ok()?, b.trim().parse().ok()?])
 }
 
 /// Writes `contents` to `path` through a temporary file and a rename.

@@ -1,0 +1,419 @@
+//! Reading trajectories, ours or any other tool's, one sample at a time.
+//!
+//! Only `t, base_x, base_y, base_angle, q1 … qn` are required (s, m, rad, relative joint
+//! angles). Our derived columns (`tip_x, tip_y, ref_x, ref_y`, per obstacle k `pseudo_k,
+//! pseudo_arm_k, clearance_k`) are read when present so that the audit can check them;
+//! every other column is ignored. [`ReadOptions`] maps other names onto ours and converts
+//! degrees and absolute link angles. Fields may be quoted; a UTF-8 byte-order mark and CRLF
+//! line ends are accepted. Every error names the 1-based line in the file (the header is
+//! line 1) and the column.
+//!
+//! ```
+//! use space_robot::trajectory_read::{ReadOptions, SampleReader};
+//! let csv = "time,x,y,phi,a,b\n0,0,0,0,10,20\n0.1,0,0,0,10,21\n";
+//! let mut opts = ReadOptions { degrees: true, ..ReadOptions::default() };
+//! for pair in ["t=time", "base_x=x", "base_y=y", "base_angle=phi", "q1=a", "q2=b"] {
+//!     opts.add_column_arg(pair).unwrap();
+//! }
+//! let mut r = SampleReader::new(csv.as_bytes(), 2, 0, &opts).unwrap();
+//! let s = r.next_sample().unwrap().unwrap();
+//! assert_eq!((s.line, s.q[1]), (2, 20f64.to_radians()));
+//! ```
+
+use std::collections::BTreeMap;
+use std::io::Read;
+use std::path::Path;
+
+use crate::error::TrajectoryError;
+use crate::math::{Real, Vec2};
+use crate::trajectory::{ObstacleColumns, Row, Trajectory, header};
+
+/// Largest |base_x|, |base_y| accepted, m. At 1e6 m an f64 still resolves 1.2e-10 m, so
+/// clearances computed there keep sub-µm precision.
+pub const POSITION_LIMIT: Real = 1e6;
+/// Largest |base_angle|, |q_i| accepted (after conversion to radians), rad. At 1e6 rad the
+/// angle's own resolution is 1.2e-10 rad, i.e. < 1e-9 m at the tip of a 3 m arm; beyond
+/// ~1e15 rad sin and cos carry no information at all.
+pub const ANGLE_LIMIT: Real = 1e6;
+/// Largest |t| accepted, s. At 1e9 s an f64 resolves 1.2e-7 s, below any sample interval
+/// the audit is meant for (≥ 1e-5 s).
+pub const TIME_LIMIT: Real = 1e9;
+
+/// How to read a file written by another tool. The default reads our own CSV.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct ReadOptions {
+    /// Our column name → the file's column name (default: empty, every column by our name).
+    pub columns: BTreeMap<String, String>,
+    /// `base_angle` and `q1 … qn` are in degrees (default false: radians).
+    pub degrees: bool,
+    /// `q1 … qn` are absolute link angles ψ_i = φ + θ_1 + … + θ_i (default false: the
+    /// relative joint angles θ_i).
+    pub absolute_angles: bool,
+}
+
+impl ReadOptions {
+    /// Adds one `ours=theirs` pair, as given to `--column`.
+    pub fn add_column_arg(&mut self, arg: &str) -> Result<(), TrajectoryError> {
+        let bad = || TrajectoryError::ColumnMap { key: arg.to_string(), reason: "expected OURS=THEIRS, e.g. q1=theta1".into() };
+        let (ours, theirs) = arg.split_once('=').ok_or_else(bad)?;
+        let (ours, theirs) = (ours.trim(), theirs.trim());
+        if ours.is_empty() || theirs.is_empty() {
+            return Err(bad());
+        }
+        self.columns.insert(ours.to_string(), theirs.to_string());
+        Ok(())
+    }
+
+    /// Adds the pairs of a TOML mapping file: one `ours = "theirs"` per line, e.g.
+    /// `q1 = "theta1"`.
+    pub fn add_columns_toml(&mut self, text: &str) -> Result<(), TrajectoryError> {
+        let table: toml::Table = toml::from_str(text).map_err(|e| TrajectoryError::ColumnMap {
+            key: "(file)".into(),
+            reason: e.message().to_string() + &e.span().map_or(String::new(), |s| format!(" (at byte {})", s.start)),
+        })?;
+        for (ours, theirs) in table {
+            let theirs = theirs.as_str().ok_or_else(|| TrajectoryError::ColumnMap {
+                key: ours.clone(),
+                reason: format!("expected a column name in quotes, found {theirs}"),
+            })?;
+            self.columns.insert(ours, theirs.to_string());
+        }
+        Ok(())
+    }
+}
+
+/// Our derived per-obstacle columns, when the file has them.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct OptionalObstacleColumns {
+    /// `pseudo_k`, m².
+    pub pseudo: Option<Real>,
+    /// `pseudo_arm_k`, m².
+    pub pseudo_arm: Option<Real>,
+    /// `clearance_k`, m.
+    pub clearance: Option<Real>,
+}
+
+/// One sample as read: the pose, and whichever derived columns the file has.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct Sample {
+    /// 1-based line of the row in its file (header = line 1); for rows held in memory the
+    /// line they have in their CSV, index + 2.
+    pub line: u64,
+    /// s.
+    pub t: Real,
+    /// Base CM, m.
+    pub base: Vec2,
+    /// Base angle φ, rad.
+    pub phi: Real,
+    /// Relative joint angles θ, rad.
+    pub q: Vec<Real>,
+    /// `tip_x, tip_y`, m.
+    pub tip: Option<Vec2>,
+    /// `ref_x, ref_y`, m.
+    pub reference: Option<Vec2>,
+    /// Per obstacle.
+    pub obstacles: Vec<OptionalObstacleColumns>,
+}
+
+impl Sample {
+    /// The sample of an in-memory row (index `i`), every derived column present.
+    pub fn of_row(i: usize, r: &Row) -> Self {
+        let mut s = Sample::default();
+        s.set_from_row(i, r);
+        s
+    }
+
+    /// Overwrites `self` with row `i`, reusing its buffers.
+    pub fn set_from_row(&mut self, i: usize, r: &Row) {
+        self.line = i as u64 + 2;
+        self.t = r.t;
+        self.base = r.base;
+        self.phi = r.phi;
+        self.q.clear();
+        self.q.extend_from_slice(&r.q);
+        self.tip = Some(r.tip);
+        self.reference = Some(r.reference);
+        self.obstacles.clear();
+        self.obstacles.extend(r.obstacles.iter().map(|o| OptionalObstacleColumns {
+            pseudo: Some(o.pseudo),
+            pseudo_arm: Some(o.pseudo_arm),
+            clearance: Some(o.clearance),
+        }));
+    }
+}
+
+/// Where each column we read sits in the record.
+#[derive(Debug, Clone)]
+struct Layout {
+    /// The file's column names, trimmed.
+    names: Vec<String>,
+    /// `t, base_x, base_y, base_angle, q1 … qn`.
+    pose: Vec<usize>,
+    tip: Option<[usize; 2]>,
+    reference: Option<[usize; 2]>,
+    /// Per obstacle: pseudo, pseudo_arm, clearance.
+    obstacles: Vec<[Option<usize>; 3]>,
+    /// Only for our own full CSV ([`Trajectory::parse_csv`]).
+    active: Option<usize>,
+    momentum: Option<[usize; 3]>,
+}
+
+/// Reads samples one at a time; holds one record, never the whole file.
+pub struct SampleReader<R: Read> {
+    csv: csv::Reader<R>,
+    record: csv::ByteRecord,
+    layout: Layout,
+    opts: ReadOptions,
+    n: usize,
+    sample: Sample,
+}
+
+impl<R: Read> std::fmt::Debug for SampleReader<R> {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("SampleReader").field("columns", &self.layout.names).field("n", &self.n).finish()
+    }
+}
+
+/// The error of a csv-crate failure.
+fn csv_error(e: csv::Error, source: &str) -> TrajectoryError {
+    let line = e.position().map_or(0, |p| p.line());
+    match e.into_kind() {
+        csv::ErrorKind::Io(io) => TrajectoryError::Io { path: source.to_string(), message: io.to_string() },
+        csv::ErrorKind::UnequalLengths { expected_len, len, pos } => TrajectoryError::Malformed {
+            line: pos.map_or(line, |p| p.line()),
+            reason: format!("{len} fields, the header has {expected_len}"),
+        },
+        kind => TrajectoryError::Malformed { line, reason: format!("{kind:?}") },
+    }
+}
+
+impl<R: Read> SampleReader<R> {
+    /// Reads the header of a trajectory for `n` links and `n_obstacles` obstacles.
+    pub fn new(reader: R, n: usize, n_obstacles: usize, opts: &ReadOptions) -> Result<Self, TrajectoryError> {
+        Self::with_source(reader, "(input)", n, n_obstacles, opts)
+    }
+
+    /// [`SampleReader::new`], naming the source (a path, or `standard input`) in I/O errors.
+    pub fn with_source(reader: R, source: &str, n: usize, n_obstacles: usize, opts: &ReadOptions) -> Result<Self, TrajectoryError> {
+        let mut csv = csv::ReaderBuilder::new().trim(csv::Trim::All).has_headers(true).from_reader(reader);
+        let head = csv.byte_headers().map_err(|e| csv_error(e, source))?.clone();
+        let names: Vec<String> = head
+            .iter()
+            .enumerate()
+            .map(|(i, h)| {
+                let h = std::str::from_utf8(h).map_err(|_| TrajectoryError::Malformed { line: 1, reason: format!("header field {} is not UTF-8", i + 1) })?;
+                // The csv crate strips a byte-order mark only from the first record it parses.
+                Ok(if i == 0 { h.trim_start_matches('\u{feff}').trim().to_string() } else { h.to_string() })
+            })
+            .collect::<Result<_, _>>()?;
+        if names.iter().all(|h| h.is_empty()) {
+            return Err(TrajectoryError::Empty);
+        }
+        let ours = header(n, n_obstacles, true);
+        if let Some(key) = opts.columns.keys().find(|k| !ours.contains(k)) {
+            return Err(TrajectoryError::ColumnMap {
+                key: key.clone(),
+                reason: format!("not one of our columns (t, base_x, base_y, base_angle, q1…q{n}, tip_x, …, clearance_{n_obstacles})"),
+            });
+        }
+        let file_name = |ours: &str| opts.columns.get(ours).map_or(ours, String::as_str).to_string();
+        let find = |ours: &str| -> Result<Option<usize>, TrajectoryError> {
+            let theirs = file_name(ours);
+            let mut hits = names.iter().enumerate().filter(|(_, h)| **h == theirs).map(|(i, _)| i);
+            let first = hits.next();
+            if hits.next().is_some() {
+                return Err(TrajectoryError::DuplicateColumn { column: theirs });
+            }
+            Ok(first)
+        };
+        let need = |ours: &str| -> Result<usize, TrajectoryError> {
+            find(ours)?.ok_or_else(|| TrajectoryError::MissingColumn { column: file_name(ours), found: names.len() })
+        };
+        let mut pose = vec![need("t")?, need("base_x")?, need("base_y")?, need("base_angle")?];
+        for i in 1..=n {
+            pose.push(need(&format!("q{i}"))?);
+        }
+        // A joint column beyond n (by our naming, unmapped) means another robot.
+        let mapped: Vec<&String> = opts.columns.values().collect();
+        if let Some(extra) =
+            names.iter().find(|h| !mapped.contains(h) && h.starts_with('q') && h[1..].parse::<usize>().is_ok_and(|k| k > n))
+        {
+            return Err(TrajectoryError::WrongLinks { column: extra.clone(), n });
+        }
+        let pair = |a: &str, b: &str| -> Result<Option<[usize; 2]>, TrajectoryError> {
+            match (find(a)?, find(b)?) {
+                (Some(x), Some(y)) => Ok(Some([x, y])),
+                (None, None) => Ok(None),
+                (Some(_), None) => Err(TrajectoryError::MissingColumn { column: file_name(b), found: names.len() }),
+                (None, Some(_)) => Err(TrajectoryError::MissingColumn { column: file_name(a), found: names.len() }),
+            }
+        };
+        let layout = Layout {
+            tip: pair("tip_x", "tip_y")?,
+            reference: pair("ref_x", "ref_y")?,
+            obstacles: (1..=n_obstacles)
+                .map(|k| Ok([find(&format!("pseudo_{k}"))?, find(&format!("pseudo_arm_{k}"))?, find(&format!("clearance_{k}"))?]))
+                .collect::<Result<_, TrajectoryError>>()?,
+            active: None,
+            momentum: None,
+            pose,
+            names,
+        };
+        let sample = Sample { q: vec![0.0; n], obstacles: vec![OptionalObstacleColumns::default(); n_obstacles], ..Sample::default() };
+        Ok(Self { csv, record: csv::ByteRecord::new(), layout, opts: opts.clone(), n, sample })
+    }
+
+    /// The next sample, or `None` at the end of the file.
+    pub fn next_sample(&mut self) -> Result<Option<&Sample>, TrajectoryError> {
+        if !self.csv.read_byte_record(&mut self.record).map_err(|e| csv_error(e, "(input)"))? {
+            return Ok(None);
+        }
+        let line = self.record.position().map_or(0, |p| p.line());
+        let l = &self.layout;
+        let f = |i: usize| field(&self.record, &l.names, i, line);
+        let s = &mut self.sample;
+        s.line = line;
+        s.t = limited(f(l.pose[0])?, TIME_LIMIT, "s", &l.names[l.pose[0]], line)?;
+        s.base = Vec2::new(
+            limited(f(l.pose[1])?, POSITION_LIMIT, "m", &l.names[l.pose[1]], line)?,
+            limited(f(l.pose[2])?, POSITION_LIMIT, "m", &l.names[l.pose[2]], line)?,
+        );
+        let angle = |i: usize| -> Result<Real, TrajectoryError> {
+            let v = f(i)?;
+            limited(if self.opts.degrees { v.to_radians() } else { v }, ANGLE_LIMIT, "rad", &l.names[i], line)
+        };
+        s.phi = angle(l.pose[3])?;
+        let mut prev = s.phi;
+        for j in 0..self.n {
+            let v = angle(l.pose[4 + j])?;
+            s.q[j] = if self.opts.absolute_angles { wrap_angle(v - prev) } else { v };
+            prev = v;
+        }
+        let opt_pair = |p: Option<[usize; 2]>| p.map(|[x, y]| Ok::<_, TrajectoryError>(Vec2::new(f(x)?, f(y)?))).transpose();
+        s.tip = opt_pair(l.tip)?;
+        s.reference = opt_pair(l.reference)?;
+        for (o, idx) in s.obstacles.iter_mut().zip(&l.obstacles) {
+            o.pseudo = idx[0].map(f).transpose()?;
+            o.pseudo_arm = idx[1].map(f).transpose()?;
+            o.clearance = idx[2].map(f).transpose()?;
+        }
+        Ok(Some(&self.sample))
+    }
+}
+
+/// Angle wrapped to (−π, π].
+fn wrap_angle(a: Real) -> Real {
+    let tau = std::f64::consts::TAU;
+    let w = a - tau * (a / tau).round();
+    if w <= -std::f64::consts::PI { w + tau } else { w }
+}
+
+/// Field `i` as a finite number.
+fn field(record: &csv::ByteRecord, names: &[String], i: usize, line: u64) -> Result<Real, TrajectoryError> {
+    let bad = |value: String| TrajectoryError::BadValue { line, column: names[i].clone(), value };
+    let raw = record.get(i).ok_or_else(|| bad(String::new()))?;
+    let text = std::str::from_utf8(raw).map_err(|_| bad(String::from_utf8_lossy(raw).into_owned()))?;
+    match text.parse::<Real>() {
+        Ok(v) if v.is_finite() => Ok(v),
+        _ => Err(bad(text.to_string())),
+    }
+}
+
+/// `v` if |v| ≤ `limit`.
+fn limited(v: Real, limit: Real, unit: &str, column: &str, line: u64) -> Result<Real, TrajectoryError> {
+    if v.abs() <= limit {
+        Ok(v)
+    } else {
+        Err(TrajectoryError::OutOfRange { line, column: column.to_string(), value: v, limit: format!("{limit:e} {unit}") })
+    }
+}
+
+impl Trajectory {
+    /// Reads our own full CSV (every column of docs/model.md §10) for `n` links and
+    /// `n_obstacles` obstacles.
+    pub fn read_csv(path: &Path, n: usize, n_obstacles: usize) -> Result<Self, TrajectoryError> {
+        let io = |e: std::io::Error| TrajectoryError::Io { path: path.display().to_string(), message: e.to_string() };
+        let file = std::fs::File::open(path).map_err(io)?;
+        Self::read_full(file, &path.display().to_string(), n, n_obstacles)
+    }
+
+    /// Parses CSV text; see [`Trajectory::read_csv`].
+    pub fn parse_csv(text: &str, n: usize, n_obstacles: usize) -> Result<Self, TrajectoryError> {
+        Self::read_full(text.as_bytes(), "(text)", n, n_obstacles)
+    }
+
+    fn read_full<R: Read>(reader: R, source: &str, n: usize, n_obstacles: usize) -> Result<Self, TrajectoryError> {
+        let mut r = SampleReader::with_source(reader, source, n, n_obstacles, &ReadOptions::default())?;
+        let missing = |column: String| TrajectoryError::MissingColumn { column, found: r.layout.names.len() };
+        for (k, o) in r.layout.obstacles.iter().enumerate() {
+            for (i, kind) in ["pseudo", "pseudo_arm", "clearance"].iter().enumerate() {
+                if o[i].is_none() {
+                    return Err(missing(format!("{kind}_{}", k + 1)));
+                }
+            }
+        }
+        let pos = |name: &str| r.layout.names.iter().position(|h| h == name);
+        if r.layout.tip.is_none() {
+            return Err(missing("tip_x".into()));
+        }
+        if r.layout.reference.is_none() {
+            return Err(missing("ref_x".into()));
+        }
+        r.layout.active = Some(pos("active").ok_or_else(|| missing("active".into()))?);
+        r.layout.momentum = match (pos("momentum_x"), pos("momentum_y"), pos("angular_momentum")) {
+            (Some(a), Some(b), Some(c)) => Some([a, b, c]),
+            _ => None,
+        };
+        let mut rows: Vec<Row> = Vec::new();
+        while let Some(s) = r.next_sample()? {
+            let line = s.line;
+            let row = Row {
+                t: s.t,
+                base: s.base,
+                phi: s.phi,
+                q: s.q.clone(),
+                tip: s.tip.unwrap_or_default(),
+                reference: s.reference.unwrap_or_default(),
+                obstacles: s
+                    .obstacles
+                    .iter()
+                    .map(|o| ObstacleColumns {
+                        pseudo: o.pseudo.unwrap_or_default(),
+                        pseudo_arm: o.pseudo_arm.unwrap_or_default(),
+                        clearance: o.clearance.unwrap_or_default(),
+                    })
+                    .collect(),
+                active: [0, 0],
+                momentum: None,
+                angular_momentum: None,
+                extra: Vec::new(),
+            };
+            if let Some(prev) = rows.last().filter(|p| row.t <= p.t) {
+                return Err(TrajectoryError::NotIncreasing { line, t: row.t, previous: prev.t });
+            }
+            rows.push(row);
+            let row = rows.last_mut().expect("just pushed");
+            let l = &r.layout;
+            let ai = l.active.expect("set above");
+            let active_s = r.record.get(ai).map(|b| String::from_utf8_lossy(b).into_owned()).unwrap_or_default();
+            row.active = parse_pair(&active_s)
+                .filter(|p| p[0] != p[1] && p.iter().all(|&j| (1..=n).contains(&j)))
+                .map(crate::schedule::sorted)
+                .ok_or_else(|| TrajectoryError::BadValue { line, column: "active".into(), value: active_s })?;
+            if let Some([a, b, c]) = l.momentum {
+                let f = |i| field(&r.record, &l.names, i, line);
+                row.momentum = Some(Vec2::new(f(a)?, f(b)?));
+                row.angular_momentum = Some(f(c)?);
+            }
+        }
+        if rows.is_empty() {
+            return Err(TrajectoryError::Empty);
+        }
+        Ok(Self { rows, extra_columns: Vec::new() })
+    }
+}
+
+fn parse_pair(s: &str) -> Option<[usize; 2]> {
+    let (a, b) = s.split_once('-')?;
+    Some([a.trim().parse().ok()?, b.trim().parse().ok()?])
+}
