@@ -336,10 +336,12 @@ impl<'a> Auditor<'a> {
         d
     }
 
-    fn pair_displacement(&self, a: &Config, b: &Config, pair: PairKind) -> Real {
+    /// Max displacement of any point of either body of `pair`, from the per-body bounds `d`
+    /// ([`Auditor::displacement`] of each body).
+    fn pair_displacement(d: &[Real], pair: PairKind) -> Real {
         match pair {
-            PairKind::Obstacle { body, .. } => self.displacement(a, b, body),
-            PairKind::SelfPair { a: ka, b: kb } => self.displacement(a, b, ka) + self.displacement(a, b, kb),
+            PairKind::Obstacle { body, .. } => d[body],
+            PairKind::SelfPair { a, b } => d[a] + d[b],
         }
     }
 
@@ -378,11 +380,11 @@ impl<'a> Auditor<'a> {
         }
     }
 
-    /// Between-sample check of `pair` over [t0, t1] (clearances c0, c1 > 0 at the ends).
+    /// Between-sample check of `pair` over [t0, t1] (clearances c0, c1 > 0 at the ends;
+    /// `d_full` the pair's displacement bound from a to b).
     #[allow(clippy::too_many_arguments)] // the two configurations, times and clearances belong together
-    fn between(&mut self, a: &Config, b: &Config, t0: Real, t1: Real, c0: Real, c1: Real, pair: PairKind, out: &mut PairAudit) {
+    fn between(&mut self, a: &Config, b: &Config, t0: Real, t1: Real, c0: Real, c1: Real, d_full: Real, pair: PairKind, out: &mut PairAudit) {
         self.stats.intervals += 1;
-        let d_full = self.pair_displacement(a, b, pair);
         if c0 + c1 > d_full {
             self.stats.certified_at_once += 1;
             return;
@@ -622,6 +624,14 @@ struct ObstacleStream {
     pseudo_arm_series: Vec<Real>,
 }
 
+/// Which pairs an audit covers: all, or one of the two halves run on separate threads.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Part {
+    All,
+    Obstacles,
+    SelfPairs,
+}
+
 /// The audit fed one sample at a time, in bounded memory: it keeps the previous sample
 /// (the between-sample check needs only two), running minima and interval builders, never
 /// the trajectory. Every entry point ([`audit_model`], [`audit_reader`]) runs through it.
@@ -643,6 +653,8 @@ pub struct StreamingAudit<'m> {
     last: Option<(u64, Real)>,
     prev: Option<Point>,
     cur: Point,
+    /// Per body, the displacement bound of the current sample interval, m.
+    body_displacement: Vec<Real>,
     samples: usize,
     first_t: Real,
 }
@@ -651,9 +663,14 @@ impl<'m> StreamingAudit<'m> {
     /// An audit of `model`'s robot and obstacles; `record_series` keeps the per-sample
     /// plot series ([`ObstacleAudit::clearance_series`], …), which grow with the trajectory.
     pub fn new(model: &'m Model, settings: &AuditSettings, record_series: bool) -> Self {
+        Self::of_part(model, settings, record_series, Part::All)
+    }
+
+    fn of_part(model: &'m Model, settings: &AuditSettings, record_series: bool, part: Part) -> Self {
         let n = model.robot.n;
-        let n_obs = model.obstacles.len();
+        let n_obs = if part == Part::SelfPairs { 0 } else { model.obstacles.len() };
         let (obstacle_pairs, self_pairs) = audited_pairs(n, n_obs);
+        let self_pairs = if part == Part::Obstacles { Vec::new() } else { self_pairs };
         let pairs: Vec<PairKind> = obstacle_pairs.iter().flatten().copied().chain(self_pairs).collect();
         let names: Vec<&str> = model.obstacles.iter().map(|o| o.name.as_str()).collect();
         let audits = pairs
@@ -700,6 +717,7 @@ impl<'m> StreamingAudit<'m> {
             sampled: vec![NegativeIntervals::new(g); pairs.len()],
             cur: point(),
             prev: None,
+            body_displacement: vec![0.0; n + 1],
             pairs,
             audits,
             obstacles,
@@ -787,7 +805,7 @@ impl<'m> StreamingAudit<'m> {
             self.sampled[i].push(s.t, c);
         }
         let n_body = self.model.robot.n + 1;
-        for (o, obs) in self.model.obstacles.iter().enumerate() {
+        for (o, obs) in self.model.obstacles.iter().enumerate().take(self.obstacles.len()) {
             let c = cur.clear[o * n_body..(o + 1) * n_body].iter().copied().fold(Real::INFINITY, Real::min);
             let pa = pseudo_distance::along_arm(&self.au.kin, obs);
             let pj = pseudo_distance::at_joints(&self.au.kin, obs);
@@ -811,16 +829,21 @@ impl<'m> StreamingAudit<'m> {
                 }
             }
         }
-        if let Some(tip) = s.tip {
+        if let (Some(tip), false) = (s.tip, self.obstacles.is_empty() && !self.model.obstacles.is_empty()) {
             self.checks[0].add((tip - self.au.kin.tip()).norm(), s.line, s.t);
         }
-        if let Some(r) = s.reference {
+        if let (Some(r), false) = (s.reference, self.obstacles.is_empty() && !self.model.obstacles.is_empty()) {
             self.checks[1].add((r - self.model.controller.reference.position(s.t)).norm(), s.line, s.t);
         }
         if let (Some(prev), true) = (&self.prev, self.settings.continuous) {
+            for (k, d) in self.body_displacement.iter_mut().enumerate() {
+                *d = self.au.displacement(&prev.cfg, &cur.cfg, k);
+            }
             for (i, p) in self.pairs.iter().enumerate() {
-                if prev.clear[i] > 0.0 && cur.clear[i] > 0.0 {
-                    self.au.between(&prev.cfg, &cur.cfg, prev.t, cur.t, prev.clear[i], cur.clear[i], *p, &mut self.audits[i]);
+                let (c0, c1) = (prev.clear[i], cur.clear[i]);
+                if c0 > 0.0 && c1 > 0.0 {
+                    let d = Auditor::pair_displacement(&self.body_displacement, *p);
+                    self.au.between(&prev.cfg, &cur.cfg, prev.t, cur.t, c0, c1, d, *p, &mut self.audits[i]);
                 }
             }
         }
@@ -851,7 +874,7 @@ impl<'m> StreamingAudit<'m> {
             })
             .collect();
         let n_body = self.model.robot.n + 1;
-        let self_collision = audits.split_off(self.model.obstacles.len() * n_body);
+        let self_collision = audits.split_off(self.obstacles.len() * n_body);
         let obstacles = self
             .obstacles
             .into_iter()
@@ -931,13 +954,56 @@ pub fn audit_model(model: &Model, tr: &Trajectory, settings: &AuditSettings) -> 
     a.finish()
 }
 
-/// Audits samples as they are read, in bounded memory (no plot series).
+/// Samples handed from the reading thread to the auditing one at a time.
+const BATCH: usize = 1024;
+
+/// Audits samples as they are read, in bounded memory (no plot series): this thread parses
+/// the CSV while a second one audits, a few batches of [`BATCH`] samples apart. Errors are
+/// those of the earliest line at fault, as if read and audited in one pass.
 pub fn audit_reader<R: std::io::Read>(model: &Model, mut reader: SampleReader<R>, settings: &AuditSettings) -> Result<AuditReport, CompareError> {
-    let mut a = StreamingAudit::new(model, settings, false);
-    while let Some(s) = reader.next_sample()? {
-        a.push(s)?;
-    }
-    a.finish()
+    type Batch = std::sync::Arc<Vec<Sample>>;
+    let (tx_o, rx_o) = std::sync::mpsc::sync_channel::<Batch>(4);
+    let (tx_s, rx_s) = std::sync::mpsc::sync_channel::<Batch>(4);
+    std::thread::scope(|scope| {
+        let run = |rx: std::sync::mpsc::Receiver<Batch>, part: Part| {
+            move || {
+                let mut a = StreamingAudit::of_part(model, settings, false, part);
+                for batch in rx {
+                    batch.iter().try_for_each(|s| a.push(s))?;
+                }
+                a.finish()
+            }
+        };
+        let obstacles = scope.spawn(run(rx_o, Part::Obstacles));
+        let self_pairs = scope.spawn(run(rx_s, Part::SelfPairs));
+        let read = (|| {
+            let mut batch = Vec::with_capacity(BATCH);
+            loop {
+                let next = reader.next_sample();
+                let done = !matches!(next, Ok(Some(_)));
+                if let Ok(Some(s)) = next {
+                    batch.push(s.clone());
+                }
+                if (done || batch.len() == BATCH) && !batch.is_empty() {
+                    let b = std::sync::Arc::new(std::mem::replace(&mut batch, Vec::with_capacity(BATCH)));
+                    if tx_o.send(b.clone()).is_err() || tx_s.send(b).is_err() {
+                        return Ok(()); // an auditor stopped at an error of its own
+                    }
+                }
+                if done {
+                    return next.map(|_| ());
+                }
+            }
+        })();
+        drop((tx_o, tx_s));
+        let join = |h: std::thread::ScopedJoinHandle<'_, Result<AuditReport, CompareError>>| h.join().unwrap_or_else(|p| std::panic::resume_unwind(p));
+        let (o, sp) = (join(obstacles), join(self_pairs));
+        match (o, sp, read) {
+            (Err(e), _, _) | (_, Err(e), _) => Err(e),
+            (Ok(_), Ok(_), Err(e)) => Err(e.into()),
+            (Ok(o), Ok(sp), Ok(())) => Ok(o.with_self_pairs(sp)),
+        }
+    })
 }
 
 /// Reads a trajectory CSV sized for `scenario` (our column names) and audits it, streaming.
@@ -948,6 +1014,25 @@ pub fn audit_csv(scenario: &Scenario, path: &std::path::Path, settings: &AuditSe
 }
 
 impl AuditReport {
+    /// This report of the obstacle pairs joined with `other`'s of the self pairs.
+    fn with_self_pairs(mut self, other: AuditReport) -> Self {
+        self.any_contact |= other.any_contact;
+        self.self_collision = other.self_collision;
+        self.self_contacts = other.self_contacts;
+        self.min_self_clearance = other.min_self_clearance;
+        let (a, b) = (&mut self.continuous, other.continuous);
+        a.intervals += b.intervals;
+        a.certified_at_once += b.certified_at_once;
+        a.casts += b.casts;
+        a.cast_hits += b.cast_hits;
+        a.cast_hits_not_converged += b.cast_hits_not_converged;
+        a.cast_hits_confirmed += b.cast_hits_confirmed;
+        a.contacts_found += b.contacts_found;
+        a.unresolved += b.unresolved;
+        a.distance_evals += b.distance_evals;
+        self
+    }
+
     /// The report as pretty JSON.
     pub fn to_json(&self) -> String {
         serde_json::to_string_pretty(self).expect("an audit report serialises")
