@@ -166,6 +166,8 @@ pub struct SampleReader<R: Read> {
     opts: ReadOptions,
     n: usize,
     sample: Sample,
+    /// The path, or `standard input`, for I/O errors.
+    source: String,
 }
 
 impl<R: Read> std::fmt::Debug for SampleReader<R> {
@@ -195,7 +197,14 @@ impl<R: Read> SampleReader<R> {
 
     /// [`SampleReader::new`], naming the source (a path, or `standard input`) in I/O errors.
     pub fn with_source(reader: R, source: &str, n: usize, n_obstacles: usize, opts: &ReadOptions) -> Result<Self, TrajectoryError> {
-        let mut csv = csv::ReaderBuilder::new().trim(csv::Trim::All).has_headers(true).from_reader(reader);
+        // Lines end at '\n' (a CR before it is trimmed as whitespace): the csv crate's CRLF
+        // mode reports record lines one short.
+        let mut csv = csv::ReaderBuilder::new()
+            .trim(csv::Trim::All)
+            .terminator(csv::Terminator::Any(b'\n'))
+            .flexible(true)
+            .has_headers(true)
+            .from_reader(reader);
         let head = csv.byte_headers().map_err(|e| csv_error(e, source))?.clone();
         let names: Vec<String> = head
             .iter()
@@ -260,15 +269,22 @@ impl<R: Read> SampleReader<R> {
             names,
         };
         let sample = Sample { q: vec![0.0; n], obstacles: vec![OptionalObstacleColumns::default(); n_obstacles], ..Sample::default() };
-        Ok(Self { csv, record: csv::ByteRecord::new(), layout, opts: opts.clone(), n, sample })
+        Ok(Self { csv, record: csv::ByteRecord::new(), layout, opts: opts.clone(), n, sample, source: source.to_string() })
     }
 
     /// The next sample, or `None` at the end of the file.
     pub fn next_sample(&mut self) -> Result<Option<&Sample>, TrajectoryError> {
-        if !self.csv.read_byte_record(&mut self.record).map_err(|e| csv_error(e, "(input)"))? {
-            return Ok(None);
-        }
-        let line = self.record.position().map_or(0, |p| p.line());
+        let line = loop {
+            if !self.csv.read_byte_record(&mut self.record).map_err(|e| csv_error(e, &self.source))? {
+                return Ok(None);
+            }
+            let line = self.record.position().map_or(0, |p| p.line());
+            match self.record.len() {
+                n if n == self.layout.names.len() => break line,
+                1 if self.record[0].is_empty() => continue, // a blank line ("\r" trimmed)
+                n => return Err(TrajectoryError::Malformed { line, reason: format!("{n} fields, the header has {}", self.layout.names.len()) }),
+            }
+        };
         let l = &self.layout;
         let f = |i: usize| field(&self.record, &l.names, i, line);
         let s = &mut self.sample;
@@ -289,13 +305,16 @@ impl<R: Read> SampleReader<R> {
             s.q[j] = if self.opts.absolute_angles { wrap_angle(v - prev) } else { v };
             prev = v;
         }
-        let opt_pair = |p: Option<[usize; 2]>| p.map(|[x, y]| Ok::<_, TrajectoryError>(Vec2::new(f(x)?, f(y)?))).transpose();
+        // Derived columns: lengths within the position limit, pseudo-distances (m²) within its square.
+        let m = |i: usize| limited(f(i)?, POSITION_LIMIT, "m", &l.names[i], line);
+        let m2 = |i: usize| limited(f(i)?, POSITION_LIMIT * POSITION_LIMIT, "m²", &l.names[i], line);
+        let opt_pair = |p: Option<[usize; 2]>| p.map(|[x, y]| Ok::<_, TrajectoryError>(Vec2::new(m(x)?, m(y)?))).transpose();
         s.tip = opt_pair(l.tip)?;
         s.reference = opt_pair(l.reference)?;
         for (o, idx) in s.obstacles.iter_mut().zip(&l.obstacles) {
-            o.pseudo = idx[0].map(f).transpose()?;
-            o.pseudo_arm = idx[1].map(f).transpose()?;
-            o.clearance = idx[2].map(f).transpose()?;
+            o.pseudo = idx[0].map(m2).transpose()?;
+            o.pseudo_arm = idx[1].map(m2).transpose()?;
+            o.clearance = idx[2].map(m).transpose()?;
         }
         Ok(Some(&self.sample))
     }

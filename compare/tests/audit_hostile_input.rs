@@ -1,0 +1,155 @@
+//! Guards that no CSV makes `audit` panic, hang or print NaN: mutated fields of a real run
+//! give a report or one clean error naming the line and the column; finite inputs whose
+//! geometry f64 cannot resolve are refused, not audited as "clear".
+
+use std::sync::OnceLock;
+use std::time::{Duration, Instant};
+
+use bondgraph_model::{BondGraphModel, Method, simulate};
+use compare::CompareError;
+use compare::audit::{AuditReport, AuditSettings, audit_reader};
+use proptest::prelude::*;
+use space_robot::run::NoProgress;
+use space_robot::trajectory_read::{ReadOptions, SampleReader};
+use space_robot::{Model, Scenario};
+
+/// A real 0.6 s run of stage I (61 rows) as our CSV, split into header and rows of fields.
+fn real() -> &'static (Model, Vec<Vec<String>>) {
+    static REAL: OnceLock<(Model, Vec<Vec<String>>)> = OnceLock::new();
+    REAL.get_or_init(|| {
+        let mut s = Scenario::paper();
+        s.duration = 0.6;
+        s.stages.retain(|st| st.name == "I");
+        let out = simulate(&BondGraphModel::new(&s), s.stage("I").unwrap(), Method::default(), &NoProgress).unwrap();
+        let text = out.trajectory.to_csv().unwrap();
+        (Model::new(&s), text.lines().map(|l| l.split(',').map(String::from).collect()).collect())
+    })
+}
+
+fn join(lines: &[Vec<String>]) -> String {
+    lines.iter().map(|l| l.join(",")).collect::<Vec<_>>().join("\n") + "\n"
+}
+
+fn run(text: &str) -> Result<AuditReport, CompareError> {
+    let (model, _) = real();
+    let r = SampleReader::new(text.as_bytes(), model.robot.n, model.obstacles.len(), &ReadOptions::default())?;
+    audit_reader(model, r, &AuditSettings::default())
+}
+
+fn error_of(text: &str) -> String {
+    match run(text) {
+        Ok(r) => panic!("expected an error, got a report of {} samples", r.samples),
+        Err(e) => e.to_string(),
+    }
+}
+
+/// The column index of `name` in the real header.
+fn col(name: &str) -> usize {
+    real().1[0].iter().position(|h| h == name).unwrap()
+}
+
+const VALUES: &[&str] =
+    &["0", "-1", "-0", "NaN", "nan", "inf", "-inf", "1e300", "-1e300", "1e-300", "1e308", "", "junk", "\"", "\"1\"", "0x10", "1,2", " 7 "];
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 200, ..ProptestConfig::default() })]
+    #[test]
+    fn mutated_csvs_give_a_report_or_a_clean_error(
+        edits in prop::collection::vec((0usize..62, 0usize..40, 0usize..VALUES.len()), 1..4),
+        structural in 0usize..6,
+    ) {
+        let (_, lines) = real();
+        let mut lines = lines.clone();
+        for &(r, c, v) in &edits {
+            let row = r.min(lines.len() - 1);
+            let c = c % lines[row].len();
+            lines[row][c] = VALUES[v].to_string();
+        }
+        let r0 = edits[0].0.clamp(1, lines.len() - 1);
+        match structural {
+            1 => { lines[r0].pop(); }                        // a missing field
+            2 => lines[r0].push("9".into()),                 // an extra field
+            3 => { let h = lines[0][4].clone(); lines[0][5] = h; } // duplicate header q1
+            4 => lines.truncate(r0),                         // cut short
+            _ => {}
+        }
+        let start = Instant::now();
+        let result = run(&join(&lines));
+        // 61 rows audit in milliseconds; 5 s means something loops.
+        prop_assert!(start.elapsed() < Duration::from_secs(5));
+        match result {
+            Ok(rep) => {
+                for o in &rep.obstacles {
+                    prop_assert!(o.min_clearance.is_finite() && o.contacts.iter().all(|i| i.start.is_finite() && i.end.is_finite()));
+                }
+                prop_assert!(!rep.to_json().contains("null") || rep.to_json().contains("cast_time_of_impact"));
+            }
+            Err(e) => {
+                let m = e.to_string();
+                prop_assert!(!m.contains('\n') && !m.is_empty(), "{m}");
+                prop_assert!(!m.contains("trajectory: trajectory"), "{m}");
+            }
+        }
+    }
+}
+
+#[test]
+fn a_huge_angle_is_refused_naming_line_column_and_limit() {
+    let (_, lines) = real();
+    let mut lines = lines.clone();
+    lines[7][col("q3")] = "1e308".into(); // finite, but sin and cos of it mean nothing
+    let m = error_of(&join(&lines));
+    assert!(m.contains("line 8, column `q3`") && m.contains("1e6 rad"), "{m}");
+    let mut lines = real().1.clone();
+    lines[3][col("base_x")] = "-2e6".into();
+    let m = error_of(&join(&lines));
+    assert!(m.contains("line 4, column `base_x`") && m.contains("1e6 m"), "{m}");
+}
+
+#[test]
+fn times_not_increasing_and_gaps_name_the_line() {
+    let (_, lines) = real();
+    let mut l = lines.clone();
+    l[5][0] = l[4][0].clone();
+    let m = error_of(&join(&l));
+    assert!(m.contains("line 6, column `t`") && m.contains("not after"), "{m}");
+    // Rows 20–39 missing: the step 0.01 → 0.21 s is 21 × the median 0.01 s.
+    let mut l = lines.clone();
+    l.drain(20..40);
+    let m = error_of(&join(&l));
+    assert!(m.contains("line 21, column `t`") && m.contains("gap"), "{m}");
+    // Nine rows missing (a 10 × step) is still accepted.
+    let mut l = lines.clone();
+    l.drain(20..29);
+    assert!(run(&join(&l)).is_ok());
+}
+
+#[test]
+fn other_robots_and_broken_files_are_refused_clearly() {
+    let (_, lines) = real();
+    let mut l = lines.clone();
+    for (i, row) in l.iter_mut().enumerate() {
+        row.push(if i == 0 { "q7".into() } else { "0".into() });
+    }
+    assert!(error_of(&join(&l)).contains("column `q7` does not fit the scenario's 6 links"));
+    let l: Vec<Vec<String>> = lines.iter().map(|r| r.iter().enumerate().filter(|(i, _)| *i != col("q6")).map(|(_, f)| f.clone()).collect()).collect();
+    assert!(error_of(&join(&l)).contains("missing column `q6`"));
+    let mut l = lines.clone();
+    l[12].pop();
+    let m = error_of(&join(&l));
+    assert!(m.contains("line 13:") && m.contains("fields, the header has"), "{m}");
+    assert_eq!(error_of(""), "trajectory: no samples: a header line and at least one row are needed");
+    assert_eq!(error_of(&join(&lines[..1])), "trajectory: no samples: a header line and at least one row are needed");
+    let mut l = lines.clone();
+    l[9][col("tip_x")] = "NaN".into();
+    assert_eq!(error_of(&join(&l)), "trajectory: line 10, column `tip_x`: bad value \"NaN\"");
+}
+
+#[test]
+fn line_numbers_count_the_header_with_crlf_and_a_bom() {
+    let (_, lines) = real();
+    let mut l = lines.clone();
+    l[3][col("q2")] = "x".into();
+    let text = format!("\u{feff}{}", join(&l).replace('\n', "\r\n"));
+    assert_eq!(error_of(&text), "trajectory: line 4, column `q2`: bad value \"x\"");
+}
