@@ -1,0 +1,55 @@
+//! Guards the streaming core: its interval builder equals the batch `negative_intervals`,
+//! and the audit streamed from CSV on three threads equals the one of the rows in memory.
+
+use bondgraph_model::{BondGraphModel, Method, simulate};
+use compare::audit::{AuditSettings, NegativeIntervals, audit_model, audit_reader};
+use proptest::prelude::*;
+use space_robot::intervals::negative_intervals;
+use space_robot::run::NoProgress;
+use space_robot::trajectory_read::{ReadOptions, SampleReader};
+use space_robot::{Model, Scenario};
+
+proptest! {
+    #[test]
+    fn streamed_intervals_equal_the_batch_ones(
+        steps in prop::collection::vec(1e-3f64..0.2, 1..80),
+        values in prop::collection::vec(-1.0f64..1.0, 80),
+        gap in 0.0f64..0.3,
+    ) {
+        let times: Vec<f64> = steps.iter().scan(0.0, |t, d| { *t += d; Some(*t) }).collect();
+        let values = &values[..times.len()];
+        let mut b = NegativeIntervals::new(gap);
+        for (&t, &v) in times.iter().zip(values) {
+            b.push(t, v);
+        }
+        prop_assert_eq!(b.finish(), negative_intervals(&times, values, gap));
+    }
+}
+
+#[test]
+fn streaming_from_csv_equals_the_audit_in_memory() {
+    let mut s = Scenario::paper();
+    s.obstacles[0].center = [0.95, 0.72]; // a contact, so that intervals are compared
+    s.duration = 25.0;
+    s.validate().unwrap();
+    let tr = simulate(&BondGraphModel::new(&s), s.stage("I").unwrap(), Method::default(), &NoProgress).unwrap().trajectory;
+    let model = Model::new(&s);
+    let settings = AuditSettings::default();
+    let mem = audit_model(&model, &tr, &settings).unwrap();
+    let text = tr.to_csv().unwrap();
+    let r = SampleReader::new(text.as_bytes(), model.robot.n, model.obstacles.len(), &ReadOptions::default()).unwrap();
+    let streamed = audit_reader(&model, r, &settings).unwrap();
+    assert!(mem.any_contact);
+    // The CSV holds every value with round-trip precision: the two audits see the same
+    // numbers, so everything but the plot series (kept only in memory) is identical.
+    assert_eq!(mem.continuous, streamed.continuous);
+    assert_eq!(mem.self_collision, streamed.self_collision);
+    assert_eq!(mem.column_checks, streamed.column_checks);
+    for (a, b) in mem.obstacles.iter().zip(&streamed.obstacles) {
+        assert_eq!(a.bodies, b.bodies);
+        assert_eq!(a.barrier, b.barrier);
+        assert_eq!((a.min_clearance, a.min_at, &a.contacts), (b.min_clearance, b.min_at, &b.contacts));
+        assert_eq!(a.clearance_series.len(), tr.rows.len());
+        assert!(b.clearance_series.is_empty());
+    }
+}
