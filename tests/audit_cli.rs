@@ -9,7 +9,8 @@ fn xcheck(args: &[&str], stdin: Option<&str>) -> (i32, String, String) {
     c.args(args).stdin(Stdio::piped()).stdout(Stdio::piped()).stderr(Stdio::piped());
     let mut child = c.spawn().unwrap();
     let mut input = child.stdin.take().unwrap();
-    input.write_all(stdin.unwrap_or("").as_bytes()).unwrap();
+    // The command may refuse its arguments before reading: a closed pipe is no failure here.
+    let _ = input.write_all(stdin.unwrap_or("").as_bytes());
     drop(input);
     let out = child.wait_with_output().unwrap();
     (out.status.code().unwrap(), String::from_utf8(out.stdout).unwrap(), String::from_utf8(out.stderr).unwrap())
