@@ -26,7 +26,10 @@ fn audit_reads_files_and_stdin_and_says_so_in_its_exit_code() {
     let scen = dir.join("moved.toml");
     std::fs::write(&scen, moved).unwrap();
     let csv = dir.join("I.csv");
-    let (code, _, err) = xcheck(&["simulate", "--model", "bondgraph", "--scenario", scen.to_str().unwrap(), "--stage", "I", "--out", csv.to_str().unwrap()], None);
+    let (code, _, err) = xcheck(
+        &["simulate", "--model", "bondgraph", "--scenario", scen.to_str().unwrap(), "--stage", "I", "--out", csv.to_str().unwrap()],
+        None,
+    );
     assert_eq!(code, 0, "{err}");
     let s = scen.to_str().unwrap();
     let (code, ours, _) = xcheck(&["audit", csv.to_str().unwrap(), "--scenario", s], None);

@@ -383,7 +383,18 @@ impl<'a> Auditor<'a> {
     /// Between-sample check of `pair` over [t0, t1] (clearances c0, c1 > 0 at the ends;
     /// `d_full` the pair's displacement bound from a to b).
     #[allow(clippy::too_many_arguments)] // the two configurations, times and clearances belong together
-    fn between(&mut self, a: &Config, b: &Config, t0: Real, t1: Real, c0: Real, c1: Real, d_full: Real, pair: PairKind, out: &mut PairAudit) {
+    fn between(
+        &mut self,
+        a: &Config,
+        b: &Config,
+        t0: Real,
+        t1: Real,
+        c0: Real,
+        c1: Real,
+        d_full: Real,
+        pair: PairKind,
+        out: &mut PairAudit,
+    ) {
         self.stats.intervals += 1;
         if c0 + c1 > d_full {
             self.stats.certified_at_once += 1;
@@ -777,13 +788,18 @@ impl<'m> StreamingAudit<'m> {
         if let Some(prev) = &self.prev {
             let step = s.t - prev.t;
             if step > self.settings.max_step_ratio * median {
-                return Err(TrajectoryError::Gap { line: s.line, previous: prev.t, step, median, ratio: self.settings.max_step_ratio }.into());
+                return Err(
+                    TrajectoryError::Gap { line: s.line, previous: prev.t, step, median, ratio: self.settings.max_step_ratio }.into()
+                );
             }
         } else {
             self.first_t = s.t;
         }
         let geometry = |what: String| CompareError::from(TrajectoryError::NonFiniteGeometry { line: s.line, what });
-        let mut cur = std::mem::replace(&mut self.cur, Point { t: 0.0, cfg: Config { base: Vec2::zeros(), phi: 0.0, q: Vec::new() }, clear: Vec::new() });
+        let mut cur = std::mem::replace(
+            &mut self.cur,
+            Point { t: 0.0, cfg: Config { base: Vec2::zeros(), phi: 0.0, q: Vec::new() }, clear: Vec::new() },
+        );
         cur.t = s.t;
         cur.cfg.base = s.base;
         cur.cfg.phi = s.phi;
@@ -850,7 +866,9 @@ impl<'m> StreamingAudit<'m> {
         self.samples += 1;
         self.cur = match self.prev.replace(cur) {
             Some(old) => old,
-            None => Point { t: 0.0, cfg: Config { base: Vec2::zeros(), phi: 0.0, q: vec![0.0; s.q.len()] }, clear: vec![0.0; self.pairs.len()] },
+            None => {
+                Point { t: 0.0, cfg: Config { base: Vec2::zeros(), phi: 0.0, q: vec![0.0; s.q.len()] }, clear: vec![0.0; self.pairs.len()] }
+            }
         };
         Ok(())
     }
@@ -960,7 +978,11 @@ const BATCH: usize = 1024;
 /// Audits samples as they are read, in bounded memory (no plot series): this thread parses
 /// the CSV while a second one audits, a few batches of [`BATCH`] samples apart. Errors are
 /// those of the earliest line at fault, as if read and audited in one pass.
-pub fn audit_reader<R: std::io::Read>(model: &Model, mut reader: SampleReader<R>, settings: &AuditSettings) -> Result<AuditReport, CompareError> {
+pub fn audit_reader<R: std::io::Read>(
+    model: &Model,
+    mut reader: SampleReader<R>,
+    settings: &AuditSettings,
+) -> Result<AuditReport, CompareError> {
     type Batch = std::sync::Arc<Vec<Sample>>;
     let (tx_o, rx_o) = std::sync::mpsc::sync_channel::<Batch>(4);
     let (tx_s, rx_s) = std::sync::mpsc::sync_channel::<Batch>(4);
@@ -996,7 +1018,9 @@ pub fn audit_reader<R: std::io::Read>(model: &Model, mut reader: SampleReader<R>
             }
         })();
         drop((tx_o, tx_s));
-        let join = |h: std::thread::ScopedJoinHandle<'_, Result<AuditReport, CompareError>>| h.join().unwrap_or_else(|p| std::panic::resume_unwind(p));
+        let join = |h: std::thread::ScopedJoinHandle<'_, Result<AuditReport, CompareError>>| {
+            h.join().unwrap_or_else(|p| std::panic::resume_unwind(p))
+        };
         let (o, sp) = (join(obstacles), join(self_pairs));
         match (o, sp, read) {
             (Err(e), _, _) | (_, Err(e), _) => Err(e),
@@ -1009,7 +1033,13 @@ pub fn audit_reader<R: std::io::Read>(model: &Model, mut reader: SampleReader<R>
 /// Reads a trajectory CSV sized for `scenario` (our column names) and audits it, streaming.
 pub fn audit_csv(scenario: &Scenario, path: &std::path::Path, settings: &AuditSettings) -> Result<AuditReport, CompareError> {
     let file = std::fs::File::open(path).map_err(|e| TrajectoryError::Io { path: path.display().to_string(), message: e.to_string() })?;
-    let reader = SampleReader::with_source(file, &path.display().to_string(), scenario.n_links(), scenario.obstacles.len(), &ReadOptions::default())?;
+    let reader = SampleReader::with_source(
+        file,
+        &path.display().to_string(),
+        scenario.n_links(),
+        scenario.obstacles.len(),
+        &ReadOptions::default(),
+    )?;
     audit_reader(&Model::new(scenario), reader, settings)
 }
 

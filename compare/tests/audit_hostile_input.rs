@@ -132,7 +132,8 @@ fn other_robots_and_broken_files_are_refused_clearly() {
         row.push(if i == 0 { "q7".into() } else { "0".into() });
     }
     assert!(error_of(&join(&l)).contains("column `q7` does not fit the scenario's 6 links"));
-    let l: Vec<Vec<String>> = lines.iter().map(|r| r.iter().enumerate().filter(|(i, _)| *i != col("q6")).map(|(_, f)| f.clone()).collect()).collect();
+    let l: Vec<Vec<String>> =
+        lines.iter().map(|r| r.iter().enumerate().filter(|(i, _)| *i != col("q6")).map(|(_, f)| f.clone()).collect()).collect();
     assert!(error_of(&join(&l)).contains("missing column `q6`"));
     let mut l = lines.clone();
     l[12].pop();

@@ -210,7 +210,8 @@ impl<R: Read> SampleReader<R> {
             .iter()
             .enumerate()
             .map(|(i, h)| {
-                let h = std::str::from_utf8(h).map_err(|_| TrajectoryError::Malformed { line: 1, reason: format!("header field {} is not UTF-8", i + 1) })?;
+                let h = std::str::from_utf8(h)
+                    .map_err(|_| TrajectoryError::Malformed { line: 1, reason: format!("header field {} is not UTF-8", i + 1) })?;
                 // The csv crate strips a byte-order mark only from the first record it parses.
                 Ok(if i == 0 { h.trim_start_matches('\u{feff}').trim().to_string() } else { h.to_string() })
             })
@@ -282,7 +283,12 @@ impl<R: Read> SampleReader<R> {
             match self.record.len() {
                 n if n == self.layout.names.len() => break line,
                 1 if self.record[0].is_empty() => continue, // a blank line ("\r" trimmed)
-                n => return Err(TrajectoryError::Malformed { line, reason: format!("{n} fields, the header has {}", self.layout.names.len()) }),
+                n => {
+                    return Err(TrajectoryError::Malformed {
+                        line,
+                        reason: format!("{n} fields, the header has {}", self.layout.names.len()),
+                    });
+                }
             }
         };
         let l = &self.layout;
