@@ -46,6 +46,15 @@
 //! from the interpolated one (a joint oscillating faster than the sample rate) the audit
 //! judges the interpolated motion, not the real one.
 //!
+//! # Input, streamed
+//!
+//! Any tool's trajectory: only the poses are needed ([`space_robot::trajectory_read`]);
+//! our derived columns, when present, are checked against them ([`ColumnCheck`]). Times
+//! must increase, and no step may exceed `max_step_ratio` (10) × the median of the first
+//! [`MEDIAN_WINDOW`] steps: across a longer one the interpolated motion is a guess.
+//! [`StreamingAudit`] holds two samples at a time; [`audit_reader`] parses on one thread
+//! and audits the obstacle and the self pairs on two more.
+//!
 //! # The barrier criterion against the exact answer
 //!
 //! The paper's criterion is the pseudo-distance along the arm (link centrelines) < 0. Per
@@ -658,6 +667,7 @@ pub struct StreamingAudit<'m> {
     sampled: Vec<NegativeIntervals>,
     obstacles: Vec<ObstacleStream>,
     record_series: bool,
+    part: Part,
     checks: Vec<ColumnCheck>,
     warmup: Vec<Sample>,
     median_step: Option<Real>,
@@ -733,6 +743,7 @@ impl<'m> StreamingAudit<'m> {
             audits,
             obstacles,
             record_series,
+            part,
             checks,
             warmup: Vec::new(),
             median_step: None,
@@ -845,10 +856,11 @@ impl<'m> StreamingAudit<'m> {
                 }
             }
         }
-        if let (Some(tip), false) = (s.tip, self.obstacles.is_empty() && !self.model.obstacles.is_empty()) {
+        let checks_columns = self.part != Part::SelfPairs;
+        if let (Some(tip), true) = (s.tip, checks_columns) {
             self.checks[0].add((tip - self.au.kin.tip()).norm(), s.line, s.t);
         }
-        if let (Some(r), false) = (s.reference, self.obstacles.is_empty() && !self.model.obstacles.is_empty()) {
+        if let (Some(r), true) = (s.reference, checks_columns) {
             self.checks[1].add((r - self.model.controller.reference.position(s.t)).norm(), s.line, s.t);
         }
         if let (Some(prev), true) = (&self.prev, self.settings.continuous) {
