@@ -36,6 +36,9 @@ enum Command {
         /// Write the plans (schedules, decisions, candidates) as JSON.
         #[arg(long)]
         json: Option<PathBuf>,
+        /// Model of the look-ahead simulations.
+        #[arg(long, value_enum, default_value_t = PlannerModel::Rigid)]
+        planner_model: PlannerModel,
     },
     /// Validate a scenario file (exit 0, or 2 with the problem).
     Check {
@@ -95,6 +98,16 @@ pub enum ModelKind {
     Rapier,
     /// The rigid reference: reduced coordinates, no pads (CRBA + RNEA).
     Rigid,
+}
+
+/// Model of the planner's look-ahead simulations.
+#[derive(Clone, Copy, ValueEnum, PartialEq, Eq, Debug, Default)]
+pub enum PlannerModel {
+    /// The rigid reference (default: the same plans as the bond graph, faster).
+    #[default]
+    Rigid,
+    /// The bond graph with soft pads.
+    Bondgraph,
 }
 
 /// Bond-graph integrators.
@@ -216,7 +229,7 @@ pub fn run() -> i32 {
             print!("{}", if auto { space_robot::scenario::PAPER_AUTO_TOML } else { space_robot::scenario::PAPER_TOML });
             Ok(0)
         }
-        Command::Plan { scenario, stage, json } => plan(scenario.as_deref(), stage.as_deref(), json.as_deref()),
+        Command::Plan { scenario, stage, json, planner_model } => plan(scenario.as_deref(), stage.as_deref(), json.as_deref(), planner_model),
         Command::Check { file } => check(&file),
         Command::Simulate(a) => simulate(&a),
         Command::Bondgraph { scenario, dot, joint } => bondgraph(&scenario, dot, joint),
@@ -238,14 +251,22 @@ pub fn run() -> i32 {
 }
 
 /// Plans every automatic stage of `s` (or only `only`), printing progress and the result.
-pub fn plan_stages(s: &Scenario, only: Option<&str>) -> Result<Vec<bondgraph_model::planner::Plan>, Failure> {
-    let m = bondgraph_model::BondGraphModel::new(s);
+pub fn plan_stages(s: &Scenario, only: Option<&str>, planner: PlannerModel) -> Result<Vec<space_robot::planner::Plan>, Failure> {
+    let (rigid, bond_graph) = match planner {
+        PlannerModel::Rigid => (Some(rigid_model::RigidModel::new(s)), None),
+        PlannerModel::Bondgraph => (None, Some(bondgraph_model::BondGraphModel::new(s))),
+    };
     let mut plans = Vec::new();
     for st in s.stages.iter().filter(|st| st.is_auto() && only.is_none_or(|o| o == st.name)) {
         let strategy = st.strategy.as_ref().expect("validated: an auto stage has a strategy");
         let pb = progress_bar(s.duration, &format!("planning {}", st.name));
         let progress = |t: f64| pb.set_position((t * 100.0).round() as u64);
-        let p = bondgraph_model::planner::plan(&m, &st.name, strategy, bondgraph_model::Method::default(), &progress);
+        let method = space_robot::integrate::Method::default();
+        let p = match (&rigid, &bond_graph) {
+            (Some(m), _) => space_robot::planner::plan(m, &st.name, strategy, method, &progress),
+            (_, Some(m)) => space_robot::planner::plan(m, &st.name, strategy, method, &progress),
+            (None, None) => unreachable!("one planner model is built"),
+        };
         pb.finish_and_clear();
         let p = p.map_err(|e| Failure::Failed(anyhow::Error::new(e).context(format!("planning stage {}", st.name))))?;
         println!("stage {}: planned in {:.2} s ({} look-ahead simulations)", st.name, p.wall_time, p.simulations);
@@ -259,7 +280,7 @@ pub fn plan_stages(s: &Scenario, only: Option<&str>) -> Result<Vec<bondgraph_mod
 }
 
 /// The scenario with every automatic stage replaced by its plan.
-pub fn with_plans(s: &Scenario, plans: &[bondgraph_model::planner::Plan]) -> Scenario {
+pub fn with_plans(s: &Scenario, plans: &[space_robot::planner::Plan]) -> Scenario {
     let mut out = s.clone();
     for p in plans {
         if let Some(st) = out.stages.iter_mut().find(|st| st.name == p.stage) {
@@ -269,7 +290,7 @@ pub fn with_plans(s: &Scenario, plans: &[bondgraph_model::planner::Plan]) -> Sce
     out
 }
 
-fn plan(scenario: Option<&Path>, stage: Option<&str>, json: Option<&Path>) -> Result<i32, Failure> {
+fn plan(scenario: Option<&Path>, stage: Option<&str>, json: Option<&Path>, planner: PlannerModel) -> Result<i32, Failure> {
     let s = match scenario {
         Some(p) => Scenario::from_file(p).map_err(bad)?,
         None => Scenario::paper_auto(),
@@ -280,7 +301,7 @@ fn plan(scenario: Option<&Path>, stage: Option<&str>, json: Option<&Path>) -> Re
             return Err(bad(anyhow::anyhow!("--stage = {name}: that stage has a given schedule, not schedule = \"auto\"")));
         }
     }
-    let plans = plan_stages(&s, stage)?;
+    let plans = plan_stages(&s, stage, planner)?;
     if plans.is_empty() {
         return Err(bad(anyhow::anyhow!("the scenario has no stage with schedule = \"auto\"")));
     }
@@ -379,7 +400,7 @@ fn compare(a: &CompareArgs) -> Result<i32, Failure> {
     if let Some(names) = &stages {
         s.stage(&names[0]).map_err(bad)?;
     }
-    let plans = plan_stages(&s, stages.as_ref().map(|v| v[0].as_str()))?;
+    let plans = plan_stages(&s, stages.as_ref().map(|v| v[0].as_str()), PlannerModel::default())?;
     let s = with_plans(&s, &plans);
     let (method, step) = methods(&a.solver);
     if a.solver.integrator == IntegratorKind::Rk4 && a.solver.dt.is_some() {
@@ -486,7 +507,7 @@ fn run_model(model: ModelKind, s: &Scenario, stage: &str, solver: &SolverArgs, p
 fn simulate(a: &SimulateArgs) -> Result<i32, Failure> {
     let s = a.scenario.load().map_err(bad)?;
     let stage = a.stage.clone().unwrap_or_else(|| s.stages[0].name.clone());
-    let s = if s.stage(&stage).map_err(bad)?.is_auto() { with_plans(&s, &plan_stages(&s, Some(&stage))?) } else { s };
+    let s = if s.stage(&stage).map_err(bad)?.is_auto() { with_plans(&s, &plan_stages(&s, Some(&stage), PlannerModel::default())?) } else { s };
     let label = format!("{} {stage}", format!("{:?}", a.model).to_lowercase());
     let pb = progress_bar(s.duration, &label);
     let out = run_model(a.model, &s, &stage, &a.solver, &pb);

@@ -16,6 +16,7 @@ pub mod math;
 pub mod model;
 pub mod momentum;
 pub mod obstacle;
+pub mod planner;
 pub mod pseudo_distance;
 pub mod reference;
 pub mod robot;

@@ -1,10 +1,13 @@
 //! Guards the automatic reconfiguration: its schedules are ordinary, collision-free and
 //! tracking, also with the obstacles moved; where no pair keeps the arm clear it says when
-//! and which obstacle.
+//! and which obstacle. The look-aheads run on the rigid model (the default of `xcheck plan`)
+//! and on the bond graph; every plan is then run on the bond graph.
 
-use bondgraph_model::planner::{PlanError, plan};
-use bondgraph_model::{BondGraphModel, Method, simulate};
+use bondgraph_model::BondGraphModel;
+use rigid_model::RigidModel;
 use space_robot::Scenario;
+use space_robot::integrate::{Method, OdeModel, simulate};
+use space_robot::planner::{PlanError, plan};
 use space_robot::run::NoProgress;
 use space_robot::summary::RunSummary;
 
@@ -16,16 +19,16 @@ fn with_hexagon_at(center: [f64; 2]) -> Scenario {
     s
 }
 
-/// Plans the `auto` stage and runs its schedule; returns the run's summary.
-fn plan_and_run(s: &Scenario) -> RunSummary {
-    let m = BondGraphModel::new(s);
+/// Plans the `auto` stage with look-aheads on `planner` and runs its schedule on the bond
+/// graph; returns the run's summary.
+fn plan_and_run<M: OdeModel>(s: &Scenario, planner: &M) -> RunSummary {
     let st = s.stage("auto").unwrap();
-    let p = plan(&m, "auto", st.strategy.as_ref().unwrap(), Method::default(), &NoProgress).unwrap();
+    let p = plan(planner, "auto", st.strategy.as_ref().unwrap(), Method::default(), &NoProgress).unwrap();
     // The plan is an ordinary schedule: it validates when pasted back into the scenario.
     let mut pasted = s.clone();
     *pasted.stages.iter_mut().find(|x| x.name == "auto").unwrap() = p.stage();
     pasted.validate().unwrap();
-    let out = simulate(&m, &p.stage(), Method::default(), &NoProgress).unwrap();
+    let out = simulate(&BondGraphModel::new(s), &p.stage(), Method::default(), &NoProgress).unwrap();
     let names: Vec<String> = s.obstacles.iter().map(|o| o.name.clone()).collect();
     RunSummary::of(&out.trajectory, &names)
 }
@@ -37,13 +40,18 @@ fn clearance_of_stage_one(s: &Scenario) -> f64 {
     RunSummary::of(&out.trajectory, &names).obstacles[0].min_clearance
 }
 
+fn assert_clear_and_tracking(sum: &RunSummary, what: &str) {
+    assert!(sum.tracking_max < 1e-3, "{what}: tracking {}", sum.tracking_max);
+    for o in &sum.obstacles {
+        assert!(o.min_clearance > 0.0, "{what}: {}: {}", o.name, o.min_clearance);
+    }
+}
+
 #[test]
 fn the_paper_scenario_gets_a_clear_tracking_schedule() {
-    let sum = plan_and_run(&Scenario::paper_auto());
-    assert!(sum.tracking_max < 1e-3, "{}", sum.tracking_max);
-    for o in &sum.obstacles {
-        assert!(o.min_clearance > 0.0, "{}: {}", o.name, o.min_clearance);
-    }
+    let s = Scenario::paper_auto();
+    assert_clear_and_tracking(&plan_and_run(&s, &RigidModel::new(&s)), "rigid planner");
+    assert_clear_and_tracking(&plan_and_run(&s, &BondGraphModel::new(&s)), "bond-graph planner");
 }
 
 #[test]
@@ -51,18 +59,14 @@ fn moved_obstacles_that_stage_one_hits_are_avoided() {
     for center in [[0.95, 0.72], [1.0, 0.66]] {
         let s = with_hexagon_at(center);
         assert!(clearance_of_stage_one(&s) < 0.0, "{center:?}: stage I must collide for this test to mean anything");
-        let sum = plan_and_run(&s);
-        assert!(sum.tracking_max < 1e-3, "{center:?}: {}", sum.tracking_max);
-        assert!(sum.obstacles.iter().all(|o| o.min_clearance > 0.0), "{center:?}: {:?}", sum.obstacles);
+        assert_clear_and_tracking(&plan_and_run(&s, &RigidModel::new(&s)), &format!("{center:?}, rigid planner"));
+        assert_clear_and_tracking(&plan_and_run(&s, &BondGraphModel::new(&s)), &format!("{center:?}, bond-graph planner"));
     }
 }
 
-#[test]
-fn an_obstacle_on_the_arm_is_reported_with_time_and_name() {
-    let s = with_hexagon_at([1.4, 0.72]);
-    let m = BondGraphModel::new(&s);
+fn expect_no_admissible_pair<M: OdeModel>(s: &Scenario, m: &M) {
     let st = s.stage("auto").unwrap();
-    match plan(&m, "auto", st.strategy.as_ref().unwrap(), Method::default(), &NoProgress) {
+    match plan(m, "auto", st.strategy.as_ref().unwrap(), Method::default(), &NoProgress) {
         Err(PlanError::NoAdmissiblePair { t, obstacle, best_clearance, .. }) => {
             assert_eq!(t, 0.0);
             assert_eq!(obstacle, "hexagon");
@@ -70,4 +74,11 @@ fn an_obstacle_on_the_arm_is_reported_with_time_and_name() {
         }
         other => panic!("expected no admissible pair, got {other:?}"),
     }
+}
+
+#[test]
+fn an_obstacle_on_the_arm_is_reported_with_time_and_name() {
+    let s = with_hexagon_at([1.4, 0.72]);
+    expect_no_admissible_pair(&s, &RigidModel::new(&s));
+    expect_no_admissible_pair(&s, &BondGraphModel::new(&s));
 }
