@@ -229,7 +229,9 @@ pub fn run() -> i32 {
             print!("{}", if auto { space_robot::scenario::PAPER_AUTO_TOML } else { space_robot::scenario::PAPER_TOML });
             Ok(0)
         }
-        Command::Plan { scenario, stage, json, planner_model } => plan(scenario.as_deref(), stage.as_deref(), json.as_deref(), planner_model),
+        Command::Plan { scenario, stage, json, planner_model } => {
+            plan(scenario.as_deref(), stage.as_deref(), json.as_deref(), planner_model)
+        }
         Command::Check { file } => check(&file),
         Command::Simulate(a) => simulate(&a),
         Command::Bondgraph { scenario, dot, joint } => bondgraph(&scenario, dot, joint),
@@ -507,7 +509,8 @@ fn run_model(model: ModelKind, s: &Scenario, stage: &str, solver: &SolverArgs, p
 fn simulate(a: &SimulateArgs) -> Result<i32, Failure> {
     let s = a.scenario.load().map_err(bad)?;
     let stage = a.stage.clone().unwrap_or_else(|| s.stages[0].name.clone());
-    let s = if s.stage(&stage).map_err(bad)?.is_auto() { with_plans(&s, &plan_stages(&s, Some(&stage), PlannerModel::default())?) } else { s };
+    let s =
+        if s.stage(&stage).map_err(bad)?.is_auto() { with_plans(&s, &plan_stages(&s, Some(&stage), PlannerModel::default())?) } else { s };
     let label = format!("{} {stage}", format!("{:?}", a.model).to_lowercase());
     let pb = progress_bar(s.duration, &label);
     let out = run_model(a.model, &s, &stage, &a.solver, &pb);

@@ -17,9 +17,7 @@ use space_robot::schedule::{JointModes, Schedule};
 /// the first row's: (linear kg m/s, angular kg m²/s).
 fn momentum_drift(rows: &[space_robot::trajectory::Row]) -> (Real, Real) {
     let (p0, l0) = (rows[0].momentum.unwrap(), rows[0].angular_momentum.unwrap());
-    rows.iter().fold((0.0, 0.0), |(p, l), r| {
-        (p.max((r.momentum.unwrap() - p0).norm()), l.max((r.angular_momentum.unwrap() - l0).abs()))
-    })
+    rows.iter().fold((0.0, 0.0), |(p, l), r| (p.max((r.momentum.unwrap() - p0).norm()), l.max((r.angular_momentum.unwrap() - l0).abs())))
 }
 
 #[test]

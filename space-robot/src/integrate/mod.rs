@@ -68,7 +68,12 @@ impl<M: OdeModel + ?Sized> Recorder<'_, M> {
 
 /// Runs `stage` of the model with `method`, from the initial state to the scenario's
 /// duration.
-pub fn simulate<M: OdeModel + ?Sized>(m: &M, stage: &StageParams, method: Method, progress: &dyn Progress) -> Result<RunOutput, SimulationError> {
+pub fn simulate<M: OdeModel + ?Sized>(
+    m: &M,
+    stage: &StageParams,
+    method: Method,
+    progress: &dyn Progress,
+) -> Result<RunOutput, SimulationError> {
     let schedule = Schedule::from_stage(stage);
     let ic = InitialCondition::start(m, &schedule);
     Ok(simulate_span(m, &ic, &schedule, m.model().scenario.duration, method, progress)?.0)
