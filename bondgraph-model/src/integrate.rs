@@ -66,8 +66,8 @@ impl OdeModel for BondGraphModel {
             check_value(t, || l.name(i), x[i], MAX_PAD_DEFLECTION)?;
             check_value(t, || l.name(i + 1), x[i + 1], MAX_PAD_DEFLECTION)?;
         }
-        for i in l.base_position()..l.len() {
-            check_value(t, || l.name(i), x[i], MAX_EXTENT)?;
+        for (i, &v) in x.iter().enumerate().skip(l.base_position()) {
+            check_value(t, || l.name(i), v, MAX_EXTENT)?;
         }
         Ok(())
     }

@@ -46,13 +46,13 @@ impl OdeModel for RigidModel {
     fn check_state(&self, t: Real, x: &[Real]) -> Result<(), SimulationError> {
         let l = &self.layout;
         let mass = self.model.robot.total_mass();
-        for i in 0..l.len() {
+        for (i, &v) in x.iter().enumerate() {
             let (value, bound) = if (l.joint_rate(1)..l.momentum()).contains(&i) {
-                (x[i], MAX_RATE)
+                (v, MAX_RATE)
             } else if (l.momentum()..l.integral()).contains(&i) {
-                (x[i] / mass, MAX_RATE)
+                (v / mass, MAX_RATE)
             } else {
-                (x[i], MAX_EXTENT)
+                (v, MAX_EXTENT)
             };
             check_value(t, || l.name(i), value, bound)?;
         }
