@@ -11,6 +11,12 @@
 //! * The model is an [`space_robot::integrate::OdeModel`]: it runs on the shared driver
 //!   (BDF by default, RK4, Tsit45, ESDIRK34) and plans with [`space_robot::planner`].
 //!
+//! Integrator: BDF at the bond graph's rtol 1e-8 / atol 1e-10. The lock servos make the
+//! model stiff (K_d M⁻¹ reaches about 4e5 1/s, so RK4 needs dt < 7e-6 s and blows up at
+//! 1e-5 s); at these tolerances BDF agrees with RK4 at 5e-6 s to 2e-9 m at the tip and
+//! runs a 60 s stage in about 600 steps, so the reference error sits far below the 1e-5 m
+//! differences it is used to measure.
+//!
 //! ```
 //! use space_robot::{Scenario, run::NoProgress, integrate::{Method, simulate}};
 //! let mut s = Scenario::paper();
