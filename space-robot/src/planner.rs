@@ -5,7 +5,7 @@
 //! clearance > 0 at every sample), tracks within `max_tracking_error`, and no monitored
 //! point moved by the pair comes within the pseudo-distance threshold δ of an obstacle.
 //! Otherwise it simulates every pair ahead from the current state (joints that leave the
-//! active pair lock where they are, as SPEC §2 says) and switches to the best admissible
+//! active pair lock where they are, as docs/model.md says) and switches to the best admissible
 //! one by the strategy's criterion; a switch must beat keeping the current pair, and for
 //! `min_dwell` after a switch only a colliding or losing look-ahead forces another. The
 //! result is an ordinary schedule.
