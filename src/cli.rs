@@ -47,6 +47,9 @@ enum Command {
         /// Write the plans (schedules, decisions, candidates) as JSON.
         #[arg(long)]
         json: Option<PathBuf>,
+        /// Model of the look-ahead simulations.
+        #[arg(long, value_enum, default_value_t = PlannerModel::Rigid)]
+        planner_model: PlannerModel,
     },
     /// Validate a scenario file (exit 0, or 2 with the problem).
     Check {
@@ -99,6 +102,16 @@ pub enum ModelKind {
     Rapier,
     /// The rigid reference: reduced coordinates, no pads (CRBA + RNEA).
     Rigid,
+}
+
+/// Model of the planner's look-ahead simulations.
+#[derive(Clone, Copy, ValueEnum, PartialEq, Eq, Debug, Default)]
+pub enum PlannerModel {
+    /// The rigid reference (default: the same plans as the bond graph, faster).
+    #[default]
+    Rigid,
+    /// The bond graph with soft pads.
+    Bondgraph,
 }
 
 /// Bond-graph integrators.
@@ -262,7 +275,9 @@ pub fn run() -> i32 {
             print!("{}", if auto { space_robot::scenario::PAPER_AUTO_TOML } else { space_robot::scenario::PAPER_TOML });
             Ok(0)
         }
-        Command::Plan { scenario, stage, json } => plan(scenario.as_deref(), stage.as_deref(), json.as_deref()),
+        Command::Plan { scenario, stage, json, planner_model } => {
+            plan(scenario.as_deref(), stage.as_deref(), json.as_deref(), planner_model)
+        }
         Command::Check { file } => check(&file),
         Command::Simulate(a) => simulate(&a),
         Command::Bondgraph { scenario, dot, joint } => bondgraph(&scenario, dot, joint),
@@ -300,13 +315,21 @@ fn load(path: &Path) -> Result<Scenario, Failure> {
 }
 
 /// Plans every automatic stage of `s` (or only `only`), printing progress and the result.
-pub fn plan_stages(s: &Scenario, only: Option<&str>) -> Result<Vec<bondgraph_model::planner::Plan>, Failure> {
-    let m = bondgraph_model::BondGraphModel::new(s);
+pub fn plan_stages(s: &Scenario, only: Option<&str>, planner: PlannerModel) -> Result<Vec<space_robot::planner::Plan>, Failure> {
+    let (rigid, bond_graph) = match planner {
+        PlannerModel::Rigid => (Some(rigid_model::RigidModel::new(s)), None),
+        PlannerModel::Bondgraph => (None, Some(bondgraph_model::BondGraphModel::new(s))),
+    };
     let mut plans = Vec::new();
     for (st, strategy) in s.stages.iter().filter_map(|st| Some((st, st.strategy()?))).filter(|(st, _)| only.is_none_or(|o| o == st.name)) {
         let pb = progress_bar(s.duration, &format!("planning {}", st.name));
         let progress = |t: f64| pb.set_position((t * 100.0).round() as u64);
-        let p = bondgraph_model::planner::plan(&m, &st.name, strategy, bondgraph_model::Method::default(), &progress);
+        let method = space_robot::integrate::Method::default();
+        let p = match (&rigid, &bond_graph) {
+            (Some(m), _) => space_robot::planner::plan(m, &st.name, strategy, method, &progress),
+            (_, Some(m)) => space_robot::planner::plan(m, &st.name, strategy, method, &progress),
+            (None, None) => unreachable!("one planner model is built"),
+        };
         pb.finish_and_clear();
         let p = p.map_err(|e| match e {
             bondgraph_model::planner::PlanError::NoAdmissiblePair { .. } => {
@@ -325,7 +348,7 @@ pub fn plan_stages(s: &Scenario, only: Option<&str>) -> Result<Vec<bondgraph_mod
 }
 
 /// The scenario with every automatic stage replaced by its plan.
-pub fn with_plans(s: &Scenario, plans: &[bondgraph_model::planner::Plan]) -> Scenario {
+pub fn with_plans(s: &Scenario, plans: &[space_robot::planner::Plan]) -> Scenario {
     let mut out = s.clone();
     for p in plans {
         if let Some(st) = out.stages.iter_mut().find(|st| st.name == p.stage) {
@@ -335,7 +358,7 @@ pub fn with_plans(s: &Scenario, plans: &[bondgraph_model::planner::Plan]) -> Sce
     out
 }
 
-fn plan(scenario: Option<&Path>, stage: Option<&str>, json: Option<&Path>) -> Result<i32, Failure> {
+fn plan(scenario: Option<&Path>, stage: Option<&str>, json: Option<&Path>, planner: PlannerModel) -> Result<i32, Failure> {
     let s = match scenario {
         Some(p) => load(p)?,
         None => Scenario::paper_auto(),
@@ -349,7 +372,7 @@ fn plan(scenario: Option<&Path>, stage: Option<&str>, json: Option<&Path>) -> Re
     if let Some(path) = json {
         space_robot::check_target(path).map_err(write_failure)?;
     }
-    let plans = plan_stages(&s, stage)?;
+    let plans = plan_stages(&s, stage, planner)?;
     if plans.is_empty() {
         return Err(bad(anyhow::anyhow!("the scenario has no stage with schedule = \"auto\"")));
     }
@@ -514,7 +537,7 @@ fn compare(a: &CompareArgs) -> Result<i32, Failure> {
     }
     check_output_dir(&a.out)?;
     let (method, step) = methods(&a.solver, &s, stages.as_ref().map(|v| v[0].as_str()))?;
-    let plans = plan_stages(&s, stages.as_ref().map(|v| v[0].as_str()))?;
+    let plans = plan_stages(&s, stages.as_ref().map(|v| v[0].as_str()), PlannerModel::default())?;
     let s = with_plans(&s, &plans);
     if a.solver.integrator == IntegratorKind::Rk4 && a.solver.dt.is_some() {
         eprintln!("note: --dt sets RK4's step; Rapier keeps its default {} s", step.dt);
@@ -663,7 +686,8 @@ fn run_model(model: ModelKind, s: &Scenario, stage: &str, solver: &SolverArgs, p
 fn simulate(a: &SimulateArgs) -> Result<i32, Failure> {
     let s = a.scenario.load()?;
     let stage = a.stage.clone().unwrap_or_else(|| s.stages[0].name.clone());
-    let s = if s.stage(&stage).map_err(bad)?.is_auto() { with_plans(&s, &plan_stages(&s, Some(&stage))?) } else { s };
+    let s =
+        if s.stage(&stage).map_err(bad)?.is_auto() { with_plans(&s, &plan_stages(&s, Some(&stage), PlannerModel::default())?) } else { s };
     let label = format!("{} {stage}", format!("{:?}", a.model).to_lowercase());
     let path = a.out.clone().unwrap_or_else(|| PathBuf::from(format!("out/{stage}-{}.csv", format!("{:?}", a.model).to_lowercase())));
     space_robot::check_target(&path).map_err(write_failure)?;

@@ -19,6 +19,7 @@ pub mod model;
 pub mod momentum;
 pub mod obstacle;
 mod output;
+pub mod planner;
 pub mod pseudo_distance;
 pub mod reference;
 pub mod robot;
