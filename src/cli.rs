@@ -183,6 +183,12 @@ struct CompareArgs {
     /// Output directory.
     #[arg(long, default_value = "out/compare")]
     out: PathBuf,
+    /// The models to run, comma-separated (default: every built-in model).
+    #[arg(long, value_delimiter = ',')]
+    models: Option<Vec<String>>,
+    /// The model every other is judged against (default: the first of --models).
+    #[arg(long)]
+    reference: Option<String>,
     /// Tip-position tolerance between the models, m (SPEC §7: 1e-3).
     #[arg(long)]
     tip_tol: Option<f64>,
@@ -488,23 +494,23 @@ fn compare(a: &CompareArgs) -> Result<i32, Failure> {
         eprintln!("note: --dt sets RK4's step; Rapier keeps its default {} s", step.dt);
     }
     let mut tolerances = compare::Tolerances::default();
-    for (key, value, slot) in [
-        ("--tip-tol", a.tip_tol, &mut tolerances.tip),
-        ("--joint-tol", a.joint_tol, &mut tolerances.joint_angle_deg),
-        ("--interval-tol", a.interval_tol, &mut tolerances.interval_end),
-    ] {
-        if let Some(v) = value {
-            if !(v > 0.0 && v.is_finite()) {
-                return Err(bad(anyhow::anyhow!("{key} = {v}: must be a finite number > 0")));
-            }
-            *slot = v;
+    for (key, value) in [("--tip-tol", a.tip_tol), ("--joint-tol", a.joint_tol), ("--interval-tol", a.interval_tol)] {
+        if let Some(v) = value
+            && !(v > 0.0 && v.is_finite())
+        {
+            return Err(bad(anyhow::anyhow!("{key} = {v}: must be a finite number > 0")));
         }
     }
-    let opts = compare::harness::CompareOptions { method, step, tolerances, ..Default::default() };
+    tolerances.tip = a.tip_tol;
+    tolerances.joint_angle_deg = a.joint_tol;
+    tolerances.interval_end = a.interval_tol.unwrap_or(tolerances.interval_end);
+    let models = models_of(a, method, step)?;
+    let ids: Vec<String> = models.iter().map(|m| m.id()).collect();
+    let opts = compare::CompareOptions { models, tolerances, ..Default::default() };
     let multi = indicatif::MultiProgress::new();
     let first = stages.as_ref().map_or(s.stages[0].name.clone(), |v| v[0].clone());
     let bars: Vec<(&str, ProgressBar)> =
-        ["bond graph", "rapier"].into_iter().map(|m| (m, bar_in(Some(&multi), s.duration, &format!("stage {first}, {m}")))).collect();
+        ids.iter().map(|m| (m.as_str(), bar_in(Some(&multi), s.duration, &format!("stage {first}, {m}")))).collect();
     let progress = |stage: &str, model: &str, t: f64| {
         if let Some((_, pb)) = bars.iter().find(|(m, _)| *m == model) {
             pb.set_prefix(format!("stage {stage}, {model}"));
@@ -515,7 +521,7 @@ fn compare(a: &CompareArgs) -> Result<i32, Failure> {
     bars.iter().for_each(|(_, pb)| pb.finish_and_clear());
     let results = results.map_err(compare_failure)?;
     print!("{}", compare::report::text_summary(&results));
-    let mut files = compare::harness::write_outputs(&a.out, &s, &results).map_err(compare_failure)?;
+    let mut files = compare::write_outputs(&a.out, &s, &results).map_err(compare_failure)?;
     if !plans.is_empty() {
         // How each automatic schedule was chosen: decisions and every candidate's scores.
         let path = a.out.join("plans.json");
@@ -523,7 +529,47 @@ fn compare(a: &CompareArgs) -> Result<i32, Failure> {
         files.push(path);
     }
     println!("wrote {} files; open {}", files.len(), a.out.join("report.html").display());
-    Ok(compare::harness::exit_code(&results))
+    Ok(compare::exit_code(&results))
+}
+
+/// The models of `--models`, the reference (`--reference`) first, with the command line's
+/// settings.
+fn models_of(
+    a: &CompareArgs,
+    method: bondgraph_model::Method,
+    step: rapier_model::StepSettings,
+) -> Result<Vec<std::sync::Arc<dyn space_robot::simulator::Simulator>>, Failure> {
+    let settings = compare::models::ModelSettings {
+        bondgraph: bondgraph_model::BondGraphSimulator { method },
+        rapier: rapier_model::RapierSimulator {
+            dt: a.solver.dt.filter(|_| a.solver.integrator != IntegratorKind::Rk4),
+            substeps: Some(step.substeps),
+            max_steps: Some(step.max_steps),
+        },
+    };
+    let mut ids: Vec<String> = a.models.clone().unwrap_or_else(|| compare::models::BUILTIN.iter().map(|s| s.to_string()).collect());
+    if let Some(r) = &a.reference {
+        if !ids.contains(r) {
+            return Err(bad(anyhow::anyhow!("--reference = {r}: not among the models run ({})", ids.join(", "))));
+        }
+        ids.retain(|i| i != r);
+        ids.insert(0, r.clone());
+    }
+    let mut seen = std::collections::HashSet::new();
+    let mut out = Vec::new();
+    for id in &ids {
+        if !seen.insert(id.clone()) {
+            return Err(bad(anyhow::anyhow!("--models: {id} is named twice")));
+        }
+        let m = compare::models::builtin(id, &settings).ok_or_else(|| {
+            bad(anyhow::anyhow!("--models: unknown model {id:?}; the models are {}", compare::models::BUILTIN.join(", ")))
+        })?;
+        out.push(m);
+    }
+    if out.len() < 2 {
+        return Err(bad(anyhow::anyhow!("--models: a comparison needs at least two models, got {}", ids.join(", "))));
+    }
+    Ok(out)
 }
 
 fn bench(scenario: &ScenarioArgs, stage: &str, out: &Path, repeats: usize, quick: bool) -> Result<i32, Failure> {

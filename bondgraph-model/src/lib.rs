@@ -11,3 +11,6 @@ pub use equations::{BondGraphModel, Workspace};
 pub use integrate::{InitialCondition, Method, Tolerances, simulate, simulate_span};
 pub mod planner;
 pub mod reference;
+mod simulator;
+
+pub use simulator::BondGraphSimulator;

@@ -3,7 +3,9 @@
 //! torque pairs from the shared controller, exact parry shapes as (sensor) colliders.
 
 pub mod simulate;
+mod simulator;
 pub mod world;
 
 pub use simulate::{RapierModel, STABILITY_MARGIN, StepSettings, simulate, stability_limit};
+pub use simulator::RapierSimulator;
 pub use world::RobotWorld;

@@ -22,6 +22,7 @@ pub mod reference;
 pub mod robot;
 pub mod run;
 pub mod scenario;
+pub mod simulator;
 pub mod schedule;
 pub mod summary;
 pub mod trajectory;

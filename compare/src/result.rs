@@ -1,0 +1,83 @@
+//! What a comparison produces: each model's run with its summary, audit and conservation
+//! criteria, and the comparison of every pair of models.
+
+use space_robot::run::RunOutput;
+use space_robot::simulator::AgreementTolerances;
+use space_robot::summary::RunSummary;
+
+use crate::audit::AuditReport;
+use crate::criteria::{Criterion, StageComparison};
+
+/// One model's run of one stage.
+#[derive(Debug, Clone)]
+pub struct ModelRun {
+    /// The model's identity, e.g. `rigid`.
+    pub id: String,
+    /// Its method and settings.
+    pub method: String,
+    /// The run.
+    pub output: RunOutput,
+    /// Its summary.
+    pub summary: RunSummary,
+    /// Its exact collision audit.
+    pub audit: AuditReport,
+    /// Its expected agreement and conservation.
+    pub tolerances: AgreementTolerances,
+    /// Its momentum criteria.
+    pub conservation: Vec<Criterion>,
+}
+
+impl ModelRun {
+    /// Whether its momentum criteria hold.
+    pub fn conserves(&self) -> bool {
+        self.conservation.iter().all(|c| c.pass)
+    }
+}
+
+/// Every model's run of one stage and every pair's comparison.
+#[derive(Debug, Clone)]
+pub struct StageResult {
+    /// The stage's name.
+    pub stage: String,
+    /// The stage's schedule: (switch time s, active pair).
+    pub schedule: Vec<(f64, [usize; 2])>,
+    /// The runs, the reference first.
+    pub runs: Vec<ModelRun>,
+    /// Every pair of runs, those with the reference first.
+    pub pairs: Vec<StageComparison>,
+}
+
+impl StageResult {
+    /// Whether every pair agrees and every model conserves momentum.
+    pub fn agree(&self) -> bool {
+        !self.pairs.is_empty() && self.pairs.iter().all(|p| p.agree) && self.runs.iter().all(ModelRun::conserves)
+    }
+
+    /// The reference model's run.
+    pub fn reference(&self) -> &ModelRun {
+        &self.runs[0]
+    }
+
+    /// The run of model `id`.
+    pub fn run(&self, id: &str) -> Option<&ModelRun> {
+        self.runs.iter().find(|r| r.id == id)
+    }
+
+    /// The comparisons against the reference.
+    pub fn against_reference(&self) -> impl Iterator<Item = &StageComparison> {
+        let reference = self.reference().id.clone();
+        self.pairs.iter().filter(move |p| p.models[0] == reference)
+    }
+
+    /// Names of every failing criterion, prefixed by its pair or model.
+    pub fn failing(&self) -> Vec<String> {
+        let pairs = self.pairs.iter().flat_map(|p| p.failing().into_iter().map(move |c| format!("{}: {c}", p.label())));
+        let runs = self.runs.iter().flat_map(|r| r.conservation.iter().filter(|c| !c.pass).map(|c| c.name.clone()));
+        pairs.chain(runs).collect()
+    }
+}
+
+/// Process exit code of a comparison: 0 when every stage agrees, 1 otherwise.
+pub fn exit_code(results: &[StageResult]) -> i32 {
+    if !results.is_empty() && results.iter().all(StageResult::agree) { 0 } else { 1 }
+}
