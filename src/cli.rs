@@ -215,6 +215,12 @@ struct CompareArgs {
     /// Output directory.
     #[arg(long, default_value = "out/compare")]
     out: PathBuf,
+    /// The models to run, comma-separated (default: every built-in model).
+    #[arg(long, value_delimiter = ',')]
+    models: Option<Vec<String>>,
+    /// The model every other is judged against (default: the first of --models).
+    #[arg(long)]
+    reference: Option<String>,
     /// Tip-position tolerance between the models, m (SPEC §7: 1e-3).
     #[arg(long)]
     tip_tol: Option<f64>,
@@ -515,19 +521,6 @@ fn compare_failure(e: compare::CompareError) -> Failure {
     }
 }
 
-/// Refuses an output folder that cannot be created or written, before any work is done.
-fn check_output_dir(dir: &Path) -> Result<(), Failure> {
-    let fail = |e: std::io::Error| bad(anyhow::anyhow!("--out = {}: {e}", dir.display()));
-    if dir.exists() && !dir.is_dir() {
-        return Err(bad(anyhow::anyhow!("--out = {}: exists and is not a folder", dir.display())));
-    }
-    std::fs::create_dir_all(dir).map_err(fail)?;
-    let probe = dir.join(format!(".xcheck-probe-{}", std::process::id()));
-    std::fs::write(&probe, b"").map_err(fail)?;
-    let _ = std::fs::remove_file(&probe);
-    Ok(())
-}
-
 fn compare(a: &CompareArgs) -> Result<i32, Failure> {
     let s = a.scenario.load()?;
     space_robot::check_target(&a.out.join("report.json")).map_err(write_failure)?;
@@ -535,7 +528,6 @@ fn compare(a: &CompareArgs) -> Result<i32, Failure> {
     if let Some(names) = &stages {
         s.stage(&names[0]).map_err(bad)?;
     }
-    check_output_dir(&a.out)?;
     let (method, step) = methods(&a.solver, &s, stages.as_ref().map(|v| v[0].as_str()))?;
     let plans = plan_stages(&s, stages.as_ref().map(|v| v[0].as_str()), PlannerModel::default())?;
     let s = with_plans(&s, &plans);
@@ -543,23 +535,23 @@ fn compare(a: &CompareArgs) -> Result<i32, Failure> {
         eprintln!("note: --dt sets RK4's step; Rapier keeps its default {} s", step.dt);
     }
     let mut tolerances = compare::Tolerances::default();
-    for (key, value, slot) in [
-        ("--tip-tol", a.tip_tol, &mut tolerances.tip),
-        ("--joint-tol", a.joint_tol, &mut tolerances.joint_angle_deg),
-        ("--interval-tol", a.interval_tol, &mut tolerances.interval_end),
-    ] {
-        if let Some(v) = value {
-            if !(v > 0.0 && v.is_finite()) {
-                return Err(bad(anyhow::anyhow!("{key} = {v}: must be a finite number > 0")));
-            }
-            *slot = v;
+    for (key, value) in [("--tip-tol", a.tip_tol), ("--joint-tol", a.joint_tol), ("--interval-tol", a.interval_tol)] {
+        if let Some(v) = value
+            && !(v > 0.0 && v.is_finite())
+        {
+            return Err(bad(anyhow::anyhow!("{key} = {v}: must be a finite number > 0")));
         }
     }
-    let opts = compare::harness::CompareOptions { method, step, tolerances, ..Default::default() };
+    tolerances.tip = a.tip_tol;
+    tolerances.joint_angle_deg = a.joint_tol;
+    tolerances.interval_end = a.interval_tol.unwrap_or(tolerances.interval_end);
+    let models = models_of(a, method, step)?;
+    let ids: Vec<String> = models.iter().map(|m| m.id()).collect();
+    let opts = compare::CompareOptions { models, tolerances, ..Default::default() };
     let multi = indicatif::MultiProgress::new();
     let first = stages.as_ref().map_or(s.stages[0].name.clone(), |v| v[0].clone());
     let bars: Vec<(&str, ProgressBar)> =
-        ["bond graph", "rapier"].into_iter().map(|m| (m, bar_in(Some(&multi), s.duration, &format!("stage {first}, {m}")))).collect();
+        ids.iter().map(|m| (m.as_str(), bar_in(Some(&multi), s.duration, &format!("stage {first}, {m}")))).collect();
     let progress = |stage: &str, model: &str, t: f64| {
         if let Some((_, pb)) = bars.iter().find(|(m, _)| *m == model) {
             pb.set_prefix(format!("stage {stage}, {model}"));
@@ -571,14 +563,55 @@ fn compare(a: &CompareArgs) -> Result<i32, Failure> {
     let results = results.map_err(compare_failure)?;
     print!("{}", compare::report::text_summary(&results));
     let mut set = space_robot::OutputSet::new();
-    compare::harness::stage_outputs(&mut set, &a.out, &s, &results).map_err(compare_failure)?;
+    compare::write::stage_outputs(&mut set, &a.out, &s, &results).map_err(compare_failure)?;
     if !plans.is_empty() {
         // How each automatic schedule was chosen: decisions and every candidate's scores.
         set.add(&a.out.join("plans.json"), serde_json::to_string_pretty(&plans)?.into_bytes()).map_err(write_failure)?;
     }
     let files = set.commit().map_err(write_failure)?;
     println!("wrote {} files; open {}", files.len(), a.out.join("report.html").display());
-    Ok(compare::harness::exit_code(&results))
+    Ok(compare::exit_code(&results))
+}
+
+/// The models of `--models`, the reference (`--reference`) first, with the command line's
+/// settings.
+fn models_of(
+    a: &CompareArgs,
+    method: bondgraph_model::Method,
+    step: rapier_model::StepSettings,
+) -> Result<Vec<std::sync::Arc<dyn space_robot::simulator::Simulator>>, Failure> {
+    let settings = compare::models::ModelSettings {
+        rigid: rigid_model::RigidSimulator { method, ..Default::default() },
+        bondgraph: bondgraph_model::BondGraphSimulator { method },
+        rapier: rapier_model::RapierSimulator {
+            dt: a.solver.dt.filter(|_| a.solver.integrator != IntegratorKind::Rk4),
+            substeps: Some(step.substeps),
+            max_steps: Some(step.max_steps),
+        },
+    };
+    let mut ids: Vec<String> = a.models.clone().unwrap_or_else(|| compare::models::BUILTIN.iter().map(|s| s.to_string()).collect());
+    if let Some(r) = &a.reference {
+        if !ids.contains(r) {
+            return Err(bad(anyhow::anyhow!("--reference = {r}: not among the models run ({})", ids.join(", "))));
+        }
+        ids.retain(|i| i != r);
+        ids.insert(0, r.clone());
+    }
+    let mut seen = std::collections::HashSet::new();
+    let mut out = Vec::new();
+    for id in &ids {
+        if !seen.insert(id.clone()) {
+            return Err(bad(anyhow::anyhow!("--models: {id} is named twice")));
+        }
+        let m = compare::models::builtin(id, &settings).ok_or_else(|| {
+            bad(anyhow::anyhow!("--models: unknown model {id:?}; the models are {}", compare::models::BUILTIN.join(", ")))
+        })?;
+        out.push(m);
+    }
+    if out.len() < 2 {
+        return Err(bad(anyhow::anyhow!("--models: a comparison needs at least two models, got {}", ids.join(", "))));
+    }
+    Ok(out)
 }
 
 fn bench(scenario: &ScenarioArgs, stage: &str, out: &Path, repeats: usize, quick: bool) -> Result<i32, Failure> {

@@ -1,15 +1,16 @@
-//! Guards the product's main claim on the paper scenario (SPEC §7–§8): stages I and III
+//! Guards the product's main claim on the paper scenario (model.md §7–§8): stages I and III
 //! agree by every criterion and are audited collision-free with the exact shapes; the
-//! automatic schedule is collision-free, tracks, and both models agree on it.
+//! automatic schedule is collision-free, tracks, and every model agrees on it.
 
 use bondgraph_model::planner::plan;
 use bondgraph_model::{BondGraphModel, Method};
+use compare::StageResult;
 use compare::harness::{CompareOptions, compare_all};
 use space_robot::Scenario;
 use space_robot::run::NoProgress;
 
-fn assert_clear(r: &compare::harness::StageResult) {
-    for a in [&r.bondgraph_audit, &r.rapier_audit] {
+fn assert_clear(r: &StageResult) {
+    for a in r.runs.iter().map(|m| &m.audit) {
         assert!(!a.any_contact, "stage {}: {:?}", r.stage, a.obstacles.iter().map(|o| (&o.name, o.min_clearance)).collect::<Vec<_>>());
         assert!(a.obstacles.iter().all(|o| o.min_clearance > 0.0));
         assert!(a.self_contacts.is_empty());
@@ -21,17 +22,13 @@ fn stages_one_and_three_agree_and_are_clear() {
     let s = Scenario::paper();
     let results = compare_all(&s, Some(&["I".into(), "III".into()]), &CompareOptions::default(), &|_, _, _| {}).unwrap();
     for r in &results {
-        assert!(
-            r.agree(),
-            "stage {}: failing {:?}",
-            r.stage,
-            r.comparison.criteria.iter().filter(|c| !c.pass).map(|c| &c.name).collect::<Vec<_>>()
-        );
-        assert!(r.bondgraph_summary.tracking_max < 1e-3 && r.rapier_summary.tracking_max < 1e-3);
+        assert!(r.agree(), "stage {}: failing {:?}", r.stage, r.failing());
+        assert!(r.runs.iter().all(|m| m.summary.tracking_max < 1e-3));
+        assert_eq!(r.runs.len(), 3, "rigid, bond graph and Rapier");
         assert_clear(r);
     }
     // Stage I's barrier alarm (12.6–17.1 s at joint 3) is false: the exact shapes stay apart.
-    let hex = &results[0].bondgraph_audit.obstacles[0];
+    let hex = &results[0].run("rigid").unwrap().audit.obstacles[0];
     assert!(!hex.barrier.false_alarms.is_empty() && hex.barrier.misses.is_empty());
 }
 
@@ -45,7 +42,7 @@ fn the_automatic_schedule_is_clear_tracks_and_both_models_agree() {
     let mut planned = s.clone();
     *planned.stages.iter_mut().find(|x| x.name == "auto").unwrap() = p.stage();
     let r = &compare_all(&planned, Some(&["auto".into()]), &CompareOptions::default(), &|_, _, _| {}).unwrap()[0];
-    assert!(r.agree(), "failing {:?}", r.comparison.criteria.iter().filter(|c| !c.pass).map(|c| &c.name).collect::<Vec<_>>());
-    assert!(r.bondgraph_summary.tracking_max < 1e-3 && r.rapier_summary.tracking_max < 1e-3);
+    assert!(r.agree(), "failing {:?}", r.failing());
+    assert!(r.runs.iter().all(|m| m.summary.tracking_max < 1e-3));
     assert_clear(r);
 }

@@ -10,8 +10,8 @@ use space_robot::kinematics::Kinematics;
 use space_robot::math::{Real, Vec2};
 use space_robot::trajectory::Row;
 
-use crate::harness::StageResult;
 use crate::plots::{arm_points, decimate};
+use crate::result::StageResult;
 
 /// One frame of one arm: joint points (j1..jn, tip), base corners, active pair.
 type Frame = (Vec<Vec2>, Vec<Vec2>, [usize; 2]);
@@ -26,8 +26,15 @@ fn pts(p: &[Vec2]) -> String {
 /// The animated SVG of a stage.
 pub fn animated_svg(model: &Model, r: &StageResult) -> String {
     let mut kin = Kinematics::new(model.robot.n);
-    let runs: [(&[Row], &str, &str); 2] =
-        [(&r.bondgraph.trajectory.rows, "#1f77b4", "bond graph"), (&r.rapier.trajectory.rows, "#d62728", "Rapier")];
+    let runs: Vec<(&[Row], String, f64)> = r
+        .runs
+        .iter()
+        .enumerate()
+        .map(|(i, m)| {
+            let (c, w) = crate::plots::run_style(i);
+            (m.output.trajectory.rows.as_slice(), format!("rgb({},{},{})", c.0, c.1, c.2), 1.5 * w as f64)
+        })
+        .collect();
     // Frames and bounds.
     let (mut x0, mut x1, mut y0, mut y1) = (Real::INFINITY, Real::NEG_INFINITY, Real::INFINITY, Real::NEG_INFINITY);
     let mut add = |p: &Vec2| {
@@ -102,7 +109,7 @@ pub fn animated_svg(model: &Model, r: &StageResult) -> String {
         pts(&reference),
         4.0 * lw
     );
-    for ((rows, color, _), f) in runs.iter().zip(&frames) {
+    for ((rows, color, thick), f) in runs.iter().zip(&frames) {
         let tip: Vec<Vec2> = decimate(rows, 400).iter().map(|r| r.tip).collect();
         let _ =
             write!(s, r#"<polyline points="{}" fill="none" stroke="{color}" stroke-width="{:.4}" stroke-opacity="0.35"/>"#, pts(&tip), lw);
@@ -111,7 +118,6 @@ pub fn animated_svg(model: &Model, r: &StageResult) -> String {
         let sq_vals = f.iter().map(|(_, sq, _)| pts(sq)).collect::<Vec<_>>().join(";");
         let arm_vals = f.iter().map(|(p, _, _)| pts(p)).collect::<Vec<_>>().join(";");
         let (sq0, arm0) = (pts(&f[0].1), pts(&f[0].0));
-        let thick = if *color == "#1f77b4" { 6.0 } else { 2.5 };
         let _ = write!(
             s,
             r#"<polygon points="{sq0}" fill="{color}" fill-opacity="0.12" stroke="{color}" stroke-width="{:.4}">{}</polygon>"#,
@@ -168,8 +174,9 @@ pub fn animated_svg(model: &Model, r: &StageResult) -> String {
     );
     let _ = write!(
         s,
-        r##"<text x="10" y="20" font-size="14">Stage {}: bond graph (thick blue) and Rapier (thin red), active joints ringed; {n_frames} frames, ×{:.0} speed</text>"##,
+        r##"<text x="10" y="20" font-size="14">Stage {}: {} (thickest first), active joints ringed; {n_frames} frames, ×{:.0} speed</text>"##,
         xml_escape(&r.stage),
+        xml_escape(&r.runs.iter().map(|m| m.id.as_str()).collect::<Vec<_>>().join(", ")),
         end / dur
     );
     s.push_str("</svg>");

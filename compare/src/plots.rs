@@ -26,7 +26,7 @@ use space_robot::math::{Real, Vec2, rotate};
 use space_robot::trajectory::Row;
 
 use crate::error::CompareError;
-use crate::harness::StageResult;
+use crate::result::StageResult;
 
 static FONT: &[u8] = include_bytes!("../assets/DejaVuSans.ttf");
 static REGISTER: Once = Once::new();
@@ -38,10 +38,27 @@ pub fn register_font() {
     });
 }
 
-/// Colour of the bond-graph model in every plot.
-pub const BG_COLOR: RGBColor = RGBColor(31, 119, 180);
-/// Colour of the Rapier model.
-pub const RP_COLOR: RGBColor = RGBColor(214, 39, 40);
+/// Colours of the runs, in run order (the reference first), cycled.
+pub const RUN_COLORS: [RGBColor; 6] = [
+    RGBColor(40, 40, 40),
+    RGBColor(31, 119, 180),
+    RGBColor(214, 39, 40),
+    RGBColor(255, 127, 14),
+    RGBColor(148, 103, 189),
+    RGBColor(140, 86, 75),
+];
+
+/// Colour and line width of run `i`: the reference widest, then thinner.
+pub fn run_style(i: usize) -> (RGBColor, u32) {
+    (RUN_COLORS[i % RUN_COLORS.len()], [4, 2, 1][i.min(2)])
+}
+
+/// A lighter shade of run `i`'s colour (its angular momentum).
+fn run_light(i: usize) -> RGBColor {
+    let RGBColor(r, g, b) = run_style(i).0;
+    let l = |c: u8| c + (255 - c) / 2;
+    RGBColor(l(r), l(g), l(b))
+}
 /// Colour of the reference.
 pub const REF_COLOR: RGBColor = RGBColor(44, 160, 44);
 /// Obstacle colours, cycled.
@@ -372,7 +389,7 @@ pub(crate) fn fmt_length(m: Real) -> String {
 
 /// Last sample time over both runs, s (at least 1e-9).
 fn end_time(r: &StageResult) -> Real {
-    [&r.bondgraph.trajectory, &r.rapier.trajectory].iter().filter_map(|tr| tr.rows.last()).map(|x| x.t).fold(1e-9, Real::max)
+    r.runs.iter().filter_map(|m| m.output.trajectory.rows.last()).map(|x| x.t).fold(1e-9, Real::max)
 }
 
 fn time_axis(r: &StageResult) -> AxisRange {
@@ -458,7 +475,7 @@ pub fn arm_points(model: &Model, kin: &mut Kinematics, row: &Row) -> (Vec<Vec2>,
 
 /// Times of the instants at which the arm is drawn: start, schedule switches, end.
 fn instants(r: &StageResult) -> Vec<Real> {
-    let end = r.bondgraph.trajectory.rows.last().map_or(0.0, |x| x.t);
+    let end = r.reference().output.trajectory.rows.last().map_or(0.0, |x| x.t);
     let mut t: Vec<Real> = vec![0.0];
     t.extend(r.schedule.iter().skip(1).map(|s| s.0).filter(|&s| s < end));
     t.push(end / 2.0);
@@ -484,7 +501,7 @@ impl TipPath<'_> {
     fn bounds(&self) -> (AxisRange, AxisRange) {
         let mut pts: Vec<Vec2> = Vec::new();
         let mut kin = Kinematics::new(self.model.robot.n);
-        for tr in [&self.r.bondgraph.trajectory, &self.r.rapier.trajectory] {
+        for tr in self.r.runs.iter().map(|m| &m.output.trajectory) {
             for row in decimate(&tr.rows, 1500) {
                 pts.push(row.tip);
                 pts.push(row.reference);
@@ -568,12 +585,13 @@ impl Figure for TipPath<'_> {
         }
         let mut kin = Kinematics::new(self.model.robot.n);
         let inst = instants(self.r);
-        for (tr, color, dashed) in [(&self.r.bondgraph.trajectory, BG_COLOR, false), (&self.r.rapier.trajectory, RP_COLOR, true)] {
+        for (i, m) in self.r.runs.iter().enumerate() {
+            let (tr, (color, width)) = (&m.output.trajectory, run_style(i));
             for (ii, &t) in inst.iter().enumerate() {
                 let Some(row) = row_at(&tr.rows, t) else { continue };
                 let (pts, sq) = arm_points(self.model, &mut kin, row);
                 let alpha = 0.35 + 0.5 * (ii as f64 / inst.len().max(1) as f64);
-                let style = color.mix(alpha).stroke_width(if dashed { 1 } else { 3 });
+                let style = color.mix(alpha).stroke_width(width);
                 let mut outline: Vec<(Real, Real)> = sq.iter().map(|p| (p.x, p.y)).collect();
                 outline.push(outline[0]);
                 chart.draw_series(JoinedPath::series(outline, style)).s()?;
@@ -584,22 +602,21 @@ impl Figure for TipPath<'_> {
                     let p = pts[j - 1];
                     chart.draw_series(std::iter::once(Circle::new((p.x, p.y), 7, BLACK.stroke_width(2)))).s()?;
                 }
-                if !dashed {
+                if i == 0 {
                     let tip = pts[pts.len() - 1];
                     chart.draw_series(std::iter::once(Text::new(format!("t = {t:.1} s"), (tip.x, tip.y), ("sans-serif", 13)))).s()?;
                 }
             }
         }
         let reference: Vec<(Real, Real)> =
-            decimate(&self.r.bondgraph.trajectory.rows, 1500).iter().map(|r| (r.reference.x, r.reference.y)).collect();
+            decimate(&self.r.reference().output.trajectory.rows, 1500).iter().map(|r| (r.reference.x, r.reference.y)).collect();
         chart.draw_series(JoinedPath::series(reference, REF_COLOR.stroke_width(5))).s()?;
         legend.push(("reference".into(), Mark::Line(REF_COLOR, 4)));
-        for (tr, color, label) in
-            [(&self.r.bondgraph.trajectory, BG_COLOR, "bond graph tip"), (&self.r.rapier.trajectory, RP_COLOR, "Rapier tip")]
-        {
-            let path: Vec<(Real, Real)> = decimate(&tr.rows, 1500).iter().map(|r| (r.tip.x, r.tip.y)).collect();
+        for (i, m) in self.r.runs.iter().enumerate() {
+            let (color, width) = run_style(i);
+            let path: Vec<(Real, Real)> = decimate(&m.output.trajectory.rows, 1500).iter().map(|r| (r.tip.x, r.tip.y)).collect();
             chart.draw_series(JoinedPath::series(path, color.stroke_width(2))).s()?;
-            legend.push((format!("{label} (arm: {})", if color == BG_COLOR { "thick" } else { "thin" }), Mark::Line(color, 2)));
+            legend.push((format!("{} tip (arm width {width})", m.id), Mark::Line(color, 2)));
         }
         legend.push(("active joints".into(), Mark::Ring));
         draw_legend_beside(&strip, 40, &legend, 13)
@@ -623,7 +640,7 @@ impl Distances<'_> {
         let mut v = Vec::new();
         for (k, o) in self.model.obstacles.iter().enumerate() {
             for (col, what) in [(0, "pseudo-distance along the arm"), (1, "exact clearance")] {
-                let rows = self.r.bondgraph.trajectory.rows.iter().chain(&self.r.rapier.trajectory.rows);
+                let rows = self.r.runs.iter().flat_map(|m| &m.output.trajectory.rows);
                 let y = AxisRange::of_values(rows.map(|row| Self::value(row, k, col)), true).padded(0.05, 0.3);
                 v.push(PanelAxes { plot: "distances", panel: format!("{}: {what}", o.name), x: time_axis(self.r), y, y_below: 0 });
             }
@@ -658,7 +675,8 @@ impl Figure for Distances<'_> {
                 .s()?;
             chart.configure_mesh().x_desc("t, s").y_desc(unit).label_style(("sans-serif", 11)).draw().s()?;
             // Shade where each model's quantity is negative.
-            for (tr, color) in [(&self.r.bondgraph.trajectory, BG_COLOR), (&self.r.rapier.trajectory, RP_COLOR)] {
+            for (i, m) in self.r.runs.iter().enumerate() {
+                let (tr, color) = (&m.output.trajectory, run_style(i).0);
                 let t: Vec<Real> = tr.rows.iter().map(|r| r.t).collect();
                 let v: Vec<Real> = tr.rows.iter().map(get).collect();
                 for iv in space_robot::intervals::negative_intervals(&t, &v, 0.1) {
@@ -671,9 +689,8 @@ impl Figure for Distances<'_> {
                 }
             }
             chart.draw_series(LineSeries::new(vec![(x.lo, 0.0), (x.hi, 0.0)], BLACK.stroke_width(1))).s()?;
-            for (tr, color, label, width) in
-                [(&self.r.bondgraph.trajectory, BG_COLOR, "bond graph", 3), (&self.r.rapier.trajectory, RP_COLOR, "Rapier", 1)]
-            {
+            for (i, m) in self.r.runs.iter().enumerate() {
+                let ((color, width), tr, label) = (run_style(i), &m.output.trajectory, m.id.as_str());
                 let pts: Vec<(Real, Real)> = decimate(&tr.rows, 1500).iter().map(|r| (r.t, get(r))).collect();
                 chart.draw_series(JoinedPath::series(pts, color.stroke_width(width))).s()?.label(label).legend(legend_line(color, 2));
             }
@@ -690,7 +707,7 @@ struct Joints<'a> {
 impl Joints<'_> {
     /// Every joint angle of both runs, 8 % below and 12 % above (room for the labels).
     fn axes(&self) -> PanelAxes {
-        let rows = self.r.bondgraph.trajectory.rows.iter().chain(&self.r.rapier.trajectory.rows);
+        let rows = self.r.runs.iter().flat_map(|m| &m.output.trajectory.rows);
         let y = AxisRange::of_values(rows.flat_map(|r| r.q.iter().map(|q| q.to_degrees())), false);
         let y = if y.hi - y.lo < 1.0 { AxisRange { lo: y.lo - 0.5, hi: y.hi + 0.5 } } else { y };
         PanelAxes { plot: "joints", panel: "joint angles".into(), x: time_axis(self.r), y: y.padded(0.08, 0.12), y_below: 0 }
@@ -703,14 +720,16 @@ impl Figure for Joints<'_> {
     }
 
     fn draw<DB: JoinedStroke>(&self, root: &DrawingArea<DB, Shift>) -> DrawResult {
-        let bg = &self.r.bondgraph.trajectory.rows;
-        let rp = &self.r.rapier.trajectory.rows;
+        let reference = &self.r.reference().output.trajectory.rows;
         let ax = self.axes();
         let (end, lo, hi) = (ax.x.hi, ax.y.lo, ax.y.hi);
         let (plot, strip) = split_legend(root);
         let mut legend: Vec<(String, Mark)> = Vec::new();
         let mut chart = ChartBuilder::on(&plot)
-            .caption(format!("Stage {} — joint angles (bond graph thick, Rapier thin)", self.r.stage), ("sans-serif", 18))
+            .caption(
+                format!("Stage {} — joint angles ({} thick, every other model thin)", self.r.stage, self.r.reference().id),
+                ("sans-serif", 18),
+            )
             .margin(10)
             .x_label_area_size(35)
             .y_label_area_size(55)
@@ -732,20 +751,25 @@ impl Figure for Joints<'_> {
                 )))
                 .s()?;
         }
-        let n = bg.first().map_or(0, |r| r.q.len());
+        let n = reference.first().map_or(0, |r| r.q.len());
         for j in 0..n {
             let c = JOINT_COLORS[j % JOINT_COLORS.len()];
             let active_in = |r: &Row| r.active.contains(&(j + 1));
-            let pts: Vec<(Real, Real)> = decimate(bg, 1500).iter().map(|r| (r.t, r.q[j].to_degrees())).collect();
+            let pts: Vec<(Real, Real)> = decimate(reference, 1500).iter().map(|r| (r.t, r.q[j].to_degrees())).collect();
             chart.draw_series(JoinedPath::series(pts, c.stroke_width(3))).s()?;
             legend.push((format!("q{}", j + 1), Mark::Line(c, 3)));
             // Mark the stretches where this joint is active with dots on the curve.
-            let act: Vec<(Real, Real)> = decimate(bg, 120).iter().filter(|r| active_in(r)).map(|r| (r.t, r.q[j].to_degrees())).collect();
+            let act: Vec<(Real, Real)> =
+                decimate(reference, 120).iter().filter(|r| active_in(r)).map(|r| (r.t, r.q[j].to_degrees())).collect();
             chart.draw_series(act.into_iter().map(|p| Circle::new(p, 3, c.filled()))).s()?;
-            let pr: Vec<(Real, Real)> = decimate(rp, 1500).iter().map(|r| (r.t, r.q[j].to_degrees())).collect();
-            chart.draw_series(LineSeries::new(pr, BLACK.mix(0.6).stroke_width(1))).s()?;
+            for (i, m) in self.r.runs.iter().enumerate().skip(1) {
+                let pr: Vec<(Real, Real)> = decimate(&m.output.trajectory.rows, 1500).iter().map(|r| (r.t, r.q[j].to_degrees())).collect();
+                chart.draw_series(LineSeries::new(pr, run_style(i).0.mix(0.7).stroke_width(1))).s()?;
+            }
         }
-        legend.push(("Rapier (each joint)".into(), Mark::Line(RGBColor(102, 102, 102), 1)));
+        for (i, m) in self.r.runs.iter().enumerate().skip(1) {
+            legend.push((format!("{} (each joint)", m.id), Mark::Line(run_style(i).0, 1)));
+        }
         legend.push(("joint active".into(), Mark::Dot));
         draw_legend_beside(&strip, 40, &legend, 12)
     }
@@ -764,15 +788,20 @@ type Level = (Real, String);
 impl Drift<'_> {
     /// Tip difference between the models and each model's tracking error.
     fn tip_series(&self) -> Vec<LogSeries> {
-        let (bg, rp) = (&self.r.bondgraph.trajectory.rows, &self.r.rapier.trajectory.rows);
-        let n = bg.len().min(rp.len());
-        let diff = (0..n).step_by(n.div_ceil(1500).max(1)).map(|i| (bg[i].t, (bg[i].tip - rp[i].tip).norm())).collect();
+        let reference = self.r.reference();
+        let a = &reference.output.trajectory.rows;
         let track = |rows: &[Row]| decimate(rows, 1500).iter().map(|r| (r.t, (r.tip - r.reference).norm())).collect();
-        vec![
-            ("|tip_bg − tip_rapier|".into(), BLACK, 2, diff),
-            ("tracking error, bond graph".into(), BG_COLOR, 1, track(bg)),
-            ("tracking error, Rapier".into(), RP_COLOR, 1, track(rp)),
-        ]
+        let mut v: Vec<LogSeries> = Vec::new();
+        for (i, m) in self.r.runs.iter().enumerate().skip(1) {
+            let b = &m.output.trajectory.rows;
+            let n = a.len().min(b.len());
+            let diff = (0..n).step_by(n.div_ceil(1500).max(1)).map(|k| (a[k].t, (a[k].tip - b[k].tip).norm())).collect();
+            v.push((format!("|tip_{} − tip_{}|", m.id, reference.id), run_style(i).0, 3, diff));
+        }
+        for (i, m) in self.r.runs.iter().enumerate() {
+            v.push((format!("tracking error, {}", m.id), run_light(i), 1, track(&m.output.trajectory.rows)));
+        }
+        v
     }
 
     /// |p| and |L| of each model (rows without momentum columns are left out).
@@ -783,31 +812,33 @@ impl Drift<'_> {
                 .filter_map(|r| if angular { r.angular_momentum.map(Real::abs) } else { r.momentum.map(|p| p.norm()) }.map(|v| (r.t, v)))
                 .collect()
         };
-        let (bg, rp) = (&self.r.bondgraph.trajectory.rows, &self.r.rapier.trajectory.rows);
-        vec![
-            ("|p| bond graph".into(), BG_COLOR, 2, series(bg, false)),
-            ("|L| bond graph".into(), RGBColor(23, 190, 207), 2, series(bg, true)),
-            ("|p| Rapier".into(), RP_COLOR, 2, series(rp, false)),
-            ("|L| Rapier".into(), RGBColor(255, 127, 14), 2, series(rp, true)),
-        ]
+        let mut v: Vec<LogSeries> = Vec::new();
+        for (i, m) in self.r.runs.iter().enumerate() {
+            let rows = &m.output.trajectory.rows;
+            v.push((format!("|p| {}", m.id), run_style(i).0, 2, series(rows, false)));
+            v.push((format!("|L| {}", m.id), run_light(i), 2, series(rows, true)));
+        }
+        v
     }
 
     /// The tolerance lines of the tip panel.
     fn tip_levels(&self) -> Vec<Level> {
-        let t = &self.r.comparison.tolerances;
-        vec![
-            (t.tip, format!("tip tolerance {}", fmt_length(t.tip))),
-            (t.lost_tracking, format!("tracking lost above {}", fmt_length(t.lost_tracking))),
-        ]
+        let mut tips: Vec<Real> = self.r.against_reference().map(|c| c.tip_tolerance).collect();
+        tips.sort_by(|a, b| a.total_cmp(b));
+        tips.dedup();
+        let mut v: Vec<Level> = tips.into_iter().map(|t| (t, format!("tip tolerance {}", fmt_length(t)))).collect();
+        if let Some(c) = self.r.pairs.first() {
+            let lost = c.tolerances.lost_tracking;
+            v.push((lost, format!("tracking lost above {}", fmt_length(lost))));
+        }
+        v
     }
 
     /// The tolerance lines of the momentum panel; one line where |p| and |L| share a value.
     fn momentum_levels(&self) -> Vec<Level> {
-        let t = &self.r.comparison.tolerances;
         let mut v = Vec::new();
-        for (model, p, l) in
-            [("bond graph", t.momentum_bondgraph, t.angular_momentum_bondgraph), ("Rapier", t.momentum_rapier, t.angular_momentum_rapier)]
-        {
+        for m in &self.r.runs {
+            let (model, p, l) = (m.id.as_str(), m.tolerances.momentum, m.tolerances.angular_momentum);
             if p == l {
                 v.push((p, format!("{model} tolerance {}", fmt_num(p))));
             } else {
@@ -840,7 +871,8 @@ impl Drift<'_> {
         } else {
             ("momentum drift (should be zero)".to_string(), "kg m/s, kg m²/s", self.momentum_series(), self.momentum_levels(), false)
         };
-        let c = &self.r.comparison;
+        // The window judged against the reference: the earliest cutoff of those pairs.
+        let cut = self.r.against_reference().filter(|c| c.cut_short).map(|c| c.judged_until).reduce(Real::min);
         let (x, y) = (ax.x, ax.y);
         let (plot, strip) = split_legend(area);
         let mut legend: Vec<(String, Mark)> = Vec::new();
@@ -852,12 +884,12 @@ impl Drift<'_> {
             .build_cartesian_2d(x.lo..x.hi, (y.lo..y.hi).log_scale())
             .s()?;
         chart.configure_mesh().x_desc("t, s").y_desc(y_desc).y_label_formatter(&|v| format!("{v:.0e}")).draw().s()?;
-        if legend_levels && c.cut_short {
-            chart.draw_series(std::iter::once(Rectangle::new([(c.judged_until, y.lo), (x.hi, y.hi)], BLACK.mix(0.07).filled()))).s()?;
+        if let Some(cut) = cut.filter(|_| legend_levels) {
+            chart.draw_series(std::iter::once(Rectangle::new([(cut, y.lo), (x.hi, y.hi)], BLACK.mix(0.07).filled()))).s()?;
             chart
                 .draw_series(std::iter::once(Text::new(
-                    format!("not judged: tracking lost at {:.2} s", c.judged_until),
-                    (c.judged_until + 0.01 * x.hi, y.hi / 2.0),
+                    format!("not judged: tracking lost at {cut:.2} s"),
+                    (cut + 0.01 * x.hi, y.hi / 2.0),
                     ("sans-serif", 12),
                 )))
                 .s()?;

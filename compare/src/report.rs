@@ -17,9 +17,9 @@ use space_robot::run::RunOutput;
 use space_robot::summary::RunSummary;
 
 use crate::audit::{AuditReport, ObstacleAudit, body_label};
-use crate::criteria::{Criterion, StageComparison, Tolerances};
-use crate::harness::StageResult;
+use crate::criteria::{Criterion, StageComparison};
 use crate::plots::{Plot, fmt_length, fmt_num};
+use crate::result::StageResult;
 
 const TEMPLATE: &str = include_str!("../templates/report.html.j2");
 const TEMPLATE_NAME: &str = "report.html.j2";
@@ -37,12 +37,9 @@ pub struct RunRef<'a> {
     pub audit: &'a AuditReport,
 }
 
-/// The runs of a stage in column order.
+/// The runs of a stage in column order, the reference first.
 pub fn runs(r: &StageResult) -> Vec<RunRef<'_>> {
-    vec![
-        RunRef { label: "bond graph", run: &r.bondgraph, summary: &r.bondgraph_summary, audit: &r.bondgraph_audit },
-        RunRef { label: "Rapier", run: &r.rapier, summary: &r.rapier_summary, audit: &r.rapier_audit },
-    ]
+    r.runs.iter().map(|m| RunRef { label: &m.id, run: &m.output, summary: &m.summary, audit: &m.audit }).collect()
 }
 
 /// A number for a table cell: fixed for ordinary magnitudes, scientific otherwise.
@@ -59,25 +56,25 @@ fn opt_t(t: Option<f64>) -> String {
     t.map_or("—".into(), |t| format!("{t:.2} s"))
 }
 
-/// The tolerances a stage was judged with, as one sentence.
+/// The tolerances a pair was judged with, as one sentence.
 ///
 /// ```
-/// let s = compare::report::tolerance_sentence(&compare::Tolerances::default());
-/// assert!(s.starts_with("tip 1 mm, joint angles 0.1°"));
+/// use compare::criteria::{compare_pair, Judged, Tolerances};
+/// use space_robot::{simulator::AgreementTolerances, trajectory::Trajectory};
+/// let empty = Trajectory::default();
+/// let a = Judged { id: "a", trajectory: &empty, tolerances: AgreementTolerances::default() };
+/// let c = compare_pair("I", &a, &a, &[], &Tolerances::default());
+/// assert!(compare::report::tolerance_sentence(&c).starts_with("tip 1 mm, joint angles 0.1°"));
 /// ```
-pub fn tolerance_sentence(t: &Tolerances) -> String {
+pub fn tolerance_sentence(c: &StageComparison) -> String {
+    let t = &c.tolerances;
     format!(
         "tip {}, joint angles {}°, interval ends ±{} s (intervals merged across gaps < {} s), \
-         bond graph |p| ≤ {} kg m/s and |L| ≤ {} kg m²/s, Rapier |p| ≤ {} kg m/s and |L| ≤ {} kg m²/s, \
          tracking lost beyond {} (both models within {} s of each other)",
-        fmt_length(t.tip),
-        fmt_num(t.joint_angle_deg),
+        fmt_length(c.tip_tolerance),
+        fmt_num(c.joint_tolerance_deg),
         fmt_num(t.interval_end),
         fmt_num(t.merge_gap),
-        fmt_num(t.momentum_bondgraph),
-        fmt_num(t.angular_momentum_bondgraph),
-        fmt_num(t.momentum_rapier),
-        fmt_num(t.angular_momentum_rapier),
         fmt_length(t.lost_tracking),
         fmt_num(t.lost_tracking_time),
     )
@@ -96,6 +93,22 @@ struct StageView {
     id: String,
     name: String,
     agree: bool,
+    reference: String,
+    /// The largest departure from the reference: model and tip difference.
+    departure: String,
+    failing: String,
+    schedule: String,
+    departures: Table,
+    pairs: Vec<PairView>,
+    conservation: Vec<CriterionView>,
+    tables: Vec<Table>,
+    figures: Vec<FigureView>,
+}
+
+#[derive(Serialize)]
+struct PairView {
+    label: String,
+    agree: bool,
     judged_until: String,
     tracking_lost: String,
     tracking_lost_by: String,
@@ -105,11 +118,8 @@ struct StageView {
     parted_at_time: String,
     max_tip_difference: String,
     failing: String,
-    schedule: String,
     tolerances: String,
     criteria: Vec<CriterionView>,
-    tables: Vec<Table>,
-    figures: Vec<FigureView>,
 }
 
 #[derive(Serialize)]
@@ -125,7 +135,7 @@ struct CriterionView {
 
 #[derive(Serialize)]
 struct Table {
-    title: &'static str,
+    title: String,
     numeric: bool,
     columns: Vec<String>,
     rows: Vec<TableRow>,
@@ -178,7 +188,7 @@ fn runs_table(runs: &[RunRef]) -> Table {
         rows.push(row(format!("{name}: clearance < 0"), runs, cell(|o| describe(&o.clearance))));
         rows.push(row(format!("{name}: least clearance"), runs, cell(|o| format!("{:.4} m", o.min_clearance))));
     }
-    Table { title: "Runs", numeric: true, columns: runs.iter().map(|r| r.label.to_string()).collect(), rows }
+    Table { title: "Runs".into(), numeric: true, columns: runs.iter().map(|r| r.label.to_string()).collect(), rows }
 }
 
 fn audit_table(runs: &[RunRef]) -> Table {
@@ -212,7 +222,7 @@ fn audit_table(runs: &[RunRef]) -> Table {
             c.intervals, c.certified_at_once, c.casts, c.cast_hits, c.cast_hits_confirmed, c.contacts_found, c.unresolved
         )
     }));
-    Table { title: "Exact collision audit", numeric: false, columns: runs.iter().map(|r| r.label.to_string()).collect(), rows }
+    Table { title: "Exact collision audit".into(), numeric: false, columns: runs.iter().map(|r| r.label.to_string()).collect(), rows }
 }
 
 fn criterion_view(k: &Criterion) -> CriterionView {
@@ -231,20 +241,9 @@ fn schedule_text(schedule: &[(f64, [usize; 2])]) -> String {
     schedule.iter().map(|(t, p)| format!("{t} s: {{{}, {}}}", p[0], p[1])).collect::<Vec<_>>().join("; ")
 }
 
-fn stage_view(index: usize, r: &StageResult, figs: &[Plot], anim: &str) -> StageView {
-    let c: &StageComparison = &r.comparison;
-    let runs = runs(r);
-    let mut figures: Vec<FigureView> = figs
-        .iter()
-        .map(|p| FigureView { svg: Value::from_safe_string(strip_xml_decl(&p.svg).to_string()), caption: p.title.clone() })
-        .collect();
-    figures.push(FigureView {
-        svg: Value::from_safe_string(strip_xml_decl(anim).to_string()),
-        caption: format!("Stage {}: animation of every arm (loops).", r.stage),
-    });
-    StageView {
-        id: format!("stage-{}", index + 1),
-        name: r.stage.clone(),
+fn pair_view(c: &StageComparison) -> PairView {
+    PairView {
+        label: c.label(),
         agree: c.agree,
         judged_until: format!("{:.2} s", c.judged_until),
         tracking_lost: c.tracking_lost_at.map_or("no".into(), |t| format!("{t:.2} s ({})", c.tracking_lost_by.as_deref().unwrap_or(""))),
@@ -254,9 +253,63 @@ fn stage_view(index: usize, r: &StageResult, figs: &[Plot], anim: &str) -> Stage
         parted_at_time: c.parted_at.map_or(String::new(), |t| format!("{t:.2} s")),
         max_tip_difference: format!("{:.3e} m", c.max_tip_difference_full_run),
         failing: c.failing().join("; "),
-        schedule: schedule_text(&r.schedule),
-        tolerances: tolerance_sentence(&c.tolerances),
+        tolerances: tolerance_sentence(c),
         criteria: c.criteria.iter().map(criterion_view).collect(),
+    }
+}
+
+/// How far each model departs from the reference: one row per model.
+fn departures_table(r: &StageResult) -> Table {
+    let cols = ["verdict", "max tip difference (judged)", "tolerance", "max joint difference", "parted at", "tracking lost", "momentum"];
+    let rows = r
+        .against_reference()
+        .map(|c| {
+            let value = |name: &str| c.criterion(name).map_or("—".into(), |k| fmt_val(k.value));
+            let conserves = r.run(&c.models[1]).is_some_and(|m| m.conserves());
+            TableRow {
+                label: c.models[1].clone(),
+                cells: vec![
+                    if c.agree { "agrees".into() } else { "DISAGREES".into() },
+                    value("tip position") + " m",
+                    fmt_length(c.tip_tolerance),
+                    value("joint angles") + "°",
+                    opt_t(c.parted_at),
+                    c.tracking_lost_at.map_or("no".into(), |t| format!("{t:.2} s")),
+                    if conserves { "conserved".into() } else { "DRIFTS".into() },
+                ],
+            }
+        })
+        .collect();
+    Table {
+        title: format!("Departure from the reference ({})", r.reference().id),
+        numeric: false,
+        columns: cols.map(String::from).to_vec(),
+        rows,
+    }
+}
+
+fn stage_view(index: usize, r: &StageResult, figs: &[Plot], anim: &str) -> StageView {
+    let runs = runs(r);
+    let mut figures: Vec<FigureView> = figs
+        .iter()
+        .map(|p| FigureView { svg: Value::from_safe_string(strip_xml_decl(&p.svg).to_string()), caption: p.title.clone() })
+        .collect();
+    figures.push(FigureView {
+        svg: Value::from_safe_string(strip_xml_decl(anim).to_string()),
+        caption: format!("Stage {}: animation of every arm (loops).", r.stage),
+    });
+    let worst = r.against_reference().max_by(|a, b| a.max_tip_difference_full_run.total_cmp(&b.max_tip_difference_full_run));
+    StageView {
+        id: format!("stage-{}", index + 1),
+        name: r.stage.clone(),
+        agree: r.agree(),
+        reference: r.reference().id.clone(),
+        departure: worst.map_or("—".into(), |c| format!("{}: {:.3e} m", c.models[1], c.max_tip_difference_full_run)),
+        failing: r.failing().join("; "),
+        schedule: schedule_text(&r.schedule),
+        departures: departures_table(r),
+        pairs: r.pairs.iter().map(pair_view).collect(),
+        conservation: r.runs.iter().flat_map(|m| m.conservation.iter().map(criterion_view)).collect(),
         tables: vec![runs_table(&runs), audit_table(&runs)],
         figures,
     }
@@ -284,19 +337,12 @@ fn strip_xml_decl(svg: &str) -> &str {
     if s.starts_with("<?xml") { s.find("?>").map_or(s, |i| &s[i + 2..]) } else { s }
 }
 
-/// A few lines per stage for a terminal: verdict, cutoff, failing criteria.
+/// A few lines per stage for a terminal: verdict, each model's numbers, each pair's
+/// criteria and each model's conservation.
 pub fn text_summary(results: &[StageResult]) -> String {
     let mut s = String::new();
     for r in results {
-        let c = &r.comparison;
-        let _ = write!(s, "stage {}: {}", r.stage, if c.agree { "agree" } else { "DISAGREE" });
-        if let Some(t) = c.tracking_lost_at {
-            let _ = write!(s, "; tracking lost at {t:.2} s ({}), judged up to then", c.tracking_lost_by.as_deref().unwrap_or(""));
-        }
-        if let Some(t) = c.parted_at {
-            let _ = write!(s, "; models part from {t:.2} s");
-        }
-        s.push('\n');
+        let _ = writeln!(s, "stage {}: {} (reference {})", r.stage, if r.agree() { "agree" } else { "DISAGREE" }, r.reference().id);
         let _ = writeln!(
             s,
             "  {:<11} {:>10} {:>10} {:>10} {:>10}  collision intervals: pseudo (joints) / pseudo (arm) / exact",
@@ -321,11 +367,11 @@ pub fn text_summary(results: &[StageResult]) -> String {
                 iv.join("; ")
             );
         }
-        for k in &c.criteria {
+        let line = |s: &mut String, k: &Criterion| {
             let v = k.value.map_or("—".to_string(), |v| format!("{v:.3e}"));
             let _ = writeln!(
                 s,
-                "  {} {:<55} {:>10} ≤ {:<8} {}  {}",
+                "    {} {:<55} {:>10} ≤ {:<8} {}  {}",
                 if k.pass { "ok  " } else { "FAIL" },
                 k.name,
                 v,
@@ -333,7 +379,20 @@ pub fn text_summary(results: &[StageResult]) -> String {
                 k.unit,
                 k.detail
             );
+        };
+        for c in &r.pairs {
+            let _ = write!(s, "  {}: {}", c.label(), if c.agree { "agree" } else { "DISAGREE" });
+            if let Some(t) = c.tracking_lost_at {
+                let _ = write!(s, "; tracking lost at {t:.2} s ({}), judged up to then", c.tracking_lost_by.as_deref().unwrap_or(""));
+            }
+            if let Some(t) = c.parted_at {
+                let _ = write!(s, "; tips part from {t:.2} s");
+            }
+            s.push('\n');
+            c.criteria.iter().for_each(|k| line(&mut s, k));
         }
+        let _ = writeln!(s, "  momentum conservation:");
+        r.runs.iter().flat_map(|m| &m.conservation).for_each(|k| line(&mut s, k));
     }
     s
 }

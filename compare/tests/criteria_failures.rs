@@ -2,8 +2,9 @@
 //! joint, a missing or an extra collision interval, momentum drift) must fail exactly the
 //! criterion concerned, and identical ones must pass.
 
-use compare::criteria::{Tolerances, compare_trajectories};
+use compare::criteria::{Judged, StageComparison, Tolerances, compare_pair, conservation};
 use space_robot::math::Vec2;
+use space_robot::simulator::AgreementTolerances;
 use space_robot::trajectory::{ObstacleColumns, Row, Trajectory};
 
 /// A hand-made run of 301 samples (3 s) with one obstacle whose clearance dips below zero
@@ -36,6 +37,21 @@ fn run(dip: Option<(f64, f64)>) -> Trajectory {
         })
         .collect();
     Trajectory { rows, ..Default::default() }
+}
+
+/// The pair "bond graph" vs "rapier" with each model's momentum criteria appended, at the
+/// two models' tolerances of model.md §7.
+fn compare_trajectories(stage: &str, a: &Trajectory, b: &Trajectory, names: &[String], tol: &Tolerances) -> StageComparison {
+    let bg = Judged { id: "bond graph", trajectory: a, tolerances: AgreementTolerances::default() };
+    let rp = Judged {
+        id: "rapier",
+        trajectory: b,
+        tolerances: AgreementTolerances { momentum: 1e-3, angular_momentum: 1e-3, ..AgreementTolerances::default() },
+    };
+    let mut c = compare_pair(stage, &bg, &rp, names, tol);
+    c.criteria.extend(conservation(&bg, tol).into_iter().chain(conservation(&rp, tol)));
+    c.agree = c.criteria.iter().all(|k| k.pass);
+    c
 }
 
 fn names() -> Vec<String> {

@@ -1,12 +1,13 @@
-//! The harness end to end on a short stage-I run: both models agree, the outputs are
+//! The harness end to end on a short stage-I run: every model agrees, the outputs are
 //! complete and nothing temporary is left; bad input is an error, not a panic.
 
-use bondgraph_model::Method;
-use compare::CompareError;
-use compare::harness::{compare_stage, exit_code, write_outputs};
-use rapier_model::StepSettings;
+use std::sync::Arc;
+
+use compare::harness::{CompareOptions, compare_stage};
+use compare::models::{ModelSettings, all};
+use compare::{CompareError, exit_code, write_outputs};
+use rapier_model::RapierSimulator;
 use space_robot::Scenario;
-use space_robot::run::NoProgress;
 
 fn short() -> Scenario {
     let mut s = Scenario::paper();
@@ -18,9 +19,11 @@ fn short() -> Scenario {
 #[test]
 fn short_stage_one_agrees_and_writes_everything() {
     let s = short();
-    let r = compare_stage(&s, "I", Method::default(), StepSettings::default(), &NoProgress, &NoProgress).unwrap();
-    assert!(r.agree(), "failing: {:?}", r.comparison.failing());
-    assert_eq!(r.bondgraph.trajectory.rows.len(), 201);
+    let r = compare_stage(&s, "I", &CompareOptions::default(), &|_, _| {}).unwrap();
+    assert!(r.agree(), "failing: {:?}", r.failing());
+    assert_eq!(r.runs.len(), 3);
+    assert_eq!(r.pairs.len(), 3, "every pair of three models");
+    assert!(r.runs.iter().all(|m| m.output.trajectory.rows.len() == 201));
     assert_eq!(exit_code(std::slice::from_ref(&r)), 0);
     let dir = std::env::temp_dir().join(format!("compare-harness-test-{}", std::process::id()));
     let _ = std::fs::remove_dir_all(&dir);
@@ -28,6 +31,7 @@ fn short_stage_one_agrees_and_writes_everything() {
     for f in [
         "report.json",
         "report.html",
+        "I/rigid.csv",
         "I/bondgraph.csv",
         "I/rapier.csv",
         "I/tip_path.svg",
@@ -44,13 +48,16 @@ fn short_stage_one_agrees_and_writes_everything() {
     assert!(leftovers.is_empty(), "{leftovers:?}");
     let json: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(dir.join("report.json")).unwrap()).unwrap();
     assert_eq!(json["agree"], true);
-    assert_eq!(json["stages"][0]["comparison"]["criteria"][2]["name"], "tip position");
+    assert_eq!(json["stages"][0]["reference"], "rigid");
+    assert_eq!(json["stages"][0]["pairs"][0]["models"], serde_json::json!(["rigid", "bondgraph"]));
+    assert_eq!(json["stages"][0]["pairs"][0]["criteria"][2]["name"], "tip position");
     let html = std::fs::read_to_string(dir.join("report.html")).unwrap();
     assert!(html.contains("<svg") && html.contains("<animate") && !html.contains("FAIL"));
     // The CSV audit of the written file matches the in-memory audit.
     let from_csv = compare::audit::audit_csv(&s, &dir.join("I/bondgraph.csv"), &compare::AuditSettings::default()).unwrap();
-    assert_eq!(from_csv.samples, r.bondgraph_audit.samples);
-    for (a, b) in from_csv.obstacles.iter().zip(&r.bondgraph_audit.obstacles) {
+    let bg = &r.run("bondgraph").unwrap().audit;
+    assert_eq!(from_csv.samples, bg.samples);
+    for (a, b) in from_csv.obstacles.iter().zip(&bg.obstacles) {
         assert!((a.min_clearance - b.min_clearance).abs() < 1e-9);
         assert_eq!(a.contacts.len(), b.contacts.len());
     }
@@ -61,7 +68,7 @@ fn short_stage_one_agrees_and_writes_everything() {
 #[test]
 fn writing_into_a_file_fails_cleanly() {
     let s = short();
-    let r = compare_stage(&s, "I", Method::default(), StepSettings::default(), &NoProgress, &NoProgress).unwrap();
+    let r = compare_stage(&s, "I", &CompareOptions::default(), &|_, _| {}).unwrap();
     let file = std::env::temp_dir().join(format!("compare-harness-file-{}", std::process::id()));
     std::fs::write(&file, "not a directory").unwrap();
     let e = write_outputs(&file, &s, std::slice::from_ref(&r)).unwrap_err();
@@ -72,14 +79,15 @@ fn writing_into_a_file_fails_cleanly() {
 
 #[test]
 fn unknown_stage_is_a_scenario_error() {
-    let e = compare_stage(&short(), "IV", Method::default(), StepSettings::default(), &NoProgress, &NoProgress).unwrap_err();
+    let e = compare_stage(&short(), "IV", &CompareOptions::default(), &|_, _| {}).unwrap_err();
     assert!(matches!(e, CompareError::Scenario(_)), "{e}");
 }
 
 #[test]
 fn bad_step_is_a_simulation_error_naming_the_model() {
-    let e = compare_stage(&short(), "I", Method::default(), StepSettings { dt: 3e-3, ..StepSettings::default() }, &NoProgress, &NoProgress)
-        .unwrap_err();
+    let settings = ModelSettings { rapier: RapierSimulator { dt: Some(3e-3), ..Default::default() }, ..Default::default() };
+    let models: Vec<Arc<dyn space_robot::simulator::Simulator>> = all(&settings);
+    let e = compare_stage(&short(), "I", &CompareOptions::with_models(models), &|_, _| {}).unwrap_err();
     match &e {
         CompareError::Simulation { model, .. } => assert_eq!(model, "rapier"),
         other => panic!("{other}"),

@@ -2,11 +2,9 @@
 //! show them escaped, never as markup (a name could otherwise put a working `<script>` in
 //! the page), and the page must stay well formed and self-contained.
 
-use bondgraph_model::Method;
-use compare::harness::{compare_stage, write_outputs};
-use rapier_model::StepSettings;
+use compare::harness::{CompareOptions, compare_stage};
+use compare::write_outputs;
 use space_robot::Scenario;
-use space_robot::run::NoProgress;
 
 const EVIL: &str = "<script>alert(1)</script> \"q\" & 'a'";
 
@@ -74,7 +72,7 @@ fn tags_balanced(text: &str) -> Result<(), String> {
 fn hostile_names_are_escaped_in_the_page_and_every_svg() {
     let s = hostile();
     let stage = s.stages[0].name.clone();
-    let r = compare_stage(&s, &stage, Method::default(), StepSettings::default(), &NoProgress, &NoProgress).unwrap();
+    let r = compare_stage(&s, &stage, &CompareOptions::default(), &|_, _| {}).unwrap();
     let dir = std::env::temp_dir().join(format!("compare-report-escape-{}", std::process::id()));
     let _ = std::fs::remove_dir_all(&dir);
     let files = write_outputs(&dir, &s, std::slice::from_ref(&r)).unwrap();

@@ -2,11 +2,8 @@
 //! drew the square's clearance flat at 0.6 m where it reaches 0.85 m), values a log axis
 //! cannot show are counted, and the tolerance lines carry the tolerances in force.
 
-use bondgraph_model::Method;
-use compare::harness::compare_stage;
+use compare::harness::{CompareOptions, compare_stage};
 use compare::plots::{PanelAxes, decimate, stage_plot_axes, stage_plots};
-use rapier_model::StepSettings;
-use space_robot::run::NoProgress;
 use space_robot::trajectory::Row;
 use space_robot::{Model, Scenario};
 
@@ -21,11 +18,12 @@ fn panel<'a>(axes: &'a [PanelAxes], plot: &str, panel: &str) -> &'a PanelAxes {
 #[test]
 fn every_axis_of_paper_stage_one_holds_its_data() {
     let s = Scenario::paper();
-    let r = compare_stage(&s, "I", Method::default(), StepSettings::default(), &NoProgress, &NoProgress).unwrap();
+    let r = compare_stage(&s, "I", &CompareOptions::default(), &|_, _| {}).unwrap();
     let model = Model::new(&s);
     let axes = stage_plot_axes(&model, &r);
-    let (bg, rp) = (&r.bondgraph.trajectory.rows, &r.rapier.trajectory.rows);
-    let both = || bg.iter().chain(rp.iter());
+    let runs: Vec<&[Row]> = r.runs.iter().map(|m| m.output.trajectory.rows.as_slice()).collect();
+    let both = || runs.iter().flat_map(|rows| rows.iter());
+    let bg = &r.run("bondgraph").unwrap().output.trajectory.rows;
     let (t0, t1) = extremes(both().map(|row| row.t));
 
     // Distances: every sample of both runs, and zero.
@@ -67,19 +65,19 @@ fn every_axis_of_paper_stage_one_holds_its_data() {
 
     // Log panels: the largest drawn value is inside; those below the bottom are counted.
     let a = panel(&axes, "drift", "tip difference and tracking errors");
-    let n = bg.len().min(rp.len());
-    let diff_max = (0..n).map(|i| (bg[i].tip - rp[i].tip).norm()).fold(0.0, f64::max);
+    let reference = runs[0];
+    let diff_max = runs[1..].iter().flat_map(|b| reference.iter().zip(b.iter()).map(|(p, q)| (p.tip - q.tip).norm())).fold(0.0, f64::max);
     let track_max = both().map(|row| (row.tip - row.reference).norm()).fold(0.0, f64::max);
-    assert!(a.y.hi >= diff_max && a.y.hi >= track_max && a.y.hi >= r.comparison.tolerances.lost_tracking);
+    assert!(a.y.hi >= diff_max && a.y.hi >= track_max && a.y.hi >= r.pairs[0].tolerances.lost_tracking);
     let a = panel(&axes, "drift", "momentum drift");
-    let drawn: Vec<f64> = [bg, rp]
+    let drawn: Vec<f64> = runs
         .iter()
         .flat_map(|rows| decimate(rows, 1500))
         .flat_map(|row| [row.momentum.map(|p| p.norm()), row.angular_momentum.map(f64::abs)])
         .flatten()
         .collect();
     let (_, hi) = extremes(drawn.iter().copied());
-    assert!(a.y.hi >= hi && a.y.hi >= r.comparison.tolerances.momentum_rapier);
+    assert!(a.y.hi >= hi && a.y.hi >= r.run("rapier").unwrap().tolerances.momentum);
     assert_eq!(a.y_below, drawn.iter().filter(|&&v| v.is_nan() || v < a.y.lo).count(), "values below {:e}", a.y.lo);
     // The bond graph's drawn |p| (about 1e-15) sits on the axis, not on its edge.
     let (bg_p_lo, _) = extremes(decimate(bg, 1500).iter().filter_map(|row| row.momentum.map(|p| p.norm())).filter(|&v| v > 0.0));
@@ -91,17 +89,21 @@ fn tolerance_lines_are_labelled_with_the_tolerances_in_force() {
     let mut s = Scenario::paper();
     s.duration = 1.0;
     s.stages.retain(|st| st.name == "I");
-    let mut r = compare_stage(&s, "I", Method::default(), StepSettings::default(), &NoProgress, &NoProgress).unwrap();
-    let t = &mut r.comparison.tolerances;
-    (t.tip, t.lost_tracking, t.momentum_bondgraph, t.angular_momentum_bondgraph) = (2.5e-3, 0.05, 3e-7, 4e-7);
+    let mut r = compare_stage(&s, "I", &CompareOptions::default(), &|_, _| {}).unwrap();
+    for c in &mut r.pairs {
+        (c.tip_tolerance, c.tolerances.lost_tracking) = (2.5e-3, 0.05);
+    }
+    let bg = r.runs.iter_mut().find(|m| m.id == "bondgraph").unwrap();
+    (bg.tolerances.momentum, bg.tolerances.angular_momentum) = (3e-7, 4e-7);
     let plots = stage_plots(&Model::new(&s), &r, false).unwrap();
     let drift = &plots.iter().find(|p| p.name == "drift").unwrap().svg;
     for label in [
         "tip tolerance 2.5 mm",
         "tracking lost above 5 cm",
-        "bond graph |p| tolerance 3e-7",
-        "bond graph |L| tolerance 4e-7",
-        "Rapier tolerance 0.001",
+        "bondgraph |p| tolerance 3e-7",
+        "bondgraph |L| tolerance 4e-7",
+        "rapier tolerance 0.001",
+        "rigid tolerance 1e-9",
     ] {
         assert!(drift.contains(label), "drift.svg lacks {label:?}");
     }

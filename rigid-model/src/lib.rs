@@ -29,7 +29,9 @@
 pub mod dynamics;
 mod integrate;
 pub mod reference;
+mod simulator;
 pub mod state;
 
 pub use dynamics::{RigidModel, Workspace};
+pub use simulator::RigidSimulator;
 pub use state::Layout;

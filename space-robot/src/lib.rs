@@ -26,6 +26,7 @@ pub mod robot;
 pub mod run;
 pub mod scenario;
 pub mod schedule;
+pub mod simulator;
 pub mod summary;
 pub mod trajectory;
 pub mod trajectory_read;
