@@ -79,6 +79,10 @@ enum Command {
         /// A few settings only (a quick look; the full study takes minutes).
         #[arg(long)]
         quick: bool,
+        /// Instead: the convergence study to the rigid model (pad stiffness, Rapier step)
+        /// over the first S seconds of the stage.
+        #[arg(long, value_name = "S")]
+        convergence: Option<f64>,
     },
     /// Print the bond graph of the scenario's robot (elements, bonds, causality).
     Bondgraph {
@@ -96,7 +100,7 @@ enum Command {
 /// Which model to run.
 #[derive(Clone, Copy, ValueEnum, PartialEq, Eq, Debug)]
 pub enum ModelKind {
-    /// The bond graph with soft pads (SPEC §6).
+    /// The bond graph with soft pads (model.md §6).
     Bondgraph,
     /// The rapier2d-f64 multibody.
     Rapier,
@@ -221,13 +225,13 @@ struct CompareArgs {
     /// The model every other is judged against (default: the first of --models).
     #[arg(long)]
     reference: Option<String>,
-    /// Tip-position tolerance between the models, m (SPEC §7: 1e-3).
+    /// Tip-position tolerance between the models, m (model.md §7: 1e-3).
     #[arg(long)]
     tip_tol: Option<f64>,
-    /// Joint-angle tolerance between the models, deg (SPEC §7: 0.1).
+    /// Joint-angle tolerance between the models, deg (model.md §7: 0.1).
     #[arg(long)]
     joint_tol: Option<f64>,
-    /// Tolerance on a collision interval's start and end, s (SPEC §7: 0.1).
+    /// Tolerance on a collision interval's start and end, s (model.md §7: 0.1).
     #[arg(long)]
     interval_tol: Option<f64>,
 }
@@ -288,7 +292,8 @@ pub fn run() -> i32 {
         Command::Simulate(a) => simulate(&a),
         Command::Bondgraph { scenario, dot, joint } => bondgraph(&scenario, dot, joint),
         Command::Compare(a) => compare(&a),
-        Command::Bench { scenario, stage, out, repeats, quick } => bench(&scenario, &stage, &out, repeats, quick),
+        Command::Bench { scenario, stage, out, convergence: Some(d), .. } => convergence(&scenario, &stage, &out, d),
+        Command::Bench { scenario, stage, out, repeats, quick, .. } => bench(&scenario, &stage, &out, repeats, quick),
         Command::Audit(a) => audit(&a),
     };
     match result {
@@ -456,6 +461,7 @@ fn methods(
     solver: &SolverArgs,
     s: &Scenario,
     stage: Option<&str>,
+    warn_rapier: bool,
 ) -> Result<(bondgraph_model::Method, rapier_model::StepSettings), Failure> {
     let tol = bondgraph_model::Tolerances { rtol: solver.rtol, atol: solver.atol };
     let method = match solver.integrator {
@@ -479,7 +485,12 @@ fn methods(
     let mut step = rapier_model::StepSettings::for_stage(&model, &pairs);
     step.substeps = solver.substeps;
     step.max_steps = max_steps;
-    if let Some(dt) = if solver.integrator == IntegratorKind::Rk4 { None } else { solver.dt } {
+    if let Some(dt) = solver.dt
+        && !(dt > 0.0 && dt.is_finite())
+    {
+        return Err(bad(anyhow::anyhow!("--dt = {dt:e}: must be a finite number > 0")));
+    }
+    if let Some(dt) = if solver.integrator == IntegratorKind::Rk4 { None } else { solver.dt.filter(|_| warn_rapier) } {
         let limit = rapier_model::stability_limit(&model, &pairs);
         if dt > limit {
             eprintln!(
@@ -523,12 +534,15 @@ fn compare_failure(e: compare::CompareError) -> Failure {
 
 fn compare(a: &CompareArgs) -> Result<i32, Failure> {
     let s = a.scenario.load()?;
+    if a.out.exists() && !a.out.is_dir() {
+        return Err(bad(anyhow::anyhow!("--out = {}: exists and is not a folder", a.out.display())));
+    }
     space_robot::check_target(&a.out.join("report.json")).map_err(write_failure)?;
     let stages: Option<Vec<String>> = (a.stage != "all").then(|| vec![a.stage.clone()]);
     if let Some(names) = &stages {
         s.stage(&names[0]).map_err(bad)?;
     }
-    let (method, step) = methods(&a.solver, &s, stages.as_ref().map(|v| v[0].as_str()))?;
+    let (method, step) = methods(&a.solver, &s, stages.as_ref().map(|v| v[0].as_str()), true)?;
     let plans = plan_stages(&s, stages.as_ref().map(|v| v[0].as_str()), PlannerModel::default())?;
     let s = with_plans(&s, &plans);
     if a.solver.integrator == IntegratorKind::Rk4 && a.solver.dt.is_some() {
@@ -614,6 +628,19 @@ fn models_of(
     Ok(out)
 }
 
+fn convergence(scenario: &ScenarioArgs, stage: &str, out: &Path, duration: f64) -> Result<i32, Failure> {
+    let s = scenario.load()?;
+    if s.stage(stage).map_err(bad)?.is_auto() {
+        return Err(bad(anyhow::anyhow!("--stage = {stage}: plan it first (xcheck plan) and paste the schedule into the scenario")));
+    }
+    space_robot::check_target(&out.join("convergence.md")).map_err(write_failure)?;
+    let study = compare::convergence::run(&s, stage, duration).map_err(compare_failure)?;
+    print!("{}", study.to_markdown());
+    let files = study.write(out).map_err(compare_failure)?;
+    println!("wrote {} files in {}", files.len(), out.display());
+    Ok(0)
+}
+
 fn bench(scenario: &ScenarioArgs, stage: &str, out: &Path, repeats: usize, quick: bool) -> Result<i32, Failure> {
     use compare::work_precision::{StudyPlan, run_study};
     let s = scenario.load()?;
@@ -621,8 +648,8 @@ fn bench(scenario: &ScenarioArgs, stage: &str, out: &Path, repeats: usize, quick
         return Err(bad(anyhow::anyhow!("--stage = {stage}: plan it first (xcheck plan) and paste the schedule into the scenario")));
     }
     let mut plan = if quick { StudyPlan::quick(stage) } else { StudyPlan::full(stage) };
-    if repeats == 0 {
-        return Err(bad(anyhow::anyhow!("--repeats = 0: needs at least one run per setting")));
+    if !(1..=100).contains(&repeats) {
+        return Err(bad(anyhow::anyhow!("--repeats = {repeats}: must lie in 1..=100 (the wall time is their median)")));
     }
     plan.repeats = repeats;
     space_robot::check_target(&out.join("study.csv")).map_err(write_failure)?;
@@ -656,9 +683,9 @@ fn audit(a: &AuditArgs) -> Result<i32, Failure> {
     }
     let mut opts = ReadOptions { degrees: a.degrees, absolute_angles: a.absolute_angles, ..ReadOptions::default() };
     if let Some(path) = &a.columns {
-        let text = match std::fs::read_to_string(path) {
+        let text = match space_robot::scenario::read_small_text(path) {
             Ok(t) => t,
-            Err(e) => return io_failure(&format!("{}: {e}", path.display())),
+            Err(e) => return Err(bad(anyhow::anyhow!("--columns {}: {e}", path.display()))),
         };
         opts.add_columns_toml(&text).map_err(|e| bad(anyhow::Error::new(e).context(format!("--columns {}", path.display()))))?;
     }
@@ -674,11 +701,14 @@ fn audit(a: &AuditArgs) -> Result<i32, Failure> {
             .and_then(|r| audit_reader(&model, r, &settings))
     } else {
         let name = a.trajectory.display().to_string();
+        if a.trajectory.is_dir() {
+            return Err(bad(anyhow::anyhow!("{name}: is a directory, not a trajectory CSV")));
+        }
         match std::fs::File::open(&a.trajectory) {
             Ok(f) => SampleReader::with_source(f, &name, n, n_obs, &opts)
                 .map_err(compare::CompareError::from)
                 .and_then(|r| audit_reader(&model, r, &settings)),
-            Err(e) => return io_failure(&format!("{name}: {e}")),
+            Err(e) => return Err(bad(anyhow::anyhow!("{name}: {e}"))),
         }
     };
     let report = match result {
@@ -704,7 +734,7 @@ fn run_model(model: ModelKind, s: &Scenario, stage: &str, solver: &SolverArgs, p
         pb.set_position((t * 100.0).round() as u64);
         pb.set_message(format!("t = {t:5.2} s"));
     };
-    let (method, step) = methods(solver, s, Some(stage))?;
+    let (method, step) = methods(solver, s, Some(stage), model == ModelKind::Rapier)?;
     let out = match model {
         ModelKind::Bondgraph => bondgraph_model::simulate(&bondgraph_model::BondGraphModel::new(s), st, method, &progress),
         ModelKind::Rapier => rapier_model::simulate(&rapier_model::RapierModel::new(s), st, step, &progress),

@@ -61,9 +61,9 @@ fn audit_reads_files_and_stdin_and_says_so_in_its_exit_code() {
     let (code, _, err) = xcheck(&["audit", "-", "--scenario", s, "--column", "q9=x"], Some(&foreign));
     assert_eq!(code, 2, "{err}");
     assert!(err.contains("q9"), "{err}");
-    // An unreadable file: exit 3.
+    // A missing file is bad input, as a missing scenario is: exit 2.
     let (code, _, err) = xcheck(&["audit", dir.join("absent.csv").to_str().unwrap(), "--scenario", s], None);
-    assert_eq!(code, 3, "{err}");
+    assert_eq!(code, 2, "{err}");
     // A clear run: exit 0.
     let clear = dir.join("clear.csv");
     let (_, _, _) = xcheck(&["simulate", "--model", "bondgraph", "--stage", "I", "--out", clear.to_str().unwrap()], None);

@@ -1,5 +1,5 @@
 //! Guards the command line's contract: the scenario round-trips, bad input exits 2 with one
-//! line naming the problem, and `simulate` writes the CSV columns of SPEC §10.
+//! line naming the problem, and `simulate` writes the CSV columns of model.md §10.
 
 use std::process::Command;
 
@@ -50,7 +50,7 @@ fn simulate_writes_the_spec_columns_and_nothing_on_bad_input() {
     assert!(header.starts_with(expected), "{header}");
     assert_eq!(text.lines().count(), 6002);
     let row_at = |t: &str| text.lines().find(|l| l.starts_with(&format!("{t},"))).unwrap().to_string();
-    // SPEC §4: a row at a switch time already shows the new pair.
+    // model.md §4: a row at a switch time already shows the new pair.
     assert!(row_at("9").contains(",4-6,"), "{}", row_at("9"));
     assert!(row_at("17.5").contains(",1-6,"), "{}", row_at("17.5"));
     assert!(!text.contains("NaN") && !text.contains("inf"));

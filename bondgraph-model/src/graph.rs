@@ -149,7 +149,7 @@ impl BondGraph {
             g.bond(w, v[c][2], Stroke::To);
             let t = g.add(format!("1:θ̇_{jt}"), Kind::One, String::new());
             g.bond(w, t, Stroke::From);
-            let se = g.add(format!("MSe:τ_{jt}"), Kind::MSe, "controller torque (SPEC §2)".into());
+            let se = g.add(format!("MSe:τ_{jt}"), Kind::MSe, "controller torque (model.md §2)".into());
             g.bond(se, t, Stroke::To);
             let rb = g.add(format!("R:joint_{jt}"), Kind::R, format!("b = {} N m s/rad", robot.joint_damping));
             g.bond(t, rb, Stroke::From);

@@ -1,5 +1,5 @@
 //! The paper's bond graph of the free-floating robot, in maximal coordinates with soft
-//! pads at the joints (SPEC §6): the graph as data ([`graph`]), its hand-derived state
+//! pads at the joints (model.md §6): the graph as data ([`graph`]), its hand-derived state
 //! equations ([`equations`]) and integrators ([`integrate`]).
 
 pub mod equations;

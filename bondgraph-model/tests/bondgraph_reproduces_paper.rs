@@ -1,4 +1,4 @@
-//! Guards the bond-graph model against the paper's results (SPEC §8) and its integrators
+//! Guards the bond-graph model against the paper's results (model.md §8) and its integrators
 //! against each other.
 
 use bondgraph_model::{BondGraphModel, Method, Tolerances, simulate};
@@ -46,7 +46,7 @@ fn stage_one_tracks_and_enters_the_hexagon_barrier_from_12_6_to_17_1_s() {
     let iv = joint3_intervals(&m, &out);
     assert_eq!(iv.len(), 1, "{iv:?}");
     assert!((iv[0].start - 12.6).abs() < 0.2 && (iv[0].end - 17.1).abs() < 0.2, "{iv:?}");
-    assert!(s.obstacles[1].pseudo.is_empty(), "obstacle 2 is never reached in stage I (SPEC §8)");
+    assert!(s.obstacles[1].pseudo.is_empty(), "obstacle 2 is never reached in stage I (model.md §8)");
 }
 
 #[test]

@@ -1,4 +1,4 @@
-//! The exact collision audit of a sampled run (SPEC §5): every robot body against every
+//! The exact collision audit of a sampled run (model.md §5): every robot body against every
 //! obstacle, and every pair of non-adjacent robot bodies (self-collision), with the true
 //! shapes (base square, link rectangles, obstacle polygons) and parry's signed distance.
 //!
@@ -79,7 +79,7 @@ use crate::error::CompareError;
 /// Settings of the audit.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct AuditSettings {
-    /// Intervals separated by less than this are merged, s (SPEC §7: 0.1 s).
+    /// Intervals separated by less than this are merged, s (model.md §7: 0.1 s).
     pub merge_gap: Real,
     /// Depth of the recursive subdivision between two samples: the finest piece is
     /// Δt / 2^max_depth.

@@ -237,7 +237,24 @@ impl<'a> Judge<'a> {
 }
 
 /// The criteria every pair is judged by, in report order.
-const PAIR_CRITERIA: &[fn(&Judge) -> Vec<Criterion>] = &[tracking_lost, tip_position, joint_angles, collision_intervals];
+const PAIR_CRITERIA: &[fn(&Judge) -> Vec<Criterion>] = &[judged_window, tracking_lost, tip_position, joint_angles, collision_intervals];
+
+/// Fewest samples a verdict may rest on: a window cut to fewer (tracking lost at once)
+/// cannot show agreement.
+pub const MIN_JUDGED_SAMPLES: usize = space_robot::limits::MIN_SAMPLE_INTERVALS + 1;
+
+/// The judged window holds at least [`MIN_JUDGED_SAMPLES`] samples.
+fn judged_window(j: &Judge) -> Vec<Criterion> {
+    vec![Criterion {
+        name: "judged window".into(),
+        value: Some(MIN_JUDGED_SAMPLES.saturating_sub(j.judged) as Real),
+        tolerance: 0.0,
+        unit: "samples short".into(),
+        pass: j.judged >= MIN_JUDGED_SAMPLES,
+        at: Some(j.until()),
+        detail: format!("{} of {} samples judged (at least {MIN_JUDGED_SAMPLES} needed)", j.judged, j.rows[0].len()),
+    }]
+}
 
 /// Compares two models' runs of stage `stage`; `obstacle_names` in scenario order (fewer
 /// names than obstacle columns are padded).
@@ -381,8 +398,9 @@ fn collision_intervals(j: &Judge) -> Vec<Criterion> {
 /// 2.4e-3 kg m²/s by 60 s of stage II at 1 ms); the whole-run maxima stay in its summary.
 pub fn conservation(model: &Judged, tol: &Tolerances) -> Vec<Criterion> {
     let rows = &model.trajectory.rows;
+    // Up to its own loss of tracking, but never fewer than the first MIN_JUDGED_SAMPLES.
     let window = match rows_lost_at(rows, tol.lost_tracking) {
-        Some(t) => &rows[..rows.iter().take_while(|r| r.t < t - tol.time_match).count()],
+        Some(t) => &rows[..rows.iter().take_while(|r| r.t < t - tol.time_match).count().max(MIN_JUDGED_SAMPLES).min(rows.len())],
         None => &rows[..],
     };
     let t = &model.tolerances;

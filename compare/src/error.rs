@@ -7,13 +7,13 @@ use space_robot::{OutputError, ScenarioError, TrajectoryError};
 #[derive(Debug, thiserror::Error)]
 pub enum CompareError {
     /// The scenario is invalid, or names no such stage.
-    #[error("scenario: {0}")]
+    #[error(transparent)]
     Scenario(#[from] ScenarioError),
     /// A trajectory could not be read, parsed or written.
-    #[error("trajectory: {0}")]
+    #[error(transparent)]
     Trajectory(#[from] TrajectoryError),
     /// One model's run failed.
-    #[error("{model} model, stage {stage}: {source}")]
+    #[error("{model} model, stage {stage}")]
     Simulation {
         /// `bond graph` or `rapier`.
         model: String,

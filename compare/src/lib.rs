@@ -1,4 +1,4 @@
-//! Cross-checks the bond-graph and the Rapier model of one scenario (SPEC §7–§8): runs
+//! Cross-checks the bond-graph and the Rapier model of one scenario (model.md §7–§8): runs
 //! both on a stage ([`harness`]), compares them ([`criteria`]), audits each run's
 //! collisions with the exact shapes, between samples too ([`audit`]), and writes CSVs,
 //! a JSON report, plots and a self-contained HTML page ([`report`], [`plots`],
@@ -6,6 +6,7 @@
 
 pub mod animation;
 pub mod audit;
+pub mod convergence;
 pub mod criteria;
 pub mod error;
 pub mod harness;

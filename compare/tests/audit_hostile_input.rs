@@ -139,11 +139,11 @@ fn other_robots_and_broken_files_are_refused_clearly() {
     l[12].pop();
     let m = error_of(&join(&l));
     assert!(m.contains("line 13:") && m.contains("fields, the header has"), "{m}");
-    assert_eq!(error_of(""), "trajectory: no samples: a header line and at least one row are needed");
-    assert_eq!(error_of(&join(&lines[..1])), "trajectory: no samples: a header line and at least one row are needed");
+    assert_eq!(error_of(""), "no samples: a header line and at least one row are needed");
+    assert_eq!(error_of(&join(&lines[..1])), "no samples: a header line and at least one row are needed");
     let mut l = lines.clone();
     l[9][col("tip_x")] = "NaN".into();
-    assert_eq!(error_of(&join(&l)), "trajectory: line 10, column `tip_x`: bad value \"NaN\"");
+    assert_eq!(error_of(&join(&l)), "line 10, column `tip_x`: bad value \"NaN\"");
 }
 
 #[test]
@@ -152,5 +152,5 @@ fn line_numbers_count_the_header_with_crlf_and_a_bom() {
     let mut l = lines.clone();
     l[3][col("q2")] = "x".into();
     let text = format!("\u{feff}{}", join(&l).replace('\n', "\r\n"));
-    assert_eq!(error_of(&text), "trajectory: line 4, column `q2`: bad value \"x\"");
+    assert_eq!(error_of(&text), "line 4, column `q2`: bad value \"x\"");
 }

@@ -204,3 +204,15 @@ fn missing_momentum_columns_fail_not_pass() {
     let c = compare_trajectories("T", &a, &b, &names(), &Tolerances::default());
     assert_eq!(c.failing(), vec!["linear momentum, rapier"]);
 }
+
+#[test]
+fn a_verdict_on_a_window_of_one_sample_fails() {
+    // Both runs lose tracking at the second sample: nothing is left to judge.
+    let mut a = run(None);
+    for r in a.rows.iter_mut().skip(1) {
+        r.reference.y += 0.05;
+    }
+    let c = compare_trajectories("T", &a, &a.clone(), &names(), &Tolerances::default());
+    assert!(!c.agree);
+    assert_eq!(c.failing(), vec!["judged window"]);
+}

@@ -50,7 +50,7 @@ fn short_stage_one_agrees_and_writes_everything() {
     assert_eq!(json["agree"], true);
     assert_eq!(json["stages"][0]["reference"], "rigid");
     assert_eq!(json["stages"][0]["pairs"][0]["models"], serde_json::json!(["rigid", "bondgraph"]));
-    assert_eq!(json["stages"][0]["pairs"][0]["criteria"][2]["name"], "tip position");
+    assert_eq!(json["stages"][0]["pairs"][0]["criteria"][3]["name"], "tip position");
     let html = std::fs::read_to_string(dir.join("report.html")).unwrap();
     assert!(html.contains("<svg") && html.contains("<animate") && !html.contains("FAIL"));
     // The CSV audit of the written file matches the in-memory audit.

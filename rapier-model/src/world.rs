@@ -1,4 +1,4 @@
-//! Building the Rapier world of the robot (SPEC §6) and reading its state.
+//! Building the Rapier world of the robot (model.md §6) and reading its state.
 //!
 //! The base is the free root of a reduced-coordinate multibody; link i hangs from joint i.
 //! Bodies carry exact mass properties (colliders have density 0). Robot colliders are in

@@ -1,5 +1,5 @@
 //! Guards the Rapier model: initial poses, locked-joint stiffness, momentum, and the paper's
-//! stages (SPEC §7, §8).
+//! stages (model.md §7, §8).
 
 use rapier_model::{RapierModel, RobotWorld, StepSettings, simulate};
 use space_robot::intervals::{MERGE_GAP, negative_intervals};

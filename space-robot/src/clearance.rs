@@ -1,4 +1,4 @@
-//! Exact collision shapes (SPEC §1, §5) and the signed clearance between them, with parry.
+//! Exact collision shapes (model.md §1, §5) and the signed clearance between them, with parry.
 //!
 //! Signed clearance: the gap when two shapes are apart, minus the penetration depth when
 //! they overlap, zero when they touch.

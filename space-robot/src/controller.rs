@@ -1,4 +1,4 @@
-//! The controller of SPEC §2, one function both models call.
+//! The controller of model.md §2, one function both models call.
 //!
 //! * Tip PID: F = K_P e_p + K_I z + K_D e_v, ż = e_p, with e_p = p_ref − p_tip and
 //!   e_v = v_ref − v_tip; the tip is the rigid forward kinematics of the measured base pose

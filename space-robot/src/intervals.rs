@@ -1,4 +1,4 @@
-//! Collision intervals (SPEC §7): maximal stretches where a sampled quantity is below zero,
+//! Collision intervals (model.md §7): maximal stretches where a sampled quantity is below zero,
 //! their ends the linearly interpolated zero crossings; stretches separated by a gap
 //! shorter than `merge_gap` are merged.
 //!
@@ -15,7 +15,7 @@ use serde::Serialize;
 
 use crate::math::Real;
 
-/// Default merge gap of SPEC §7, s.
+/// Default merge gap of model.md §7, s.
 pub const MERGE_GAP: Real = 0.1;
 
 /// A closed time interval, s.
@@ -60,7 +60,7 @@ pub fn negative_intervals(times: &[Real], values: &[Real], merge_gap: Real) -> V
     merged
 }
 
-/// Whether two interval sets are the same events within `tol` at each end (SPEC §7).
+/// Whether two interval sets are the same events within `tol` at each end (model.md §7).
 pub fn same_intervals(a: &[Interval], b: &[Interval], tol: Real) -> bool {
     a.len() == b.len() && a.iter().zip(b).all(|(x, y)| (x.start - y.start).abs() <= tol && (x.end - y.end).abs() <= tol)
 }

@@ -1,4 +1,4 @@
-//! What both models must use identically (SPEC §1–§5, §9–§10): the scenario, the robot's
+//! What both models must use identically (model.md §1–§5, §9–§10): the scenario, the robot's
 //! kinematics, the reference path, the controller and schedules, pseudo-distances, the exact
 //! shapes and clearances, momenta, the trajectory CSV, and the one writer of every output file.
 //!

@@ -1,5 +1,5 @@
 //! Total linear momentum and angular momentum about the system CM: the free-floating
-//! robot's conserved quantities (SPEC §1, §7).
+//! robot's conserved quantities (model.md §1, §7).
 //!
 //! ```
 //! use space_robot::{momentum::{BodyMotion, SystemMomentum}, math::Vec2};

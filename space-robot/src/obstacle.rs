@@ -1,4 +1,4 @@
-//! Static obstacles: a convex polygon and the paper's barrier circle (SPEC §5).
+//! Static obstacles: a convex polygon and the paper's barrier circle (model.md §5).
 
 use parry2d_f64::shape::ConvexPolygon;
 

@@ -3,7 +3,7 @@
 use crate::math::{Real, Vec2};
 use crate::scenario::Scenario;
 
-/// Geometry and inertia of the free-floating robot (SPEC §1). Read-only during a run.
+/// Geometry and inertia of the free-floating robot (model.md §1). Read-only during a run.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Robot {
     /// Number of links n (≥ 2).

@@ -1,4 +1,4 @@
-//! The scenario file of SPEC §9: serde types, the built-in paper scenario, validation.
+//! The scenario file of model.md §9: serde types, the built-in paper scenario, validation.
 //!
 //! Parsing rejects unknown and missing keys (serde `deny_unknown_fields`); [`Scenario::validate`]
 //! rejects non-physical values. Every error names the key and the value.
@@ -18,7 +18,7 @@ use crate::error::ScenarioError;
 use crate::limits::Limits;
 use crate::math::Real;
 
-/// The built-in paper scenario (SPEC §9), as TOML text.
+/// The built-in paper scenario (model.md §9), as TOML text.
 pub const PAPER_TOML: &str = include_str!("../scenarios/paper.toml");
 
 /// The paper scenario plus a stage whose schedule the planner picks (`schedule = "auto"`).
@@ -57,7 +57,7 @@ pub struct Scenario {
     pub stages: Vec<StageParams>,
 }
 
-/// The base (SPEC §1).
+/// The base (model.md §1).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct BaseParams {
@@ -77,7 +77,7 @@ pub struct BaseParams {
     pub joint1_offset: Real,
 }
 
-/// The links (SPEC §1).
+/// The links (model.md §1).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct LinkParams {
@@ -95,7 +95,7 @@ pub struct LinkParams {
     pub joint_damping: Real,
 }
 
-/// Gains of the PD servo that holds a locked joint (SPEC §2).
+/// Gains of the PD servo that holds a locked joint (model.md §2).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct LockGains {
@@ -105,7 +105,7 @@ pub struct LockGains {
     pub kd: Real,
 }
 
-/// Gains of the tip PID (SPEC §2).
+/// Gains of the tip PID (model.md §2).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct TipPid {
@@ -117,7 +117,7 @@ pub struct TipPid {
     pub kd: Real,
 }
 
-/// The bond graph's soft pads (SPEC §6).
+/// The bond graph's soft pads (model.md §6).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct PadParams {
@@ -127,7 +127,7 @@ pub struct PadParams {
     pub damping: Real,
 }
 
-/// The reference path (SPEC §3).
+/// The reference path (model.md §3).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct TrajectoryParams {
@@ -140,7 +140,7 @@ pub struct TrajectoryParams {
     pub travel_time: Real,
 }
 
-/// A static obstacle: a convex polygon with a barrier circle (SPEC §5).
+/// A static obstacle: a convex polygon with a barrier circle (model.md §5).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct ObstacleParams {
@@ -415,7 +415,7 @@ pub struct SwitchParams {
 }
 
 impl Scenario {
-    /// The built-in paper scenario (SPEC §9).
+    /// The built-in paper scenario (model.md §9).
     pub fn paper() -> Self {
         Self::from_toml_str(PAPER_TOML).expect("the built-in paper scenario is valid")
     }
@@ -455,15 +455,7 @@ impl Scenario {
     /// Reads, parses and validates a file within `limits`. Files over
     /// [`crate::limits::MAX_FILE_BYTES`] are refused before they are read.
     pub fn from_file_with(path: &Path, limits: &Limits) -> Result<Self, ScenarioError> {
-        let io = |e: std::io::Error| ScenarioError::Io { path: path.display().to_string(), message: e.to_string() };
-        let meta = std::fs::metadata(path).map_err(io)?;
-        if meta.is_file() && meta.len() > crate::limits::MAX_FILE_BYTES {
-            return Err(ScenarioError::Io {
-                path: path.display().to_string(),
-                message: format!("{} bytes; a scenario file is at most {} bytes", meta.len(), crate::limits::MAX_FILE_BYTES),
-            });
-        }
-        let text = std::fs::read_to_string(path).map_err(io)?;
+        let text = read_small_text(path).map_err(|message| ScenarioError::Io { path: path.display().to_string(), message })?;
         Self::from_toml_str_with(&text, limits).map_err(|e| e.in_file(path))
     }
 
@@ -503,6 +495,23 @@ impl Scenario {
     pub fn validate_with(&self, limits: &Limits) -> Result<(), ScenarioError> {
         crate::validate::validate(self, limits)
     }
+}
+
+/// A small text file (a scenario, a column map): at most [`crate::limits::MAX_FILE_BYTES`],
+/// read without ever holding more, so that `/dev/zero` or a huge file is refused at once.
+pub fn read_small_text(path: &Path) -> Result<String, String> {
+    use std::io::Read;
+    let max = crate::limits::MAX_FILE_BYTES;
+    let file = std::fs::File::open(path).map_err(|e| e.to_string())?;
+    if file.metadata().is_ok_and(|m| m.is_dir()) {
+        return Err("is a directory".into());
+    }
+    let mut bytes = Vec::new();
+    file.take(max + 1).read_to_end(&mut bytes).map_err(|e| e.to_string())?;
+    if bytes.len() as u64 > max {
+        return Err(format!("larger than {max} bytes, the limit for this kind of file"));
+    }
+    String::from_utf8(bytes).map_err(|e| format!("not UTF-8 text ({e})"))
 }
 
 /// 1-based (line, column) of a byte offset.

@@ -1,4 +1,4 @@
-//! Reconfiguration schedules (SPEC §4) and the locking rule (SPEC §2).
+//! Reconfiguration schedules (model.md §4) and the locking rule (model.md §2).
 
 use crate::math::Real;
 use crate::scenario::StageParams;

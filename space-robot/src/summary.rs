@@ -6,7 +6,7 @@ use crate::intervals::{Interval, MERGE_GAP, negative_intervals};
 use crate::math::Real;
 use crate::trajectory::Trajectory;
 
-/// Tracking error (m) above which tracking counts as lost: ten times SPEC §7's 1 mm.
+/// Tracking error (m) above which tracking counts as lost: ten times model.md §7's 1 mm.
 pub const LOST_TRACKING: Real = 0.01;
 
 /// Collision intervals of one obstacle.

@@ -1,4 +1,4 @@
-//! The trajectory CSV of SPEC §10: one row per sample, written whole or not at all (read back
+//! The trajectory CSV of model.md §10: one row per sample, written whole or not at all (read back
 //! by [`crate::trajectory_read`]).
 //!
 //! Columns, in order: `t, base_x, base_y, base_angle, q1 … qn, tip_x, tip_y, ref_x, ref_y`,

@@ -158,9 +158,36 @@ struct Layout {
     momentum: Option<[usize; 3]>,
 }
 
+/// Longest line of a trajectory file, bytes: a row of 128 joints in full precision is
+/// about 10 kB, so a longer line is not a trajectory (and `/dev/zero` is one endless line).
+pub const MAX_LINE_BYTES: usize = 1 << 20;
+
+/// A reader that fails once a line grows past [`MAX_LINE_BYTES`], so one record never
+/// holds more memory than that.
+pub struct LineCapped<R> {
+    inner: R,
+    since_newline: usize,
+}
+
+impl<R: Read> Read for LineCapped<R> {
+    fn read(&mut self, buf: &mut [u8]) -> std::io::Result<usize> {
+        let n = self.inner.read(buf)?;
+        for &b in &buf[..n] {
+            self.since_newline = if b == b'\n' { 0 } else { self.since_newline + 1 };
+            if self.since_newline > MAX_LINE_BYTES {
+                return Err(std::io::Error::new(
+                    std::io::ErrorKind::InvalidData,
+                    format!("a line longer than {MAX_LINE_BYTES} bytes: not a trajectory CSV"),
+                ));
+            }
+        }
+        Ok(n)
+    }
+}
+
 /// Reads samples one at a time; holds one record, never the whole file.
 pub struct SampleReader<R: Read> {
-    csv: csv::Reader<R>,
+    csv: csv::Reader<LineCapped<R>>,
     record: csv::ByteRecord,
     layout: Layout,
     opts: ReadOptions,
@@ -204,7 +231,7 @@ impl<R: Read> SampleReader<R> {
             .terminator(csv::Terminator::Any(b'\n'))
             .flexible(true)
             .has_headers(true)
-            .from_reader(reader);
+            .from_reader(LineCapped { inner: reader, since_newline: 0 });
         let head = csv.byte_headers().map_err(|e| csv_error(e, source))?.clone();
         let names: Vec<String> = head
             .iter()

@@ -347,7 +347,7 @@ fn validate_stages(s: &Scenario, n: usize) -> Result {
 fn validate_strategy(s: &Scenario, key: &dyn Fn(&str) -> String, sp: &StrategyParams, n: usize) -> Result {
     check_pair(&key("strategy.initial"), sp.initial, n)?;
     positive(&key("strategy.threshold"), sp.threshold, MAX_SIZE * MAX_SIZE, "m²")?;
-    positive(&key("strategy.horizon"), sp.horizon, MAX_TIME, "s")?;
+    in_range(&key("strategy.horizon"), sp.horizon, s.sample_interval, MAX_TIME, "s (at least one sample interval)")?;
     positive(&key("strategy.check_interval"), sp.check_interval, MAX_TIME, "s")?;
     positive(&key("strategy.max_tracking_error"), sp.max_tracking_error, MAX_SIZE, "m")?;
     non_negative(&key("strategy.min_dwell"), sp.min_dwell, MAX_TIME, "s")?;

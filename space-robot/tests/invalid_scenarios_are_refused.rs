@@ -1,4 +1,4 @@
-//! Guards SPEC §9: every invalid scenario gets its own message naming the key and the value.
+//! Guards model.md §9: every invalid scenario gets its own message naming the key and the value.
 
 use space_robot::Scenario;
 

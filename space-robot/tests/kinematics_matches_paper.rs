@@ -19,7 +19,7 @@ fn initial_tip_is_the_papers() {
     k.update(&r, r.initial_base, r.initial_phi, &r.initial_q);
     assert_abs_diff_eq!(k.tip().x, 2.8917, epsilon = 1e-4);
     assert_abs_diff_eq!(k.tip().y, 1.1153, epsilon = 1e-4);
-    // SPEC §1: 0.4 mm from the first control point.
+    // model.md §1: 0.4 mm from the first control point.
     let d = (k.tip() - Vec2::new(2.892, 1.115)).norm();
     assert!((d - 4e-4).abs() < 0.5e-4, "start offset {d}");
 }

@@ -1,0 +1,189 @@
+//! Convergence to the rigid reference, the heart of the validation: the bond graph's soft
+//! pads approach rigid joints as their stiffness grows (pad damping scaled with it, so the
+//! pads' relaxation time R/K stays the paper's 0.2 s), and Rapier approaches the rigid
+//! model as its step falls. Each family's measured order is the slope of log(tip
+//! difference) against log(parameter).
+//!
+//! ```no_run
+//! let s = space_robot::Scenario::paper();
+//! let study = compare::convergence::run(&s, "III", 2.0).unwrap();
+//! assert!((study.pad_order - 1.0).abs() < 0.1);
+//! ```
+
+use std::path::{Path, PathBuf};
+
+use plotters::coord::Shift;
+use plotters::prelude::*;
+use serde::Serialize;
+use space_robot::integrate::{Method, simulate};
+use space_robot::math::Real;
+use space_robot::run::{NoProgress, RunOutput};
+use space_robot::{OutputSet, Scenario};
+
+use crate::error::CompareError;
+use crate::plots::{Ctx, DrawResult, Figure, draw_legend, legend_line, render};
+
+/// Pad stiffnesses of the study, N/m (the paper's 5e4 first).
+pub const PAD_STIFFNESSES: [Real; 3] = [5e4, 5e5, 5e6];
+/// Rapier steps of the study, s.
+pub const RAPIER_STEPS: [Real; 3] = [1e-3, 5e-4, 2.5e-4];
+
+/// One point: the parameter and the largest tip difference from the rigid run, m.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct Point {
+    /// Pad stiffness, N/m, or Rapier step, s.
+    pub parameter: Real,
+    /// Max |tip − tip_rigid| over the run, m.
+    pub tip_difference: Real,
+}
+
+/// The convergence study of one stage.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Study {
+    /// The stage.
+    pub stage: String,
+    /// Simulated time, s.
+    pub duration: Real,
+    /// The bond graph at [`PAD_STIFFNESSES`].
+    pub pads: Vec<Point>,
+    /// Rapier at [`RAPIER_STEPS`].
+    pub rapier: Vec<Point>,
+    /// Fitted order in 1/K (least squares on the logs).
+    pub pad_order: Real,
+    /// Fitted order in dt.
+    pub rapier_order: Real,
+}
+
+fn model_error(e: space_robot::run::SimulationError, model: &str, stage: &str) -> CompareError {
+    CompareError::Simulation { model: model.into(), stage: stage.into(), source: e }
+}
+
+/// Largest tip distance between two runs on the same grid, m.
+fn tip_difference(a: &RunOutput, b: &RunOutput) -> Real {
+    a.trajectory.rows.iter().zip(&b.trajectory.rows).map(|(x, y)| (x.tip - y.tip).norm()).fold(0.0, Real::max)
+}
+
+/// Least-squares slope of log y against log x.
+fn slope(points: &[(Real, Real)]) -> Real {
+    let l: Vec<(Real, Real)> = points.iter().map(|&(x, y)| (x.ln(), y.ln())).collect();
+    let n = l.len() as Real;
+    let (mx, my) = (l.iter().map(|p| p.0).sum::<Real>() / n, l.iter().map(|p| p.1).sum::<Real>() / n);
+    let cov: Real = l.iter().map(|p| (p.0 - mx) * (p.1 - my)).sum();
+    let var: Real = l.iter().map(|p| (p.0 - mx).powi(2)).sum();
+    cov / var
+}
+
+/// Runs the study on the first `duration` s of `stage`.
+pub fn run(s: &Scenario, stage: &str, duration: Real) -> Result<Study, CompareError> {
+    let mut s = s.clone();
+    let mut st = s.stage(stage)?.clone();
+    if let space_robot::scenario::StageSchedule::Given(v) = &mut st.schedule {
+        v.retain(|e| e.time < duration);
+    }
+    s.duration = duration;
+    s.stages = vec![st.clone()];
+    s.validate()?;
+    let rigid =
+        simulate(&rigid_model::RigidModel::new(&s), &st, Method::default(), &NoProgress).map_err(|e| model_error(e, "rigid", stage))?;
+    let mut pads = Vec::new();
+    for k in PAD_STIFFNESSES {
+        let mut sk = s.clone();
+        sk.pads.damping = s.pads.damping * k / s.pads.stiffness;
+        sk.pads.stiffness = k;
+        let out = simulate(&bondgraph_model::BondGraphModel::new(&sk), &st, Method::default(), &NoProgress)
+            .map_err(|e| model_error(e, "bondgraph", stage))?;
+        pads.push(Point { parameter: k, tip_difference: tip_difference(&out, &rigid) });
+    }
+    let mut rapier = Vec::new();
+    for dt in RAPIER_STEPS {
+        let step = rapier_model::StepSettings { dt, ..Default::default() };
+        let out = rapier_model::simulate(&rapier_model::RapierModel::new(&s), &st, step, &NoProgress)
+            .map_err(|e| model_error(e, "rapier", stage))?;
+        rapier.push(Point { parameter: dt, tip_difference: tip_difference(&out, &rigid) });
+    }
+    let pad_order = -slope(&pads.iter().map(|p| (p.parameter, p.tip_difference)).collect::<Vec<_>>());
+    let rapier_order = slope(&rapier.iter().map(|p| (p.parameter, p.tip_difference)).collect::<Vec<_>>());
+    Ok(Study { stage: stage.into(), duration, pads, rapier, pad_order, rapier_order })
+}
+
+impl Study {
+    /// The study as a markdown table.
+    pub fn to_markdown(&self) -> String {
+        let mut s = format!(
+            "Convergence to the rigid model, stage {} ({} s): bond graph order {:.2} in 1/K, Rapier order {:.2} in dt.\n\n| model | parameter | max tip difference from rigid (m) |\n| --- | ---: | ---: |\n",
+            self.stage, self.duration, self.pad_order, self.rapier_order
+        );
+        for p in &self.pads {
+            s += &format!("| bond graph | K = {:.0e} N/m | {:.3e} |\n", p.parameter, p.tip_difference);
+        }
+        for p in &self.rapier {
+            s += &format!("| rapier | dt = {:.2e} s | {:.3e} |\n", p.parameter, p.tip_difference);
+        }
+        s
+    }
+
+    /// Writes `convergence.{md,json,svg,png}` into `dir`.
+    pub fn write(&self, dir: &Path) -> Result<Vec<PathBuf>, CompareError> {
+        let plot = render(&Convergence { study: self }, "convergence", "Convergence".into(), true)?;
+        let mut set = OutputSet::new();
+        set.add(&dir.join("convergence.md"), self.to_markdown().into_bytes())?;
+        set.add(&dir.join("convergence.json"), serde_json::to_string_pretty(self).expect("a study serialises").into_bytes())?;
+        set.add(&dir.join("convergence.svg"), plot.svg.into_bytes())?;
+        if let Some(png) = plot.png {
+            set.add(&dir.join("convergence.png"), png)?;
+        }
+        Ok(set.commit()?)
+    }
+}
+
+/// Two log-log panels: tip difference against 1/K and against dt.
+struct Convergence<'a> {
+    study: &'a Study,
+}
+
+impl Figure for Convergence<'_> {
+    fn size(&self) -> (u32, u32) {
+        (1000, 420)
+    }
+
+    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> DrawResult {
+        let areas = root.split_evenly((1, 2));
+        let panels = [
+            ("bond graph: pad compliance 1/K, m/N", &self.study.pads, true, RGBColor(31, 119, 180), self.study.pad_order),
+            ("Rapier: time step dt, s", &self.study.rapier, false, RGBColor(214, 39, 40), self.study.rapier_order),
+        ];
+        for (area, (xdesc, pts, invert, color, order)) in areas.iter().zip(panels) {
+            let xy: Vec<(Real, Real)> =
+                pts.iter().map(|p| (if invert { 1.0 / p.parameter } else { p.parameter }, p.tip_difference.max(1e-16))).collect();
+            let (x0, x1) = xy.iter().fold((Real::INFINITY, 0.0 as Real), |(a, b), p| (a.min(p.0), b.max(p.0)));
+            let (y0, y1) = xy.iter().fold((Real::INFINITY, 0.0 as Real), |(a, b), p| (a.min(p.1), b.max(p.1)));
+            let mut chart = ChartBuilder::on(area)
+                .caption(format!("{} (order {order:.2})", if invert { "bond graph → rigid" } else { "Rapier → rigid" }), ("sans-serif", 16))
+                .margin(12)
+                .x_label_area_size(40)
+                .y_label_area_size(70)
+                .build_cartesian_2d((x0 / 2.0..x1 * 2.0).log_scale(), (y0 / 3.0..y1 * 3.0).log_scale())
+                .s()?;
+            chart
+                .configure_mesh()
+                .x_desc(xdesc)
+                .y_desc("max |tip − tip_rigid|, m")
+                .x_label_formatter(&|v| format!("{v:.0e}"))
+                .y_label_formatter(&|v| format!("{v:.0e}"))
+                .draw()
+                .s()?;
+            // A first-order line through the first point, for the eye.
+            let first = xy[0];
+            let guide: Vec<(Real, Real)> = xy.iter().map(|p| (p.0, first.1 * p.0 / first.0)).collect();
+            chart
+                .draw_series(DashedLineSeries::new(guide, 6, 4, BLACK.stroke_width(1)))
+                .s()?
+                .label("order 1")
+                .legend(legend_line(BLACK, 1));
+            chart.draw_series(LineSeries::new(xy.clone(), color.stroke_width(2))).s()?.label("measured").legend(legend_line(color, 2));
+            chart.draw_series(xy.into_iter().map(|p| Circle::new(p, 4, color.filled()))).s()?;
+            draw_legend(&mut chart, SeriesLabelPosition::LowerRight, 12)?;
+        }
+        Ok(())
+    }
+}
