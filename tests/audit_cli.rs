@@ -1,5 +1,5 @@
 //! Guards the `xcheck audit` contract: any tool's CSV (a file or standard input, with the
-//! column map, degrees), and the exit codes 0 no contact, 1 contact, 2 bad input, 3 I/O.
+//! column map, degrees), and the exit codes 0 no contact, 1 contact, 2 bad input.
 
 use std::io::Write;
 use std::process::{Command, Stdio};

@@ -64,6 +64,12 @@ impl Limits {
     }
 }
 
+/// Most steps of one stiff adaptive run (BDF, ESDIRK34; Tsit45, bound by stability to
+/// millions of steps, gets 50 times as many). The paper's stage takes 760 BDF
+/// steps at rtol 1e-8 and 3 652 at 1e-10; a run needing 1e6 is far outside what the
+/// models are for (pads of 1e12 N/m take 3.8e6 steps per simulated second) and stops with
+/// that reason instead of running for hours.
+pub const MAX_ADAPTIVE_STEPS: u64 = 1_000_000;
 /// Largest scenario file read, bytes (the paper's is 2 kB).
 pub const MAX_FILE_BYTES: u64 = 1 << 20;
 /// Largest |coordinate| of any position (base, obstacle centre, path point), m. At 1 km an

@@ -80,9 +80,11 @@ pub(super) fn run<Mo: OdeModel + ?Sized>(
         .map_err(|e| solver_error(0.0, e))?;
     problem.ode_options.max_number_timesteps = 100_000_000;
     let stats = match method {
-        Method::Bdf(_) => drive(&problem, problem.bdf::<LS>().map_err(|e| solver_error(ic.t, e))?, m, segs, &modes, rec)?,
-        Method::Esdirk34(_) => drive(&problem, problem.esdirk34::<LS>().map_err(|e| solver_error(ic.t, e))?, m, segs, &modes, rec)?,
-        Method::Tsit45(_) => drive(&problem, problem.tsit45().map_err(|e| solver_error(ic.t, e))?, m, segs, &modes, rec)?,
+        Method::Bdf(_) => drive(&problem, problem.bdf::<LS>().map_err(|e| solver_error(ic.t, e))?, m, segs, &modes, rec, IMPLICIT)?,
+        Method::Esdirk34(_) => {
+            drive(&problem, problem.esdirk34::<LS>().map_err(|e| solver_error(ic.t, e))?, m, segs, &modes, rec, IMPLICIT)?
+        }
+        Method::Tsit45(_) => drive(&problem, problem.tsit45().map_err(|e| solver_error(ic.t, e))?, m, segs, &modes, rec, EXPLICIT)?,
         Method::Rk4 { .. } => unreachable!("RK4 is not a diffsol method"),
     };
     let (mut stats, t_end, x_end) = stats;
@@ -91,6 +93,11 @@ pub(super) fn run<Mo: OdeModel + ?Sized>(
     Ok((stats, InitialCondition { t: t_end, x: x_end, modes: modes.into_inner() }))
 }
 
+/// Step budgets: the stiff methods' (a run needing more is pathological), and the explicit
+/// method's, which stability bounds to 6–12 million steps on the paper's stage.
+const IMPLICIT: u64 = crate::limits::MAX_ADAPTIVE_STEPS;
+const EXPLICIT: u64 = 50 * crate::limits::MAX_ADAPTIVE_STEPS;
+
 fn drive<'a, Eqn, S, Mo>(
     problem: &'a OdeSolverProblem<Eqn>,
     mut solver: S,
@@ -98,6 +105,7 @@ fn drive<'a, Eqn, S, Mo>(
     segs: &[Segment],
     modes: &RefCell<JointModes>,
     rec: &mut Recorder<Mo>,
+    max_steps: u64,
 ) -> Result<(RunStats, Real, Vec<Real>), SimulationError>
 where
     Eqn: OdeEquations<T = Real, V = V> + 'a,
@@ -105,6 +113,7 @@ where
     Mo: OdeModel + ?Sized,
 {
     let mut buf = solver.state().y.clone();
+    let mut steps: u64 = 0;
     for &(t_end, switch, last) in segs {
         if let Some(pair) = switch {
             let q = m.joint_angles(slice(solver.state().y));
@@ -120,6 +129,17 @@ where
         loop {
             let reason = solver.step().map_err(|e| diverged(m, &solver, e))?;
             let t = solver.state().t;
+            steps += 1;
+            if steps > max_steps {
+                return Err(SimulationError::Diverged {
+                    t,
+                    variable: "the integrator".into(),
+                    reason: format!(
+                        "took more than {:.0e} steps: the scenario is too stiff for its tolerances (gains, stiffnesses or masses far from the paper's)",
+                        max_steps as f64
+                    ),
+                });
+            }
             m.check_state(t, slice(solver.state().y))?;
             while let Some(s) = rec.due(t, last || t < t_end - TIME_EPS).filter(|&s| s < t_end - TIME_EPS || last) {
                 solver.interpolate_inplace(s.min(t), &mut buf).map_err(|e| diverged(m, &solver, e))?;
