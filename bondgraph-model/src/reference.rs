@@ -2,11 +2,10 @@
 
 use space_robot::Scenario;
 use space_robot::math::Real;
-use space_robot::run::{NoProgress, SimulationError};
-use space_robot::schedule::{JointModes, Schedule};
+use space_robot::run::SimulationError;
 
 use crate::equations::BondGraphModel;
-use crate::integrate::{InitialCondition, Method, simulate_span};
+use crate::integrate::Method;
 
 /// Every joint of the scenario's robot locked at its initial angle, a constant torque `tau`
 /// (N m) on joint `joint`, integrated for `t_end` s with `method`. Returns each joint's
@@ -30,10 +29,5 @@ pub fn locked_joint_deflection(
 ) -> Result<Vec<Real>, SimulationError> {
     let mut m = BondGraphModel::new(scenario);
     m.disturbance_torque[joint - 1] = tau;
-    let modes = JointModes::all_locked(&m.model.robot.initial_q);
-    let ic = InitialCondition { t: 0.0, x: m.initial_state(), modes };
-    let schedule = Schedule { switches: vec![(0.0, [0, 0])] };
-    let (_, end) = simulate_span(&m, &ic, &schedule, t_end, method, &NoProgress)?;
-    let q = m.layout.joint_angles(&end.x);
-    Ok(q.iter().zip(&m.model.robot.initial_q).map(|(a, b)| a - b).collect())
+    space_robot::integrate::locked_joint_deflection(&m, t_end, method)
 }

@@ -1,10 +1,9 @@
 //! Reference problems with known answers, shared by tests.
 
 use space_robot::Scenario;
-use space_robot::integrate::{InitialCondition, Method, simulate_span};
+use space_robot::integrate::Method;
 use space_robot::math::Real;
-use space_robot::run::{NoProgress, SimulationError};
-use space_robot::schedule::{JointModes, Schedule};
+use space_robot::run::SimulationError;
 
 use crate::dynamics::RigidModel;
 
@@ -31,10 +30,5 @@ pub fn locked_joint_deflection(
 ) -> Result<Vec<Real>, SimulationError> {
     let mut m = RigidModel::new(scenario);
     m.disturbance_torque[joint - 1] = tau;
-    let modes = JointModes::all_locked(&m.model.robot.initial_q);
-    let ic = InitialCondition { t: 0.0, x: m.initial_state(), modes };
-    let schedule = Schedule { switches: vec![(0.0, [0, 0])] };
-    let (_, end) = simulate_span(&m, &ic, &schedule, t_end, method, &NoProgress)?;
-    let q = &end.x[3..3 + m.layout.n];
-    Ok(q.iter().zip(&m.model.robot.initial_q).map(|(a, b)| a - b).collect())
+    space_robot::integrate::locked_joint_deflection(&m, t_end, method)
 }

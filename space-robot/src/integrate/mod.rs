@@ -124,3 +124,14 @@ fn segments(schedule: &Schedule, t0: Real, t_end: Real) -> Vec<Segment> {
     out.push((t_end, pending, true));
     out
 }
+
+/// Runs `m` with every joint locked at its initial angle for `t_end` s and returns each
+/// joint's deflection θ − θ_lock, rad: the body of every model's locked-joint reference
+/// problem (the model carries the disturbance torque).
+pub fn locked_joint_deflection<M: OdeModel + ?Sized>(m: &M, t_end: Real, method: Method) -> Result<Vec<Real>, SimulationError> {
+    let q0 = &m.model().robot.initial_q;
+    let ic = InitialCondition { t: 0.0, x: m.initial_state(), modes: JointModes::all_locked(q0) };
+    let schedule = Schedule { switches: vec![(0.0, [0, 0])] };
+    let (_, end) = simulate_span(m, &ic, &schedule, t_end, method, &crate::run::NoProgress)?;
+    Ok(m.joint_angles(&end.x).iter().zip(q0).map(|(a, b)| a - b).collect())
+}
