@@ -3,12 +3,10 @@
 
 use bondgraph_model::{BondGraphModel, Method, Tolerances, simulate};
 use space_robot::Scenario;
-use space_robot::intervals::{MERGE_GAP, negative_intervals};
-use space_robot::kinematics::Kinematics;
+use space_robot::intervals::Interval;
 use space_robot::math::Real;
-use space_robot::pseudo_distance::at_joint;
 use space_robot::run::{NoProgress, RunOutput};
-use space_robot::summary::RunSummary;
+use space_robot::summary::{RunSummary, joint_barrier_intervals};
 
 fn run(stage: &str, method: Method) -> (BondGraphModel, RunOutput) {
     let m = BondGraphModel::new(&Scenario::paper());
@@ -18,23 +16,12 @@ fn run(stage: &str, method: Method) -> (BondGraphModel, RunOutput) {
 }
 
 fn summary(m: &BondGraphModel, out: &RunOutput) -> RunSummary {
-    let names: Vec<String> = m.model.obstacles.iter().map(|o| o.name.clone()).collect();
-    RunSummary::of(&out.trajectory, &names)
+    RunSummary::for_model(&m.model, &out.trajectory)
 }
 
-/// Pseudo-distance of joint 3 (the tip of link 2) to obstacle 1, as the paper monitors it.
-fn joint3_intervals(m: &BondGraphModel, out: &RunOutput) -> Vec<space_robot::intervals::Interval> {
-    let mut kin = Kinematics::new(m.model.robot.n);
-    let (t, d): (Vec<Real>, Vec<Real>) = out
-        .trajectory
-        .rows
-        .iter()
-        .map(|r| {
-            kin.update(&m.model.robot, r.base, r.phi, &r.q);
-            (r.t, at_joint(&kin, 3, &m.model.obstacles[0]))
-        })
-        .unzip();
-    negative_intervals(&t, &d, MERGE_GAP)
+/// Pseudo-distance d₁ of joint 3 (the tip of link 2) to the hexagon, as the paper monitors it.
+fn joint3_intervals(m: &BondGraphModel, out: &RunOutput) -> Vec<Interval> {
+    joint_barrier_intervals(&m.model, &out.trajectory, 3, 0)
 }
 
 #[test]

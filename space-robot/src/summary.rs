@@ -3,7 +3,10 @@
 use serde::Serialize;
 
 use crate::intervals::{Interval, MERGE_GAP, negative_intervals};
+use crate::kinematics::Kinematics;
 use crate::math::Real;
+use crate::model::Model;
+use crate::pseudo_distance::at_joint;
 use crate::trajectory::Trajectory;
 
 /// Tracking error (m) above which tracking counts as lost: ten times model.md §7's 1 mm.
@@ -80,4 +83,28 @@ impl RunSummary {
 /// The largest value, or None if any is missing.
 fn max_of(mut it: impl Iterator<Item = Option<Real>>) -> Option<Real> {
     it.try_fold(0.0, |a: Real, v| v.map(|v| a.max(v)))
+}
+
+impl RunSummary {
+    /// Summarises a trajectory of `model`'s scenario, its obstacles named.
+    pub fn for_model(model: &Model, tr: &Trajectory) -> Self {
+        let names: Vec<String> = model.obstacles.iter().map(|o| o.name.clone()).collect();
+        Self::of(tr, &names)
+    }
+}
+
+/// Where joint point `joint` (1-based; n + 1 is the tip) is inside obstacle `obstacle`'s
+/// barrier (pseudo-distance < 0), from the rigid kinematics of the pose columns: the
+/// quantity the paper monitors (joint 3 against obstacle 1).
+pub fn joint_barrier_intervals(model: &Model, tr: &Trajectory, joint: usize, obstacle: usize) -> Vec<Interval> {
+    let mut kin = Kinematics::new(model.robot.n);
+    let (t, d): (Vec<Real>, Vec<Real>) = tr
+        .rows
+        .iter()
+        .map(|r| {
+            kin.update(&model.robot, r.base, r.phi, &r.q);
+            (r.t, at_joint(&kin, joint, &model.obstacles[obstacle]))
+        })
+        .unzip();
+    negative_intervals(&t, &d, MERGE_GAP)
 }
