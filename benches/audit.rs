@@ -6,7 +6,7 @@ use bondgraph_model::{BondGraphModel, Method, simulate};
 use compare::audit::{AuditSettings, audit_reader};
 use criterion::{Criterion, criterion_group, criterion_main};
 use space_robot::run::NoProgress;
-use space_robot::trajectory_read::{ReadOptions, SampleReader};
+use space_robot::trajectory::{ReadOptions, SampleReader};
 use space_robot::{Model, Scenario};
 
 fn audit_100k(c: &mut Criterion) {

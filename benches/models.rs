@@ -4,9 +4,9 @@
 use bondgraph_model::{BondGraphModel, Method, Tolerances, simulate};
 use criterion::{Criterion, criterion_group, criterion_main};
 use rapier_model::{RapierModel, RobotWorld, StepSettings};
-use space_robot::kinematics::Kinematics;
+use space_robot::control::JointModes;
+use space_robot::robot::Kinematics;
 use space_robot::run::NoProgress;
-use space_robot::schedule::JointModes;
 use space_robot::{Model, Scenario};
 use std::hint::black_box;
 

@@ -511,7 +511,7 @@ fn stage_pairs(s: &Scenario, stage: Option<&str>) -> Vec<[usize; 2]> {
     let mut pairs = Vec::new();
     for st in s.stages.iter().filter(|st| stage.is_none_or(|name| name == st.name)) {
         match st.switches() {
-            Some(sw) => pairs.extend(sw.iter().map(|e| space_robot::schedule::sorted(e.active))),
+            Some(sw) => pairs.extend(sw.iter().map(|e| space_robot::control::sorted(e.active))),
             None => pairs.extend(all.iter().copied()),
         }
     }
@@ -675,7 +675,7 @@ fn bench(scenario: &ScenarioArgs, stage: &str, out: &Path, repeats: usize, quick
 /// `xcheck audit`: streams the trajectory through the audit.
 fn audit(a: &AuditArgs) -> Result<i32, Failure> {
     use compare::audit::{AuditSettings, audit_reader};
-    use space_robot::trajectory_read::{ReadOptions, SampleReader};
+    use space_robot::trajectory::{ReadOptions, SampleReader};
     let io_failure = |e: &dyn std::fmt::Display| Err(Failure::Runtime(anyhow::anyhow!("{e}")));
     let s = a.scenario.load()?;
     if let Some(path) = &a.json {

@@ -113,7 +113,7 @@ fn exercise(s: &Scenario) -> Vec<String> {
     let Some(s) = shortened(s) else { return vec!["no given stage".into()] };
     let stage = &s.stages[0];
     let m = space_robot::Model::new(&s);
-    let pairs: Vec<[usize; 2]> = stage.switches().unwrap().iter().map(|e| space_robot::schedule::sorted(e.active)).collect();
+    let pairs: Vec<[usize; 2]> = stage.switches().unwrap().iter().map(|e| space_robot::control::sorted(e.active)).collect();
     let runs = [
         ("bond graph", bondgraph_model::simulate(&BondGraphModel::new(&s), stage, Method::default(), &space_robot::run::NoProgress)),
         (

@@ -6,8 +6,8 @@ use std::alloc::{GlobalAlloc, Layout, System};
 use std::sync::atomic::{AtomicUsize, Ordering};
 
 use space_robot::Scenario;
+use space_robot::control::JointModes;
 use space_robot::integrate::OdeModel;
-use space_robot::schedule::JointModes;
 
 struct Counting;
 static ALLOCATIONS: AtomicUsize = AtomicUsize::new(0);

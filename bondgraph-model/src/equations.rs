@@ -23,11 +23,11 @@
 //!
 //! The right-hand side allocates nothing: every buffer lives in [`Workspace`].
 
-use space_robot::controller::{ControlOutput, Measured};
-use space_robot::kinematics::Kinematics;
+use space_robot::control::JointModes;
+use space_robot::control::{ControlOutput, Measured};
 use space_robot::math::{Real, Vec2, cross, perp, rotate};
-use space_robot::momentum::{BodyMotion, SystemMomentum};
-use space_robot::schedule::JointModes;
+use space_robot::robot::Kinematics;
+use space_robot::robot::{BodyMotion, SystemMomentum};
 use space_robot::{Model, Scenario};
 
 use crate::state::Layout;

@@ -2,12 +2,12 @@
 //! its rows carry the pad tip and momenta and one extra column, the largest pad deflection;
 //! its blow-up check bounds the pads too.
 
+use space_robot::control::JointModes;
 use space_robot::integrate::OdeModel;
 pub use space_robot::integrate::{InitialCondition, Method, Tolerances, sci, simulate, simulate_span};
 use space_robot::math::{Real, Vec2};
 use space_robot::model::{Model, SampleState};
 use space_robot::run::{MAX_EXTENT, MAX_RATE, SimulationError, check_value};
-use space_robot::schedule::JointModes;
 use space_robot::trajectory::Row;
 
 use crate::equations::{BondGraphModel, Workspace};

@@ -4,9 +4,9 @@
 use bondgraph_model::{BondGraphModel, Method, Tolerances, simulate};
 use proptest::prelude::*;
 use space_robot::Scenario;
+use space_robot::control::JointModes;
 use space_robot::math::Real;
 use space_robot::run::NoProgress;
-use space_robot::schedule::JointModes;
 
 fn model() -> BondGraphModel {
     let mut s = Scenario::paper();

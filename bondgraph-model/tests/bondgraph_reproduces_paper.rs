@@ -105,7 +105,7 @@ fn a_blow_up_says_when_and_where() {
 #[test]
 fn a_run_continues_across_spans() {
     use bondgraph_model::{InitialCondition, simulate_span};
-    use space_robot::schedule::Schedule;
+    use space_robot::control::Schedule;
     let m = BondGraphModel::new(&Scenario::paper());
     let schedule = Schedule::from_stage(m.model.scenario.stage("III").unwrap()).unwrap();
     let ic = InitialCondition::start(&m, &schedule);

@@ -6,8 +6,8 @@
 use std::fmt::Write as _;
 
 use space_robot::Model;
-use space_robot::kinematics::Kinematics;
 use space_robot::math::{Real, Vec2};
+use space_robot::robot::Kinematics;
 use space_robot::trajectory::Row;
 
 use crate::plots::{arm_points, decimate};

@@ -48,7 +48,7 @@
 //!
 //! # Input, streamed
 //!
-//! Any tool's trajectory: only the poses are needed ([`space_robot::trajectory_read`]);
+//! Any tool's trajectory: only the poses are needed ([`space_robot::trajectory`]);
 //! our derived columns, when present, are checked against them ([`ColumnCheck`]). Times
 //! must increase, and no step may exceed `max_step_ratio` (10) × the median of the first
 //! [`MEDIAN_WINDOW`] steps: across a longer one the interpolated motion is a guess.
@@ -67,11 +67,11 @@ use parry2d_f64::shape::Shape;
 use serde::Serialize;
 use space_robot::glam_adapter::{pose, to_glam};
 use space_robot::intervals::{Interval, MERGE_GAP};
-use space_robot::kinematics::Kinematics;
 use space_robot::math::{Real, Vec2};
-use space_robot::pseudo_distance;
+use space_robot::obstacles::pseudo_distance;
+use space_robot::robot::Kinematics;
 use space_robot::trajectory::Trajectory;
-use space_robot::trajectory_read::{ReadOptions, Sample, SampleReader};
+use space_robot::trajectory::{ReadOptions, Sample, SampleReader};
 use space_robot::{Model, Scenario, TrajectoryError};
 
 use crate::error::CompareError;

@@ -241,7 +241,7 @@ const PAIR_CRITERIA: &[fn(&Judge) -> Vec<Criterion>] = &[judged_window, tracking
 
 /// Fewest samples a verdict may rest on: a window cut to fewer (tracking lost at once)
 /// cannot show agreement.
-pub const MIN_JUDGED_SAMPLES: usize = space_robot::limits::MIN_SAMPLE_INTERVALS + 1;
+pub const MIN_JUDGED_SAMPLES: usize = space_robot::scenario::MIN_SAMPLE_INTERVALS + 1;
 
 /// The judged window holds at least [`MIN_JUDGED_SAMPLES`] samples.
 fn judged_window(j: &Judge) -> Vec<Criterion> {

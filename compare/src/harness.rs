@@ -5,8 +5,8 @@ use std::sync::Arc;
 
 use rayon::prelude::*;
 use space_robot::Scenario;
+use space_robot::control::Schedule;
 use space_robot::run::Progress;
-use space_robot::schedule::Schedule;
 use space_robot::simulator::Simulator;
 use space_robot::summary::RunSummary;
 

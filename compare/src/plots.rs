@@ -21,8 +21,8 @@ use plotters::element::{Drawable, PointCollection};
 use plotters::prelude::*;
 use plotters_backend::{BackendCoord, DrawingErrorKind};
 use space_robot::Model;
-use space_robot::kinematics::Kinematics;
 use space_robot::math::{Real, Vec2, rotate};
+use space_robot::robot::Kinematics;
 use space_robot::trajectory::Row;
 
 use crate::error::CompareError;

@@ -10,7 +10,7 @@ use compare::CompareError;
 use compare::audit::{AuditReport, AuditSettings, audit_reader};
 use proptest::prelude::*;
 use space_robot::run::NoProgress;
-use space_robot::trajectory_read::{ReadOptions, SampleReader};
+use space_robot::trajectory::{ReadOptions, SampleReader};
 use space_robot::{Model, Scenario};
 
 /// A real 0.6 s run of stage I (61 rows) as our CSV, split into header and rows of fields.

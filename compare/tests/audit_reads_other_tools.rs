@@ -7,7 +7,7 @@ use bondgraph_model::{BondGraphModel, Method, simulate};
 use compare::audit::{AuditReport, AuditSettings, audit_model, audit_reader};
 use space_robot::run::NoProgress;
 use space_robot::trajectory::Trajectory;
-use space_robot::trajectory_read::{ReadOptions, SampleReader};
+use space_robot::trajectory::{ReadOptions, SampleReader};
 use space_robot::{Model, Scenario};
 
 /// The paper's stage I with the hexagon moved into the arm's way: a real run with a contact.

@@ -6,7 +6,7 @@ use compare::audit::{AuditSettings, NegativeIntervals, audit_model, audit_reader
 use proptest::prelude::*;
 use space_robot::intervals::negative_intervals;
 use space_robot::run::NoProgress;
-use space_robot::trajectory_read::{ReadOptions, SampleReader};
+use space_robot::trajectory::{ReadOptions, SampleReader};
 use space_robot::{Model, Scenario};
 
 proptest! {

@@ -6,14 +6,14 @@
 
 use std::time::Instant;
 
-use space_robot::controller::Measured;
-use space_robot::kinematics::Kinematics;
+use space_robot::control::Measured;
+use space_robot::control::{JointModes, Schedule};
 use space_robot::math::{Real, Vec2};
 use space_robot::model::SampleState;
-use space_robot::momentum::SystemMomentum;
+use space_robot::robot::Kinematics;
+use space_robot::robot::SystemMomentum;
 use space_robot::run::{MAX_EXTENT, MAX_RATE, Progress, RunOutput, RunStats, SimulationError, check_value};
 use space_robot::scenario::StageParams;
-use space_robot::schedule::{JointModes, Schedule};
 use space_robot::trajectory::Trajectory;
 use space_robot::{Model, Scenario};
 
@@ -53,7 +53,7 @@ pub fn stability_limit(m: &Model, pairs: &[[usize; 2]]) -> Real {
     }
     let mut kin = Kinematics::new(m.robot.n);
     kin.update(&m.robot, m.robot.initial_base, m.robot.initial_phi, &m.robot.initial_q);
-    let m_eff = pairs.iter().map(|&p| space_robot::inertia::tip_effective_mass(&m.robot, &kin, p)).fold(Real::INFINITY, Real::min);
+    let m_eff = pairs.iter().map(|&p| space_robot::robot::tip_effective_mass(&m.robot, &kin, p)).fold(Real::INFINITY, Real::min);
     2.0 * m_eff / kd
 }
 

@@ -1,8 +1,8 @@
 //! The Rapier model as a [`Simulator`] for the harness.
 
+use space_robot::control::{Schedule, sorted};
 use space_robot::run::{Progress, RunOutput, SimulationError};
 use space_robot::scenario::StageParams;
-use space_robot::schedule::{Schedule, sorted};
 use space_robot::simulator::{AgreementTolerances, Simulator};
 use space_robot::{Model, Scenario};
 

@@ -2,7 +2,7 @@
 //! explicitly, so a fixed 1 ms step diverges on short arms; the default must not.
 
 use rapier_model::{RapierModel, StepSettings, simulate, stability_limit};
-use space_robot::kinematics::Kinematics;
+use space_robot::robot::Kinematics;
 use space_robot::robot::Robot;
 use space_robot::run::{NoProgress, SimulationError};
 use space_robot::scenario::{StageSchedule, SwitchParams};

@@ -2,12 +2,12 @@
 //! stages (model.md §7, §8).
 
 use rapier_model::{RapierModel, RobotWorld, StepSettings, simulate};
+use space_robot::control::JointModes;
 use space_robot::intervals::{MERGE_GAP, negative_intervals};
-use space_robot::kinematics::Kinematics;
 use space_robot::math::Real;
-use space_robot::pseudo_distance::at_joint;
+use space_robot::obstacles::pseudo_distance::at_joint;
+use space_robot::robot::Kinematics;
 use space_robot::run::{NoProgress, RunOutput};
-use space_robot::schedule::JointModes;
 use space_robot::summary::RunSummary;
 use space_robot::{Model, Scenario};
 

@@ -18,11 +18,11 @@
 //!
 //! The right-hand side allocates nothing: every buffer lives in [`Workspace`].
 
-use space_robot::controller::Measured;
-use space_robot::kinematics::Kinematics;
+use space_robot::control::JointModes;
+use space_robot::control::Measured;
 use space_robot::math::{Real, Vec2, cross};
-use space_robot::momentum::SystemMomentum;
-use space_robot::schedule::JointModes;
+use space_robot::robot::Kinematics;
+use space_robot::robot::SystemMomentum;
 use space_robot::{Model, Scenario};
 
 use crate::state::Layout;

@@ -1,11 +1,11 @@
 //! The rigid model as an [`OdeModel`] of the shared run driver: the tip in its rows is the
 //! rigid forward kinematics, the momenta come from the body velocities; no extra columns.
 
+use space_robot::control::JointModes;
 use space_robot::integrate::OdeModel;
 use space_robot::math::{Real, Vec2};
 use space_robot::model::{Model, SampleState};
 use space_robot::run::{MAX_EXTENT, MAX_RATE, SimulationError, check_value};
-use space_robot::schedule::JointModes;
 use space_robot::trajectory::Row;
 
 use crate::dynamics::{RigidModel, Workspace};

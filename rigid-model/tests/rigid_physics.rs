@@ -6,12 +6,12 @@ use nalgebra::{DMatrix, DVector};
 use proptest::prelude::*;
 use rigid_model::RigidModel;
 use space_robot::Scenario;
+use space_robot::control::{JointModes, Schedule};
 use space_robot::integrate::{InitialCondition, Method, Tolerances, simulate, simulate_span};
-use space_robot::kinematics::Kinematics;
 use space_robot::math::{Real, Vec2};
-use space_robot::momentum::SystemMomentum;
+use space_robot::robot::Kinematics;
+use space_robot::robot::SystemMomentum;
 use space_robot::run::NoProgress;
-use space_robot::schedule::{JointModes, Schedule};
 
 /// Largest deviation of the rows' momenta (from body velocities, about the system CM) from
 /// the first row's: (linear kg m/s, angular kg m²/s).

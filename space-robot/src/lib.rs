@@ -1,39 +1,35 @@
-//! What both models must use identically (model.md §1–§5, §9–§10): the scenario, the robot's
+//! What every model uses identically (model.md §1–§5, §9–§10): the scenario, the robot's
 //! kinematics, the reference path, the controller and schedules, pseudo-distances, the exact
 //! shapes and clearances, momenta, the trajectory CSV, and the one writer of every output file.
 //!
-//! Read-only data ([`model::Model`], [`robot::Robot`], [`controller::Controller`], …) is built
-//! once; mutable workspaces ([`kinematics::Kinematics`]) are allocated once and overwritten.
+//! Layers, each using only those above it: [`math`]; [`scenario`] (types and limits);
+//! [`robot`], [`control`], [`obstacles`] (read-only models and their workspaces); loading and
+//! validating a scenario; [`model::Model`] (everything for one scenario, the CSV row sampler);
+//! [`integrate`], [`planner`], [`simulator`] (running a stage).
+//!
+//! Read-only data ([`model::Model`], [`robot::Robot`], [`control::Controller`], …) is built
+//! once; mutable workspaces ([`robot::Kinematics`]) are allocated once and overwritten.
 
-pub mod clearance;
-pub mod controller;
+pub mod control;
 pub mod error;
 pub mod glam_adapter;
-pub mod inertia;
 pub mod integrate;
 pub mod intervals;
-pub mod kinematics;
-pub mod limits;
+mod load;
 pub mod math;
 pub mod model;
-pub mod momentum;
-pub mod obstacle;
+pub mod obstacles;
 mod output;
 pub mod planner;
-pub mod pseudo_distance;
-pub mod reference;
 pub mod robot;
 pub mod run;
 pub mod scenario;
-pub mod schedule;
 pub mod simulator;
 pub mod summary;
 pub mod trajectory;
-pub mod trajectory_read;
 mod validate;
 
 pub use error::{ScenarioError, TrajectoryError};
-pub use limits::Limits;
 pub use model::Model;
 pub use output::{OutputError, OutputSet, TEMP_PREFIX, check_target, exit_removing_temps, write_file};
-pub use scenario::Scenario;
+pub use scenario::{Limits, Scenario};

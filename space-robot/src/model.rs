@@ -1,16 +1,16 @@
 //! [`Model`]: everything read-only that a run needs, built once from a scenario, and the
 //! sampler that turns a model state into a CSV row identically for both models.
 
-use crate::clearance::Shapes;
-use crate::controller::Controller;
-use crate::kinematics::Kinematics;
+use crate::control::Controller;
+use crate::control::JointModes;
 use crate::math::{Real, Vec2};
-use crate::momentum::SystemMomentum;
-use crate::obstacle::Obstacle;
-use crate::pseudo_distance;
+use crate::obstacles::Obstacle;
+use crate::obstacles::Shapes;
+use crate::obstacles::pseudo_distance;
+use crate::robot::Kinematics;
 use crate::robot::Robot;
+use crate::robot::SystemMomentum;
 use crate::scenario::Scenario;
-use crate::schedule::JointModes;
 use crate::trajectory::{ObstacleColumns, Row};
 
 /// The read-only model of one scenario.

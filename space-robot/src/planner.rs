@@ -18,13 +18,13 @@ use std::time::Instant;
 
 use serde::Serialize;
 
+use crate::control::{JointModes, Schedule, sorted};
 use crate::integrate::{InitialCondition, Method, OdeModel, simulate_span};
-use crate::kinematics::Kinematics;
 use crate::math::Real;
-use crate::pseudo_distance::{at_point, closest_on_segment};
+use crate::obstacles::pseudo_distance::{at_point, closest_on_segment};
+use crate::robot::Kinematics;
 use crate::run::{NoProgress, Progress, SimulationError};
 use crate::scenario::{Criterion, Monitor, StageParams, StageSchedule, StrategyParams, SwitchParams};
-use crate::schedule::{JointModes, Schedule, sorted};
 
 /// A pair judged over the look-ahead horizon.
 #[derive(Debug, Clone, PartialEq, Serialize)]

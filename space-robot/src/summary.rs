@@ -3,10 +3,10 @@
 use serde::Serialize;
 
 use crate::intervals::{Interval, MERGE_GAP, negative_intervals};
-use crate::kinematics::Kinematics;
 use crate::math::Real;
 use crate::model::Model;
-use crate::pseudo_distance::at_joint;
+use crate::obstacles::pseudo_distance::at_joint;
+use crate::robot::Kinematics;
 use crate::trajectory::Trajectory;
 
 /// Tracking error (m) above which tracking counts as lost: ten times model.md §7's 1 mm.

@@ -1,12 +1,12 @@
 //! Physical validation of a parsed scenario. Each check names its key and value; every
-//! bound is a documented constant or budget of [`crate::limits`].
+//! bound is a documented constant or budget of [`crate::scenario`].
 
 use crate::error::ScenarioError;
-use crate::kinematics::Kinematics;
-use crate::limits::*;
 use crate::math::{Real, Vec2, cross};
-use crate::obstacle::Obstacle;
+use crate::obstacles::Obstacle;
+use crate::robot::Kinematics;
 use crate::robot::Robot;
+use crate::scenario::*;
 use crate::scenario::{MAX_START_OFFSET, Scenario, StageSchedule, StrategyParams};
 
 type Result = std::result::Result<(), ScenarioError>;
@@ -165,7 +165,7 @@ fn validate_trajectory(s: &Scenario) -> Result {
     let robot = Robot::from_scenario(s);
     let mut kin = Kinematics::new(robot.n);
     kin.update(&robot, robot.initial_base, robot.initial_phi, &robot.initial_q);
-    let reference = crate::controller::Controller::from_scenario(s).reference;
+    let reference = crate::control::Controller::from_scenario(s).reference;
     let start = reference.position(0.0);
     let offset = (start - kin.tip()).norm();
     if offset > MAX_START_OFFSET {

@@ -3,12 +3,12 @@
 use approx::assert_abs_diff_eq;
 use parry2d_f64::shape::ConvexPolygon;
 use parry2d_f64::shape::Cuboid;
-use space_robot::clearance::signed_distance;
 use space_robot::glam_adapter::pose;
-use space_robot::kinematics::Kinematics;
 use space_robot::math::Vec2;
-use space_robot::obstacle::{Obstacle, regular_polygon};
-use space_robot::pseudo_distance::{along_arm, at_point};
+use space_robot::obstacles::pseudo_distance::{along_arm, at_point};
+use space_robot::obstacles::signed_distance;
+use space_robot::obstacles::{Obstacle, regular_polygon};
+use space_robot::robot::Kinematics;
 use space_robot::scenario::{ObstacleParams, RegularPolygon};
 
 /// A parry polygon from counter-clockwise vertices.

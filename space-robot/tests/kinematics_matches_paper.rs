@@ -2,9 +2,9 @@
 
 use approx::assert_abs_diff_eq;
 use proptest::prelude::*;
-use space_robot::kinematics::Kinematics;
+use space_robot::control::Bezier3;
 use space_robot::math::{Real, Vec2};
-use space_robot::reference::Bezier3;
+use space_robot::robot::Kinematics;
 use space_robot::robot::Robot;
 use space_robot::{Model, Scenario};
 

@@ -4,8 +4,8 @@
 #![allow(dead_code)]
 
 use space_robot::Model;
-use space_robot::kinematics::Kinematics;
 use space_robot::math::{Vec2, rotate};
+use space_robot::robot::Kinematics;
 use space_robot::trajectory::Row;
 
 /// A row with the obstacle columns computed from the rigid kinematics.

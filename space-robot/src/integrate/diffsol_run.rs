@@ -7,10 +7,12 @@ use diffsol::{
     VectorCommon,
 };
 
-use super::{InitialCondition, Method, OdeModel, Recorder, Segment, TIME_EPS, Tolerances};
+use super::method::{Method, Tolerances};
+use super::ode_model::{InitialCondition, OdeModel};
+use super::recorder::{Recorder, Segment, TIME_EPS};
+use crate::control::JointModes;
 use crate::math::Real;
 use crate::run::{RunStats, SimulationError};
-use crate::schedule::JointModes;
 
 type M = NalgebraMat<f64>;
 type V = NalgebraVec<f64>;
@@ -95,8 +97,8 @@ pub(super) fn run<Mo: OdeModel + ?Sized>(
 
 /// Step budgets: the stiff methods' (a run needing more is pathological), and the explicit
 /// method's, which stability bounds to 6–12 million steps on the paper's stage.
-const IMPLICIT: u64 = crate::limits::MAX_ADAPTIVE_STEPS;
-const EXPLICIT: u64 = 50 * crate::limits::MAX_ADAPTIVE_STEPS;
+const IMPLICIT: u64 = crate::scenario::MAX_ADAPTIVE_STEPS;
+const EXPLICIT: u64 = 50 * crate::scenario::MAX_ADAPTIVE_STEPS;
 
 fn drive<'a, Eqn, S, Mo>(
     problem: &'a OdeSolverProblem<Eqn>,

@@ -1,9 +1,9 @@
 //! What the run driver needs of a model: [`OdeModel`], and where a run starts.
 
+use crate::control::{JointModes, Schedule};
 use crate::math::{Real, Vec2};
 use crate::model::Model;
 use crate::run::SimulationError;
-use crate::schedule::{JointModes, Schedule};
 use crate::trajectory::Row;
 
 /// A model written as dx/dt = f(t, x; modes), integrable by [`crate::integrate::simulate`].

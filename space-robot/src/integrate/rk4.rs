@@ -1,6 +1,7 @@
 //! Classical fixed-step RK4, steps shortened to land on samples and switches.
 
-use super::{InitialCondition, OdeModel, Recorder, Segment, TIME_EPS};
+use super::ode_model::{InitialCondition, OdeModel};
+use super::recorder::{Recorder, Segment, TIME_EPS};
 use crate::math::Real;
 use crate::run::{RunStats, SimulationError};
 

@@ -5,15 +5,15 @@
 //! [`Kinematics::update`] overwrites it without allocating.
 //!
 //! ```
-//! use space_robot::{kinematics::Kinematics, robot::Robot, scenario::Scenario};
+//! use space_robot::{robot::Kinematics, robot::Robot, scenario::Scenario};
 //! let robot = Robot::from_scenario(&Scenario::paper());
 //! let mut kin = Kinematics::new(robot.n);
 //! kin.update(&robot, robot.initial_base, robot.initial_phi, &robot.initial_q);
 //! assert!((kin.tip() - nalgebra::Vector2::new(2.8917, 1.1153)).norm() < 1e-4);
 //! ```
 
+use super::geometry::Robot;
 use crate::math::{Mat2, Real, Vec2, perp, rotate, unit};
-use crate::robot::Robot;
 
 /// Positions and angles of every body at one configuration. Written by [`Kinematics::update`].
 #[derive(Debug, Clone, PartialEq)]

@@ -9,7 +9,7 @@
 //! line 1) and the column.
 //!
 //! ```
-//! use space_robot::trajectory_read::{ReadOptions, SampleReader};
+//! use space_robot::trajectory::{ReadOptions, SampleReader};
 //! let csv = "time,x,y,phi,a,b\n0,0,0,0,10,20\n0.1,0,0,0,10,21\n";
 //! let mut opts = ReadOptions { degrees: true, ..ReadOptions::default() };
 //! for pair in ["t=time", "base_x=x", "base_y=y", "base_angle=phi", "q1=a", "q2=b"] {
@@ -24,9 +24,9 @@ use std::collections::BTreeMap;
 use std::io::Read;
 use std::path::Path;
 
+use super::write::{ObstacleColumns, Row, Trajectory, header};
 use crate::error::TrajectoryError;
 use crate::math::{Real, Vec2};
-use crate::trajectory::{ObstacleColumns, Row, Trajectory, header};
 
 /// Largest |base_x|, |base_y| accepted, m. At 1e6 m an f64 still resolves 1.2e-10 m, so
 /// clearances computed there keep sub-µm precision.
@@ -450,7 +450,7 @@ impl Trajectory {
             let active_s = r.record.get(ai).map(|b| String::from_utf8_lossy(b).into_owned()).unwrap_or_default();
             row.active = parse_pair(&active_s)
                 .filter(|p| p[0] != p[1] && p.iter().all(|&j| (1..=n).contains(&j)))
-                .map(crate::schedule::sorted)
+                .map(crate::control::sorted)
                 .ok_or_else(|| TrajectoryError::BadValue { line, column: "active".into(), value: active_s })?;
             if let Some([a, b, c]) = l.momentum {
                 let f = |i| field(&r.record, &l.names, i, line);

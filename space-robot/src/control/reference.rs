@@ -1,7 +1,7 @@
 //! The reference tip path: a cubic Bézier travelled in `travel_time` (paper eq. 35–38).
 //!
 //! ```
-//! use space_robot::{reference::Bezier3, math::Vec2};
+//! use space_robot::{control::Bezier3, math::Vec2};
 //! let b = Bezier3::new([Vec2::new(0.0, 0.0), Vec2::new(1.0, 0.0), Vec2::new(2.0, 0.0), Vec2::new(3.0, 0.0)], 3.0);
 //! assert!((b.position(1.5) - Vec2::new(1.5, 0.0)).norm() < 1e-12);
 //! assert!((b.velocity(1.5) - Vec2::new(1.0, 0.0)).norm() < 1e-12);

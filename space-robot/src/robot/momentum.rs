@@ -2,7 +2,7 @@
 //! robot's conserved quantities (model.md §1, §7).
 //!
 //! ```
-//! use space_robot::{momentum::{BodyMotion, SystemMomentum}, math::Vec2};
+//! use space_robot::{robot::{BodyMotion, SystemMomentum}, math::Vec2};
 //! // Two equal bodies moving apart: zero linear momentum, zero angular momentum.
 //! let b = [BodyMotion { mass: 1.0, inertia: 0.0, position: Vec2::new(-1.0, 0.0), velocity: Vec2::new(-1.0, 0.0), omega: 0.0 },
 //!          BodyMotion { mass: 1.0, inertia: 0.0, position: Vec2::new(1.0, 0.0), velocity: Vec2::new(1.0, 0.0), omega: 0.0 }];
@@ -11,9 +11,9 @@
 //! assert_eq!(m.angular, 0.0);
 //! ```
 
-use crate::kinematics::Kinematics;
+use super::geometry::Robot;
+use super::kinematics::Kinematics;
 use crate::math::{Real, Vec2, cross};
-use crate::robot::Robot;
 
 /// Motion of one rigid body.
 #[derive(Debug, Clone, Copy, PartialEq)]

@@ -50,7 +50,7 @@ impl Obstacle {
 /// `rotation` (rad) from +x, counter-clockwise, centred on the origin.
 ///
 /// ```
-/// let hex = space_robot::obstacle::regular_polygon(6, 0.2, 0.0);
+/// let hex = space_robot::obstacles::regular_polygon(6, 0.2, 0.0);
 /// assert!((hex[0] - nalgebra::Vector2::new(0.2, 0.0)).norm() < 1e-15);
 /// ```
 pub fn regular_polygon(sides: usize, side: Real, rotation: Real) -> Vec<Vec2> {

@@ -9,8 +9,8 @@
 //! Joint damping b is not the controller's: each model applies it as a physical element.
 //!
 //! ```
-//! use space_robot::{controller::{Controller, Measured}, kinematics::Kinematics,
-//!     schedule::JointModes, robot::Robot, scenario::Scenario, math::Vec2};
+//! use space_robot::{control::{Controller, Measured}, robot::Kinematics,
+//!     control::JointModes, robot::Robot, scenario::Scenario, math::Vec2};
 //! let s = Scenario::paper();
 //! let robot = Robot::from_scenario(&s);
 //! let ctrl = Controller::from_scenario(&s);
@@ -25,12 +25,12 @@
 //! assert_eq!(tau[1], 0.0);              // joint 2 is locked at its own angle
 //! ```
 
-use crate::kinematics::Kinematics;
+use super::reference::Bezier3;
+use super::schedule::JointModes;
 use crate::math::{Real, Vec2};
-use crate::reference::Bezier3;
+use crate::robot::Kinematics;
 use crate::robot::Robot;
 use crate::scenario::{LockGains, Scenario, TipPid};
-use crate::schedule::JointModes;
 
 /// Gains and reference: read-only during a run.
 #[derive(Debug, Clone, PartialEq)]

@@ -2,13 +2,13 @@
 //! Positive is clear, zero touches the barrier circle, negative is a "serious collision".
 //!
 //! ```
-//! use space_robot::{pseudo_distance::at_point, math::Vec2};
+//! use space_robot::{obstacles::pseudo_distance::at_point, math::Vec2};
 //! assert_eq!(at_point(Vec2::new(1.0, 0.0), Vec2::zeros(), 0.5), 0.75);
 //! ```
 
-use crate::kinematics::Kinematics;
+use super::obstacle::Obstacle;
 use crate::math::{Real, Vec2};
-use crate::obstacle::Obstacle;
+use crate::robot::Kinematics;
 
 /// Pseudo-distance of point `p` to a barrier of centre `c` and radius `a`, m².
 #[inline]

@@ -11,7 +11,7 @@
 //!   or squared distances overflow, so they are fixed.
 //!
 //! ```
-//! use space_robot::limits::Limits;
+//! use space_robot::scenario::Limits;
 //! let mut l = Limits::default();
 //! l.set("samples=500000").unwrap();
 //! assert_eq!(l.max_samples, 500_000);

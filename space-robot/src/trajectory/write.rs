@@ -1,5 +1,5 @@
 //! The trajectory CSV of model.md §10: one row per sample, written whole or not at all (read back
-//! by [`crate::trajectory_read`]).
+//! by [`super::read`]).
 //!
 //! Columns, in order: `t, base_x, base_y, base_angle, q1 … qn, tip_x, tip_y, ref_x, ref_y`,
 //! per obstacle k `pseudo_k, pseudo_arm_k, clearance_k`, then `active`; then the optional

@@ -15,14 +15,13 @@ use std::path::Path;
 use serde::{Deserialize, Serialize};
 
 use crate::error::ScenarioError;
-use crate::limits::Limits;
 use crate::math::Real;
 
 /// The built-in paper scenario (model.md §9), as TOML text.
-pub const PAPER_TOML: &str = include_str!("../scenarios/paper.toml");
+pub const PAPER_TOML: &str = include_str!("../../scenarios/paper.toml");
 
 /// The paper scenario plus a stage whose schedule the planner picks (`schedule = "auto"`).
-pub const PAPER_AUTO_TOML: &str = include_str!("../scenarios/paper-auto.toml");
+pub const PAPER_AUTO_TOML: &str = include_str!("../../scenarios/paper-auto.toml");
 
 /// Distance (m) beyond which the reference path's start is refused as "far from the
 /// initial tip": the controller would start with a large jump. The paper's is 0.4 mm.
@@ -413,52 +412,7 @@ pub struct SwitchParams {
     #[serde(deserialize_with = "exact::array")]
     pub active: [usize; 2],
 }
-
 impl Scenario {
-    /// The built-in paper scenario (model.md §9).
-    pub fn paper() -> Self {
-        Self::from_toml_str(PAPER_TOML).expect("the built-in paper scenario is valid")
-    }
-
-    /// The paper scenario with an automatic stage `auto` added.
-    pub fn paper_auto() -> Self {
-        Self::from_toml_str(PAPER_AUTO_TOML).expect("the built-in paper-auto scenario is valid")
-    }
-
-    /// Parses and validates TOML text with the default [`Limits`].
-    pub fn from_toml_str(text: &str) -> Result<Self, ScenarioError> {
-        Self::from_toml_str_with(text, &Limits::default())
-    }
-
-    /// Parses TOML text and validates it within `limits`. A parse error names the key path
-    /// (e.g. `base.size[2]`), the line and the column.
-    pub fn from_toml_str_with(text: &str, limits: &Limits) -> Result<Self, ScenarioError> {
-        let parse_error = |e: toml::de::Error, key: String| ScenarioError::Parse {
-            key,
-            message: e.message().to_string(),
-            location: e.span().map(|sp| line_col(text, sp.start)),
-        };
-        let de = toml::Deserializer::parse(text).map_err(|e| parse_error(e, String::new()))?;
-        let s: Scenario = serde_path_to_error::deserialize(de).map_err(|e| {
-            let key = e.path().to_string();
-            parse_error(e.into_inner(), if key == "." { String::new() } else { key })
-        })?;
-        s.validate_with(limits)?;
-        Ok(s)
-    }
-
-    /// Reads, parses and validates a file with the default [`Limits`].
-    pub fn from_file(path: &Path) -> Result<Self, ScenarioError> {
-        Self::from_file_with(path, &Limits::default())
-    }
-
-    /// Reads, parses and validates a file within `limits`. Files over
-    /// [`crate::limits::MAX_FILE_BYTES`] are refused before they are read.
-    pub fn from_file_with(path: &Path, limits: &Limits) -> Result<Self, ScenarioError> {
-        let text = read_small_text(path).map_err(|message| ScenarioError::Io { path: path.display().to_string(), message })?;
-        Self::from_toml_str_with(&text, limits).map_err(|e| e.in_file(path))
-    }
-
     /// The scenario as TOML text that [`Scenario::from_toml_str`] reads back.
     pub fn to_toml_string(&self) -> String {
         toml::to_string(self).expect("a scenario always serialises")
@@ -485,23 +439,13 @@ impl Scenario {
             ),
         })
     }
-
-    /// Checks every value for physical sense and against the default [`Limits`].
-    pub fn validate(&self) -> Result<(), ScenarioError> {
-        self.validate_with(&Limits::default())
-    }
-
-    /// Checks every value for physical sense and against `limits`.
-    pub fn validate_with(&self, limits: &Limits) -> Result<(), ScenarioError> {
-        crate::validate::validate(self, limits)
-    }
 }
 
-/// A small text file (a scenario, a column map): at most [`crate::limits::MAX_FILE_BYTES`],
+/// A small text file (a scenario, a column map): at most [`super::limits::MAX_FILE_BYTES`],
 /// read without ever holding more, so that `/dev/zero` or a huge file is refused at once.
 pub fn read_small_text(path: &Path) -> Result<String, String> {
     use std::io::Read;
-    let max = crate::limits::MAX_FILE_BYTES;
+    let max = super::limits::MAX_FILE_BYTES;
     let file = std::fs::File::open(path).map_err(|e| e.to_string())?;
     if file.metadata().is_ok_and(|m| m.is_dir()) {
         return Err("is a directory".into());
@@ -512,12 +456,4 @@ pub fn read_small_text(path: &Path) -> Result<String, String> {
         return Err(format!("larger than {max} bytes, the limit for this kind of file"));
     }
     String::from_utf8(bytes).map_err(|e| format!("not UTF-8 text ({e})"))
-}
-
-/// 1-based (line, column) of a byte offset.
-fn line_col(text: &str, offset: usize) -> (usize, usize) {
-    let before = &text[..offset.min(text.len())];
-    let line = before.matches('\n').count() + 1;
-    let col = before.len() - before.rfind('\n').map_or(0, |i| i + 1) + 1;
-    (line, col)
 }

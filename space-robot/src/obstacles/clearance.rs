@@ -4,10 +4,10 @@
 //! they overlap, zero when they touch.
 //!
 //! ```
-//! use space_robot::{clearance::Shapes, kinematics::Kinematics, robot::Robot, scenario::Scenario};
+//! use space_robot::{obstacles::Shapes, robot::Kinematics, robot::Robot, scenario::Scenario};
 //! let s = Scenario::paper();
 //! let robot = Robot::from_scenario(&s);
-//! let shapes = Shapes::new(&robot, &space_robot::obstacle::Obstacle::all(&s));
+//! let shapes = Shapes::new(&robot, &space_robot::obstacles::Obstacle::all(&s));
 //! let mut kin = Kinematics::new(robot.n);
 //! kin.update(&robot, robot.initial_base, robot.initial_phi, &robot.initial_q);
 //! assert!(shapes.robot_clearance(&kin, 0) > 0.0);   // the arm starts clear of the hexagon
@@ -17,10 +17,10 @@ use parry2d_f64::math::Pose;
 use parry2d_f64::query;
 use parry2d_f64::shape::{ConvexPolygon, Cuboid, Shape};
 
+use super::obstacle::Obstacle;
 use crate::glam_adapter::{pose, to_glam};
-use crate::kinematics::Kinematics;
 use crate::math::{Real, Vec2};
-use crate::obstacle::Obstacle;
+use crate::robot::Kinematics;
 use crate::robot::Robot;
 
 /// The robot's bodies and the obstacles as parry shapes. Read-only.

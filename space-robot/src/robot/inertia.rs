@@ -6,19 +6,19 @@
 //! against it, and the Rapier model derives its stable step from [`tip_effective_mass`].
 //!
 //! ```
-//! use space_robot::{inertia, kinematics::Kinematics, robot::Robot, scenario::Scenario};
+//! use space_robot::{robot::{self, Kinematics, Robot}, scenario::Scenario};
 //! let robot = Robot::from_scenario(&Scenario::paper());
 //! let mut kin = Kinematics::new(robot.n);
 //! kin.update(&robot, robot.initial_base, robot.initial_phi, &robot.initial_q);
-//! let m = inertia::mass_matrix(&robot, &kin);
+//! let m = robot::mass_matrix(&robot, &kin);
 //! assert!((m[(0, 0)] - robot.total_mass()).abs() < 1e-12);
 //! ```
 
 use nalgebra::{DMatrix, Matrix2};
 
-use crate::kinematics::Kinematics;
+use super::geometry::Robot;
+use super::kinematics::Kinematics;
 use crate::math::{Real, Vec2, perp};
-use crate::robot::Robot;
 
 /// Index of θ_j (1-based j) among the generalised coordinates.
 pub fn joint_index(j: usize) -> usize {

@@ -1,0 +1,10 @@
+//! The trajectory CSV of model.md §10: written whole or not at all ([`Trajectory`]), and any
+//! tool's trajectory read back one sample at a time ([`SampleReader`]).
+
+mod read;
+mod write;
+
+pub use read::{
+    ANGLE_LIMIT, LineCapped, MAX_LINE_BYTES, OptionalObstacleColumns, POSITION_LIMIT, ReadOptions, Sample, SampleReader, TIME_LIMIT,
+};
+pub use write::{ObstacleColumns, Row, Trajectory, header};
