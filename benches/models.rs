@@ -35,7 +35,7 @@ fn clearance(c: &mut Criterion) {
     let m = Model::new(&Scenario::paper());
     let mut kin = Kinematics::new(m.robot.n);
     kin.update(&m.robot, m.robot.initial_base, m.robot.initial_phi, &m.robot.initial_q);
-    c.bench_function("exact clearance, robot vs hexagon", |b| b.iter(|| m.shapes.robot_clearance(black_box(&kin), 0)));
+    c.bench_function("exact clearance, robot vs hexagon", |b| b.iter(|| m.shapes.robot_clearance(black_box(&kin), 0, 0.0)));
 }
 
 fn whole_runs(c: &mut Criterion) {

@@ -35,6 +35,9 @@ enum Command {
         /// Print the paper scenario with an automatic stage `auto` instead.
         #[arg(long)]
         auto: bool,
+        /// Print the paper scenario with an automatic stage and one moving obstacle instead.
+        #[arg(long, conflicts_with = "auto")]
+        moving: bool,
     },
     /// Plan the automatic stages (schedule = "auto") of a scenario and print their schedules.
     Plan {
@@ -281,8 +284,15 @@ pub fn run() -> i32 {
     }
     LIMITS.set(limits).ok();
     let result = match cli.command {
-        Command::Scenario { auto } => {
-            print!("{}", if auto { space_robot::scenario::PAPER_AUTO_TOML } else { space_robot::scenario::PAPER_TOML });
+        Command::Scenario { auto, moving } => {
+            print!(
+                "{}",
+                match (auto, moving) {
+                    (_, true) => space_robot::scenario::PAPER_MOVING_TOML,
+                    (true, false) => space_robot::scenario::PAPER_AUTO_TOML,
+                    (false, false) => space_robot::scenario::PAPER_TOML,
+                }
+            );
             Ok(0)
         }
         Command::Plan { scenario, stage, json, planner_model } => {

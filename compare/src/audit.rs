@@ -289,6 +289,12 @@ struct Auditor<'a> {
     rho_joint: Vec<Vec<Real>>,
     settings: AuditSettings,
     stats: ContinuousStats,
+    /// Time of the configuration in `kin`, s: where the obstacles are.
+    t: Real,
+    /// (t0, t1) of the interval under a between-sample check.
+    span: (Real, Real),
+    /// Bound on the speed of any point of obstacle i, m/s (0 for a static one).
+    obstacle_speed: Vec<Real>,
 }
 
 impl<'a> Auditor<'a> {
@@ -311,18 +317,23 @@ impl<'a> Auditor<'a> {
             rho_joint,
             settings,
             stats: ContinuousStats::default(),
+            t: 0.0,
+            span: (0.0, 0.0),
+            obstacle_speed: model.obstacles.iter().map(|o| o.motion.max_point_speed(o.radius())).collect(),
         }
     }
 
-    fn set(&mut self, c: &Config) {
+    /// The robot at configuration c and the obstacles at time t.
+    fn set(&mut self, c: &Config, t: Real) {
         self.kin.update(&self.model.robot, c.base, c.phi, &c.q);
+        self.t = t;
     }
 
     fn clearance(&mut self, pair: PairKind) -> Real {
         self.stats.distance_evals += 1;
         let sh = &self.model.shapes;
         match pair {
-            PairKind::Obstacle { body, obstacle } => sh.body_clearance(&self.kin, body, obstacle),
+            PairKind::Obstacle { body, obstacle } => sh.body_clearance(&self.kin, body, obstacle, self.t),
             PairKind::SelfPair { a, b } => sh.body_body_clearance(&self.kin, a, b),
         }
     }
@@ -331,7 +342,8 @@ impl<'a> Auditor<'a> {
     fn clearance_at(&mut self, a: &Config, b: &Config, s: Real, pair: PairKind) -> Real {
         let mut c = std::mem::replace(&mut self.cfg, Config { base: Vec2::zeros(), phi: 0.0, q: Vec::new() });
         a.lerp_into(b, s, &mut c);
-        self.set(&c);
+        let (t0, t1) = self.span;
+        self.set(&c, t0 + s * (t1 - t0));
         self.cfg = c;
         self.clearance(pair)
     }
@@ -345,11 +357,14 @@ impl<'a> Auditor<'a> {
         d
     }
 
-    /// Max displacement of any point of either body of `pair`, from the per-body bounds `d`
-    /// ([`Auditor::displacement`] of each body).
-    fn pair_displacement(d: &[Real], pair: PairKind) -> Real {
+    /// Max displacement of any point of either shape of `pair` over an interval of `dt`,
+    /// from the per-body bounds `d` ([`Auditor::displacement`] of each body) and, for an
+    /// obstacle, its point-speed bound × dt. Both parts shrink in proportion on any
+    /// sub-interval (the robot's coordinates move linearly in time, the obstacle's speed
+    /// bound holds at every time), which the subdivision's certificate relies on.
+    fn pair_displacement(&self, d: &[Real], pair: PairKind, dt: Real) -> Real {
         match pair {
-            PairKind::Obstacle { body, .. } => d[body],
+            PairKind::Obstacle { body, obstacle } => d[body] + self.obstacle_speed[obstacle] * dt,
             PairKind::SelfPair { a, b } => d[a] + d[b],
         }
     }
@@ -358,10 +373,11 @@ impl<'a> Auditor<'a> {
     /// from the interval start, s, if inside [0, dt].
     fn cast(&mut self, a: &Config, b: &Config, dt: Real, pair: PairKind) -> Option<Real> {
         self.stats.casts += 1;
+        let (t0, t1) = self.span;
         let motion = |this: &mut Self, k: usize| -> NonlinearRigidMotion {
-            this.set(a);
+            this.set(a, t0);
             let (c0, a0) = this.kin.body_pose(k);
-            this.set(b);
+            this.set(b, t1);
             let (c1, a1) = this.kin.body_pose(k);
             NonlinearRigidMotion::new(pose(c0, a0), to_glam(Vec2::zeros()), to_glam((c1 - c0) / dt), wrap(a1 - a0) / dt)
         };
@@ -370,7 +386,21 @@ impl<'a> Auditor<'a> {
         let (m1, g1, m2, g2): (NonlinearRigidMotion, &dyn Shape, NonlinearRigidMotion, &dyn Shape) = match pair {
             PairKind::Obstacle { body, obstacle } => {
                 let m1 = motion(self, body);
-                (m1, &sh.bodies[body], NonlinearRigidMotion::constant_position(sh.obstacle_pose(obstacle)), &sh.obstacles[obstacle])
+                // The obstacle's own motion, linearised over the interval (the cast is only a
+                // hint; the subdivision below uses its true pose at every time).
+                let om = &sh.obstacle_motions[obstacle];
+                let m2 = if om.is_static() {
+                    NonlinearRigidMotion::constant_position(sh.obstacle_pose(obstacle, t0))
+                } else {
+                    let (c0, c1) = (om.center_at(t0), om.center_at(t1));
+                    NonlinearRigidMotion::new(
+                        sh.obstacle_pose(obstacle, t0),
+                        to_glam(Vec2::zeros()),
+                        to_glam((c1 - c0) / dt),
+                        om.rotation_rate,
+                    )
+                };
+                (m1, &sh.bodies[body], m2, &sh.obstacles[obstacle])
             }
             PairKind::SelfPair { a: ka, b: kb } => {
                 let (m1, m2) = (motion(self, ka), motion(self, kb));
@@ -405,6 +435,7 @@ impl<'a> Auditor<'a> {
         out: &mut PairAudit,
     ) {
         self.stats.intervals += 1;
+        self.span = (t0, t1);
         if c0 + c1 > d_full {
             self.stats.certified_at_once += 1;
             return;
@@ -815,7 +846,7 @@ impl<'m> StreamingAudit<'m> {
         cur.cfg.base = s.base;
         cur.cfg.phi = s.phi;
         cur.cfg.q.copy_from_slice(&s.q);
-        self.au.set(&cur.cfg);
+        self.au.set(&cur.cfg, s.t);
         if let Some(j) = self.au.kin.points.iter().position(|p| !(p.x.is_finite() && p.y.is_finite())) {
             return Err(geometry(format!("joint point {}", j + 1)));
         }
@@ -834,8 +865,8 @@ impl<'m> StreamingAudit<'m> {
         let n_body = self.model.robot.n + 1;
         for (o, obs) in self.model.obstacles.iter().enumerate().take(self.obstacles.len()) {
             let c = cur.clear[o * n_body..(o + 1) * n_body].iter().copied().fold(Real::INFINITY, Real::min);
-            let pa = pseudo_distance::along_arm(&self.au.kin, obs);
-            let pj = pseudo_distance::at_joints(&self.au.kin, obs);
+            let pa = pseudo_distance::along_arm(&self.au.kin, obs, s.t);
+            let pj = pseudo_distance::at_joints(&self.au.kin, obs, s.t);
             if !(pa.is_finite() && pj.is_finite()) {
                 return Err(geometry(format!("the pseudo-distance to {}", obs.name)));
             }
@@ -870,7 +901,7 @@ impl<'m> StreamingAudit<'m> {
             for (i, p) in self.pairs.iter().enumerate() {
                 let (c0, c1) = (prev.clear[i], cur.clear[i]);
                 if c0 > 0.0 && c1 > 0.0 {
-                    let d = Auditor::pair_displacement(&self.body_displacement, *p);
+                    let d = self.au.pair_displacement(&self.body_displacement, *p, cur.t - prev.t);
                     self.au.between(&prev.cfg, &cur.cfg, prev.t, cur.t, c0, c1, d, *p, &mut self.audits[i]);
                 }
             }

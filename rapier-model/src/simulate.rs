@@ -228,6 +228,7 @@ fn step(world: &mut RobotWorld, m: &Model, kin: &mut Kinematics, z: &mut Vec2, s
         world.add_joint_torque(modes.active[1], out.active_torque[1]);
         *z += h * out.z_dot;
     }
+    world.move_obstacles(m, t + h);
     world.world.integration_parameters.dt = h;
     world.world.step();
 }

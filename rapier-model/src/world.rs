@@ -2,7 +2,9 @@
 //!
 //! The base is the free root of a reduced-coordinate multibody; link i hangs from joint i.
 //! Bodies carry exact mass properties (colliders have density 0). Robot colliders are in
-//! group 1 and see only group 2, the obstacles, which are fixed sensors: nothing pushes.
+//! group 1 and see only group 2, the obstacles, which are sensors: nothing pushes. A static
+//! obstacle hangs on one fixed body; a moving one on its own kinematic position-based body,
+//! set to the obstacle's pose ([`space_robot::obstacle::Motion::pose_at`]) at every step.
 
 use rapier2d_f64::prelude::*;
 use space_robot::Model;
@@ -22,6 +24,8 @@ pub struct RobotWorld {
     pub bodies: Vec<RigidBodyHandle>,
     /// Joint j's handle at `joints[j - 1]`.
     pub joints: Vec<MultibodyJointHandle>,
+    /// The kinematic body of each moving obstacle, with its index in the scenario.
+    pub moving_obstacles: Vec<(usize, RigidBodyHandle)>,
 }
 
 /// The multibody state in the shared model's terms.
@@ -80,15 +84,19 @@ impl RobotWorld {
             joints.push(h);
         }
         let fixed = world.bodies.insert(RigidBodyBuilder::fixed());
-        for o in &model.obstacles {
-            let c = ColliderBuilder::new(SharedShape::new(o.shape.clone()))
-                .translation(to_glam(o.center))
-                .sensor(true)
-                .collision_groups(obstacle_groups);
-            world.colliders.insert_with_parent(c, fixed, &mut world.bodies);
+        let mut moving_obstacles = Vec::new();
+        for (i, o) in model.obstacles.iter().enumerate() {
+            let c = ColliderBuilder::new(SharedShape::new(o.shape.clone())).sensor(true).collision_groups(obstacle_groups);
+            if o.motion.is_static() {
+                world.colliders.insert_with_parent(c.translation(to_glam(o.center)), fixed, &mut world.bodies);
+            } else {
+                let h = world.bodies.insert(RigidBodyBuilder::kinematic_position_based().pose(o.pose_at(0.0)));
+                world.colliders.insert_with_parent(c, h, &mut world.bodies);
+                moving_obstacles.push((i, h));
+            }
         }
 
-        let mut rw = Self { world, bodies, joints };
+        let mut rw = Self { world, bodies, joints, moving_obstacles };
         {
             let (mb, _) = rw.world.multibody_joints.get_mut(rw.joints[0]).expect("joint 1 exists");
             // Rapier's default 0.1 damping on every angular dof (root too) is an external
@@ -167,6 +175,21 @@ impl RobotWorld {
     pub fn add_joint_torque(&mut self, j: usize, tau: Real) {
         self.world.bodies[self.bodies[j]].add_torque(tau, true);
         self.world.bodies[self.bodies[j - 1]].add_torque(-tau, true);
+    }
+
+    /// Sets every moving obstacle's next pose to its pose at time `t` (the end of the next
+    /// step).
+    pub fn move_obstacles(&mut self, model: &Model, t: Real) {
+        for &(i, h) in &self.moving_obstacles {
+            self.world.bodies[h].set_next_kinematic_position(model.obstacles[i].pose_at(t));
+        }
+    }
+
+    /// Pose (centre, angle) of moving obstacle `i` (scenario index) as Rapier holds it, or
+    /// `None` for a static one.
+    pub fn obstacle_pose(&self, i: usize) -> Option<(Vec2, Real)> {
+        let &(_, h) = self.moving_obstacles.iter().find(|(j, _)| *j == i)?;
+        Some(space_robot::glam_adapter::from_pose(self.world.bodies[h].position()))
     }
 
     /// Pose (CM, angle) of body k as Rapier holds it.

@@ -87,7 +87,7 @@ fn stage_one_tracks_conserves_momentum_and_enters_the_barrier() {
         .iter()
         .map(|r| {
             kin.update(&m.robot, r.base, r.phi, &r.q);
-            (r.t, at_joint(&kin, 3, &m.obstacles[0]))
+            (r.t, at_joint(&kin, 3, &m.obstacles[0], r.t))
         })
         .unzip();
     let iv = negative_intervals(&t, &d, MERGE_GAP);

@@ -10,7 +10,7 @@
 //! let shapes = Shapes::new(&robot, &space_robot::obstacle::Obstacle::all(&s));
 //! let mut kin = Kinematics::new(robot.n);
 //! kin.update(&robot, robot.initial_base, robot.initial_phi, &robot.initial_q);
-//! assert!(shapes.robot_clearance(&kin, 0) > 0.0);   // the arm starts clear of the hexagon
+//! assert!(shapes.robot_clearance(&kin, 0, 0.0) > 0.0);   // the arm starts clear of the hexagon
 //! ```
 
 use parry2d_f64::math::Pose;
@@ -20,7 +20,7 @@ use parry2d_f64::shape::{ConvexPolygon, Cuboid, Shape};
 use crate::glam_adapter::{pose, to_glam};
 use crate::kinematics::Kinematics;
 use crate::math::{Real, Vec2};
-use crate::obstacle::Obstacle;
+use crate::obstacle::{Motion, Obstacle};
 use crate::robot::Robot;
 
 /// The robot's bodies and the obstacles as parry shapes. Read-only.
@@ -30,8 +30,8 @@ pub struct Shapes {
     pub bodies: Vec<Cuboid>,
     /// Obstacle polygons, in their own frame (centre at the origin).
     pub obstacles: Vec<ConvexPolygon>,
-    /// Obstacle centres, m.
-    pub obstacle_centers: Vec<Vec2>,
+    /// How each obstacle moves (its pose at a time).
+    pub obstacle_motions: Vec<Motion>,
     /// Radius of each body's bounding circle about its CM, m.
     pub body_radii: Vec<Real>,
     /// Radius of each obstacle's bounding circle about its centre, m.
@@ -48,8 +48,8 @@ impl Shapes {
             body_radii: bodies.iter().map(|b| b.half_extents.length()).collect(),
             bodies,
             obstacles: obstacles.iter().map(|o| o.shape.clone()).collect(),
-            obstacle_centers: obstacles.iter().map(|o| o.center).collect(),
-            obstacle_radii: obstacles.iter().map(|o| o.vertices.iter().map(|v| v.norm()).fold(0.0, Real::max)).collect(),
+            obstacle_motions: obstacles.iter().map(|o| o.motion.clone()).collect(),
+            obstacle_radii: obstacles.iter().map(Obstacle::radius).collect(),
         }
     }
 
@@ -59,28 +59,29 @@ impl Shapes {
         pose(c, a)
     }
 
-    /// Pose of obstacle i.
-    pub fn obstacle_pose(&self, i: usize) -> Pose {
-        pose(self.obstacle_centers[i], 0.0)
+    /// Pose of obstacle i at time t.
+    pub fn obstacle_pose(&self, i: usize, t: Real) -> Pose {
+        self.obstacle_motions[i].pose_at(t)
     }
 
-    /// Signed clearance between body k and obstacle i, m.
-    pub fn body_clearance(&self, kin: &Kinematics, k: usize, i: usize) -> Real {
-        signed_distance(&self.body_pose(kin, k), &self.bodies[k], &self.obstacle_pose(i), &self.obstacles[i])
+    /// Signed clearance between body k and obstacle i at time t, m.
+    pub fn body_clearance(&self, kin: &Kinematics, k: usize, i: usize, t: Real) -> Real {
+        signed_distance(&self.body_pose(kin, k), &self.bodies[k], &self.obstacle_pose(i, t), &self.obstacles[i])
     }
 
-    /// Least signed clearance over every body (base and links) to obstacle i, m.
+    /// Least signed clearance over every body (base and links) to obstacle i at time t, m.
     ///
     /// Bodies whose bounding circle is farther from the obstacle's than the least clearance
     /// found so far cannot be the nearest and are skipped: the gap between two shapes is at
     /// least the gap between their bounding circles.
-    pub fn robot_clearance(&self, kin: &Kinematics, i: usize) -> Real {
+    pub fn robot_clearance(&self, kin: &Kinematics, i: usize, t: Real) -> Real {
         let mut least = Real::INFINITY;
+        let center = self.obstacle_motions[i].center_at(t);
         for k in 0..self.bodies.len() {
             let (c, _) = kin.body_pose(k);
-            let bound = (c - self.obstacle_centers[i]).norm() - self.body_radii[k] - self.obstacle_radii[i];
+            let bound = (c - center).norm() - self.body_radii[k] - self.obstacle_radii[i];
             if bound < least {
-                least = least.min(self.body_clearance(kin, k, i));
+                least = least.min(self.body_clearance(kin, k, i, t));
             }
         }
         least

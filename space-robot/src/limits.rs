@@ -107,3 +107,12 @@ pub const MAX_NAME_CHARS: usize = 100;
 pub const MAX_PATH_SPEED: Real = 10.0;
 /// Largest time value (travel time, horizon, dwell), s.
 pub const MAX_TIME: Real = 1e6;
+/// Fastest obstacle point, m/s (centre speed plus rotation × radius): a hundred times the
+/// arm's fastest path, so that the audit's between-sample bound stays meaningful.
+pub const MAX_OBSTACLE_SPEED: Real = 1e3;
+/// Fastest obstacle rotation, deg/s (ten turns a second).
+pub const MAX_ROTATION_RATE_DEG: Real = 3600.0;
+/// Most waypoints of one moving obstacle.
+pub const MAX_WAYPOINTS: usize = 10_000;
+/// Shortest orbit period, s.
+pub const MIN_PERIOD: Real = 1e-3;

@@ -65,7 +65,7 @@ impl Model {
             q: s.q.to_vec(),
             tip: s.tip,
             reference: self.controller.reference.position(s.t),
-            obstacles: self.obstacle_columns(kin),
+            obstacles: self.obstacle_columns(kin, s.t),
             active: modes.active,
             momentum: Some(s.momentum.linear),
             angular_momentum: Some(s.momentum.angular),
@@ -73,15 +73,15 @@ impl Model {
         }
     }
 
-    /// Pseudo-distances and clearances of every obstacle at `kin`.
-    pub fn obstacle_columns(&self, kin: &Kinematics) -> Vec<ObstacleColumns> {
+    /// Pseudo-distances and clearances of every obstacle at `kin`, obstacles at time t.
+    pub fn obstacle_columns(&self, kin: &Kinematics, t: Real) -> Vec<ObstacleColumns> {
         self.obstacles
             .iter()
             .enumerate()
             .map(|(i, o)| ObstacleColumns {
-                pseudo: pseudo_distance::at_joints(kin, o),
-                pseudo_arm: pseudo_distance::along_arm(kin, o),
-                clearance: self.shapes.robot_clearance(kin, i),
+                pseudo: pseudo_distance::at_joints(kin, o, t),
+                pseudo_arm: pseudo_distance::along_arm(kin, o, t),
+                clearance: self.shapes.robot_clearance(kin, i, t),
             })
             .collect()
     }

@@ -278,19 +278,17 @@ fn nearing<M: OdeModel + ?Sized>(m: &M, ic: &InitialCondition, s: &StrategyParam
     let a = ic.modes.active[0];
     let mut worst: Option<(String, usize, Real)> = None;
     for (i, o) in m.model().obstacles.iter().enumerate() {
+        let c = o.center_at(ic.t);
         let points: Vec<(String, Real)> = match s.monitor {
             Monitor::Arm => (a..=n)
                 .map(|link| {
-                    let p = closest_on_segment(kin.points[link - 1], kin.points[link], o.center);
-                    (format!("link {link}"), at_point(p, o.center, o.barrier_radius))
+                    let p = closest_on_segment(kin.points[link - 1], kin.points[link], c);
+                    (format!("link {link}"), at_point(p, c, o.barrier_radius))
                 })
                 .collect(),
             Monitor::Joints => (a + 1..=n + 1)
                 .map(|j| {
-                    (
-                        if j == n + 1 { "the tip".into() } else { format!("joint {j}") },
-                        at_point(kin.points[j - 1], o.center, o.barrier_radius),
-                    )
+                    (if j == n + 1 { "the tip".into() } else { format!("joint {j}") }, at_point(kin.points[j - 1], c, o.barrier_radius))
                 })
                 .collect(),
         };

@@ -26,22 +26,25 @@ pub fn closest_on_segment(p: Vec2, q: Vec2, c: Vec2) -> Vec2 {
     p + ((c - p).dot(&d) / len2).clamp(0.0, 1.0) * d
 }
 
-/// Least pseudo-distance over the joint points j1..jn and the tip, m².
-pub fn at_joints(kin: &Kinematics, obstacle: &Obstacle) -> Real {
-    kin.points.iter().map(|&p| at_point(p, obstacle.center, obstacle.barrier_radius)).fold(Real::INFINITY, Real::min)
+/// Least pseudo-distance over the joint points j1..jn and the tip to the obstacle's
+/// barrier at time t, m².
+pub fn at_joints(kin: &Kinematics, obstacle: &Obstacle, t: Real) -> Real {
+    let c = obstacle.center_at(t);
+    kin.points.iter().map(|&p| at_point(p, c, obstacle.barrier_radius)).fold(Real::INFINITY, Real::min)
 }
 
-/// Pseudo-distance of one joint point (1-based j, or n + 1 for the tip), m².
-pub fn at_joint(kin: &Kinematics, j: usize, obstacle: &Obstacle) -> Real {
-    at_point(kin.points[j - 1], obstacle.center, obstacle.barrier_radius)
+/// Pseudo-distance of one joint point (1-based j, or n + 1 for the tip) at time t, m².
+pub fn at_joint(kin: &Kinematics, j: usize, obstacle: &Obstacle, t: Real) -> Real {
+    at_point(kin.points[j - 1], obstacle.center_at(t), obstacle.barrier_radius)
 }
 
-/// Least pseudo-distance along the arm: the closest point of any link centreline
-/// (links 1..n) to the barrier centre, m².
-pub fn along_arm(kin: &Kinematics, obstacle: &Obstacle) -> Real {
+/// Least pseudo-distance along the arm at time t: the closest point of any link
+/// centreline (links 1..n) to the barrier centre, m².
+pub fn along_arm(kin: &Kinematics, obstacle: &Obstacle, t: Real) -> Real {
+    let c = obstacle.center_at(t);
     kin.points
         .windows(2)
-        .map(|w| closest_on_segment(w[0], w[1], obstacle.center))
-        .map(|p| at_point(p, obstacle.center, obstacle.barrier_radius))
+        .map(|w| closest_on_segment(w[0], w[1], c))
+        .map(|p| at_point(p, c, obstacle.barrier_radius))
         .fold(Real::INFINITY, Real::min)
 }

@@ -24,6 +24,9 @@ pub const PAPER_TOML: &str = include_str!("../scenarios/paper.toml");
 /// The paper scenario plus a stage whose schedule the planner picks (`schedule = "auto"`).
 pub const PAPER_AUTO_TOML: &str = include_str!("../scenarios/paper-auto.toml");
 
+/// The paper-auto scenario with a third obstacle that crosses the arm (`xcheck scenario --moving`).
+pub const PAPER_MOVING_TOML: &str = include_str!("../scenarios/paper-moving.toml");
+
 /// Distance (m) beyond which the reference path's start is refused as "far from the
 /// initial tip": the controller would start with a large jump. The paper's is 0.4 mm.
 pub const MAX_START_OFFSET: Real = 0.05;
@@ -157,6 +160,47 @@ pub struct ObstacleParams {
     /// …or explicit vertices relative to the centre, counter-clockwise, convex, m.
     #[serde(default, skip_serializing_if = "Option::is_none", deserialize_with = "some_points")]
     pub vertices: Option<Vec<[Real; 2]>>,
+    /// How the centre moves; default none (static: `center` at every time). With a motion,
+    /// `center` is the position at t = 0.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub motion: Option<MotionParams>,
+    /// Rotation rate of the shape about its centre, deg/s, counter-clockwise; default 0.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub rotation_rate: Option<Real>,
+}
+
+/// How an obstacle's centre moves (model.md §5). Obstacles never act on the robot.
+///
+/// ```
+/// let s = space_robot::Scenario::from_toml_str(space_robot::scenario::PAPER_MOVING_TOML).unwrap();
+/// assert!(s.obstacles.iter().any(|o| o.motion.is_some()));
+/// ```
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "kind", rename_all = "lowercase", deny_unknown_fields)]
+pub enum MotionParams {
+    /// Constant velocity: c(t) = center + v t.
+    Linear {
+        /// m/s.
+        #[serde(deserialize_with = "exact::array")]
+        velocity: [Real; 2],
+    },
+    /// A circle about `center` through the obstacle's `center`, one turn per `period`
+    /// seconds, counter-clockwise (clockwise when `period` < 0).
+    Orbit {
+        /// Centre of the circle, m.
+        #[serde(deserialize_with = "exact::array")]
+        center: [Real; 2],
+        /// s per turn, ≠ 0; its sign is the direction.
+        period: Real,
+    },
+    /// Piecewise linear through (0, `center`), (times\[k\], points\[k\]), held after the last.
+    Waypoints {
+        /// s, > 0 and strictly increasing.
+        times: Vec<Real>,
+        /// m, one per time.
+        #[serde(deserialize_with = "exact::points")]
+        points: Vec<[Real; 2]>,
+    },
 }
 
 /// A regular polygon centred on the obstacle's centre.
@@ -423,6 +467,11 @@ impl Scenario {
     /// The paper scenario with an automatic stage `auto` added.
     pub fn paper_auto() -> Self {
         Self::from_toml_str(PAPER_AUTO_TOML).expect("the built-in paper-auto scenario is valid")
+    }
+
+    /// The paper-auto scenario with one moving obstacle crossing the fixed-pair arm.
+    pub fn paper_moving() -> Self {
+        Self::from_toml_str(PAPER_MOVING_TOML).expect("the built-in paper-moving scenario is valid")
     }
 
     /// Parses and validates TOML text with the default [`Limits`].

@@ -103,7 +103,7 @@ pub fn joint_barrier_intervals(model: &Model, tr: &Trajectory, joint: usize, obs
         .iter()
         .map(|r| {
             kin.update(&model.robot, r.base, r.phi, &r.q);
-            (r.t, at_joint(&kin, joint, &model.obstacles[obstacle]))
+            (r.t, at_joint(&kin, joint, &model.obstacles[obstacle], r.t))
         })
         .unzip();
     negative_intervals(&t, &d, MERGE_GAP)

@@ -7,7 +7,7 @@ use crate::limits::*;
 use crate::math::{Real, Vec2, cross};
 use crate::obstacle::Obstacle;
 use crate::robot::Robot;
-use crate::scenario::{MAX_START_OFFSET, Scenario, StageSchedule, StrategyParams};
+use crate::scenario::{MAX_START_OFFSET, MotionParams, ObstacleParams, Scenario, StageSchedule, StrategyParams};
 
 type Result = std::result::Result<(), ScenarioError>;
 
@@ -259,7 +259,88 @@ fn validate_obstacles(s: &Scenario, limits: &Limits) -> Result {
         }
         // The exact shape is built here once, by the same code every model and the audit
         // use, so that a shape parry refuses is refused up front.
-        Obstacle::from_params(o).map_err(|reason| ScenarioError::invalid(key("polygon"), &o.name, reason))?;
+        let built = Obstacle::from_params(o).map_err(|reason| ScenarioError::invalid(key("polygon"), &o.name, reason))?;
+        validate_motion(s, o, &built, &key)?;
+    }
+    Ok(())
+}
+
+/// A moving obstacle: finite, its centre within ±MAX_POSITION over [0, duration], its
+/// points no faster than MAX_OBSTACLE_SPEED.
+fn validate_motion(s: &Scenario, o: &ObstacleParams, built: &Obstacle, key: &dyn Fn(&str) -> String) -> Result {
+    if let Some(r) = o.rotation_rate {
+        in_range(&key("rotation_rate"), r, -MAX_ROTATION_RATE_DEG, MAX_ROTATION_RATE_DEG, "deg/s")?;
+    }
+    let start = Vec2::new(o.center[0], o.center[1]);
+    match &o.motion {
+        None => {}
+        Some(MotionParams::Linear { velocity }) => {
+            each(&key("motion.velocity"), velocity, |k, v| in_range(k, v, -MAX_OBSTACLE_SPEED, MAX_OBSTACLE_SPEED, "m/s"))?;
+            // Linear in time: the end of the run is the farthest point.
+            let end = start + Vec2::new(velocity[0], velocity[1]) * s.duration;
+            if end.x.abs().max(end.y.abs()) > MAX_POSITION {
+                return Err(ScenarioError::invalid(
+                    key("motion.velocity"),
+                    velocity,
+                    format!("takes the centre to ({:.3e}, {:.3e}) m at t = {} s, beyond ±{MAX_POSITION:e} m", end.x, end.y, s.duration),
+                ));
+            }
+        }
+        Some(MotionParams::Orbit { center, period }) => {
+            position(&key("motion.center"), center)?;
+            if !(period.is_finite() && period.abs() >= MIN_PERIOD && period.abs() <= MAX_TIME) {
+                return Err(ScenarioError::invalid(
+                    key("motion.period"),
+                    period,
+                    format!("must be finite with {MIN_PERIOD:e} ≤ |period| ≤ {MAX_TIME:e} s (its sign is the direction)"),
+                ));
+            }
+            let r = (start - Vec2::new(center[0], center[1])).norm();
+            if center[0].abs().max(center[1].abs()) + r > MAX_POSITION {
+                return Err(ScenarioError::invalid(
+                    key("motion.center"),
+                    center,
+                    format!("an orbit of radius {r:.3e} m about it leaves ±{MAX_POSITION:e} m"),
+                ));
+            }
+        }
+        Some(MotionParams::Waypoints { times, points }) => {
+            if times.is_empty() || times.len() > MAX_WAYPOINTS {
+                return Err(ScenarioError::invalid(
+                    key("motion.times"),
+                    format!("{} entries", times.len()),
+                    format!("needs 1 to {MAX_WAYPOINTS} times"),
+                ));
+            }
+            if points.len() != times.len() {
+                return Err(ScenarioError::invalid(
+                    key("motion.points"),
+                    format!("{} entries", points.len()),
+                    format!("needs one point per time ({})", times.len()),
+                ));
+            }
+            for (k, &t) in times.iter().enumerate() {
+                positive(&key(&format!("motion.times[{k}]")), t, MAX_TIME, "s (the centre is at `center` at t = 0)")?;
+                if k > 0 && t <= times[k - 1] {
+                    return Err(ScenarioError::invalid(
+                        key(&format!("motion.times[{k}]")),
+                        t,
+                        format!("times must increase strictly (the entry before is {})", times[k - 1]),
+                    ));
+                }
+            }
+            for (k, p) in points.iter().enumerate() {
+                position(&key(&format!("motion.points[{k}]")), p)?;
+            }
+        }
+    }
+    let speed = built.motion.max_point_speed(built.radius());
+    if !(speed <= MAX_OBSTACLE_SPEED) {
+        return Err(ScenarioError::invalid(
+            key("motion"),
+            &o.name,
+            format!("moves a point of the obstacle at {speed:.3e} m/s, over {MAX_OBSTACLE_SPEED:e} m/s"),
+        ));
     }
     Ok(())
 }

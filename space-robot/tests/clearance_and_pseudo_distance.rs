@@ -18,8 +18,16 @@ fn polygon(v: &[Vec2]) -> ConvexPolygon {
 
 fn hexagon() -> Obstacle {
     let polygon = Some(RegularPolygon { sides: 6, side: 0.2, rotation: 0.0 });
-    Obstacle::from_params(&ObstacleParams { name: "hexagon".into(), center: [0.9, 0.72], barrier_radius: 0.24, polygon, vertices: None })
-        .unwrap()
+    Obstacle::from_params(&ObstacleParams {
+        name: "hexagon".into(),
+        center: [0.9, 0.72],
+        barrier_radius: 0.24,
+        polygon,
+        vertices: None,
+        motion: None,
+        rotation_rate: None,
+    })
+    .unwrap()
 }
 
 fn link_rect() -> Cuboid {
@@ -65,7 +73,7 @@ fn a_link_crossing_the_barrier_circle_may_miss_the_polygon() {
     let mut kin = Kinematics::new(2);
     kin.points = vec![Vec2::new(0.5, 0.94), Vec2::new(1.0, 0.94), Vec2::new(1.3, 0.94)];
     kin.psi = vec![0.0, 0.0];
-    let pa = along_arm(&kin, &h);
+    let pa = along_arm(&kin, &h, 0.0);
     assert_abs_diff_eq!(pa, 0.22 * 0.22 - 0.24 * 0.24, epsilon = 1e-12);
     assert!(pa < 0.0);
     let gap = signed_distance(&pose(Vec2::new(0.75, 0.94), 0.0), &link_rect(), &pose(h.center, 0.0), &polygon(&h.vertices));
@@ -90,8 +98,8 @@ proptest::proptest! {
         let mut kin = Kinematics::new(6);
         kin.update(&m.robot, Vec2::new(base.0, base.1), phi, &q);
         for i in 0..m.obstacles.len() {
-            let brute = (0..=6).map(|k| m.shapes.body_clearance(&kin, k, i)).fold(f64::INFINITY, f64::min);
-            proptest::prop_assert_eq!(m.shapes.robot_clearance(&kin, i), brute);
+            let brute = (0..=6).map(|k| m.shapes.body_clearance(&kin, k, i, 0.0)).fold(f64::INFINITY, f64::min);
+            proptest::prop_assert_eq!(m.shapes.robot_clearance(&kin, i, 0.0), brute);
         }
     }
 }

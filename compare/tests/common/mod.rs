@@ -19,7 +19,7 @@ pub fn row(model: &Model, t: f64, base: Vec2, phi: f64, q: &[f64]) -> Row {
         q: q.to_vec(),
         tip: kin.tip(),
         reference: kin.tip(),
-        obstacles: model.obstacle_columns(&kin),
+        obstacles: model.obstacle_columns(&kin, t),
         active: [1, 4],
         momentum: Some(Vec2::zeros()),
         angular_momentum: Some(0.0),
