@@ -358,7 +358,13 @@ pub fn plan_stages(s: &Scenario, only: Option<&str>, planner: PlannerModel) -> R
             }
             e => Failure::Runtime(anyhow::Error::new(e).context(format!("planning stage {}", st.name))),
         })?;
-        println!("stage {}: planned in {:.2} s ({} look-ahead simulations)", st.name, p.wall_time, p.simulations);
+        println!(
+            "stage {}: planned by the {} planner in {:.2} s ({} look-aheads)",
+            st.name,
+            format!("{:?}", p.found_by).to_lowercase(),
+            p.wall_time,
+            p.simulations
+        );
         for d in &p.decisions {
             println!("  {:6.2} s: {}-{} -> {}-{} ({})", d.t, d.from[0], d.from[1], d.to[0], d.to[1], d.reason);
         }
