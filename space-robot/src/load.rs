@@ -11,7 +11,7 @@
 use std::path::Path;
 
 use crate::error::ScenarioError;
-use crate::scenario::{Limits, PAPER_AUTO_TOML, PAPER_TOML, Scenario, read_small_text};
+use crate::scenario::{Limits, PAPER_AUTO_TOML, PAPER_MOVING_TOML, PAPER_TOML, Scenario, read_small_text};
 
 impl Scenario {
     /// The built-in paper scenario (model.md §9).
@@ -22,6 +22,11 @@ impl Scenario {
     /// The paper scenario with an automatic stage `auto` added.
     pub fn paper_auto() -> Self {
         Self::from_toml_str(PAPER_AUTO_TOML).expect("the built-in paper-auto scenario is valid")
+    }
+
+    /// The paper-auto scenario with one moving obstacle crossing the fixed-pair arm.
+    pub fn paper_moving() -> Self {
+        Self::from_toml_str(PAPER_MOVING_TOML).expect("the built-in paper-moving scenario is valid")
     }
 
     /// Parses and validates TOML text with the default [`Limits`].
