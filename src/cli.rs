@@ -35,6 +35,10 @@ enum Command {
         /// Print the paper scenario with an automatic stage `auto` instead.
         #[arg(long)]
         auto: bool,
+        /// Print the paper scenario with its arm cut into N equal links (N a multiple of 6;
+        /// 3 m and 6 kg in all, the same obstacles, path and stages): the scaling study's.
+        #[arg(long, value_name = "N", conflicts_with = "auto")]
+        links: Option<usize>,
     },
     /// Plan the automatic stages (schedule = "auto") of a scenario and print their schedules.
     Plan {
@@ -281,7 +285,8 @@ pub fn run() -> i32 {
     }
     LIMITS.set(limits).ok();
     let result = match cli.command {
-        Command::Scenario { auto } => {
+        Command::Scenario { auto, links: Some(n) } if !auto => scenario_links(n),
+        Command::Scenario { auto, .. } => {
             print!("{}", if auto { space_robot::scenario::PAPER_AUTO_TOML } else { space_robot::scenario::PAPER_TOML });
             Ok(0)
         }
@@ -318,6 +323,12 @@ static LIMITS: std::sync::OnceLock<space_robot::Limits> = std::sync::OnceLock::n
 
 fn limits() -> space_robot::Limits {
     LIMITS.get().copied().unwrap_or_default()
+}
+
+/// Prints the paper scenario with `n` links.
+fn scenario_links(n: usize) -> Result<i32, Failure> {
+    print!("{}", Scenario::paper_links_with(n, &limits()).map_err(bad)?.to_toml_string());
+    Ok(0)
 }
 
 /// Loads a scenario file within this invocation's limits.

@@ -93,4 +93,10 @@ impl OdeModel for BondGraphModel {
     fn extra_columns(&self) -> Vec<String> {
         vec![PAD_COLUMN.to_string()]
     }
+
+    /// Each body's rates depend on its neighbours' states through the pads; only the tip
+    /// controller's torques (two joints) and its integral read the whole chain.
+    fn jacobian_is_sparse(&self) -> bool {
+        true
+    }
 }

@@ -25,6 +25,7 @@ pub mod reference;
 pub mod robot;
 pub mod run;
 pub mod scenario;
+mod scenario_links;
 pub mod schedule;
 pub mod simulator;
 pub mod summary;

@@ -3,8 +3,8 @@
 use std::cell::{Cell, RefCell};
 
 use diffsol::{
-    NalgebraLU, NalgebraMat, NalgebraVec, NonLinearOp, OdeBuilder, OdeEquations, OdeSolverMethod, OdeSolverProblem, OdeSolverStopReason,
-    VectorCommon,
+    FaerSparseLU, FaerSparseMat, FaerVec, NalgebraLU, NalgebraMat, NalgebraVec, NonLinearOp, OdeBuilder, OdeEquations, OdeSolverMethod,
+    OdeSolverProblem, OdeSolverStopReason, VectorCommon,
 };
 
 use super::{InitialCondition, Method, OdeModel, Recorder, Segment, TIME_EPS, Tolerances};
@@ -12,9 +12,10 @@ use crate::math::Real;
 use crate::run::{RunStats, SimulationError};
 use crate::schedule::JointModes;
 
-type M = NalgebraMat<f64>;
-type V = NalgebraVec<f64>;
-type LS = NalgebraLU<f64>;
+/// State length from which a model with a sparse Jacobian ([`OdeModel::jacobian_is_sparse`])
+/// is solved with diffsol's sparse matrices and faer's sparse LU (the bond graph from 18
+/// links on: below, the dense LU is as fast).
+pub const SPARSE_FROM: usize = 116;
 
 pub(super) fn run<Mo: OdeModel + ?Sized>(
     m: &Mo,
@@ -24,74 +25,118 @@ pub(super) fn run<Mo: OdeModel + ?Sized>(
     tol: Tolerances,
     rec: &mut Recorder<Mo>,
 ) -> Result<(RunStats, InitialCondition), SimulationError> {
-    let n = m.state_len();
-    let x0 = ic.x.clone();
-    let modes = RefCell::new(ic.modes.clone());
-    let ws = RefCell::new(m.workspace());
-    let rhs_count = Cell::new(0u64);
-    let jvp_count = Cell::new(0u64);
-    // Forward-difference Jacobian–vector products reuse f(x) while x is unchanged.
-    let fd = RefCell::new((vec![Real::NAN; n], vec![0.0; n], vec![0.0; n], vec![0.0; n]));
-    let rhs = |x: &[Real], _p: &[Real], t: Real, y: &mut [Real]| {
-        rhs_count.set(rhs_count.get() + 1);
-        m.rhs(t, x, &modes.borrow(), &mut ws.borrow_mut(), y);
-    };
-    let jac_mul = |x: &[Real], _p: &[Real], t: Real, v: &[Real], y: &mut [Real]| {
-        jvp_count.set(jvp_count.get() + 1);
-        let mut fd = fd.borrow_mut();
-        let (x_cached, f0, xp, f1) = &mut *fd;
-        let mut ws = ws.borrow_mut();
-        let modes = modes.borrow();
-        if x_cached.as_slice() != x {
-            x_cached.copy_from_slice(x);
-            m.rhs(t, x, &modes, &mut ws, f0);
-            rhs_count.set(rhs_count.get() + 1);
-        }
-        let vnorm = v.iter().fold(0.0, |a: Real, b| a.max(b.abs()));
-        if vnorm == 0.0 {
-            y.fill(0.0);
-            return;
-        }
-        let xnorm = x.iter().zip(v).fold(0.0, |a: Real, (xi, vi)| a.max((xi * vi).abs() / vnorm));
-        let eps = Real::EPSILON.sqrt() * xnorm.max(1e-6) / vnorm;
-        for i in 0..n {
-            xp[i] = x[i] + eps * v[i];
-        }
-        m.rhs(t, xp, &modes, &mut ws, f1);
-        rhs_count.set(rhs_count.get() + 1);
-        for i in 0..n {
-            y[i] = (f1[i] - f0[i]) / eps;
-        }
-    };
-    let init = |_p: &[Real], _t: Real, y: &mut [Real]| y.copy_from_slice(&x0);
-    let solver_error = |t: Real, e: diffsol::error::DiffsolError| SimulationError::Diverged {
-        t,
-        variable: "the integrator".into(),
-        reason: e.to_string(),
-    };
-    let mut problem = OdeBuilder::<M>::new()
-        .t0(ic.t)
-        .h0(1e-6)
-        .rtol(tol.rtol)
-        .atol([tol.atol])
-        .rhs_implicit(rhs, jac_mul)
-        .init(init, n)
-        .build()
-        .map_err(|e| solver_error(0.0, e))?;
-    problem.ode_options.max_number_timesteps = 100_000_000;
-    let stats = match method {
-        Method::Bdf(_) => drive(&problem, problem.bdf::<LS>().map_err(|e| solver_error(ic.t, e))?, m, segs, &modes, rec, IMPLICIT)?,
-        Method::Esdirk34(_) => {
-            drive(&problem, problem.esdirk34::<LS>().map_err(|e| solver_error(ic.t, e))?, m, segs, &modes, rec, IMPLICIT)?
-        }
-        Method::Tsit45(_) => drive(&problem, problem.tsit45().map_err(|e| solver_error(ic.t, e))?, m, segs, &modes, rec, EXPLICIT)?,
-        Method::Rk4 { .. } => unreachable!("RK4 is not a diffsol method"),
-    };
-    let (mut stats, t_end, x_end) = stats;
-    stats.rhs_evals = rhs_count.get();
-    stats.jacobian_evals = jvp_count.get() / n as u64;
-    Ok((stats, InitialCondition { t: t_end, x: x_end, modes: modes.into_inner() }))
+    let sparse = m.jacobian_is_sparse() && m.state_len() >= SPARSE_FROM && !matches!(method, Method::Tsit45(_));
+    if sparse { run_sparse(m, ic, segs, method, tol, rec) } else { run_dense(m, ic, segs, method, tol, rec) }
 }
+
+/// One run on diffsol with matrix type `$M` and linear solver `$LS`.
+macro_rules! run_with {
+    ($name:ident, $M:ty, $LS:ty) => {
+        fn $name<Mo: OdeModel + ?Sized>(
+            m: &Mo,
+            ic: &InitialCondition,
+            segs: &[Segment],
+            method: Method,
+            tol: Tolerances,
+            rec: &mut Recorder<Mo>,
+        ) -> Result<(RunStats, InitialCondition), SimulationError> {
+            type M = $M;
+            type LS = $LS;
+            let n = m.state_len();
+            let x0 = ic.x.clone();
+            let modes = RefCell::new(ic.modes.clone());
+            let ws = RefCell::new(m.workspace());
+            let rhs_count = Cell::new(0u64);
+            let jvp_count = Cell::new(0u64);
+            // Forward-difference Jacobian–vector products reuse f(x) while x is unchanged.
+            let fd = RefCell::new((vec![Real::NAN; n], vec![0.0; n], vec![0.0; n], vec![0.0; n]));
+            // Every mode of the run: diffsol finds the Jacobian's non-zeros once, by a product with
+            // NaN entries, so the pattern must hold for every active pair of the run.
+            let mut all_modes = vec![ic.modes.clone()];
+            for pair in segs.iter().filter_map(|s| s.1) {
+                let mut md = ic.modes.clone();
+                md.switch_to(pair, &m.joint_angles(&ic.x));
+                all_modes.push(md);
+            }
+            let rhs = |x: &[Real], _p: &[Real], t: Real, y: &mut [Real]| {
+                rhs_count.set(rhs_count.get() + 1);
+                m.rhs(t, x, &modes.borrow(), &mut ws.borrow_mut(), y);
+            };
+            let jac_mul = |x: &[Real], _p: &[Real], t: Real, v: &[Real], y: &mut [Real]| {
+                jvp_count.set(jvp_count.get() + 1);
+                let mut fd = fd.borrow_mut();
+                let (x_cached, f0, xp, f1) = &mut *fd;
+                let mut ws = ws.borrow_mut();
+                let modes = modes.borrow();
+                if x_cached.as_slice() != x {
+                    x_cached.copy_from_slice(x);
+                    m.rhs(t, x, &modes, &mut ws, f0);
+                    rhs_count.set(rhs_count.get() + 1);
+                }
+                if v.iter().any(|vi| vi.is_nan()) {
+                    // The sparsity probe: y_i is NaN where f_i depends on an entry v marks as NaN.
+                    y.fill(0.0);
+                    for md in &all_modes {
+                        for i in 0..n {
+                            xp[i] = x[i] + v[i];
+                        }
+                        m.rhs(t, xp, md, &mut ws, f1);
+                        for i in 0..n {
+                            y[i] += f1[i] - f1[i];
+                        }
+                    }
+                    return;
+                }
+                let vnorm = v.iter().fold(0.0, |a: Real, b| a.max(b.abs()));
+                if vnorm == 0.0 {
+                    y.fill(0.0);
+                    return;
+                }
+                let xnorm = x.iter().zip(v).fold(0.0, |a: Real, (xi, vi)| a.max((xi * vi).abs() / vnorm));
+                let eps = Real::EPSILON.sqrt() * xnorm.max(1e-6) / vnorm;
+                for i in 0..n {
+                    xp[i] = x[i] + eps * v[i];
+                }
+                m.rhs(t, xp, &modes, &mut ws, f1);
+                rhs_count.set(rhs_count.get() + 1);
+                for i in 0..n {
+                    y[i] = (f1[i] - f0[i]) / eps;
+                }
+            };
+            let init = |_p: &[Real], _t: Real, y: &mut [Real]| y.copy_from_slice(&x0);
+            let solver_error = |t: Real, e: diffsol::error::DiffsolError| SimulationError::Diverged {
+                t,
+                variable: "the integrator".into(),
+                reason: e.to_string(),
+            };
+            let mut problem = OdeBuilder::<M>::new()
+                .t0(ic.t)
+                .h0(1e-6)
+                .rtol(tol.rtol)
+                .atol([tol.atol])
+                .rhs_implicit(rhs, jac_mul)
+                .init(init, n)
+                .build()
+                .map_err(|e| solver_error(0.0, e))?;
+            problem.ode_options.max_number_timesteps = 100_000_000;
+            let stats = match method {
+                Method::Bdf(_) => drive(&problem, problem.bdf::<LS>().map_err(|e| solver_error(ic.t, e))?, m, segs, &modes, rec, IMPLICIT)?,
+                Method::Esdirk34(_) => {
+                    drive(&problem, problem.esdirk34::<LS>().map_err(|e| solver_error(ic.t, e))?, m, segs, &modes, rec, IMPLICIT)?
+                }
+                Method::Tsit45(_) => drive(&problem, problem.tsit45().map_err(|e| solver_error(ic.t, e))?, m, segs, &modes, rec, EXPLICIT)?,
+                Method::Rk4 { .. } => unreachable!("RK4 is not a diffsol method"),
+            };
+            let (mut stats, t_end, x_end) = stats;
+            stats.rhs_evals = rhs_count.get();
+            stats.jacobian_evals = jvp_count.get() / n as u64;
+            Ok((stats, InitialCondition { t: t_end, x: x_end, modes: modes.into_inner() }))
+        }
+    };
+}
+
+run_with!(run_dense, NalgebraMat<Real>, NalgebraLU<Real>);
+run_with!(run_sparse, FaerSparseMat<Real>, FaerSparseLU<Real>);
 
 /// Step budgets: the stiff methods' (a run needing more is pathological), and the explicit
 /// method's, which stability bounds to 6–12 million steps on the paper's stage.
@@ -108,7 +153,8 @@ fn drive<'a, Eqn, S, Mo>(
     max_steps: u64,
 ) -> Result<(RunStats, Real, Vec<Real>), SimulationError>
 where
-    Eqn: OdeEquations<T = Real, V = V> + 'a,
+    Eqn: OdeEquations<T = Real> + 'a,
+    Eqn::V: HostSlice,
     S: OdeSolverMethod<'a, Eqn>,
     Mo: OdeModel + ?Sized,
 {
@@ -158,7 +204,8 @@ where
 /// A solver failure as a divergence at the solver's last good time.
 fn diverged<'a, Eqn, S, Mo>(m: &Mo, solver: &S, e: diffsol::error::DiffsolError) -> SimulationError
 where
-    Eqn: OdeEquations<T = Real, V = V> + 'a,
+    Eqn: OdeEquations<T = Real> + 'a,
+    Eqn::V: HostSlice,
     S: OdeSolverMethod<'a, Eqn>,
     Mo: OdeModel + ?Sized,
 {
@@ -175,6 +222,23 @@ where
 }
 
 /// A diffsol vector's entries.
-fn slice(v: &V) -> &[Real] {
-    v.inner().as_slice()
+fn slice<V: HostSlice>(v: &V) -> &[Real] {
+    v.host_slice()
+}
+
+/// A diffsol host vector read as a slice.
+trait HostSlice {
+    fn host_slice(&self) -> &[Real];
+}
+
+impl HostSlice for NalgebraVec<Real> {
+    fn host_slice(&self) -> &[Real] {
+        self.inner().as_slice()
+    }
+}
+
+impl HostSlice for FaerVec<Real> {
+    fn host_slice(&self) -> &[Real] {
+        self.inner().col_as_slice(0)
+    }
 }

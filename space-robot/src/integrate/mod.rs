@@ -21,6 +21,7 @@ mod rk4;
 
 use std::time::Instant;
 
+pub use diffsol_run::SPARSE_FROM;
 pub use method::{Method, Tolerances, sci};
 pub use ode_model::{InitialCondition, OdeModel};
 

@@ -37,6 +37,12 @@ pub trait OdeModel {
     fn sample(&self, t: Real, x: &[Real], modes: &JointModes, ws: &mut Self::Workspace) -> Row;
     /// Names of the model's extra CSV columns, in the order [`OdeModel::sample`] appends them.
     fn extra_columns(&self) -> Vec<String>;
+    /// Whether most entries of ∂f/∂x are structurally zero (default false): the stiff
+    /// methods then use sparse matrices and a sparse LU on large states. The right-hand side
+    /// must then propagate a NaN in x to every entry of dx that depends on it.
+    fn jacobian_is_sparse(&self) -> bool {
+        false
+    }
 }
 
 /// Where a run starts: time, state and joint modes.
