@@ -8,6 +8,7 @@
 pub mod clearance;
 pub mod controller;
 pub mod error;
+pub mod float_text;
 pub mod glam_adapter;
 pub mod inertia;
 pub mod integrate;

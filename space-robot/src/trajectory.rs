@@ -99,8 +99,11 @@ impl Trajectory {
         cols.extend(self.extra_columns.iter().cloned());
         let mut out = cols.join(",");
         out.push('\n');
+        out.reserve(self.rows.len() * (cols.len() * 20 + 8));
+        let mut fields: Vec<Real> = Vec::with_capacity(cols.len());
         for row in &self.rows {
-            let mut fields: Vec<Real> = row.values().collect();
+            fields.clear();
+            fields.extend(row.values());
             let n_main = fields.len();
             if extras {
                 let m = row.momentum.unwrap_or(Vec2::repeat(Real::NAN));
@@ -112,10 +115,18 @@ impl Trajectory {
             if let Some(i) = fields.iter().position(|v| !v.is_finite()) {
                 return Err(TrajectoryError::NonFinite { t: row.t, column: name(i).clone() });
             }
-            let mut text: Vec<String> = fields[..n_main].iter().map(|v| v.to_string()).collect();
-            text.push(format!("{}-{}", row.active[0], row.active[1]));
-            text.extend(fields[n_main..].iter().map(|v| v.to_string()));
-            let _ = writeln!(out, "{}", text.join(","));
+            for (i, v) in fields.iter().enumerate() {
+                if i == n_main {
+                    let _ = write!(out, "{}-{},", row.active[0], row.active[1]);
+                }
+                crate::float_text::push_display(&mut out, *v);
+                out.push(',');
+            }
+            if fields.len() == n_main {
+                let _ = write!(out, "{}-{},", row.active[0], row.active[1]);
+            }
+            out.pop();
+            out.push('\n');
         }
         Ok(out)
     }

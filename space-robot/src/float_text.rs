@@ -1,0 +1,91 @@
+//! Floats as CSV text: exactly `f64`'s `Display` (the shortest digits that read back to the
+//! same value, never an exponent), written from Ryū's shortest digits without allocating.
+//!
+//! Ryū and `Display` both pick, among the shortest digit strings that read back to `v`, the
+//! one closest to `v`; they differ only on an exact tie (Ryū rounds it to even, `Display`
+//! up, e.g. 2⁻²⁵). A tie needs an exact decimal expansion of at most 18 significant digits,
+//! which a cheap test on the bits finds; those rare values go through `Display` itself.
+//!
+//! ```
+//! let mut s = String::new();
+//! for v in [0.1, -2.5e-7, 1e21, 3.0, -0.0] {
+//!     space_robot::float_text::push_display(&mut s, v);
+//!     s.push(' ');
+//! }
+//! assert_eq!(s, format!("{} {} {} {} {} ", 0.1, -2.5e-7, 1e21, 3.0, -0.0));
+//! ```
+
+use crate::math::Real;
+
+/// Appends `v` to `out` as `v.to_string()` would; `v` must be finite.
+pub fn push_display(out: &mut String, v: Real) {
+    debug_assert!(v.is_finite());
+    if v == 0.0 {
+        out.push_str(if v.is_sign_negative() { "-0" } else { "0" });
+        return;
+    }
+    if may_tie(v) {
+        use std::fmt::Write as _;
+        let _ = write!(out, "{v}");
+        return;
+    }
+    let mut buf = ryu::Buffer::new();
+    let text = buf.format_finite(v);
+    let (sign, text) = match text.strip_prefix('-') {
+        Some(rest) => ("-", rest),
+        None => ("", text),
+    };
+    let (mantissa, exp) = match text.split_once(['e', 'E']) {
+        Some((m, e)) => (m, e.parse::<i32>().expect("Ryū writes a decimal exponent")),
+        None => (text, 0),
+    };
+    // The digits without the point, and the point's place in them: value = 0.d1d2… × 10^point.
+    let (int, frac) = mantissa.split_once('.').unwrap_or((mantissa, ""));
+    let mut digits = [0u8; 40];
+    let mut len = 0;
+    for &b in int.as_bytes().iter().chain(frac.as_bytes()) {
+        digits[len] = b;
+        len += 1;
+    }
+    let mut point = int.len() as i32 + exp;
+    // Leading zeros (0.001) move the point; trailing zeros (1.0, 120) are the point's business.
+    let lead = digits[..len].iter().take_while(|&&b| b == b'0').count();
+    point -= lead as i32;
+    let digits = &digits[lead..len];
+    let digits = &digits[..digits.iter().rposition(|&b| b != b'0').map_or(0, |i| i + 1)];
+    out.push_str(sign);
+    let k = digits.len() as i32;
+    if point <= 0 {
+        out.push_str("0.");
+        (0..-point).for_each(|_| out.push('0'));
+        out.push_str(ascii(digits));
+    } else if point < k {
+        out.push_str(ascii(&digits[..point as usize]));
+        out.push('.');
+        out.push_str(ascii(&digits[point as usize..]));
+    } else {
+        out.push_str(ascii(digits));
+        (0..point - k).for_each(|_| out.push('0'));
+    }
+}
+
+/// Digits as text.
+fn ascii(digits: &[u8]) -> &str {
+    std::str::from_utf8(digits).expect("ASCII digits")
+}
+
+/// Whether `v`'s exact decimal expansion has at most 18 significant digits (or `v` is an
+/// integer of 2⁵³ or more), the only values whose shortest digits can be an exact tie.
+fn may_tie(v: Real) -> bool {
+    let bits = v.to_bits();
+    let (biased, frac) = ((bits >> 52) & 0x7ff, bits & ((1 << 52) - 1));
+    let (m, e) = if biased == 0 { (frac, -1074) } else { (frac | (1 << 52), biased as i64 - 1075) };
+    let tz = m.trailing_zeros();
+    let (m, e) = (m >> tz, e + tz as i64);
+    if e >= 0 {
+        // An integer below 2⁵³ prints exactly: no shorter string is within half a unit.
+        return e + (64 - m.leading_zeros() as i64) > 53;
+    }
+    // m · 2^e = m · 5^(−e) · 10^e with m odd: its significant digits are those of m · 5^(−e).
+    -e <= 27 && (m as u128) * 5u128.pow((-e) as u32) < 1_000_000_000_000_000_000
+}
