@@ -3,8 +3,8 @@
 //! solution; wall time (median of repeats), steps, RHS evaluations, max tip error and max
 //! momentum drift. Written as CSV, a markdown table and a log-log plot.
 //!
-//! The reference is BDF at a very tight tolerance, checked against RK4 at a small step;
-//! their difference is reported with the study. Rapier's error against it includes the
+//! The reference is BDF at a very tight tolerance, checked against another method family (RK4 at
+//! a small step, or ESDIRK34 in the quick study); their difference is reported with the study. Rapier's error against it includes the
 //! difference of the two models (the pads' deflection, about 1.8e-4 m at the start), which
 //! no step size removes.
 
@@ -65,8 +65,9 @@ pub struct StudyPlan {
     pub repeats: usize,
     /// The reference: BDF at this tolerance.
     pub reference: Tolerances,
-    /// The check of the reference: RK4 at this step, s.
-    pub reference_check_dt: Real,
+    /// The check of the reference: a method of another family (RK4 at a small step in the
+    /// full study; ESDIRK34 at a tight tolerance in the quick one).
+    pub reference_check: Method,
     /// The settings measured.
     pub settings: Vec<Setting>,
 }
@@ -82,22 +83,23 @@ impl StudyPlan {
         settings.extend([5e-6, 2.5e-6].iter().map(|&dt| Setting::BondGraph(Method::Rk4 { dt })));
         settings.extend([1e-3, 5e-4, 2.5e-4, 1e-4].iter().map(|&dt| Setting::Rapier(StepSettings { dt, ..StepSettings::default() })));
         settings.extend([2, 4].iter().map(|&substeps| Setting::Rapier(StepSettings { dt: 1e-3, substeps, ..StepSettings::default() })));
-        Self { stage: stage.into(), repeats: 3, reference: tol(1e-12), reference_check_dt: 2.5e-6, settings }
+        Self { stage: stage.into(), repeats: 3, reference: tol(1e-12), reference_check: Method::Rk4 { dt: 2.5e-6 }, settings }
     }
 
-    /// A small study for tests and quick looks.
+    /// A small study for tests and quick looks (seconds): the stiff methods and Rapier. The
+    /// explicit methods, held to about 5e-6 s steps by stability, take half a minute each
+    /// and are left to the full study; the reference is checked by ESDIRK34 instead of RK4.
     pub fn quick(stage: &str) -> Self {
         let tol = |rtol: Real| Tolerances { rtol, atol: rtol * 1e-2 };
         Self {
             stage: stage.into(),
             repeats: 1,
             reference: tol(1e-11),
-            reference_check_dt: 5e-6,
+            reference_check: Method::Esdirk34(tol(1e-11)),
             settings: vec![
                 Setting::BondGraph(Method::Bdf(tol(1e-5))),
                 Setting::BondGraph(Method::Bdf(tol(1e-8))),
                 Setting::BondGraph(Method::Esdirk34(tol(1e-6))),
-                Setting::BondGraph(Method::Rk4 { dt: 5e-6 }),
                 Setting::Rapier(StepSettings { dt: 1e-3, ..StepSettings::default() }),
                 Setting::Rapier(StepSettings { dt: 5e-4, ..StepSettings::default() }),
             ],
@@ -166,7 +168,7 @@ pub struct Study {
     pub reference: String,
     /// Wall time of the reference, s.
     pub reference_wall_time: f64,
-    /// Max tip difference between the reference and its RK4 check, m.
+    /// Max tip difference between the reference and its check, m.
     pub reference_check_difference: Real,
     /// Label of the check.
     pub reference_check: String,
@@ -194,7 +196,7 @@ fn run_setting(s: &Scenario, stage: &str, setting: Setting) -> Result<RunOutput,
 pub fn run_study(s: &Scenario, plan: &StudyPlan, progress: &dyn Fn(usize, &str)) -> Result<Study, CompareError> {
     progress(0, "reference");
     let reference = run_setting(s, &plan.stage, Setting::BondGraph(Method::Bdf(plan.reference)))?;
-    let check = Setting::BondGraph(Method::Rk4 { dt: plan.reference_check_dt });
+    let check = Setting::BondGraph(plan.reference_check);
     let check_run = run_setting(s, &plan.stage, check)?;
     let mut points = Vec::with_capacity(plan.settings.len());
     for (i, &setting) in plan.settings.iter().enumerate() {

@@ -18,7 +18,7 @@ fn the_study_is_reproducible_and_errors_fall_with_tolerance() {
         assert_eq!(x.max_tip_error, y.max_tip_error, "{}: same input, same output", x.method);
         assert!(x.wall_time > 0.0 && x.real_time_factor > 0.0);
     }
-    // The reference and its RK4 check agree far below every method's error.
+    // The reference and its check (another method family) agree far below every method's error.
     assert!(a.reference_check_difference < 1e-9, "{}", a.reference_check_difference);
     let bdf: Vec<f64> = a.points.iter().filter(|p| p.family == "bdf").map(|p| p.max_tip_error).collect();
     assert!(bdf[1] < bdf[0] / 10.0, "BDF 1e-8 must beat BDF 1e-5 by far: {bdf:?}");
