@@ -38,6 +38,10 @@ enum Command {
         /// Print the paper scenario with an automatic stage and one moving obstacle instead.
         #[arg(long, conflicts_with = "auto")]
         moving: bool,
+        /// Print the paper scenario with its arm cut into N equal links (N a multiple of 6;
+        /// 3 m and 6 kg in all, the same obstacles, path and stages): the scaling study's.
+        #[arg(long, value_name = "N", conflicts_with_all = ["auto", "moving"])]
+        links: Option<usize>,
     },
     /// Plan the automatic stages (schedule = "auto") of a scenario and print their schedules.
     Plan {
@@ -284,7 +288,8 @@ pub fn run() -> i32 {
     }
     LIMITS.set(limits).ok();
     let result = match cli.command {
-        Command::Scenario { auto, moving } => {
+        Command::Scenario { auto, moving, links: Some(n) } if !auto && !moving => scenario_links(n),
+        Command::Scenario { auto, moving, .. } => {
             print!(
                 "{}",
                 match (auto, moving) {
@@ -328,6 +333,12 @@ static LIMITS: std::sync::OnceLock<space_robot::Limits> = std::sync::OnceLock::n
 
 fn limits() -> space_robot::Limits {
     LIMITS.get().copied().unwrap_or_default()
+}
+
+/// Prints the paper scenario with `n` links.
+fn scenario_links(n: usize) -> Result<i32, Failure> {
+    print!("{}", Scenario::paper_links_with(n, &limits()).map_err(bad)?.to_toml_string());
+    Ok(0)
 }
 
 /// Loads a scenario file within this invocation's limits.

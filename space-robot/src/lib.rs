@@ -12,6 +12,7 @@
 
 pub mod control;
 pub mod error;
+pub mod float_text;
 pub mod glam_adapter;
 pub mod integrate;
 pub mod intervals;
@@ -24,6 +25,7 @@ pub mod planner;
 pub mod robot;
 pub mod run;
 pub mod scenario;
+mod scenario_links;
 pub mod simulator;
 pub mod summary;
 pub mod trajectory;

@@ -21,6 +21,7 @@ mod ode_model;
 mod recorder;
 mod rk4;
 
+pub use diffsol_run::SPARSE_FROM;
 pub use driver::{locked_joint_deflection, simulate, simulate_span};
 pub use method::{Method, Tolerances, sci};
 pub use ode_model::{InitialCondition, OdeModel};
