@@ -95,6 +95,9 @@ enum Command {
         #[arg(long)]
         joint: Option<usize>,
     },
+    /// Validation campaign: every case of a sweep file, judged and audited; `merge` joins
+    /// shard folders, `report` writes one case's full report.
+    Sweep(crate::sweep_cli::SweepArgs),
 }
 
 /// Which model to run.
@@ -295,6 +298,7 @@ pub fn run() -> i32 {
         Command::Bench { scenario, stage, out, convergence: Some(d), .. } => convergence(&scenario, &stage, &out, d),
         Command::Bench { scenario, stage, out, repeats, quick, .. } => bench(&scenario, &stage, &out, repeats, quick),
         Command::Audit(a) => audit(&a),
+        Command::Sweep(a) => crate::sweep_cli::sweep(&a, limits),
     };
     match result {
         Ok(code) => code,

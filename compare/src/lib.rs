@@ -15,6 +15,7 @@ pub mod models;
 pub mod plots;
 pub mod report;
 pub mod result;
+pub mod sweep;
 pub mod work_precision;
 pub mod write;
 

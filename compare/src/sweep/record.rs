@@ -1,0 +1,153 @@
+//! What one case leaves behind: `DIR/cases/<id>.json`, one [`StageRecord`] per stage. The
+//! summary is rebuilt from these records in case order, so how the cases were run (threads,
+//! shards, resumes) cannot change it.
+
+use serde::{Deserialize, Serialize};
+
+/// A case's record.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct CaseRecord {
+    /// Position in the sweep, from 0.
+    pub index: usize,
+    /// The case id (the record's file name).
+    pub id: String,
+    /// The varied values, in the sweep file's order.
+    pub values: Vec<VariedValue>,
+    /// One record per stage, in the sweep's stage order.
+    pub stages: Vec<StageRecord>,
+}
+
+/// One varied key's value in a case.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct VariedValue {
+    /// The dotted key.
+    pub key: String,
+    /// Its value as text (numbers in shortest round-trip form).
+    pub value: String,
+    /// Its value as a number, when it is one.
+    pub number: Option<f64>,
+}
+
+/// How a case's stage ended.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Status {
+    /// Every model ran; judged and audited.
+    Ok,
+    /// The case's scenario or settings are invalid (the message names key and value).
+    Invalid,
+    /// The automatic stage has no clear plan.
+    Unplanned,
+    /// A model's run failed (diverged, a step budget, a bad setting).
+    Failed,
+}
+
+impl Status {
+    /// The status as written in the summary.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Status::Ok => "ok",
+            Status::Invalid => "invalid",
+            Status::Unplanned => "unplanned",
+            Status::Failed => "failed",
+        }
+    }
+}
+
+/// One stage of one case.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct StageRecord {
+    /// The stage's name.
+    pub stage: String,
+    /// How it ended.
+    pub status: Status,
+    /// Why it did not run, empty when it did.
+    pub message: String,
+    /// Every pair agrees and every model conserves momentum (None: not run).
+    pub agree: Option<bool>,
+    /// Any model's exact audit found a contact, obstacle or self (None: not run).
+    pub contact: Option<bool>,
+    /// For a `schedule = "auto"` stage, whether the planner found a clear plan.
+    pub planned: Option<bool>,
+    /// The schedule run, `t:a-b` entries joined by spaces.
+    pub schedule: String,
+    /// Every criterion's verdict, pairs first, then each model's conservation.
+    pub criteria: Vec<Verdict>,
+    /// Per model, the reference first.
+    pub models: Vec<ModelRecord>,
+    /// Per pair of models.
+    pub pairs: Vec<PairRecord>,
+}
+
+/// One criterion's verdict.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Verdict {
+    /// `a vs b` for a pair's criterion, the model's id for its conservation.
+    pub of: String,
+    /// The criterion's name.
+    pub name: String,
+    /// Whether it holds.
+    pub pass: bool,
+    /// Its measured value, when measurable.
+    pub value: Option<f64>,
+}
+
+/// One model's numbers in one stage of one case.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct ModelRecord {
+    /// The model's id.
+    pub id: String,
+    /// The exact audit found a contact (obstacle or self).
+    pub contact: bool,
+    /// Least exact clearance per obstacle (name, m), in scenario order.
+    pub least_clearance: Vec<(String, Option<f64>)>,
+    /// Largest tip tracking error, m.
+    pub tracking_max: Option<f64>,
+    /// Largest |linear momentum| over the run, kg m/s (it starts at 0).
+    pub linear_momentum_drift: Option<f64>,
+    /// Largest |angular momentum| over the run, kg m²/s.
+    pub angular_momentum_drift: Option<f64>,
+    /// Wall time of the run, s (not in the summary: it differs from run to run).
+    pub wall_time: f64,
+}
+
+/// One pair's numbers.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct PairRecord {
+    /// `a vs b`.
+    pub of: String,
+    /// Every criterion of the pair holds.
+    pub agree: bool,
+    /// Largest tip distance between the two over the whole run, m.
+    pub max_tip_difference: Option<f64>,
+    /// First time the tips part by more than the tip tolerance, s.
+    pub parted_at: Option<f64>,
+}
+
+/// `Some(x)` for a finite `x`: JSON has no NaN or infinity, and the summary writes none.
+pub fn finite(x: f64) -> Option<f64> {
+    x.is_finite().then_some(x)
+}
+
+impl StageRecord {
+    /// A stage that did not run.
+    pub fn not_run(stage: &str, status: Status, message: String) -> Self {
+        Self {
+            stage: stage.into(),
+            status,
+            message,
+            agree: None,
+            contact: None,
+            planned: None,
+            schedule: String::new(),
+            criteria: Vec::new(),
+            models: Vec::new(),
+            pairs: Vec::new(),
+        }
+    }
+
+    /// Whether this stage is a negative finding: not run, no plan, disagreement or contact.
+    pub fn negative(&self) -> bool {
+        self.status != Status::Ok || self.agree != Some(true) || self.contact != Some(false)
+    }
+}

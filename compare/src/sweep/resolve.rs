@@ -1,0 +1,179 @@
+//! A sweep ready to run: the file validated against its base scenario, every varied key
+//! checked to name a value before any case runs, and the manifest that ties a campaign
+//! folder to it.
+
+use std::path::Path;
+
+use serde::{Deserialize, Serialize};
+use space_robot::{Limits, Scenario};
+
+use super::cases::{Case, case, case_count, fnv1a};
+use super::file::{ModelKnobs, Spread, SweepError, SweepFile, load_base};
+use super::vary::{check_key, set_key};
+use crate::models::BUILTIN;
+
+/// Prefix of the varied keys that set model settings rather than scenario values.
+pub const SETTINGS_PREFIX: &str = "settings.";
+
+/// A validated sweep.
+#[derive(Debug, Clone)]
+pub struct Sweep {
+    /// The file as given (its `base` as written).
+    pub file: SweepFile,
+    /// Each varied key's spread.
+    pub spreads: Vec<Spread>,
+    /// The base scenario.
+    pub base: Scenario,
+    /// The stages run per case.
+    pub stages: Vec<String>,
+    /// The models, the reference first.
+    pub models: Vec<String>,
+    /// The budgets every case's scenario is validated within.
+    pub limits: Limits,
+}
+
+/// `DIR/sweep.json`: the sweep a campaign folder holds, with its base scenario inlined, so
+/// that the folder alone can be resumed, merged and reported on.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Manifest {
+    /// FNV-1a of the file and the base scenario: folders of one sweep share it.
+    pub fingerprint: String,
+    /// Number of cases of the whole sweep.
+    pub cases: usize,
+    /// The sweep file.
+    pub file: SweepFile,
+    /// The base scenario as TOML.
+    pub base: String,
+}
+
+impl Sweep {
+    /// Reads and validates a sweep file; a scenario file named by `base` is read relative
+    /// to it.
+    pub fn from_file(path: &Path, limits: &Limits) -> Result<Self, SweepError> {
+        let text =
+            space_robot::scenario::read_small_text(path).map_err(|message| SweepError::Io { path: path.display().to_string(), message })?;
+        let file = SweepFile::from_toml_str(&text)?;
+        let dir = path.parent().unwrap_or(Path::new("."));
+        let base = load_base(&file.base, dir, limits)?;
+        Self::new(file, base, limits)
+    }
+
+    /// Validates `file` against `base`.
+    pub fn new(file: SweepFile, base: Scenario, limits: &Limits) -> Result<Self, SweepError> {
+        let spreads = file.validate()?;
+        base.validate_with(limits)?;
+        let stages = if file.stages.is_empty() { base.stages.iter().map(|s| s.name.clone()).collect() } else { file.stages.clone() };
+        for (i, st) in stages.iter().enumerate() {
+            base.stage(st).map_err(|e| SweepError::invalid(format!("stages[{i}]"), st, e.to_string()))?;
+            if stages[..i].contains(st) {
+                return Err(SweepError::invalid(format!("stages[{i}]"), st, "is named twice"));
+            }
+        }
+        let models = if file.models.is_empty() { BUILTIN.iter().map(|s| s.to_string()).collect() } else { file.models.clone() };
+        for (i, m) in models.iter().enumerate() {
+            if !BUILTIN.contains(&m.as_str()) {
+                return Err(SweepError::invalid(
+                    format!("models[{i}]"),
+                    format!("{m:?}"),
+                    format!("unknown model; the models are {}", BUILTIN.join(", ")),
+                ));
+            }
+            if models[..i].contains(m) {
+                return Err(SweepError::invalid(format!("models[{i}]"), m, "is named twice"));
+            }
+        }
+        if models.len() < 2 {
+            return Err(SweepError::invalid("models", models.join(", "), "a comparison needs at least two models"));
+        }
+        let scenario = toml::Value::try_from(&base).expect("a scenario serialises");
+        let settings = toml::Value::try_from(file.settings).expect("settings serialise");
+        for (i, v) in file.vary.iter().enumerate() {
+            let checked = match v.key.strip_prefix(SETTINGS_PREFIX) {
+                Some(rest) => check_key(&settings, rest, true),
+                None => check_key(&scenario, &v.key, false),
+            };
+            checked.map_err(|reason| SweepError::invalid(format!("vary[{i}].key"), &v.key, reason))?;
+        }
+        check_knobs(&file.settings).map_err(|(k, v, r)| SweepError::invalid(format!("settings.{k}"), v, r))?;
+        Ok(Self { file, spreads, base, stages, models, limits: *limits })
+    }
+
+    /// The sweep of a campaign folder's manifest.
+    pub fn from_manifest(m: &Manifest, limits: &Limits) -> Result<Self, SweepError> {
+        let base = Scenario::from_toml_str_with(&m.base, limits)?;
+        let s = Self::new(m.file.clone(), base, limits)?;
+        if s.manifest().fingerprint != m.fingerprint {
+            return Err(SweepError::Folder {
+                path: "sweep.json".into(),
+                reason: "its fingerprint does not match its contents (edited by hand?)".into(),
+            });
+        }
+        Ok(s)
+    }
+
+    /// The manifest of this sweep.
+    pub fn manifest(&self) -> Manifest {
+        let mut file = self.file.clone();
+        file.base = "inline".into();
+        let base = self.base.to_toml_string();
+        let text = serde_json::to_string(&(&file, &base)).expect("a sweep serialises");
+        Manifest { fingerprint: format!("{:016x}", fnv1a(text.as_bytes())), cases: self.case_count(), file, base }
+    }
+
+    /// Number of cases.
+    pub fn case_count(&self) -> usize {
+        case_count(&self.file, &self.spreads)
+    }
+
+    /// Case `index` (< [`Sweep::case_count`]).
+    pub fn case(&self, index: usize) -> Case {
+        case(&self.file, &self.spreads, index)
+    }
+
+    /// The scenario and model settings of `case`, or why they are invalid (naming key and
+    /// value).
+    pub fn scenario_of(&self, case: &Case) -> Result<(Scenario, ModelKnobs), String> {
+        let mut scenario = toml::Value::try_from(&self.base).expect("a scenario serialises");
+        let mut settings = toml::Value::try_from(self.file.settings).expect("settings serialise");
+        for (key, value) in &case.values {
+            let set = match key.strip_prefix(SETTINGS_PREFIX) {
+                Some(rest) => set_key(&mut settings, rest, value.clone(), true),
+                None => set_key(&mut scenario, key, value.clone(), false),
+            };
+            set.map_err(|e| format!("{key} = {}: {e}", super::cases::format_value(value)))?;
+        }
+        let text = toml::to_string(&scenario).map_err(|e| format!("the case's scenario does not serialise: {e}"))?;
+        let s = Scenario::from_toml_str_with(&text, &self.limits).map_err(|e| e.to_string())?;
+        let knobs: ModelKnobs = serde_path_to_error::deserialize(settings).map_err(|e| {
+            let key = e.path().to_string();
+            format!("settings.{key}: {}", e.into_inner())
+        })?;
+        check_knobs(&knobs).map_err(|(k, v, r)| format!("settings.{k} = {v}: {r}"))?;
+        Ok((s, knobs))
+    }
+}
+
+/// Model settings that cannot work: (key, value, reason).
+fn check_knobs(k: &ModelKnobs) -> Result<(), (&'static str, String, &'static str)> {
+    if let Some(dt) = k.rapier.dt
+        && !(dt > 0.0 && dt <= 1.0)
+    {
+        return Err(("rapier.dt", dt.to_string(), "must lie in (0, 1] s"));
+    }
+    if let Some(n) = k.rapier.substeps
+        && !(1..=1000).contains(&n)
+    {
+        return Err(("rapier.substeps", n.to_string(), "must lie in 1..=1000"));
+    }
+    if let Some(r) = k.ode.rtol
+        && !(r >= 1e-14 && r <= 0.1)
+    {
+        return Err(("ode.rtol", r.to_string(), "must lie in [1e-14, 0.1]"));
+    }
+    if let Some(a) = k.ode.atol
+        && !(a >= 1e-16 && a <= 1.0)
+    {
+        return Err(("ode.atol", a.to_string(), "must lie in [1e-16, 1]"));
+    }
+    Ok(())
+}

@@ -1,0 +1,201 @@
+//! `xcheck sweep`: validation campaigns (compare::sweep) on the command line.
+
+use std::path::{Path, PathBuf};
+
+use clap::{Args, Subcommand};
+use compare::sweep::{CampaignReport, Shard, Status, Sweep, SweepError};
+use indicatif::{ProgressBar, ProgressStyle};
+
+use crate::cli::Failure;
+
+/// Exit codes of `xcheck sweep`.
+pub const SWEEP_EXIT_CODES: &str = "Exit codes:
+  0  the campaign ran: every case and stage ran, the models agree, no contact
+  1  the campaign ran with a negative finding in some row: disagreement, contact, no plan,
+     an invalid case or a failed run (each is a row with its message)
+  2  bad input: the sweep file, its base scenario, a flag, a folder of another sweep
+  3  runtime failure of the campaign itself: writing failed, a merge is missing cases";
+
+/// Run a validation campaign: every case of a sweep file, judged and audited.
+#[derive(Args)]
+#[command(args_conflicts_with_subcommands = true, subcommand_negates_reqs = true, after_help = SWEEP_EXIT_CODES)]
+pub struct SweepArgs {
+    #[command(subcommand)]
+    command: Option<SweepCommand>,
+    /// The sweep file (TOML; `xcheck sweep --example` prints a commented one).
+    #[arg(required_unless_present = "example")]
+    file: Option<PathBuf>,
+    /// The campaign folder: `cases/<id>.json` per case, `summary.csv`, `.json`, `.parquet`,
+    /// `timings.csv`, `sweep.html`. Rerunning into it skips the cases already done.
+    #[arg(long, required_unless_present = "example")]
+    out: Option<PathBuf>,
+    /// Run only the cases with index ≡ K (mod N), e.g. `--shard 0/4`; join the folders with
+    /// `xcheck sweep merge`.
+    #[arg(long, value_name = "K/N")]
+    shard: Option<String>,
+    /// Worker threads (default: one per core).
+    #[arg(long)]
+    threads: Option<usize>,
+    /// Print a commented example sweep file.
+    #[arg(long)]
+    example: bool,
+}
+
+#[derive(Subcommand)]
+enum SweepCommand {
+    /// Join shard folders of one sweep into the summary a single run gives.
+    Merge {
+        /// The shard folders.
+        #[arg(required = true)]
+        dirs: Vec<PathBuf>,
+        /// The merged folder.
+        #[arg(long)]
+        out: PathBuf,
+    },
+    /// Write the full compare report (plots, animation) of one case: DIR/reports/ID/.
+    Report {
+        /// The campaign folder.
+        dir: PathBuf,
+        /// The case: its id (e.g. 000042-1a2b3c4d) or its index.
+        case: String,
+    },
+}
+
+fn sweep_failure(e: SweepError) -> Failure {
+    if e.is_bad_input() { Failure::BadInput(e.into()) } else { Failure::Runtime(e.into()) }
+}
+
+/// Runs `xcheck sweep`.
+pub fn sweep(a: &SweepArgs, limits: space_robot::Limits) -> Result<i32, Failure> {
+    if a.example {
+        print!("{}", compare::sweep::EXAMPLE);
+        return Ok(0);
+    }
+    match &a.command {
+        Some(SweepCommand::Merge { dirs, out }) => merge(dirs, out, &limits),
+        Some(SweepCommand::Report { dir, case }) => report(dir, case, &limits),
+        None => {
+            let (Some(file), Some(out)) = (&a.file, &a.out) else {
+                return Err(Failure::BadInput(anyhow::anyhow!("xcheck sweep FILE --out DIR: both are needed")));
+            };
+            run(file, out, a.shard.as_deref(), a.threads, &limits)
+        }
+    }
+}
+
+fn run(file: &Path, out: &Path, shard: Option<&str>, threads: Option<usize>, limits: &space_robot::Limits) -> Result<i32, Failure> {
+    let sweep = Sweep::from_file(file, limits).map_err(sweep_failure)?;
+    let shard = shard.map(Shard::parse).transpose().map_err(sweep_failure)?.unwrap_or(Shard::ALL);
+    if let Some(n) = threads
+        && !(1..=1024).contains(&n)
+    {
+        return Err(Failure::BadInput(anyhow::anyhow!("--threads = {n}: must lie in 1..=1024")));
+    }
+    let pool = rayon::ThreadPoolBuilder::new().num_threads(threads.unwrap_or(0)).build()?;
+    let pb = ProgressBar::new(0);
+    pb.set_style(
+        ProgressStyle::with_template("{prefix:>10} [{bar:40}] {pos}/{len} cases, {per_sec}, eta {eta} ({elapsed})")
+            .expect("valid template")
+            .progress_chars("=> "),
+    );
+    pb.set_prefix("sweep");
+    let report = pool.install(|| {
+        compare::sweep::run_campaign(&sweep, out, shard, &|done, todo| {
+            pb.set_length(todo as u64);
+            pb.set_position(done as u64);
+        })
+    });
+    pb.finish_and_clear();
+    let report = report.map_err(sweep_failure)?;
+    println!(
+        "{}: {} cases in this shard ({} run now, {} already done), {} of {} recorded in {}",
+        sweep.file.name,
+        report.in_shard,
+        report.ran,
+        report.skipped,
+        report.records.len(),
+        report.total,
+        out.display()
+    );
+    finish(&report, out)
+}
+
+/// Prints the counts and returns the exit code.
+fn finish(report: &CampaignReport, out: &Path) -> Result<i32, Failure> {
+    let rows: Vec<&compare::sweep::StageRecord> = report.records.iter().flat_map(|r| &r.stages).collect();
+    let count = |f: &dyn Fn(&compare::sweep::StageRecord) -> bool| rows.iter().filter(|s| f(s)).count();
+    println!(
+        "  rows {}: agree {}, disagree {}, contact {}, no plan {}, invalid {}, failed {}",
+        rows.len(),
+        count(&|s| s.status == Status::Ok && s.agree == Some(true)),
+        count(&|s| s.status == Status::Ok && s.agree == Some(false)),
+        count(&|s| s.contact == Some(true)),
+        count(&|s| s.status == Status::Unplanned),
+        count(&|s| s.status == Status::Invalid),
+        count(&|s| s.status == Status::Failed),
+    );
+    println!("  open {}", out.join("sweep.html").display());
+    Ok(if report.negative() { 1 } else { 0 })
+}
+
+fn merge(dirs: &[PathBuf], out: &Path, limits: &space_robot::Limits) -> Result<i32, Failure> {
+    let report = compare::sweep::merge(dirs, out, limits).map_err(sweep_failure)?;
+    println!("merged {} folders: {} of {} cases into {}", dirs.len(), report.records.len(), report.total, out.display());
+    let missing = report.total - report.records.len();
+    let code = finish(&report, out)?;
+    if missing > 0 {
+        return Err(Failure::Runtime(anyhow::anyhow!(
+            "{missing} of {} cases are in none of the folders: a shard did not finish",
+            report.total
+        )));
+    }
+    Ok(code)
+}
+
+fn report(dir: &Path, case: &str, limits: &space_robot::Limits) -> Result<i32, Failure> {
+    let bad = |m: String| Failure::BadInput(anyhow::anyhow!(m));
+    let manifest = compare::sweep::read_manifest(dir)
+        .map_err(sweep_failure)?
+        .ok_or_else(|| bad(format!("{}: has no sweep.json: not a campaign folder", dir.display())))?;
+    let sweep = Sweep::from_manifest(&manifest, limits).map_err(sweep_failure)?;
+    let n = sweep.case_count();
+    let index = match case.parse::<usize>() {
+        Ok(i) => i,
+        Err(_) => case
+            .split('-')
+            .next()
+            .and_then(|s| s.parse::<usize>().ok())
+            .ok_or_else(|| bad(format!("CASE = {case}: expected a case id (000042-1a2b3c4d) or an index")))?,
+    };
+    if index >= n {
+        return Err(bad(format!("CASE = {case}: the sweep has cases 0..{n}")));
+    }
+    let c = sweep.case(index);
+    if case.contains('-') && c.id != case {
+        return Err(bad(format!("CASE = {case}: no such case; case {index} is {}", c.id)));
+    }
+    let (scenario, knobs) = sweep.scenario_of(&c).map_err(|m| bad(format!("case {}: {m}", c.id)))?;
+    let mut s = scenario;
+    for st in &sweep.stages {
+        match compare::sweep::plan_stage(&s, st) {
+            Ok(Some(planned)) => s = planned,
+            Ok(None) => {}
+            Err((_, m)) => return Err(Failure::Negative(anyhow::anyhow!("case {}, stage {st}: {m}", c.id))),
+        }
+    }
+    let opts = compare::CompareOptions {
+        models: compare::sweep::case_models(&sweep.models, &knobs),
+        tolerances: sweep.file.tolerances.tolerances(),
+        ..Default::default()
+    };
+    let pb = ProgressBar::new_spinner();
+    pb.set_message(format!("case {}", c.id));
+    let results = compare::compare_all(&s, Some(&sweep.stages), &opts, &|_, _, _| pb.tick());
+    pb.finish_and_clear();
+    let results = results.map_err(|e| Failure::Runtime(e.into()))?;
+    print!("{}", compare::report::text_summary(&results));
+    let out = dir.join("reports").join(&c.id);
+    let files = compare::write_outputs(&out, &s, &results).map_err(|e| Failure::Runtime(e.into()))?;
+    println!("wrote {} files; open {}", files.len(), out.join("report.html").display());
+    Ok(compare::exit_code(&results))
+}
