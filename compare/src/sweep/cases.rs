@@ -62,7 +62,7 @@ pub struct Case {
 /// A value as it appears in the summary: numbers in Rust's shortest round-trip form.
 pub fn format_value(v: &toml::Value) -> String {
     match v {
-        toml::Value::Float(f) => format!("{f}"),
+        toml::Value::Float(f) => super::summary::number(*f),
         toml::Value::Integer(i) => i.to_string(),
         toml::Value::String(s) => s.clone(),
         other => other.to_string(),

@@ -293,7 +293,7 @@ fn finite(key: &str, v: f64) -> Result<(), SweepError> {
     if v.is_finite() && v.abs() <= 1e15 {
         Ok(())
     } else {
-        Err(SweepError::invalid(key, v, "must be a finite number of magnitude at most 1e15"))
+        Err(SweepError::invalid(key, super::summary::number(v), "must be a finite number of magnitude at most 1e15"))
     }
 }
 

@@ -28,7 +28,7 @@ pub use file::{EXAMPLE, Grid, MAX_CASES, ModelKnobs, Normal, Range, Spread, Swee
 pub use html::{Picture, page, pictures};
 pub use parquet::to_parquet;
 pub use record::{CaseRecord, ModelRecord, PairRecord, StageRecord, Status, VariedValue, Verdict};
-pub use resolve::{Manifest, SETTINGS_PREFIX, Sweep};
+pub use resolve::{Manifest, SETTINGS_KEYS, SETTINGS_PREFIX, Sweep};
 pub use run::{case_models, chain, plan_stage, run_case, stage_record};
 pub use summary::{Cell, Kind, Table, number, timings_csv};
 pub use vary::{check_key, set_key};

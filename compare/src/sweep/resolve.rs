@@ -15,6 +15,21 @@ use crate::models::BUILTIN;
 /// Prefix of the varied keys that set model settings rather than scenario values.
 pub const SETTINGS_PREFIX: &str = "settings.";
 
+/// The model settings a sweep may vary, and whether each is a whole number.
+pub const SETTINGS_KEYS: &[(&str, bool)] = &[("rapier.dt", false), ("rapier.substeps", true), ("ode.rtol", false), ("ode.atol", false)];
+
+/// A settings key's value as its type needs it (a whole number for `rapier.substeps`).
+fn setting_value(key: &str, v: &toml::Value) -> Result<toml::Value, String> {
+    match (SETTINGS_KEYS.iter().find(|(k, _)| *k == key), v) {
+        (None, _) => Err(format!(
+            "not a model setting; they are {}",
+            SETTINGS_KEYS.iter().map(|(k, _)| format!("settings.{k}")).collect::<Vec<_>>().join(", ")
+        )),
+        (Some((_, true)), toml::Value::Float(f)) if f.fract() == 0.0 && f.abs() < 1e9 => Ok(toml::Value::Integer(*f as i64)),
+        (Some(_), v) => Ok(v.clone()),
+    }
+}
+
 /// A validated sweep.
 #[derive(Debug, Clone)]
 pub struct Sweep {
@@ -89,7 +104,7 @@ impl Sweep {
         let settings = toml::Value::try_from(file.settings).expect("settings serialise");
         for (i, v) in file.vary.iter().enumerate() {
             let checked = match v.key.strip_prefix(SETTINGS_PREFIX) {
-                Some(rest) => check_key(&settings, rest, true),
+                Some(rest) => setting_value(rest, &toml::Value::Boolean(false)).and_then(|_| check_key(&settings, rest, true)),
                 None => check_key(&scenario, &v.key, false),
             };
             checked.map_err(|reason| SweepError::invalid(format!("vary[{i}].key"), &v.key, reason))?;
@@ -137,7 +152,7 @@ impl Sweep {
         let mut settings = toml::Value::try_from(self.file.settings).expect("settings serialise");
         for (key, value) in &case.values {
             let set = match key.strip_prefix(SETTINGS_PREFIX) {
-                Some(rest) => set_key(&mut settings, rest, value.clone(), true),
+                Some(rest) => setting_value(rest, value).and_then(|v| set_key(&mut settings, rest, v, true)),
                 None => set_key(&mut scenario, key, value.clone(), false),
             };
             set.map_err(|e| format!("{key} = {}: {e}", super::cases::format_value(value)))?;
