@@ -315,7 +315,7 @@ impl SweepFile {
     /// Checks every value that does not depend on the base scenario and returns each key's
     /// spread.
     pub fn validate(&self) -> Result<Vec<Spread>, SweepError> {
-        if self.name.chars().count() > space_robot::limits::MAX_NAME_CHARS {
+        if self.name.chars().count() > space_robot::scenario::MAX_NAME_CHARS {
             return Err(SweepError::invalid("name", self.name.chars().take(40).collect::<String>() + "…", "longer than 100 characters"));
         }
         if self.vary.is_empty() {
