@@ -1,9 +1,11 @@
 //! Criterion benchmarks: the bond graph's right-hand side, one Rapier step, one exact
-//! clearance query, and a whole 60 s stage-III run per method.
+//! clearance query, one output row, one finite-difference Jacobian (6 and 48 links), and a
+//! whole 60 s stage-III run per method.
 
 use bondgraph_model::{BondGraphModel, Method, Tolerances, simulate};
 use criterion::{Criterion, criterion_group, criterion_main};
 use rapier_model::{RapierModel, RobotWorld, StepSettings};
+use space_robot::integrate::OdeModel;
 use space_robot::kinematics::Kinematics;
 use space_robot::run::NoProgress;
 use space_robot::schedule::JointModes;
@@ -54,5 +56,42 @@ fn whole_runs(c: &mut Criterion) {
     g.finish();
 }
 
-criterion_group!(benches, rhs, rapier_step, clearance, whole_runs);
+fn output_row(c: &mut Criterion) {
+    let m = BondGraphModel::new(&Scenario::paper());
+    let x = m.initial_state();
+    let modes = JointModes::initial([1, 4], &m.model.robot.initial_q);
+    let mut ws = m.workspace();
+    c.bench_function("bondgraph output row (kinematics, pseudo-distances, 2 clearances)", |b| {
+        b.iter(|| OdeModel::sample(&m, black_box(1.0), black_box(&x), &modes, &mut ws))
+    });
+}
+
+/// Every column of ∂f/∂x by forward differences, as the dense path of the BDF driver builds it.
+fn jacobian(c: &mut Criterion) {
+    for n in [6, 48] {
+        let m = BondGraphModel::new(&Scenario::paper_links(n).unwrap());
+        let x = m.initial_state();
+        let modes = JointModes::initial([1, 3 * n / 6 + 1], &m.model.robot.initial_q);
+        let mut ws = m.workspace();
+        let len = x.len();
+        let (mut f0, mut f1, mut xp, mut jac) = (vec![0.0; len], vec![0.0; len], x.clone(), vec![0.0; len * len]);
+        c.bench_function(&format!("bondgraph finite-difference Jacobian, {n} links ({len} columns)"), |b| {
+            b.iter(|| {
+                m.rhs(1.0, &x, &modes, &mut ws, &mut f0);
+                for j in 0..len {
+                    let eps = 1.5e-8 * x[j].abs().max(1e-6);
+                    xp[j] = x[j] + eps;
+                    m.rhs(1.0, &xp, &modes, &mut ws, &mut f1);
+                    xp[j] = x[j];
+                    for i in 0..len {
+                        jac[j * len + i] = (f1[i] - f0[i]) / eps;
+                    }
+                }
+                black_box(&jac);
+            })
+        });
+    }
+}
+
+criterion_group!(benches, rhs, rapier_step, clearance, output_row, jacobian, whole_runs);
 criterion_main!(benches);
