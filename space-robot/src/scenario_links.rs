@@ -31,7 +31,7 @@ impl Scenario {
 
     /// The paper scenario with `n` links (a multiple of 6), validated within `limits`.
     pub fn paper_links_with(n: usize, limits: &Limits) -> Result<Self, ScenarioError> {
-        if n == 0 || n % PAPER_LINKS != 0 {
+        if n == 0 || !n.is_multiple_of(PAPER_LINKS) {
             return Err(ScenarioError::invalid("--links", n, "must be a positive multiple of 6 (each paper link cut into equal pieces)"));
         }
         if n > limits.max_links {
