@@ -57,9 +57,13 @@ pub fn animated_svg(model: &Model, r: &StageResult) -> String {
         }
         frames.push(f);
     }
+    // The frame times, for the moving obstacles.
+    let times: Vec<Real> = decimate(runs[0].0, MAX_FRAMES).iter().map(|r| r.t).collect();
     for o in &model.obstacles {
-        add(&(o.center + Vec2::repeat(o.barrier_radius)));
-        add(&(o.center - Vec2::repeat(o.barrier_radius)));
+        for &t in if o.motion.is_static() { &times[..1] } else { &times[..] } {
+            add(&(o.center_at(t) + Vec2::repeat(o.barrier_radius)));
+            add(&(o.center_at(t) - Vec2::repeat(o.barrier_radius)));
+        }
     }
     for row in decimate(runs[0].0, 200) {
         add(&row.reference);
@@ -90,10 +94,21 @@ pub fn animated_svg(model: &Model, r: &StageResult) -> String {
         let c = crate::plots::OBSTACLE_COLORS[i % crate::plots::OBSTACLE_COLORS.len()];
         let col = format!("rgb({},{},{})", c.0, c.1, c.2);
         let v: Vec<Vec2> = o.world_vertices().collect();
-        let _ = write!(s, r#"<polygon points="{}" fill="{col}" fill-opacity="0.5"/>"#, pts(&v));
+        if o.motion.is_static() {
+            let _ = write!(s, r#"<polygon points="{}" fill="{col}" fill-opacity="0.5"/>"#, pts(&v));
+        } else {
+            // Moving: the shape's points and the barrier's centre animated frame by frame,
+            // at the arm's frame times.
+            let shapes = times.iter().map(|&t| pts(&o.world_vertices_at(t).collect::<Vec<_>>())).collect::<Vec<_>>().join(";");
+            let _ = write!(
+                s,
+                r#"<polygon points="{}" fill="{col}" fill-opacity="0.5"><animate attributeName="points" dur="{dur:.3}s" repeatCount="indefinite" values="{shapes}"/></polygon>"#,
+                pts(&v)
+            );
+        }
         let _ = write!(
             s,
-            r#"<circle cx="{:.4}" cy="{:.4}" r="{:.4}" fill="none" stroke="{col}" stroke-width="{:.4}" stroke-dasharray="{:.4} {:.4}"/>"#,
+            r#"<circle cx="{:.4}" cy="{:.4}" r="{:.4}" fill="none" stroke="{col}" stroke-width="{:.4}" stroke-dasharray="{:.4} {:.4}">"#,
             o.center.x,
             o.center.y,
             o.barrier_radius,
@@ -101,6 +116,13 @@ pub fn animated_svg(model: &Model, r: &StageResult) -> String {
             6.0 * lw,
             4.0 * lw
         );
+        if !o.motion.is_static() {
+            for (attr, f) in [("cx", 0usize), ("cy", 1)] {
+                let values = times.iter().map(|&t| format!("{:.4}", o.center_at(t)[f])).collect::<Vec<_>>().join(";");
+                let _ = write!(s, r#"<animate attributeName="{attr}" dur="{dur:.3}s" repeatCount="indefinite" values="{values}"/>"#);
+            }
+        }
+        let _ = write!(s, "</circle>");
     }
     let reference: Vec<Vec2> = decimate(runs[0].0, 400).iter().map(|r| r.reference).collect();
     let _ = write!(

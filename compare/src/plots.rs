@@ -516,8 +516,10 @@ impl TipPath<'_> {
         }
         for o in &self.model.obstacles {
             let a = o.barrier_radius;
-            pts.push(o.center + Vec2::new(a, a));
-            pts.push(o.center - Vec2::new(a, a));
+            for c in obstacle_trace(self.model, o) {
+                pts.push(c + Vec2::new(a, a));
+                pts.push(c - Vec2::new(a, a));
+            }
         }
         (AxisRange::of_values(pts.iter().map(|p| p.x), false), AxisRange::of_values(pts.iter().map(|p| p.y), false))
     }
@@ -581,7 +583,20 @@ impl Figure for TipPath<'_> {
                 })
                 .collect();
             chart.draw_series(DashedLineSeries::new(circle, 6, 4, c.stroke_width(2))).s()?;
-            legend.push((format!("{} (barrier a = {} m)", o.name, o.barrier_radius), Mark::Box(c)));
+            if o.motion.is_static() {
+                legend.push((format!("{} (barrier a = {} m)", o.name, o.barrier_radius), Mark::Box(c)));
+                continue;
+            }
+            // A moving obstacle: the trace of its centre, and its shape at the arm's instants.
+            let trace: Vec<(Real, Real)> = obstacle_trace(self.model, o).map(|p| (p.x, p.y)).collect();
+            chart.draw_series(DashedLineSeries::new(trace, 3, 3, c.stroke_width(1))).s()?;
+            for &t in &instants(self.r) {
+                let poly: Vec<(Real, Real)> = o.world_vertices_at(t).map(|v| (v.x, v.y)).collect();
+                chart.draw_series(std::iter::once(Polygon::new(poly, c.mix(0.3).filled()))).s()?;
+                let at = o.center_at(t);
+                chart.draw_series(std::iter::once(Text::new(format!("{t:.1} s"), (at.x, at.y), ("sans-serif", 11)))).s()?;
+            }
+            legend.push((format!("{} (moving, a = {} m)", o.name, o.barrier_radius), Mark::Box(c)));
         }
         let mut kin = Kinematics::new(self.model.robot.n);
         let inst = instants(self.r);
@@ -621,6 +636,12 @@ impl Figure for TipPath<'_> {
         legend.push(("active joints".into(), Mark::Ring));
         draw_legend_beside(&strip, 40, &legend, 13)
     }
+}
+
+/// The centre of obstacle `o` at 241 times over the stage (only t = 0 for a static one).
+fn obstacle_trace<'a>(model: &'a Model, o: &'a space_robot::obstacle::Obstacle) -> impl Iterator<Item = Vec2> + 'a {
+    let n = if o.motion.is_static() { 0 } else { 240 };
+    (0..=n).map(move |k| o.center_at(model.scenario.duration * k as Real / n.max(1) as Real))
 }
 
 struct Distances<'a> {

@@ -13,6 +13,8 @@ use minijinja::{Environment, UndefinedBehavior, Value};
 use serde::Serialize;
 use space_robot::Scenario;
 use space_robot::intervals::describe;
+use space_robot::math::Real;
+use space_robot::obstacle::Obstacle;
 use space_robot::run::RunOutput;
 use space_robot::summary::RunSummary;
 
@@ -191,12 +193,25 @@ fn runs_table(runs: &[RunRef]) -> Table {
     Table { title: "Runs".into(), numeric: true, columns: runs.iter().map(|r| r.label.to_string()).collect(), rows }
 }
 
-fn audit_table(runs: &[RunRef]) -> Table {
+fn audit_table(runs: &[RunRef], obstacles: &[Obstacle]) -> Table {
     let mut rows = Vec::new();
     for k in 0..obstacle_count(runs) {
         let name = obstacle_name(runs, k);
         let cell = |f: fn(&ObstacleAudit) -> String| move |r: &RunRef| r.audit.obstacles.get(k).map_or("—".into(), f);
         rows.push(row(format!("{name}: contacts (exact, continuous)"), runs, cell(|o| describe(&o.contacts))));
+        if let Some(o) = obstacles.get(k).filter(|o| !o.motion.is_static()) {
+            rows.push(row(format!("{name}: its centre at each contact (start → end)"), runs, |r: &RunRef| {
+                let Some(a) = r.audit.obstacles.get(k) else { return "—".into() };
+                if a.contacts.is_empty() {
+                    return "none".into();
+                }
+                let at = |t: Real| {
+                    let c = o.center_at(t);
+                    format!("({:.3}, {:.3}) m", c.x, c.y)
+                };
+                a.contacts.iter().map(|iv| format!("{} → {}", at(iv.start), at(iv.end))).collect::<Vec<_>>().join("; ")
+            }));
+        }
         rows.push(row(
             format!("{name}: least clearance"),
             runs,
@@ -288,7 +303,7 @@ fn departures_table(r: &StageResult) -> Table {
     }
 }
 
-fn stage_view(index: usize, r: &StageResult, figs: &[Plot], anim: &str) -> StageView {
+fn stage_view(index: usize, r: &StageResult, figs: &[Plot], anim: &str, obstacles: &[Obstacle]) -> StageView {
     let runs = runs(r);
     let mut figures: Vec<FigureView> = figs
         .iter()
@@ -310,7 +325,7 @@ fn stage_view(index: usize, r: &StageResult, figs: &[Plot], anim: &str) -> Stage
         departures: departures_table(r),
         pairs: r.pairs.iter().map(pair_view).collect(),
         conservation: r.runs.iter().flat_map(|m| m.conservation.iter().map(criterion_view)).collect(),
-        tables: vec![runs_table(&runs), audit_table(&runs)],
+        tables: vec![runs_table(&runs), audit_table(&runs, obstacles)],
         figures,
     }
 }
@@ -320,10 +335,11 @@ fn stage_view(index: usize, r: &StageResult, figs: &[Plot], anim: &str) -> Stage
 /// Every string from the scenario or the results is escaped by the template; the template
 /// is compiled in, so rendering fails only if it is broken (the crate's tests render it).
 pub fn html(scenario: &Scenario, results: &[StageResult], plots: &[(Vec<Plot>, String)]) -> String {
+    let obstacles = Obstacle::all(scenario);
     let page = Page {
         scenario: &scenario.name,
         agree: !results.is_empty() && results.iter().all(|r| r.agree()),
-        stages: results.iter().zip(plots).enumerate().map(|(i, (r, (figs, anim)))| stage_view(i, r, figs, anim)).collect(),
+        stages: results.iter().zip(plots).enumerate().map(|(i, (r, (figs, anim)))| stage_view(i, r, figs, anim, &obstacles)).collect(),
     };
     let mut env = Environment::new();
     env.set_undefined_behavior(UndefinedBehavior::Strict);

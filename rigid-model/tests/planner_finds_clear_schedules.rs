@@ -21,7 +21,7 @@ fn with_hexagon_at(center: [f64; 2]) -> Scenario {
 
 /// Plans the `auto` stage with look-aheads on `planner` and runs its schedule on the bond
 /// graph; returns the run's summary.
-fn plan_and_run<M: OdeModel>(s: &Scenario, planner: &M) -> RunSummary {
+fn plan_and_run<M: OdeModel + Sync>(s: &Scenario, planner: &M) -> RunSummary {
     let st = s.stage("auto").unwrap();
     let p = plan(planner, "auto", st.strategy().unwrap(), Method::default(), &NoProgress).unwrap();
     // The plan is an ordinary schedule: it validates when pasted back into the scenario.
@@ -64,7 +64,7 @@ fn moved_obstacles_that_stage_one_hits_are_avoided() {
     }
 }
 
-fn expect_no_admissible_pair<M: OdeModel>(s: &Scenario, m: &M) {
+fn expect_no_admissible_pair<M: OdeModel + Sync>(s: &Scenario, m: &M) {
     let st = s.stage("auto").unwrap();
     match plan(m, "auto", st.strategy().unwrap(), Method::default(), &NoProgress) {
         Err(PlanError::NoAdmissiblePair { t, obstacle, best_clearance, .. }) => {

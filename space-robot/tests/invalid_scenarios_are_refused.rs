@@ -249,3 +249,45 @@ fn names_with_control_characters_are_refused() {
 fn a_path_travelled_impossibly_fast_is_refused() {
     assert_says(&with("travel_time = 60.0", "travel_time = 1e-300"), &["trajectory.travel_time", "1e-300", "peak speed"]);
 }
+
+/// The paper scenario with the hexagon given a motion (and maybe a rotation rate) line.
+fn moving(motion: &str) -> String {
+    with(
+        "polygon = { sides = 6, side = 0.20, rotation = 0.0 }",
+        &format!("polygon = {{ sides = 6, side = 0.20, rotation = 0.0 }}\n{motion}"),
+    )
+}
+
+#[test]
+fn moving_obstacles_are_validated() {
+    let ok = moving("motion = { kind = \"orbit\", center = [1.0, 0.8], period = -30.0 }\nrotation_rate = 5.0");
+    let s = Scenario::from_toml_str(&ok).unwrap();
+    assert_eq!(Scenario::from_toml_str(&s.to_toml_string()).unwrap(), s, "a moving obstacle round-trips");
+    assert_says(&moving("motion = { kind = \"linear\", velocity = [nan, 0.0] }"), &["obstacles[0].motion.velocity[0]", "NaN"]);
+    assert_says(&moving("motion = { kind = \"linear\", velocity = [1e300, 0.0] }"), &["obstacles[0].motion.velocity[0]", "1e300"]);
+    assert_says(&moving("motion = { kind = \"linear\", velocity = [100.0, 0.0] }"), &["obstacles[0].motion.velocity", "beyond"]);
+    assert_says(&moving("motion = { kind = \"linear\", velocity = [1.0] }"), &["obstacles[0].motion", "exactly 2", "line"]);
+    assert_says(&moving("motion = { kind = \"spiral\" }"), &["spiral"]);
+    assert_says(&moving("motion = { kind = \"linear\", velocity = [0.0, 0.0], colour = 1 }"), &["colour"]);
+    assert_says(&moving("motion = { kind = \"orbit\", center = [1.0, 0.8], period = 0.0 }"), &["obstacles[0].motion.period", "0.0"]);
+    assert_says(&moving("motion = { kind = \"orbit\", center = [999.0, 0.8], period = 10.0 }"), &["obstacles[0].motion.center", "leaves"]);
+    assert_says(&moving("motion = { kind = \"orbit\", center = [100.0, 0.8], period = 0.01 }"), &["obstacles[0].motion", "m/s"]);
+    assert_says(
+        &moving("motion = { kind = \"waypoints\", times = [1.0, 1.0], points = [[1.0, 1.0], [2.0, 1.0]] }"),
+        &["obstacles[0].motion.times[1]", "increase"],
+    );
+    assert_says(
+        &moving("motion = { kind = \"waypoints\", times = [0.0], points = [[1.0, 1.0]] }"),
+        &["obstacles[0].motion.times[0]", "0.0"],
+    );
+    assert_says(
+        &moving("motion = { kind = \"waypoints\", times = [1.0, 2.0], points = [[1.0, 1.0]] }"),
+        &["obstacles[0].motion.points", "1 entries"],
+    );
+    assert_says(&moving("motion = { kind = \"waypoints\", times = [], points = [] }"), &["obstacles[0].motion.times", "0 entries"]);
+    assert_says(
+        &moving("motion = { kind = \"waypoints\", times = [1.0], points = [[1e9, 1.0]] }"),
+        &["obstacles[0].motion.points[0][0]", "1000000000"],
+    );
+    assert_says(&moving("rotation_rate = inf"), &["obstacles[0].rotation_rate", "inf"]);
+}

@@ -72,7 +72,7 @@ impl Node {
 /// Runs the greedy look-ahead from `node` to the end of the stage or to the first check
 /// where no pair is admissible. `snapshots` receives the node at every check (for the
 /// search to go back to). With `lenient`, a check without an admissible pair takes the best
-/// one anyway (the least-bad completion), and re-judges only after `min_dwell`.
+/// one anyway (the least-bad completion), and re-judges at most once per horizon.
 pub(super) fn run<M: OdeModel + Sync + ?Sized>(
     la: &Lookahead<M>,
     checks: &Checks,
@@ -91,9 +91,12 @@ pub(super) fn run<M: OdeModel + Sync + ?Sized>(
         let keep = la.keep(&node.ic, &mut node.window)?;
         let last_switch = node.schedule.last().map_or(0.0, |e| e.0);
         let dwelling = node.schedule.len() > 1 && t < last_switch + s.min_dwell;
+        // The least-bad completion re-judges at most once per horizon: it only has to end
+        // the stage, not to be clear.
+        let resting = lenient && node.schedule.len() > 1 && t < last_switch + s.min_dwell.max(s.horizon);
         let near = if dwelling { None } else { la.nearing(&node.ic) };
         let settled = keep.admissible && near.is_none();
-        if !(settled || lenient && dwelling) {
+        if !(settled || resting) {
             let mut all = la.evaluate_all(&node.ic, Some(&keep))?;
             let best = all[0].0.clone();
             if !best.admissible && !lenient {
