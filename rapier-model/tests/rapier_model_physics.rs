@@ -145,3 +145,23 @@ fn mass_properties_are_the_scenarios() {
         assert!((com - c).norm() < 1e-12, "body {k}: CM at the body origin");
     }
 }
+
+#[test]
+fn a_moving_obstacle_is_a_kinematic_body_at_its_pose_at_every_step() {
+    // The debris of the built-in moving scenario, stepped through Rapier for 29 s at 10 ms (its angle stays below 180°):
+    // its collider's body must sit where `Obstacle::pose_at` puts it after every step.
+    let s = space_robot::Scenario::paper_moving();
+    let m = space_robot::Model::new(&s);
+    let i = m.obstacles.iter().position(|o| o.name == "debris").unwrap();
+    let mut w = rapier_model::RobotWorld::new(&m, 1e-2, 1);
+    assert!(w.obstacle_pose(0).is_none(), "the hexagon is static");
+    for k in 0..2900 {
+        let t = (k + 1) as f64 * 1e-2;
+        w.move_obstacles(&m, t);
+        w.world.step();
+        let (c, a) = w.obstacle_pose(i).unwrap();
+        let want = m.obstacles[i].center_at(t);
+        // Rapier stores the pose in f64; 1e-12 m is round-off of the kinematic update.
+        assert!((c - want).norm() < 1e-12 && (a - m.obstacles[i].motion.angle_at(t)).abs() < 1e-12, "t = {t}: {c:?} vs {want:?}");
+    }
+}

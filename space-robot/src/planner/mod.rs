@@ -124,6 +124,29 @@ pub fn plan_with<M: OdeModel + Sync + ?Sized>(
     })
 }
 
+/// One look-ahead: `pair` switched to at `ic` and simulated over the strategy's horizon,
+/// judged as the planner judges it.
+///
+/// ```no_run
+/// # fn demo<M: space_robot::integrate::OdeModel + Sync>(m: &M) {
+/// use space_robot::{integrate::InitialCondition, schedule::JointModes};
+/// let s = space_robot::Scenario::paper_auto();
+/// let strategy = s.stage("auto").unwrap().strategy().unwrap().clone();
+/// let ic = InitialCondition { t: 0.0, x: m.initial_state(), modes: JointModes::initial([1, 4], &m.model().robot.initial_q) };
+/// let c = space_robot::planner::look_ahead(m, &strategy, Default::default(), &ic, [4, 5]).unwrap();
+/// println!("least clearance {} m", c.least_clearance);
+/// # }
+/// ```
+pub fn look_ahead<M: OdeModel + Sync + ?Sized>(
+    m: &M,
+    strategy: &StrategyParams,
+    method: Method,
+    ic: &InitialCondition,
+    pair: [usize; 2],
+) -> Result<Candidate, SimulationError> {
+    Ok(Lookahead::new(m, strategy, method).evaluate(ic, sorted(pair))?.0)
+}
+
 /// The intervals of negative exact clearance of `plan`'s schedule run over the whole stage.
 fn contacts_of<M: OdeModel + ?Sized>(m: &M, plan: &Plan, method: Method) -> Result<Vec<PlanContact>, SimulationError> {
     let schedule = Schedule { switches: plan.schedule.clone() };

@@ -39,7 +39,7 @@ pub struct Decision {
 
 /// Which planner produced a plan.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
-#[serde(rename_all = "lowercase")]
+#[serde(rename_all = "kebab-case")]
 pub enum FoundBy {
     /// The greedy look-ahead alone.
     Greedy,
