@@ -17,6 +17,8 @@
 //! *linearly in time*; every body's pose follows from the kinematics. This is the motion
 //! the audit certifies; it is exact in the limit of small sample intervals and is what any
 //! sampled trajectory can offer.
+//! A moving obstacle is at its exact pose `Obstacle::pose_at(t)` at every evaluation time
+//! (model.md §5.1); it is not interpolated.
 //!
 //! For each consecutive pair of samples where a pair's clearance is positive at both ends:
 //!
@@ -25,10 +27,14 @@
 //!    a point of body k from the base CM and ρ_{jk} its distance from joint j (sums of link
 //!    lengths plus the half width, or the base half-diagonal). Clearance is 1-Lipschitz in
 //!    point displacement, so if c₀ + c₁ > D (D the sum over the two bodies of the pair) the
-//!    pair stays strictly apart over the whole interval. Nearly every interval ends here.
+//!    pair stays strictly apart over the whole interval. A moving obstacle adds its
+//!    point-speed bound × Δt to D (centre speed + |rotation rate| × radius, a bound at every
+//!    time), so on any sub-interval both parts shrink in proportion to its length, as the
+//!    subdivision below needs. Nearly every interval ends here.
 //! 2. **Shape cast.** Otherwise parry's [`cast_shapes_nonlinear`] is run with each body
 //!    moving rigidly from its first to its second pose (CM velocity Δc/Δt, angular
-//!    velocity Δψ/Δt about the CM). Its status is not trusted (it may say `Failed` with a
+//!    velocity Δψ/Δt about the CM), a moving obstacle likewise (its centre's chord, its
+//!    rotation rate). Its status is not trusted (it may say `Failed` with a
 //!    correct time of impact); a reported time of impact inside the interval is checked by
 //!    evaluating the true signed distance there, under the joint-interpolated motion.
 //! 3. **Subdivision.** Whatever the cast said, the interval is bisected recursively with

@@ -335,7 +335,7 @@ fn validate_motion(s: &Scenario, o: &ObstacleParams, built: &Obstacle, key: &dyn
         }
     }
     let speed = built.motion.max_point_speed(built.radius());
-    if !(speed <= MAX_OBSTACLE_SPEED) {
+    if speed.is_nan() || speed > MAX_OBSTACLE_SPEED {
         return Err(ScenarioError::invalid(
             key("motion"),
             &o.name,
