@@ -119,3 +119,25 @@ fn compare_refuses_a_bad_scenario_and_writes_nothing() {
     assert!(String::from_utf8_lossy(&out.stderr).contains("[1, 1]"));
     assert!(!out_dir.exists());
 }
+
+#[test]
+fn the_moving_example_checks_and_a_plan_without_a_clear_schedule_exits_1_with_its_contact() {
+    let dir = scratch("moving");
+    let file = dir.join("moving.toml");
+    let out = xcheck(&["scenario", "--moving"]);
+    assert!(out.status.success());
+    let text = String::from_utf8(out.stdout).unwrap();
+    assert!(text.contains("motion = { kind = \"waypoints\""));
+    std::fs::write(&file, &text).unwrap();
+    assert!(xcheck(&["check", file.to_str().unwrap()]).status.success());
+    // The hexagon moved onto the arm at t = 0: no pair is clear from the start.
+    let blocked = dir.join("blocked.toml");
+    std::fs::write(&blocked, text.replacen("center = [0.90, 0.72]", "center = [1.4, 0.72]", 1)).unwrap();
+    for cmd in [vec!["plan", "--scenario"], vec!["compare", "--stage", "auto", "--out", dir.join("out").to_str().unwrap(), "--scenario"]] {
+        let out = xcheck(&[cmd.as_slice(), &[blocked.to_str().unwrap()]].concat());
+        assert_eq!(out.status.code(), Some(1), "{cmd:?}");
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(err.contains("least-bad schedule") && err.contains("has contact") && err.contains("'hexagon'"), "{err}");
+    }
+    assert!(!dir.join("out").exists(), "no report without a plan");
+}

@@ -7,7 +7,7 @@ use bondgraph_model::BondGraphModel;
 use rigid_model::RigidModel;
 use space_robot::Scenario;
 use space_robot::integrate::{Method, OdeModel, simulate};
-use space_robot::planner::{PlanError, plan};
+use space_robot::planner::{FoundBy, PlanError, plan};
 use space_robot::run::NoProgress;
 use space_robot::summary::RunSummary;
 
@@ -67,10 +67,13 @@ fn moved_obstacles_that_stage_one_hits_are_avoided() {
 fn expect_no_admissible_pair<M: OdeModel + Sync>(s: &Scenario, m: &M) {
     let st = s.stage("auto").unwrap();
     match plan(m, "auto", st.strategy().unwrap(), Method::default(), &NoProgress) {
-        Err(PlanError::NoAdmissiblePair { t, obstacle, best_clearance, .. }) => {
+        Err(PlanError::NoAdmissiblePair { t, obstacle, best_clearance, least_bad, contacts, .. }) => {
             assert_eq!(t, 0.0);
             assert_eq!(obstacle, "hexagon");
             assert!(best_clearance < 0.0);
+            // The least-bad schedule is still a whole stage, and its contact starts at once.
+            assert_eq!(least_bad.found_by, FoundBy::LeastBad);
+            assert!(contacts.first().is_some_and(|c| c.obstacle == "hexagon" && c.start == 0.0), "{contacts:?}");
         }
         other => panic!("expected no admissible pair, got {other:?}"),
     }
