@@ -9,6 +9,8 @@ use space_robot::Scenario;
 use space_robot::run::RunOutput;
 use space_robot::summary::RunSummary;
 
+use crate::outputs::say;
+
 /// Cross-check a bond-graph and a Rapier model of a reconfigurable free-floating space robot.
 #[derive(Parser)]
 #[command(name = "xcheck", version, about, after_help = EXIT_CODES)]
@@ -17,6 +19,9 @@ struct Cli {
     /// (128), vertices (per obstacle polygon, 1000), steps (fixed steps per run, 5e7).
     #[arg(long = "limit", global = true, value_name = "KEY=VALUE")]
     limits: Vec<String>,
+    /// No progress and no human-readable summary on stdout (errors still go to stderr).
+    #[arg(long, global = true)]
+    quiet: bool,
     #[command(subcommand)]
     command: Command,
 }
@@ -44,8 +49,9 @@ enum Command {
         /// Only this stage.
         #[arg(long)]
         stage: Option<String>,
-        /// Write the plans (schedules, decisions, candidates) as JSON.
-        #[arg(long)]
+        /// Write the plans (schedules, decisions, candidates) as JSON, with their provenance;
+        /// `-`: standard output, and nothing else there.
+        #[arg(long, value_name = "FILE|-")]
         json: Option<PathBuf>,
         /// Model of the look-ahead simulations.
         #[arg(long, value_enum, default_value_t = PlannerModel::Rigid)]
@@ -181,6 +187,10 @@ struct SimulateArgs {
     /// Output CSV (default: out/<stage>-<model>.csv; `-`: standard output, without the summary).
     #[arg(long)]
     out: Option<PathBuf>,
+    /// Write the run's summary (tracking, momentum, intervals, work) as JSON with its
+    /// provenance; `-`: standard output, and nothing else there.
+    #[arg(long, value_name = "FILE|-")]
+    json: Option<PathBuf>,
 }
 
 #[derive(Args)]
@@ -190,8 +200,9 @@ struct AuditArgs {
     trajectory: PathBuf,
     #[command(flatten)]
     scenario: ScenarioArgs,
-    /// Write the audit as JSON.
-    #[arg(long)]
+    /// Write the audit as JSON, with its provenance; `-`: standard output, and nothing else
+    /// there.
+    #[arg(long, value_name = "FILE|-")]
     json: Option<PathBuf>,
     /// Our column name = the file's, e.g. `--column q1=theta1` (repeatable; overrides --columns).
     #[arg(long = "column", value_name = "OURS=THEIRS")]
@@ -234,6 +245,13 @@ struct CompareArgs {
     /// Tolerance on a collision interval's start and end, s (model.md §7: 0.1).
     #[arg(long)]
     interval_tol: Option<f64>,
+    /// Also write report.json here; `-`: standard output, and nothing else there.
+    #[arg(long, value_name = "FILE|-")]
+    json: Option<PathBuf>,
+    /// Add the convergence study to the rigid model (pad stiffness, Rapier step) over the
+    /// first S seconds of the first stage compared, as a figure of the report.
+    #[arg(long, value_name = "S")]
+    convergence: Option<f64>,
 }
 
 /// Failure classes, mapped to exit codes (a negative finding is not a failure: the command
@@ -280,6 +298,7 @@ pub fn run() -> i32 {
         }
     }
     LIMITS.set(limits).ok();
+    crate::outputs::set_quiet(cli.quiet);
     let result = match cli.command {
         Command::Scenario { auto } => {
             print!("{}", if auto { space_robot::scenario::PAPER_AUTO_TOML } else { space_robot::scenario::PAPER_TOML });
@@ -348,11 +367,11 @@ pub fn plan_stages(s: &Scenario, only: Option<&str>, planner: PlannerModel) -> R
             }
             e => Failure::Runtime(anyhow::Error::new(e).context(format!("planning stage {}", st.name))),
         })?;
-        println!("stage {}: planned in {:.2} s ({} look-ahead simulations)", st.name, p.wall_time, p.simulations);
+        say!("stage {}: planned in {:.2} s ({} look-ahead simulations)", st.name, p.wall_time, p.simulations);
         for d in &p.decisions {
-            println!("  {:6.2} s: {}-{} -> {}-{} ({})", d.t, d.from[0], d.from[1], d.to[0], d.to[1], d.reason);
+            say!("  {:6.2} s: {}-{} -> {}-{} ({})", d.t, d.from[0], d.from[1], d.to[0], d.to[1], d.reason);
         }
-        println!("  {}", p.toml_line());
+        say!("  {}", p.toml_line());
         plans.push(p);
     }
     Ok(plans)
@@ -381,18 +400,15 @@ fn plan(scenario: Option<&Path>, stage: Option<&str>, json: Option<&Path>, plann
         }
     }
     if let Some(path) = json {
-        space_robot::check_target(path).map_err(write_failure)?;
+        claim_json_target(path)?;
     }
     let plans = plan_stages(&s, stage, planner)?;
     if plans.is_empty() {
         return Err(bad(anyhow::anyhow!("the scenario has no stage with schedule = \"auto\"")));
     }
     if let Some(path) = json {
-        let text = serde_json::to_string_pretty(&plans)?;
-        space_robot::write_file(path, text.as_bytes()).map_err(write_failure)?;
-        if !is_stdout(path) {
-            println!("wrote {}", path.display());
-        }
+        let prov = crate::outputs::provenance(&s);
+        write_json(path, &compare::json::PlansDocument { provenance: &prov, plans: &plans })?;
     }
     Ok(0)
 }
@@ -421,7 +437,7 @@ fn bondgraph(scenario: &ScenarioArgs, dot: bool, joint: Option<usize>) -> Result
 
 fn check(file: &Path) -> Result<i32, Failure> {
     let s = load(file)?;
-    println!(
+    say!(
         "{}: valid scenario '{}' ({} links, {} obstacles, stages {})",
         file.display(),
         s.name,
@@ -442,6 +458,9 @@ fn bar_in(multi: Option<&indicatif::MultiProgress>, duration: f64, label: &str) 
     let len = (duration * 100.0).round() as u64;
     // Styled while hidden, so nothing is drawn before it has its place.
     let pb = ProgressBar::with_draw_target(Some(len), indicatif::ProgressDrawTarget::hidden());
+    if crate::outputs::quiet() {
+        return pb;
+    }
     pb.set_style(ProgressStyle::with_template("{prefix:>22} [{bar:40}] {msg} ({elapsed})").expect("valid template").progress_chars("=> "));
     pb.set_prefix(label.to_string());
     match multi {
@@ -538,11 +557,21 @@ fn compare(a: &CompareArgs) -> Result<i32, Failure> {
         return Err(bad(anyhow::anyhow!("--out = {}: exists and is not a folder", a.out.display())));
     }
     space_robot::check_target(&a.out.join("report.json")).map_err(write_failure)?;
+    if let Some(path) = &a.json {
+        claim_json_target(path)?;
+    }
     let stages: Option<Vec<String>> = (a.stage != "all").then(|| vec![a.stage.clone()]);
     if let Some(names) = &stages {
         s.stage(&names[0]).map_err(bad)?;
     }
+    if let Some(d) = a.convergence
+        && !(d > 0.0 && d <= s.duration)
+    {
+        return Err(bad(anyhow::anyhow!("--convergence = {d}: must be > 0 and at most the scenario's duration {} s", s.duration)));
+    }
     let (method, step) = methods(&a.solver, &s, stages.as_ref().map(|v| v[0].as_str()), true)?;
+    // The provenance holds the scenario as given; the planned schedules are in the report.
+    let prov = crate::outputs::provenance(&s);
     let plans = plan_stages(&s, stages.as_ref().map(|v| v[0].as_str()), PlannerModel::default())?;
     let s = with_plans(&s, &plans);
     if a.solver.integrator == IntegratorKind::Rk4 && a.solver.dt.is_some() {
@@ -575,15 +604,29 @@ fn compare(a: &CompareArgs) -> Result<i32, Failure> {
     let results = compare::harness::compare_all(&s, stages.as_deref(), &opts, &progress);
     bars.iter().for_each(|(_, pb)| pb.finish_and_clear());
     let results = results.map_err(compare_failure)?;
-    print!("{}", compare::report::text_summary(&results));
+    if crate::outputs::human() {
+        print!("{}", compare::report::text_summary(&results));
+    }
+    let mut extra = Vec::new();
+    if let Some(d) = a.convergence {
+        let study = compare::convergence::run(&s, &first, d).map_err(compare_failure)?;
+        if crate::outputs::human() {
+            print!("{}", study.to_markdown());
+        }
+        extra.push(study.figure().map_err(compare_failure)?);
+    }
     let mut set = space_robot::OutputSet::new();
-    compare::write::stage_outputs(&mut set, &a.out, &s, &results).map_err(compare_failure)?;
+    compare::write::stage_outputs_with(&mut set, &a.out, &s, &results, &prov, &extra).map_err(compare_failure)?;
     if !plans.is_empty() {
         // How each automatic schedule was chosen: decisions and every candidate's scores.
-        set.add(&a.out.join("plans.json"), serde_json::to_string_pretty(&plans)?.into_bytes()).map_err(write_failure)?;
+        let doc = compare::json::PlansDocument { provenance: &prov, plans: &plans };
+        set.add(&a.out.join("plans.json"), compare::json::to_json(&doc).into_bytes()).map_err(write_failure)?;
     }
     let files = set.commit().map_err(write_failure)?;
-    println!("wrote {} files; open {}", files.len(), a.out.join("report.html").display());
+    say!("wrote {} files; open {}", files.len(), a.out.join("report.html").display());
+    if let Some(path) = &a.json {
+        write_json(path, &compare::json::report(&s, &results, &prov))?;
+    }
     Ok(compare::exit_code(&results))
 }
 
@@ -635,9 +678,11 @@ fn convergence(scenario: &ScenarioArgs, stage: &str, out: &Path, duration: f64) 
     }
     space_robot::check_target(&out.join("convergence.md")).map_err(write_failure)?;
     let study = compare::convergence::run(&s, stage, duration).map_err(compare_failure)?;
-    print!("{}", study.to_markdown());
-    let files = study.write(out).map_err(compare_failure)?;
-    println!("wrote {} files in {}", files.len(), out.display());
+    if crate::outputs::human() {
+        print!("{}", study.to_markdown());
+    }
+    let files = study.write(out, &crate::outputs::provenance(&s)).map_err(compare_failure)?;
+    say!("wrote {} files in {}", files.len(), out.display());
     Ok(0)
 }
 
@@ -653,7 +698,7 @@ fn bench(scenario: &ScenarioArgs, stage: &str, out: &Path, repeats: usize, quick
     }
     plan.repeats = repeats;
     space_robot::check_target(&out.join("study.csv")).map_err(write_failure)?;
-    let pb = ProgressBar::new(plan.settings.len() as u64 + 1);
+    let pb = if crate::outputs::quiet() { ProgressBar::hidden() } else { ProgressBar::new(plan.settings.len() as u64 + 1) };
     pb.set_style(
         ProgressStyle::with_template("{prefix:>12} [{bar:40}] {pos}/{len} {msg} ({elapsed})")
             .expect("valid template")
@@ -666,9 +711,11 @@ fn bench(scenario: &ScenarioArgs, stage: &str, out: &Path, repeats: usize, quick
     });
     pb.finish_and_clear();
     let study = study.map_err(compare_failure)?;
-    print!("{}", study.to_markdown());
-    let files = study.write(out).map_err(compare_failure)?;
-    println!("wrote {} files in {}", files.len(), out.display());
+    if crate::outputs::human() {
+        print!("{}", study.to_markdown());
+    }
+    let files = study.write(out, &crate::outputs::provenance(&s)).map_err(compare_failure)?;
+    say!("wrote {} files in {}", files.len(), out.display());
     Ok(0)
 }
 
@@ -679,7 +726,7 @@ fn audit(a: &AuditArgs) -> Result<i32, Failure> {
     let io_failure = |e: &dyn std::fmt::Display| Err(Failure::Runtime(anyhow::anyhow!("{e}")));
     let s = a.scenario.load()?;
     if let Some(path) = &a.json {
-        space_robot::check_target(path).map_err(write_failure)?;
+        claim_json_target(path)?;
     }
     let mut opts = ReadOptions { degrees: a.degrees, absolute_angles: a.absolute_angles, ..ReadOptions::default() };
     if let Some(path) = &a.columns {
@@ -716,14 +763,12 @@ fn audit(a: &AuditArgs) -> Result<i32, Failure> {
         Err(e @ compare::CompareError::Trajectory(space_robot::TrajectoryError::Io { .. })) => return io_failure(&e),
         Err(e) => return Err(bad(e)),
     };
-    if !a.json.as_deref().is_some_and(is_stdout) {
+    if crate::outputs::human() {
         print!("{}", report.text());
     }
     if let Some(path) = &a.json {
-        report.write_json(path).map_err(compare_failure)?;
-        if !is_stdout(path) {
-            println!("wrote {}", path.display());
-        }
+        let prov = crate::outputs::provenance(&s);
+        write_json(path, &compare::json::AuditDocument { provenance: &prov, audit: &report })?;
     }
     Ok(report.exit_code())
 }
@@ -748,22 +793,40 @@ fn run_model(model: ModelKind, s: &Scenario, stage: &str, solver: &SolverArgs, p
 
 fn simulate(a: &SimulateArgs) -> Result<i32, Failure> {
     let s = a.scenario.load()?;
+    let prov = crate::outputs::provenance(&s);
     let stage = a.stage.clone().unwrap_or_else(|| s.stages[0].name.clone());
     let s =
         if s.stage(&stage).map_err(bad)?.is_auto() { with_plans(&s, &plan_stages(&s, Some(&stage), PlannerModel::default())?) } else { s };
     let label = format!("{} {stage}", format!("{:?}", a.model).to_lowercase());
     let path = a.out.clone().unwrap_or_else(|| PathBuf::from(format!("out/{stage}-{}.csv", format!("{:?}", a.model).to_lowercase())));
+    if let Some(json) = &a.json
+        && is_stdout(json)
+        && is_stdout(&path)
+    {
+        return Err(bad(anyhow::anyhow!("--out - and --json -: only one of them can go to standard output")));
+    }
     space_robot::check_target(&path).map_err(write_failure)?;
+    if is_stdout(&path) {
+        crate::outputs::take_stdout();
+    }
+    if let Some(json) = &a.json {
+        claim_json_target(json)?;
+    }
     let pb = progress_bar(s.duration, &label);
     let out = run_model(a.model, &s, &stage, &a.solver, &pb);
     pb.finish_and_clear();
     let out = out?;
     let csv = out.trajectory.to_csv().with_context(|| format!("writing {}", path.display()))?;
     space_robot::write_file(&path, csv.as_bytes()).map_err(write_failure)?;
-    if !is_stdout(&path) {
-        let names: Vec<String> = s.obstacles.iter().map(|o| o.name.clone()).collect();
-        print_summary(&label, &out, &RunSummary::of(&out.trajectory, &names));
+    let names: Vec<String> = s.obstacles.iter().map(|o| o.name.clone()).collect();
+    let summary = RunSummary::of(&out.trajectory, &names);
+    if crate::outputs::human() {
+        print_summary(&label, &out, &summary);
         println!("wrote {}", path.display());
+    }
+    if let Some(json) = &a.json {
+        let model = format!("{:?}", a.model).to_lowercase();
+        write_json(json, &compare::json::SimulateDocument::of(&prov, &model, &stage, &out, &summary))?;
     }
     Ok(0)
 }
@@ -771,6 +834,24 @@ fn simulate(a: &SimulateArgs) -> Result<i32, Failure> {
 /// `-`: the output goes to standard output, which then carries nothing else of ours.
 fn is_stdout(path: &Path) -> bool {
     path.as_os_str() == "-"
+}
+
+/// Checks a `--json` target up front; `-` takes standard output from the human text.
+fn claim_json_target(path: &Path) -> Result<(), Failure> {
+    space_robot::check_target(path).map_err(write_failure)?;
+    if is_stdout(path) {
+        crate::outputs::take_stdout();
+    }
+    Ok(())
+}
+
+/// Writes a JSON document to `path` (`-`: standard output) and says so on a file.
+fn write_json<T: serde::Serialize>(path: &Path, doc: &T) -> Result<(), Failure> {
+    space_robot::write_file(path, compare::json::to_json(doc).as_bytes()).map_err(write_failure)?;
+    if !is_stdout(path) {
+        say!("wrote {}", path.display());
+    }
+    Ok(())
 }
 
 /// One screen of numbers about a run.

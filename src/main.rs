@@ -5,6 +5,7 @@
 //! (with every temporary output file removed).
 
 mod cli;
+mod outputs;
 
 use signal_hook::consts::{SIGINT, SIGTERM};
 

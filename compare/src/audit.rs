@@ -77,7 +77,7 @@ use space_robot::{Model, Scenario, TrajectoryError};
 use crate::error::CompareError;
 
 /// Settings of the audit.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, schemars::JsonSchema)]
 pub struct AuditSettings {
     /// Intervals separated by less than this are merged, s (model.md §7: 0.1 s).
     pub merge_gap: Real,
@@ -106,7 +106,7 @@ impl Default for AuditSettings {
 }
 
 /// Two shapes whose clearance is audited.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, schemars::JsonSchema)]
 #[serde(tag = "kind", rename_all = "snake_case")]
 pub enum PairKind {
     /// Robot body `body` (0 base, 1..n links) against obstacle `obstacle` (0-based).
@@ -126,7 +126,7 @@ pub enum PairKind {
 }
 
 /// A contact found strictly between two samples, where both samples were clear.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, schemars::JsonSchema)]
 pub struct BetweenSampleContact {
     /// The samples around it, s.
     pub sample_before: Real,
@@ -145,7 +145,7 @@ pub struct BetweenSampleContact {
 }
 
 /// The audit of one pair of shapes.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, schemars::JsonSchema)]
 pub struct PairAudit {
     /// Which pair.
     pub pair: PairKind,
@@ -165,7 +165,7 @@ pub struct PairAudit {
 }
 
 /// Barrier criterion vs exact clearance for one obstacle.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, schemars::JsonSchema)]
 pub struct BarrierCheck {
     /// Where the pseudo-distance along the arm is < 0.
     pub barrier: Vec<Interval>,
@@ -180,7 +180,7 @@ pub struct BarrierCheck {
 }
 
 /// The audit of one obstacle.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, schemars::JsonSchema)]
 pub struct ObstacleAudit {
     /// Its name.
     pub name: String,
@@ -205,7 +205,7 @@ pub struct ObstacleAudit {
 }
 
 /// Work done by the between-sample check.
-#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, schemars::JsonSchema)]
 pub struct ContinuousStats {
     /// Pair × sample intervals considered (both ends clear).
     pub intervals: u64,
@@ -228,7 +228,7 @@ pub struct ContinuousStats {
 }
 
 /// The audit of one trajectory.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, schemars::JsonSchema)]
 pub struct AuditReport {
     /// Number of samples audited.
     pub samples: usize,
@@ -588,7 +588,7 @@ impl NegativeIntervals {
 }
 
 /// One of our derived columns checked against the recomputation from the poses.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, schemars::JsonSchema)]
 pub struct ColumnCheck {
     /// Our column name(s), e.g. `tip_x,tip_y` or `clearance_1`.
     pub column: String,

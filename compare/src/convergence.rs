@@ -29,7 +29,7 @@ pub const PAD_STIFFNESSES: [Real; 3] = [5e4, 5e5, 5e6];
 pub const RAPIER_STEPS: [Real; 3] = [1e-3, 5e-4, 2.5e-4];
 
 /// One point: the parameter and the largest tip difference from the rigid run, m.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, schemars::JsonSchema)]
 pub struct Point {
     /// Pad stiffness, N/m, or Rapier step, s.
     pub parameter: Real,
@@ -38,7 +38,7 @@ pub struct Point {
 }
 
 /// The convergence study of one stage.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, schemars::JsonSchema)]
 pub struct Study {
     /// The stage.
     pub stage: String,
@@ -122,12 +122,30 @@ impl Study {
         s
     }
 
-    /// Writes `convergence.{md,json,svg,png}` into `dir`.
-    pub fn write(&self, dir: &Path) -> Result<Vec<PathBuf>, CompareError> {
+    /// The study as a figure of the HTML report, its caption stating the measured orders.
+    pub fn figure(&self) -> Result<crate::report::ExtraFigure, CompareError> {
+        let plot = render(&Convergence { study: self }, "convergence", "Convergence".into(), false)?;
+        let caption = format!(
+            "Convergence to the rigid reference, stage {} (first {} s): the bond graph's largest tip difference falls with order {:.2} in 1/K (pad stiffness {}), Rapier's with order {:.2} in dt ({}).",
+            self.stage,
+            self.duration,
+            self.pad_order,
+            self.pads.iter().map(|p| format!("{:.0e} N/m", p.parameter)).collect::<Vec<_>>().join(", "),
+            self.rapier_order,
+            self.rapier.iter().map(|p| format!("{:.2e} s", p.parameter)).collect::<Vec<_>>().join(", "),
+        );
+        Ok(crate::report::ExtraFigure { svg: plot.svg, caption })
+    }
+
+    /// Writes `convergence.{md,json,svg,png}` into `dir`; the JSON carries `provenance`.
+    pub fn write(&self, dir: &Path, provenance: &space_robot::provenance::Provenance) -> Result<Vec<PathBuf>, CompareError> {
         let plot = render(&Convergence { study: self }, "convergence", "Convergence".into(), true)?;
         let mut set = OutputSet::new();
         set.add(&dir.join("convergence.md"), self.to_markdown().into_bytes())?;
-        set.add(&dir.join("convergence.json"), serde_json::to_string_pretty(self).expect("a study serialises").into_bytes())?;
+        set.add(
+            &dir.join("convergence.json"),
+            crate::json::to_json(&crate::json::ConvergenceDocument { provenance, study: self }).into_bytes(),
+        )?;
         set.add(&dir.join("convergence.svg"), plot.svg.into_bytes())?;
         if let Some(png) = plot.png {
             set.add(&dir.join("convergence.png"), png)?;

@@ -28,7 +28,7 @@ use space_robot::trajectory::{ObstacleColumns, Row, Trajectory};
 /// Settings of the criteria shared by every pair; [`Default`] gives model.md §7's values.
 /// Tip and joint tolerances come from the models ([`AgreementTolerances`], the looser of a
 /// pair) unless overridden here.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, schemars::JsonSchema)]
 pub struct Tolerances {
     /// Replaces every pair's tip tolerance, m (`--tip-tol`); default none.
     pub tip: Option<Real>,
@@ -75,7 +75,7 @@ pub struct Judged<'a> {
 }
 
 /// One criterion and whether it holds.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, schemars::JsonSchema)]
 pub struct Criterion {
     /// What is compared, e.g. `tip position` or `clearance intervals, hexagon`.
     pub name: String,
@@ -101,7 +101,7 @@ impl Criterion {
 }
 
 /// The comparison of two models' runs of one stage.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, schemars::JsonSchema)]
 pub struct StageComparison {
     /// The stage's name.
     pub stage: String,

@@ -1,7 +1,14 @@
-//! `report.json`: the serialisable view of a comparison.
+//! The JSON documents xcheck writes, each with its [`Provenance`]: `report.json`
+//! ([`Report`]), the audit ([`AuditDocument`]), the plans ([`PlansDocument`]), the bench
+//! studies ([`StudyDocument`], [`ConvergenceDocument`]) and a run's summary
+//! ([`SimulateDocument`]); [`schemas`] gives the JSON Schema of each.
 
+use schemars::JsonSchema;
 use serde::Serialize;
 use space_robot::Scenario;
+use space_robot::planner::Plan;
+use space_robot::provenance::Provenance;
+use space_robot::run::{RunOutput, RunStats};
 use space_robot::simulator::AgreementTolerances;
 use space_robot::summary::RunSummary;
 
@@ -10,7 +17,7 @@ use crate::criteria::{Criterion, StageComparison};
 use crate::result::{ModelRun, StageResult, exit_code};
 
 /// One model's run in `report.json`.
-#[derive(Debug, Clone, Serialize)]
+#[derive(Debug, Clone, Serialize, schemars::JsonSchema)]
 pub struct RunInfo<'a> {
     /// The model's id.
     pub model: &'a str,
@@ -56,7 +63,7 @@ impl<'a> RunInfo<'a> {
 }
 
 /// One stage in `report.json`.
-#[derive(Debug, Clone, Serialize)]
+#[derive(Debug, Clone, Serialize, schemars::JsonSchema)]
 pub struct StageReport<'a> {
     /// The stage's name.
     pub stage: &'a str,
@@ -73,8 +80,10 @@ pub struct StageReport<'a> {
 }
 
 /// `report.json`.
-#[derive(Debug, Clone, Serialize)]
+#[derive(Debug, Clone, Serialize, schemars::JsonSchema)]
 pub struct Report<'a> {
+    /// Where it came from.
+    pub provenance: &'a Provenance,
     /// The scenario's name.
     pub scenario: &'a str,
     /// Every stage agrees.
@@ -84,8 +93,9 @@ pub struct Report<'a> {
 }
 
 /// The JSON report of a set of results.
-pub fn report<'a>(scenario: &'a Scenario, results: &'a [StageResult]) -> Report<'a> {
+pub fn report<'a>(scenario: &'a Scenario, results: &'a [StageResult], provenance: &'a Provenance) -> Report<'a> {
     Report {
+        provenance,
         scenario: &scenario.name,
         agree: exit_code(results) == 0,
         stages: results
@@ -100,4 +110,98 @@ pub fn report<'a>(scenario: &'a Scenario, results: &'a [StageResult]) -> Report<
             })
             .collect(),
     }
+}
+
+/// `xcheck audit --json`: the audit's fields, and its provenance.
+#[derive(Debug, Clone, Serialize, JsonSchema)]
+pub struct AuditDocument<'a> {
+    /// Where it came from.
+    pub provenance: &'a Provenance,
+    /// The audit.
+    #[serde(flatten)]
+    pub audit: &'a AuditReport,
+}
+
+/// `xcheck plan --json` and `plans.json`: every plan, and the provenance.
+#[derive(Debug, Clone, Serialize, JsonSchema)]
+pub struct PlansDocument<'a> {
+    /// Where it came from.
+    pub provenance: &'a Provenance,
+    /// One per automatic stage, in scenario order.
+    pub plans: &'a [Plan],
+}
+
+/// `study.json` of `xcheck bench`: the study's fields, and its provenance.
+#[derive(Debug, Clone, Serialize, JsonSchema)]
+pub struct StudyDocument<'a> {
+    /// Where it came from.
+    pub provenance: &'a Provenance,
+    /// The work-precision study.
+    #[serde(flatten)]
+    pub study: &'a crate::work_precision::Study,
+}
+
+/// `convergence.json` of `xcheck bench --convergence`: the study's fields, and its
+/// provenance.
+#[derive(Debug, Clone, Serialize, JsonSchema)]
+pub struct ConvergenceDocument<'a> {
+    /// Where it came from.
+    pub provenance: &'a Provenance,
+    /// The convergence study.
+    #[serde(flatten)]
+    pub study: &'a crate::convergence::Study,
+}
+
+/// `xcheck simulate --json`: one run's summary.
+#[derive(Debug, Clone, Serialize, JsonSchema)]
+pub struct SimulateDocument<'a> {
+    /// Where it came from.
+    pub provenance: &'a Provenance,
+    /// The model run, e.g. `rigid`.
+    pub model: &'a str,
+    /// The stage.
+    pub stage: &'a str,
+    /// The method's label.
+    pub method: &'a str,
+    /// Work counters.
+    pub stats: &'a RunStats,
+    /// Tracking, momentum and collision intervals.
+    pub summary: &'a RunSummary,
+}
+
+impl<'a> SimulateDocument<'a> {
+    /// The document of `run` of `stage` by `model`.
+    pub fn of(provenance: &'a Provenance, model: &'a str, stage: &'a str, run: &'a RunOutput, summary: &'a RunSummary) -> Self {
+        Self { provenance, model, stage, method: &run.method, stats: &run.stats, summary }
+    }
+}
+
+/// Pretty JSON of any document, ending in a newline.
+pub fn to_json<T: Serialize>(doc: &T) -> String {
+    let mut s = serde_json::to_string_pretty(doc).expect("an xcheck document serialises");
+    s.push('\n');
+    s
+}
+
+/// The JSON Schema of every document, by file stem: `report`, `audit`, `plans`,
+/// `bench-study`, `convergence`, `simulate`.
+///
+/// ```
+/// let names: Vec<&str> = compare::json::schemas().iter().map(|(n, _)| *n).collect();
+/// assert!(names.contains(&"report") && names.contains(&"audit"));
+/// ```
+pub fn schemas() -> Vec<(&'static str, schemars::Schema)> {
+    vec![
+        ("report", schemars::schema_for!(Report<'static>)),
+        ("audit", schemars::schema_for!(AuditDocument<'static>)),
+        ("plans", schemars::schema_for!(PlansDocument<'static>)),
+        ("bench-study", schemars::schema_for!(StudyDocument<'static>)),
+        ("convergence", schemars::schema_for!(ConvergenceDocument<'static>)),
+        ("simulate", schemars::schema_for!(SimulateDocument<'static>)),
+    ]
+}
+
+/// [`schemas`] as pretty JSON text, by file name (`report.schema.json`, …).
+pub fn schema_files() -> Vec<(String, String)> {
+    schemas().into_iter().map(|(name, schema)| (format!("{name}.schema.json"), to_json(&schema))).collect()
 }

@@ -13,6 +13,7 @@ use minijinja::{Environment, UndefinedBehavior, Value};
 use serde::Serialize;
 use space_robot::Scenario;
 use space_robot::intervals::describe;
+use space_robot::provenance::Provenance;
 use space_robot::run::RunOutput;
 use space_robot::summary::RunSummary;
 
@@ -85,6 +86,48 @@ struct Page<'a> {
     scenario: &'a str,
     agree: bool,
     stages: Vec<StageView>,
+    provenance: ProvenanceView<'a>,
+    extra: Vec<FigureView>,
+}
+
+/// The provenance table at the foot of the page.
+#[derive(Serialize)]
+struct ProvenanceView<'a> {
+    rows: Vec<(&'static str, String)>,
+    scenario_toml: &'a str,
+}
+
+impl<'a> ProvenanceView<'a> {
+    fn of(p: &'a Provenance) -> Self {
+        let b = &p.build;
+        let unknown = || "unknown".to_string();
+        let d = &b.dependencies;
+        let rows = vec![
+            ("xcheck", b.version.clone()),
+            (
+                "built from commit",
+                b.commit.as_ref().map_or("unknown (not built in a git checkout)".into(), |c| {
+                    format!("{c}{}", if b.dirty == Some(true) { " (with uncommitted changes)" } else { "" })
+                }),
+            ),
+            ("rapier2d-f64", d.rapier2d_f64.clone().unwrap_or_else(unknown)),
+            ("parry2d-f64", d.parry2d_f64.clone().unwrap_or_else(unknown)),
+            ("diffsol", d.diffsol.clone().unwrap_or_else(unknown)),
+            ("scenario SHA-256", p.scenario_sha256.clone()),
+            ("command line", p.command_line.join(" ")),
+            ("run at (UTC)", p.time.clone()),
+        ];
+        Self { rows, scenario_toml: &p.scenario_toml }
+    }
+}
+
+/// A figure of a study shown after the stages (e.g. the convergence to the reference).
+#[derive(Debug, Clone)]
+pub struct ExtraFigure {
+    /// The SVG, drawn by this crate (its text escaped as XML).
+    pub svg: String,
+    /// The caption, plain text.
+    pub caption: String,
 }
 
 #[derive(Serialize)]
@@ -319,11 +362,23 @@ fn stage_view(index: usize, r: &StageResult, figs: &[Plot], anim: &str) -> Stage
 ///
 /// Every string from the scenario or the results is escaped by the template; the template
 /// is compiled in, so rendering fails only if it is broken (the crate's tests render it).
-pub fn html(scenario: &Scenario, results: &[StageResult], plots: &[(Vec<Plot>, String)]) -> String {
+/// `provenance` is shown at the foot; `extra` figures after the stages.
+pub fn html(
+    scenario: &Scenario,
+    results: &[StageResult],
+    plots: &[(Vec<Plot>, String)],
+    provenance: &Provenance,
+    extra: &[ExtraFigure],
+) -> String {
     let page = Page {
         scenario: &scenario.name,
         agree: !results.is_empty() && results.iter().all(|r| r.agree()),
         stages: results.iter().zip(plots).enumerate().map(|(i, (r, (figs, anim)))| stage_view(i, r, figs, anim)).collect(),
+        provenance: ProvenanceView::of(provenance),
+        extra: extra
+            .iter()
+            .map(|f| FigureView { svg: Value::from_safe_string(strip_xml_decl(&f.svg).to_string()), caption: f.caption.clone() })
+            .collect(),
     };
     let mut env = Environment::new();
     env.set_undefined_behavior(UndefinedBehavior::Strict);

@@ -6,7 +6,8 @@
 //! The reference is BDF at a very tight tolerance, checked against RK4 at a small step;
 //! their difference is reported with the study. Rapier's error against it includes the
 //! difference of the two models (the pads' deflection, about 1.8e-4 m at the start), which
-//! no step size removes.
+//! no step size removes. The rigid model's integrators (families `rigid …`) are measured
+//! against the rigid model's own reference: BDF at the same tight tolerance.
 
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
@@ -32,6 +33,8 @@ pub enum Setting {
     BondGraph(Method),
     /// The Rapier model.
     Rapier(StepSettings),
+    /// A rigid-model integrator (judged against the rigid reference).
+    Rigid(Method),
 }
 
 impl Setting {
@@ -44,6 +47,10 @@ impl Setting {
             Setting::BondGraph(Method::Rk4 { .. }) => "rk4",
             Setting::Rapier(s) if s.substeps == 1 => "rapier",
             Setting::Rapier(_) => "rapier (substeps)",
+            Setting::Rigid(Method::Bdf(_)) => "rigid bdf",
+            Setting::Rigid(Method::Esdirk34(_)) => "rigid esdirk34",
+            Setting::Rigid(Method::Tsit45(_)) => "rigid tsit45",
+            Setting::Rigid(Method::Rk4 { .. }) => "rigid rk4",
         }
     }
 
@@ -52,6 +59,7 @@ impl Setting {
         match self {
             Setting::BondGraph(m) => m.label(),
             Setting::Rapier(s) => format!("rapier dt={} substeps={}", bondgraph_model::integrate::sci(s.dt), s.substeps),
+            Setting::Rigid(m) => format!("rigid {}", m.label()),
         }
     }
 }
@@ -82,6 +90,10 @@ impl StudyPlan {
         settings.extend([5e-6, 2.5e-6].iter().map(|&dt| Setting::BondGraph(Method::Rk4 { dt })));
         settings.extend([1e-3, 5e-4, 2.5e-4, 1e-4].iter().map(|&dt| Setting::Rapier(StepSettings { dt, ..StepSettings::default() })));
         settings.extend([2, 4].iter().map(|&substeps| Setting::Rapier(StepSettings { dt: 1e-3, substeps, ..StepSettings::default() })));
+        settings.extend([1e-4, 1e-6, 1e-8, 1e-10].iter().map(|&r| Setting::Rigid(Method::Bdf(tol(r)))));
+        settings.extend([1e-4, 1e-6, 1e-8].iter().map(|&r| Setting::Rigid(Method::Esdirk34(tol(r)))));
+        settings.extend([1e-4, 1e-6, 1e-8].iter().map(|&r| Setting::Rigid(Method::Tsit45(tol(r)))));
+        settings.extend([5e-6, 2.5e-6].iter().map(|&dt| Setting::Rigid(Method::Rk4 { dt })));
         Self { stage: stage.into(), repeats: 3, reference: tol(1e-12), reference_check_dt: 2.5e-6, settings }
     }
 
@@ -100,18 +112,22 @@ impl StudyPlan {
                 Setting::BondGraph(Method::Rk4 { dt: 5e-6 }),
                 Setting::Rapier(StepSettings { dt: 1e-3, ..StepSettings::default() }),
                 Setting::Rapier(StepSettings { dt: 5e-4, ..StepSettings::default() }),
+                Setting::Rigid(Method::Bdf(tol(1e-6))),
+                Setting::Rigid(Method::Rk4 { dt: 5e-6 }),
             ],
         }
     }
 }
 
 /// One measured setting.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, schemars::JsonSchema)]
 pub struct StudyPoint {
     /// Method family.
     pub family: String,
     /// Full label.
     pub method: String,
+    /// The run its error is measured against: `reference` or `rigid_reference` of the study.
+    pub against: String,
     /// Median wall time of the whole run, s.
     pub wall_time: f64,
     /// Median time of the integration alone (wall time less the output rows), s.
@@ -154,7 +170,7 @@ impl StudyPoint {
 }
 
 /// The whole study.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, schemars::JsonSchema)]
 pub struct Study {
     /// Scenario name.
     pub scenario: String,
@@ -170,6 +186,9 @@ pub struct Study {
     pub reference_check_difference: Real,
     /// Label of the check.
     pub reference_check: String,
+    /// Label of the rigid model's own reference (BDF at the reference tolerance), when the
+    /// plan has rigid settings.
+    pub rigid_reference: Option<String>,
     /// Every measured setting, in plan order.
     pub points: Vec<StudyPoint>,
 }
@@ -187,6 +206,7 @@ fn run_setting(s: &Scenario, stage: &str, setting: Setting) -> Result<RunOutput,
     match setting {
         Setting::BondGraph(m) => bondgraph_model::simulate(&BondGraphModel::new(s), st, m, &NoProgress).map_err(err("bond graph")),
         Setting::Rapier(step) => rapier_model::simulate(&RapierModel::new(s), st, step, &NoProgress).map_err(err("rapier")),
+        Setting::Rigid(m) => space_robot::integrate::simulate(&rigid_model::RigidModel::new(s), st, m, &NoProgress).map_err(err("rigid")),
     }
 }
 
@@ -196,6 +216,11 @@ pub fn run_study(s: &Scenario, plan: &StudyPlan, progress: &dyn Fn(usize, &str))
     let reference = run_setting(s, &plan.stage, Setting::BondGraph(Method::Bdf(plan.reference)))?;
     let check = Setting::BondGraph(Method::Rk4 { dt: plan.reference_check_dt });
     let check_run = run_setting(s, &plan.stage, check)?;
+    let rigid_reference = if plan.settings.iter().any(|x| matches!(x, Setting::Rigid(_))) {
+        Some(run_setting(s, &plan.stage, Setting::Rigid(Method::Bdf(plan.reference)))?)
+    } else {
+        None
+    };
     let mut points = Vec::with_capacity(plan.settings.len());
     for (i, &setting) in plan.settings.iter().enumerate() {
         progress(i + 1, &setting.label());
@@ -212,15 +237,20 @@ pub fn run_study(s: &Scenario, plan: &StudyPlan, progress: &dyn Fn(usize, &str))
         let integration = median(&|r| r.stats.wall_time - r.stats.output_time);
         let out = &runs[0];
         let rows = &out.trajectory.rows;
+        let (against, against_label) = match (&setting, &rigid_reference) {
+            (Setting::Rigid(_), Some(r)) => (r, "rigid_reference"),
+            _ => (&reference, "reference"),
+        };
         points.push(StudyPoint {
             family: setting.family().into(),
             method: setting.label(),
+            against: against_label.into(),
             wall_time: wall,
             integration_time: integration,
             real_time_factor: s.duration / wall,
             steps: out.stats.steps,
             rhs_evals: out.stats.rhs_evals,
-            max_tip_error: max_tip_error(&out.trajectory, &reference.trajectory),
+            max_tip_error: max_tip_error(&out.trajectory, &against.trajectory),
             max_linear_momentum: rows.iter().filter_map(|r| r.momentum.map(|p| p.norm())).fold(0.0, Real::max),
             max_angular_momentum: rows.iter().filter_map(|r| r.angular_momentum.map(Real::abs)).fold(0.0, Real::max),
         });
@@ -233,6 +263,7 @@ pub fn run_study(s: &Scenario, plan: &StudyPlan, progress: &dyn Fn(usize, &str))
         reference_wall_time: reference.stats.wall_time,
         reference_check_difference: max_tip_error(&check_run.trajectory, &reference.trajectory),
         reference_check: check.label(),
+        rigid_reference: rigid_reference.map(|r| format!("rigid {}", r.method)),
         points,
     })
 }
@@ -261,6 +292,9 @@ impl Study {
             self.reference_check,
             self.reference_check_difference
         );
+        if let Some(r) = &self.rigid_reference {
+            let _ = write!(s, "The rigid model's integrators are measured against its own reference, {r}.\n\n");
+        }
         s.push_str("| method | wall time (s) | integration (s) | real-time factor | steps | RHS evals | max tip error (m) | max \\|P\\| (kg m/s) | max \\|L\\| (kg m²/s) |\n");
         s.push_str("| --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: |\n");
         for p in &self.points {
@@ -269,14 +303,16 @@ impl Study {
         s
     }
 
-    /// Writes `study.csv`, `study.md`, `study.json`, `work_precision.png` and `.svg` into `dir`.
-    pub fn write(&self, dir: &Path) -> Result<Vec<PathBuf>, CompareError> {
+    /// Writes `study.csv`, `study.md`, `study.json` (with `provenance`),
+    /// `work_precision.png` and `.svg` into `dir`.
+    pub fn write(&self, dir: &Path, provenance: &space_robot::provenance::Provenance) -> Result<Vec<PathBuf>, CompareError> {
+        let json = crate::json::to_json(&crate::json::StudyDocument { provenance, study: self });
         let plot = render(&WorkPrecision { study: self }, "work_precision", "Work-precision".into(), true)?;
         let mut set = OutputSet::new();
         for (name, bytes) in [
             ("study.csv", self.to_csv().into_bytes()),
             ("study.md", self.to_markdown().into_bytes()),
-            ("study.json", serde_json::to_string_pretty(self).expect("a study serialises").into_bytes()),
+            ("study.json", json.into_bytes()),
             ("work_precision.svg", plot.svg.into_bytes()),
         ] {
             set.add(&dir.join(name), bytes)?;
@@ -294,13 +330,17 @@ struct WorkPrecision<'a> {
     study: &'a Study,
 }
 
-const FAMILY_COLORS: [(&str, RGBColor); 6] = [
+const FAMILY_COLORS: [(&str, RGBColor); 10] = [
     ("bdf", RGBColor(31, 119, 180)),
     ("esdirk34", RGBColor(255, 127, 14)),
     ("tsit45", RGBColor(44, 160, 44)),
     ("rk4", RGBColor(148, 103, 189)),
     ("rapier", RGBColor(214, 39, 40)),
     ("rapier (substeps)", RGBColor(140, 86, 75)),
+    ("rigid bdf", RGBColor(23, 190, 207)),
+    ("rigid esdirk34", RGBColor(188, 189, 34)),
+    ("rigid tsit45", RGBColor(127, 127, 127)),
+    ("rigid rk4", RGBColor(227, 119, 194)),
 ];
 
 impl Figure for WorkPrecision<'_> {

@@ -4,6 +4,7 @@
 
 use std::path::{Path, PathBuf};
 
+use space_robot::provenance::Provenance;
 use space_robot::{Model, OutputSet, Scenario};
 
 use crate::error::CompareError;
@@ -11,6 +12,8 @@ use crate::result::StageResult;
 
 /// Writes every output of `results` under `dir`, all or nothing, and returns the paths
 /// written.
+/// Their provenance is [`Provenance::library`]; the binary passes its own to
+/// [`stage_outputs_with`].
 pub fn write_outputs(dir: &Path, scenario: &Scenario, results: &[StageResult]) -> Result<Vec<PathBuf>, CompareError> {
     let mut set = OutputSet::new();
     stage_outputs(&mut set, dir, scenario, results)?;
@@ -18,8 +21,21 @@ pub fn write_outputs(dir: &Path, scenario: &Scenario, results: &[StageResult]) -
 }
 
 /// Renders every output of `results` (in memory) and stages each in `set` under `dir`;
-/// nothing is in place until the set is committed.
+/// nothing is in place until the set is committed. Provenance: [`Provenance::library`].
 pub fn stage_outputs(set: &mut OutputSet, dir: &Path, scenario: &Scenario, results: &[StageResult]) -> Result<(), CompareError> {
+    stage_outputs_with(set, dir, scenario, results, &Provenance::library(scenario), &[])
+}
+
+/// [`stage_outputs`] with the given provenance (in `report.json` and `report.html`) and
+/// extra figures for the page.
+pub fn stage_outputs_with(
+    set: &mut OutputSet,
+    dir: &Path,
+    scenario: &Scenario,
+    results: &[StageResult],
+    provenance: &Provenance,
+    extra: &[crate::report::ExtraFigure],
+) -> Result<(), CompareError> {
     let model = Model::new(scenario);
     let mut stage_plots = Vec::new();
     for r in results {
@@ -38,9 +54,9 @@ pub fn stage_outputs(set: &mut OutputSet, dir: &Path, scenario: &Scenario, resul
         set.add(&sdir.join("animation.svg"), anim.clone().into_bytes())?;
         stage_plots.push((plots, anim));
     }
-    let json = serde_json::to_string_pretty(&crate::json::report(scenario, results)).expect("the report serialises");
+    let json = crate::json::to_json(&crate::json::report(scenario, results, provenance));
     set.add(&dir.join("report.json"), json.into_bytes())?;
-    let html = crate::report::html(scenario, results, &stage_plots);
+    let html = crate::report::html(scenario, results, &stage_plots, provenance, extra);
     set.add(&dir.join("report.html"), html.into_bytes())?;
     Ok(())
 }

@@ -19,7 +19,7 @@ use crate::math::Real;
 pub const MERGE_GAP: Real = 0.1;
 
 /// A closed time interval, s.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, schemars::JsonSchema)]
 pub struct Interval {
     /// Start, s.
     pub start: Real,

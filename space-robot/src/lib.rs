@@ -20,6 +20,7 @@ pub mod momentum;
 pub mod obstacle;
 mod output;
 pub mod planner;
+pub mod provenance;
 pub mod pseudo_distance;
 pub mod reference;
 pub mod robot;

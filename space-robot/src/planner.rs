@@ -27,7 +27,7 @@ use crate::scenario::{Criterion, Monitor, StageParams, StageSchedule, StrategyPa
 use crate::schedule::{JointModes, Schedule, sorted};
 
 /// A pair judged over the look-ahead horizon.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, schemars::JsonSchema)]
 pub struct Candidate {
     /// The pair (a < b).
     pub pair: [usize; 2],
@@ -44,7 +44,7 @@ pub struct Candidate {
 }
 
 /// One reconfiguration the planner made.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, schemars::JsonSchema)]
 pub struct Decision {
     /// s.
     pub t: Real,
@@ -59,7 +59,7 @@ pub struct Decision {
 }
 
 /// A planned schedule and how it was found.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, schemars::JsonSchema)]
 pub struct Plan {
     /// The stage's name.
     pub stage: String,

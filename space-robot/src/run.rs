@@ -3,7 +3,7 @@
 use crate::trajectory::Trajectory;
 
 /// Work counters of a run.
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
+#[derive(Debug, Clone, Copy, PartialEq, Default, serde::Serialize, schemars::JsonSchema)]
 pub struct RunStats {
     /// Accepted integrator steps (Rapier: physics steps).
     pub steps: u64,

@@ -27,7 +27,7 @@ use crate::scenario::StageParams;
 
 /// How closely a model is expected to follow any other model, and how well it conserves
 /// momentum. A pair of models is judged with the looser of its two models' values.
-#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, schemars::JsonSchema)]
 pub struct AgreementTolerances {
     /// Tip position, m; default 1e-3.
     pub tip: Real,

@@ -13,7 +13,7 @@ use crate::trajectory::Trajectory;
 pub const LOST_TRACKING: Real = 0.01;
 
 /// Collision intervals of one obstacle.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, schemars::JsonSchema)]
 pub struct ObstacleSummary {
     /// Obstacle name.
     pub name: String,
@@ -30,7 +30,7 @@ pub struct ObstacleSummary {
 }
 
 /// Summary of a sampled run.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, schemars::JsonSchema)]
 pub struct RunSummary {
     /// RMS tip tracking error, m.
     pub tracking_rms: Real,
