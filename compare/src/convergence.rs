@@ -180,7 +180,7 @@ impl Figure for Convergence<'_> {
                 .margin(12)
                 .x_label_area_size(40)
                 .y_label_area_size(70)
-                .build_cartesian_2d((x0 / 2.0..x1 * 2.0).log_scale(), (y0 / 3.0..y1 * 3.0).log_scale())
+                .build_cartesian_2d((x0 / 2.0..x1 * 2.0).log_scale(), (y0 / 4.0..y1 * 3.0).log_scale())
                 .s()?;
             chart
                 .configure_mesh()
@@ -188,15 +188,18 @@ impl Figure for Convergence<'_> {
                 .y_desc("max |tip − tip_rigid|, m")
                 .x_label_formatter(&|v| format!("{v:.0e}"))
                 .y_label_formatter(&|v| format!("{v:.0e}"))
+                .x_labels(5)
+                .y_labels(5)
                 .draw()
                 .s()?;
-            // A first-order line through the first point, for the eye.
+            // A first-order slope for the eye, at half the first point so that it stays
+            // visible beside a measured order of 1.
             let first = xy[0];
-            let guide: Vec<(Real, Real)> = xy.iter().map(|p| (p.0, first.1 * p.0 / first.0)).collect();
+            let guide: Vec<(Real, Real)> = xy.iter().map(|p| (p.0, 0.5 * first.1 * p.0 / first.0)).collect();
             chart
                 .draw_series(DashedLineSeries::new(guide, 6, 4, BLACK.stroke_width(1)))
                 .s()?
-                .label("order 1")
+                .label("order 1 (slope)")
                 .legend(legend_line(BLACK, 1));
             chart.draw_series(LineSeries::new(xy.clone(), color.stroke_width(2))).s()?.label("measured").legend(legend_line(color, 2));
             chart.draw_series(xy.into_iter().map(|p| Circle::new(p, 4, color.filled()))).s()?;
