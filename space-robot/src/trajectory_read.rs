@@ -169,18 +169,46 @@ pub struct LineCapped<R> {
     since_newline: usize,
 }
 
+impl<R> LineCapped<R> {
+    /// Wraps `inner`.
+    pub fn new(inner: R) -> Self {
+        Self { inner, since_newline: 0 }
+    }
+
+    /// Accounts for `chunk` just read: only its first and last newline matter, since every
+    /// line between them lies inside the chunk (a chunk longer than the cap is scanned in
+    /// full). Fails once a line passes [`MAX_LINE_BYTES`].
+    fn account(&mut self, chunk: &[u8]) -> std::io::Result<()> {
+        let too_long = || {
+            std::io::Error::new(std::io::ErrorKind::InvalidData, format!("a line longer than {MAX_LINE_BYTES} bytes: not a trajectory CSV"))
+        };
+        if chunk.len() > MAX_LINE_BYTES {
+            for &b in chunk {
+                self.since_newline = if b == b'\n' { 0 } else { self.since_newline + 1 };
+                if self.since_newline > MAX_LINE_BYTES {
+                    return Err(too_long());
+                }
+            }
+            return Ok(());
+        }
+        match chunk.iter().position(|&b| b == b'\n') {
+            None => self.since_newline += chunk.len(),
+            Some(first) => {
+                if self.since_newline + first > MAX_LINE_BYTES {
+                    return Err(too_long());
+                }
+                let last = chunk.iter().rposition(|&b| b == b'\n').unwrap_or(first);
+                self.since_newline = chunk.len() - 1 - last;
+            }
+        }
+        if self.since_newline > MAX_LINE_BYTES { Err(too_long()) } else { Ok(()) }
+    }
+}
+
 impl<R: Read> Read for LineCapped<R> {
     fn read(&mut self, buf: &mut [u8]) -> std::io::Result<usize> {
         let n = self.inner.read(buf)?;
-        for &b in &buf[..n] {
-            self.since_newline = if b == b'\n' { 0 } else { self.since_newline + 1 };
-            if self.since_newline > MAX_LINE_BYTES {
-                return Err(std::io::Error::new(
-                    std::io::ErrorKind::InvalidData,
-                    format!("a line longer than {MAX_LINE_BYTES} bytes: not a trajectory CSV"),
-                ));
-            }
-        }
+        self.account(&buf[..n])?;
         Ok(n)
     }
 }
@@ -225,13 +253,14 @@ impl<R: Read> SampleReader<R> {
     /// [`SampleReader::new`], naming the source (a path, or `standard input`) in I/O errors.
     pub fn with_source(reader: R, source: &str, n: usize, n_obstacles: usize, opts: &ReadOptions) -> Result<Self, TrajectoryError> {
         // Lines end at '\n' (a CR before it is trimmed as whitespace): the csv crate's CRLF
-        // mode reports record lines one short.
+        // mode reports record lines one short. Fields are trimmed where they are read: the
+        // csv crate's own trimming copies every record.
         let mut csv = csv::ReaderBuilder::new()
-            .trim(csv::Trim::All)
+            .trim(csv::Trim::None)
             .terminator(csv::Terminator::Any(b'\n'))
             .flexible(true)
             .has_headers(true)
-            .from_reader(LineCapped { inner: reader, since_newline: 0 });
+            .from_reader(LineCapped::new(reader));
         let head = csv.byte_headers().map_err(|e| csv_error(e, source))?.clone();
         let names: Vec<String> = head
             .iter()
@@ -240,7 +269,7 @@ impl<R: Read> SampleReader<R> {
                 let h = std::str::from_utf8(h)
                     .map_err(|_| TrajectoryError::Malformed { line: 1, reason: format!("header field {} is not UTF-8", i + 1) })?;
                 // The csv crate strips a byte-order mark only from the first record it parses.
-                Ok(if i == 0 { h.trim_start_matches('\u{feff}').trim().to_string() } else { h.to_string() })
+                Ok(if i == 0 { h.trim_start_matches('\u{feff}').trim().to_string() } else { h.trim_ascii().to_string() })
             })
             .collect::<Result<_, TrajectoryError>>()?;
         if names.iter().all(|h| h.is_empty()) {
@@ -309,7 +338,7 @@ impl<R: Read> SampleReader<R> {
             let line = self.record.position().map_or(0, |p| p.line());
             match self.record.len() {
                 n if n == self.layout.names.len() => break line,
-                1 if self.record[0].is_empty() => continue, // a blank line ("\r" trimmed)
+                1 if self.record[0].trim_ascii().is_empty() => continue, // a blank line (or "\r")
                 n => {
                     return Err(TrajectoryError::Malformed {
                         line,
@@ -363,7 +392,7 @@ fn wrap_angle(a: Real) -> Real {
 /// Field `i` as a finite number.
 fn field(record: &csv::ByteRecord, names: &[String], i: usize, line: u64) -> Result<Real, TrajectoryError> {
     let bad = |value: String| TrajectoryError::BadValue { line, column: names[i].clone(), value };
-    let raw = record.get(i).ok_or_else(|| bad(String::new()))?;
+    let raw = record.get(i).ok_or_else(|| bad(String::new()))?.trim_ascii();
     let text = std::str::from_utf8(raw).map_err(|_| bad(String::from_utf8_lossy(raw).into_owned()))?;
     match text.parse::<Real>() {
         Ok(v) if v.is_finite() => Ok(v),
@@ -468,4 +497,100 @@ impl Trajectory {
 fn parse_pair(s: &str) -> Option<[usize; 2]> {
     let (a, b) = s.split_once('-')?;
     Some([a.trim().parse().ok()?, b.trim().parse().ok()?])
+}
+
+#[cfg(test)]
+mod line_cap_tests {
+    use super::*;
+    use proptest::prelude::*;
+
+    /// The definition: fails as soon as a run of bytes without a newline passes the cap.
+    fn fails_per_byte(text: &[u8]) -> bool {
+        let mut run = 0usize;
+        text.iter().any(|&b| {
+            run = if b == b'\n' { 0 } else { run + 1 };
+            run > MAX_LINE_BYTES
+        })
+    }
+
+    /// `text` fed to [`LineCapped::account`] in chunks of the given sizes (cycled).
+    fn fails_chunked(text: &[u8], sizes: &[usize]) -> bool {
+        let mut cap = LineCapped::new(());
+        let mut rest = text;
+        for &size in sizes.iter().cycle() {
+            if rest.is_empty() {
+                return false;
+            }
+            let (chunk, tail) = rest.split_at(size.clamp(1, rest.len()));
+            if cap.account(chunk).is_err() {
+                return true;
+            }
+            rest = tail;
+        }
+        unreachable!("the sizes cycle until the text is consumed")
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(24))]
+        #[test]
+        fn chunked_accounting_matches_the_per_byte_definition(
+            lines in prop::collection::vec(prop_oneof![0usize..600, (MAX_LINE_BYTES - 2)..(MAX_LINE_BYTES + 3)], 1..4),
+            sizes in prop::collection::vec(prop_oneof![1usize..9000, (MAX_LINE_BYTES - 1)..(MAX_LINE_BYTES + 2)], 1..4),
+        ) {
+            let mut text = Vec::new();
+            for (k, len) in lines.iter().enumerate() {
+                text.extend(std::iter::repeat_n(b'1', *len));
+                if k + 1 < lines.len() {
+                    text.push(b'\n');
+                }
+            }
+            prop_assert_eq!(fails_chunked(&text, &sizes), fails_per_byte(&text));
+        }
+    }
+
+    #[test]
+    fn an_endless_line_is_refused() {
+        let zeros = std::io::repeat(0u8);
+        let mut r = LineCapped::new(zeros);
+        let mut buf = vec![0u8; 8192];
+        let reads = (0..=MAX_LINE_BYTES / 8192 + 1).map(|_| r.read(&mut buf)).position(|x| x.is_err());
+        assert_eq!(reads, Some(MAX_LINE_BYTES / 8192), "refused on the read that passes the cap");
+    }
+}
+
+#[cfg(test)]
+mod trimming_tests {
+    use super::*;
+
+    /// Every pose of `text` (one link, no obstacles).
+    fn poses(text: &str) -> Vec<(u64, Real, Vec2, Real, Vec<Real>)> {
+        let mut r = SampleReader::new(text.as_bytes(), 1, 0, &ReadOptions::default()).unwrap();
+        let mut out = Vec::new();
+        while let Some(s) = r.next_sample().unwrap() {
+            out.push((s.line, s.t, s.base, s.phi, s.q.clone()));
+        }
+        out
+    }
+
+    #[test]
+    fn padded_quoted_and_crlf_fields_read_like_plain_ones() {
+        let plain = "t,base_x,base_y,base_angle,q1\n0,1.5,2,0.1,0.2\n0.01,1.5,2,0.1,0.25\n";
+        let padded = "\u{feff}\" t \", base_x ,\tbase_y,\"base_angle\" ,q1 \r\n 0 ,\" 1.5 \",2\t,0.1, 0.2\r\n\r\n0.01 ,1.5,2,0.1,0.25\r\n";
+        let (a, b) = (poses(plain), poses(padded));
+        assert_eq!(a.len(), 2);
+        // Same values; the padded file's second row is on line 4 (a blank line before it).
+        assert_eq!(
+            a.iter().map(|p| (p.1, p.2, p.3, p.4.clone())).collect::<Vec<_>>(),
+            b.iter().map(|p| (p.1, p.2, p.3, p.4.clone())).collect::<Vec<_>>()
+        );
+        assert_eq!(b.iter().map(|p| p.0).collect::<Vec<_>>(), [2, 4]);
+    }
+
+    #[test]
+    fn inner_spaces_are_still_refused() {
+        let text = "t,base_x,base_y,base_angle,q1\n0,1 5,2,0.1,0.2\n";
+        let mut r = SampleReader::new(text.as_bytes(), 1, 0, &ReadOptions::default()).unwrap();
+        let e = r.next_sample().unwrap_err().to_string();
+        assert!(e.contains("base_x") && e.contains("1 5"), "{e}");
+    }
 }
