@@ -4,10 +4,10 @@
 use criterion::{Criterion, criterion_group, criterion_main};
 use rigid_model::RigidModel;
 use space_robot::Scenario;
+use space_robot::control::JointModes;
 use space_robot::integrate::{InitialCondition, Method, OdeModel};
 use space_robot::planner::{look_ahead, plan};
 use space_robot::run::NoProgress;
-use space_robot::schedule::JointModes;
 use std::hint::black_box;
 
 fn one_look_ahead(c: &mut Criterion) {

@@ -639,7 +639,7 @@ impl Figure for TipPath<'_> {
 }
 
 /// The centre of obstacle `o` at 241 times over the stage (only t = 0 for a static one).
-fn obstacle_trace<'a>(model: &'a Model, o: &'a space_robot::obstacle::Obstacle) -> impl Iterator<Item = Vec2> + 'a {
+fn obstacle_trace<'a>(model: &'a Model, o: &'a space_robot::obstacles::Obstacle) -> impl Iterator<Item = Vec2> + 'a {
     let n = if o.motion.is_static() { 0 } else { 240 };
     (0..=n).map(move |k| o.center_at(model.scenario.duration * k as Real / n.max(1) as Real))
 }

@@ -22,6 +22,7 @@ pub mod model;
 pub mod obstacles;
 mod output;
 pub mod planner;
+pub mod provenance;
 pub mod robot;
 pub mod run;
 pub mod scenario;

@@ -4,7 +4,7 @@
 
 use proptest::prelude::*;
 use space_robot::math::Vec2;
-use space_robot::obstacle::{Motion, Path};
+use space_robot::obstacles::{Motion, Path};
 
 fn motion() -> impl Strategy<Value = Motion> {
     let v = (-2.0..2.0f64, -2.0..2.0f64).prop_map(|(x, y)| Vec2::new(x, y));

@@ -129,7 +129,7 @@ pub fn plan_with<M: OdeModel + Sync + ?Sized>(
 ///
 /// ```no_run
 /// # fn demo<M: space_robot::integrate::OdeModel + Sync>(m: &M) {
-/// use space_robot::{integrate::InitialCondition, schedule::JointModes};
+/// use space_robot::{integrate::InitialCondition, control::JointModes};
 /// let s = space_robot::Scenario::paper_auto();
 /// let strategy = s.stage("auto").unwrap().strategy().unwrap().clone();
 /// let ic = InitialCondition { t: 0.0, x: m.initial_state(), modes: JointModes::initial([1, 4], &m.model().robot.initial_q) };

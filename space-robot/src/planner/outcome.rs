@@ -6,7 +6,7 @@ use crate::math::Real;
 use crate::scenario::{StageParams, StageSchedule, SwitchParams};
 
 /// A pair judged over the look-ahead horizon.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, schemars::JsonSchema)]
 pub struct Candidate {
     /// The pair (a < b).
     pub pair: [usize; 2],
@@ -23,7 +23,7 @@ pub struct Candidate {
 }
 
 /// One reconfiguration the planner made.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, schemars::JsonSchema)]
 pub struct Decision {
     /// s.
     pub t: Real,
@@ -38,7 +38,7 @@ pub struct Decision {
 }
 
 /// Which planner produced a plan.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, schemars::JsonSchema)]
 #[serde(rename_all = "kebab-case")]
 pub enum FoundBy {
     /// The greedy look-ahead alone.
@@ -50,7 +50,7 @@ pub enum FoundBy {
 }
 
 /// A planned schedule and how it was found.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, schemars::JsonSchema)]
 pub struct Plan {
     /// The stage's name.
     pub stage: String,
@@ -84,7 +84,7 @@ impl Plan {
 }
 
 /// A contact of a least-bad schedule, found by running it over the whole stage.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, schemars::JsonSchema)]
 pub struct PlanContact {
     /// The obstacle's name.
     pub obstacle: String,
