@@ -256,12 +256,14 @@ fn profile(file: &Path, n: usize, limits: &space_robot::Limits) -> Result<i32, F
                 add(&format!("run {}", sim.id()), process_cpu() - t);
                 let Ok(out) = out else { continue };
                 let t = process_cpu();
-                let audit = compare::audit::audit_model(&model, &out.trajectory, &Default::default()).map_err(|e| Failure::Runtime(e.into()))?;
+                let audit =
+                    compare::audit::audit_model(&model, &out.trajectory, &Default::default()).map_err(|e| Failure::Runtime(e.into()))?;
                 add("audit (exact shapes, between samples)", process_cpu() - t);
                 runs.push((sim.id(), sim.tolerances(), out, audit));
             }
             let t = process_cpu();
-            let judged: Vec<Judged> = runs.iter().map(|(id, tol, out, _)| Judged { id, trajectory: &out.trajectory, tolerances: *tol }).collect();
+            let judged: Vec<Judged> =
+                runs.iter().map(|(id, tol, out, _)| Judged { id, trajectory: &out.trajectory, tolerances: *tol }).collect();
             let mut verdicts = 0;
             for a in 0..judged.len() {
                 verdicts += conservation(&judged[a], &tol).len();
@@ -296,6 +298,11 @@ fn profile(file: &Path, n: usize, limits: &space_robot::Limits) -> Result<i32, F
     }
     println!("  {:<42} {:8.4} s", "total (the parts one after the other)", per_case);
     println!("  {:<42} {:8.4} s", "run_case (the models in parallel threads)", check / n as f64);
-    println!("  => {:.0} cases per minute on 2 idle cores ({:.0} on one); wall {:.1} s here", 120.0 / per_case, 60.0 / per_case, wall.elapsed().as_secs_f64());
+    println!(
+        "  => {:.0} cases per minute on 2 idle cores ({:.0} on one); wall {:.1} s here",
+        120.0 / per_case,
+        60.0 / per_case,
+        wall.elapsed().as_secs_f64()
+    );
     Ok(0)
 }

@@ -60,7 +60,8 @@ fn draw_map<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, m: &MapData, titl
         .build_cartesian_2d(lo - px..hi + px, ylo - py..yhi + py)?;
     chart.configure_mesh().x_desc(m.keys[0].as_str()).y_desc(m.keys[1].as_str()).light_line_style(WHITE.mix(0.0)).draw()?;
     let n = m.points.len().max(1) as f64;
-    let size = (220.0 / n.sqrt()).clamp(2.0, 9.0) as i32;
+    // Half-width of a marker: neighbours on a 20 × 20 grid just touch.
+    let size = (110.0 / n.sqrt()).clamp(2.0, 9.0) as i32;
     for (k, (label, colour)) in m.legend.iter().enumerate() {
         let pts: Vec<(f64, f64)> = m.points.iter().filter(|p| p.2 == k).map(|p| (p.0, p.1)).collect();
         let c = *colour;
@@ -124,12 +125,14 @@ fn draw_hist<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, h: &HistData, ti
 
 const SIZE: (u32, u32) = (560, 460);
 
-fn render(
-    name: String,
-    title: String,
-    draw: &dyn Fn(&DrawingArea<SVGBackend, Shift>) -> Result<(), String>,
-    draw_png: &dyn Fn(&DrawingArea<BitMapBackend, Shift>) -> Result<(), String>,
-) -> Result<Picture, SweepError> {
+/// Draws a picture on the SVG backend.
+type SvgDraw<'a> = &'a dyn Fn(&DrawingArea<SVGBackend, Shift>) -> Result<(), String>;
+/// Draws the same picture on the bitmap backend.
+type PngDraw<'a> = &'a dyn Fn(&DrawingArea<BitMapBackend, Shift>) -> Result<(), String>;
+/// An outcome map: its name, the category of a stage, the legend.
+type MapKind = (&'static str, fn(&StageRecord) -> usize, Vec<(&'static str, RGBColor)>);
+
+fn render(name: String, title: String, draw: SvgDraw, draw_png: PngDraw) -> Result<Picture, SweepError> {
     crate::plots::register_font();
     let err = |message: String| SweepError::Plot { name: name.clone(), message };
     let mut svg = String::new();
@@ -168,6 +171,16 @@ fn contact(s: &StageRecord) -> usize {
         _ => 2,
     }
 }
+/// The reference model's barrier against its exact audit: 0 a real contact, 1 a false
+/// alarm (some pseudo-distance below 0, no contact), 2 clear, 3 not run.
+fn barrier(s: &StageRecord) -> usize {
+    match (s.status, s.models.first()) {
+        (Status::Ok, Some(m)) if m.contact => 0,
+        (Status::Ok, Some(m)) if m.least_pseudo_distance.iter().any(|(_, p)| p.is_some_and(|p| p < 0.0)) => 1,
+        (Status::Ok, Some(_)) => 2,
+        _ => 3,
+    }
+}
 fn ended(s: &StageRecord) -> usize {
     match s.status {
         Status::Ok => 0,
@@ -189,9 +202,14 @@ pub fn pictures(sweep: &Sweep, records: &[CaseRecord]) -> Result<Vec<Picture>, S
             let keys = [sweep.file.vary[jx].key.clone(), jy.map_or("case".into(), |j| sweep.file.vary[j].key.clone())];
             let pos =
                 |r: &CaseRecord| (r.values[jx].number.unwrap_or(0.0), jy.map_or(r.index as f64, |j| r.values[j].number.unwrap_or(0.0)));
-            let maps: [(&str, fn(&StageRecord) -> usize, Vec<(&'static str, RGBColor)>); 3] = [
+            let maps: [MapKind; 4] = [
                 ("agreement", agreement, vec![("agree", GREEN), ("disagree", RED), ("not run", GREY)]),
                 ("contact", contact, vec![("contact", RED), ("clear", BLUE), ("not run", GREY)]),
+                (
+                    "barrier",
+                    barrier,
+                    vec![("contact (exact)", RED), ("false alarm: barrier < 0, clear", ORANGE), ("clear", BLUE), ("not run", GREY)],
+                ),
                 ("outcome", ended, vec![("ran", GREEN), ("no plan", ORANGE), ("failed", RED), ("invalid", GREY)]),
             ];
             for (what, f, legend) in maps {

@@ -101,6 +101,10 @@ pub struct ModelRecord {
     pub contact: bool,
     /// Least exact clearance per obstacle (name, m), in scenario order.
     pub least_clearance: Vec<(String, Option<f64>)>,
+    /// Least pseudo-distance of the joints and the tip per obstacle (name, m²): the
+    /// paper's barrier; below 0 it reports a collision.
+    #[serde(default)]
+    pub least_pseudo_distance: Vec<(String, Option<f64>)>,
     /// Largest tip tracking error, m.
     pub tracking_max: Option<f64>,
     /// Largest |linear momentum| over the run, kg m/s (it starts at 0).

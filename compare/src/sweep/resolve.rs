@@ -181,12 +181,12 @@ fn check_knobs(k: &ModelKnobs) -> Result<(), (&'static str, String, &'static str
         return Err(("rapier.substeps", n.to_string(), "must lie in 1..=1000"));
     }
     if let Some(r) = k.ode.rtol
-        && !(r >= 1e-14 && r <= 0.1)
+        && !(1e-14..=0.1).contains(&r)
     {
         return Err(("ode.rtol", r.to_string(), "must lie in [1e-14, 0.1]"));
     }
     if let Some(a) = k.ode.atol
-        && !(a >= 1e-16 && a <= 1.0)
+        && !(1e-16..=1.0).contains(&a)
     {
         return Err(("ode.atol", a.to_string(), "must lie in [1e-16, 1]"));
     }

@@ -137,6 +137,7 @@ pub fn stage_record(r: &StageResult) -> StageRecord {
             id: m.id.clone(),
             contact: m.audit.any_contact,
             least_clearance: m.summary.obstacles.iter().map(|o| (o.name.clone(), finite(o.min_clearance))).collect(),
+            least_pseudo_distance: m.summary.obstacles.iter().map(|o| (o.name.clone(), finite(o.min_pseudo))).collect(),
             tracking_max: finite(m.summary.tracking_max),
             linear_momentum_drift: m.summary.max_linear_momentum.and_then(finite),
             angular_momentum_drift: m.summary.max_angular_momentum.and_then(finite),

@@ -116,6 +116,9 @@ fn row_cells(rec: &CaseRecord) -> Vec<(Cells, Cells, Cells)> {
                 for (o, c) in &m.least_clearance {
                     middle.push((format!("{}: least clearance {o} (m)", m.id), Cell::Float(*c)));
                 }
+                for (o, p) in &m.least_pseudo_distance {
+                    middle.push((format!("{}: least pseudo-distance {o} (m2)", m.id), Cell::Float(*p)));
+                }
                 middle.push((format!("{}: max tracking error (m)", m.id), Cell::Float(m.tracking_max)));
                 middle.push((format!("{}: linear momentum drift (kg m/s)", m.id), Cell::Float(m.linear_momentum_drift)));
                 middle.push((format!("{}: angular momentum drift (kg m2/s)", m.id), Cell::Float(m.angular_momentum_drift)));
