@@ -55,3 +55,21 @@ fn bad_sweep_files_are_refused_naming_key_and_value() {
     .unwrap_err();
     assert!(e.to_string().contains("stages[0] = IV"), "{e}");
 }
+
+#[test]
+fn the_printed_example_and_the_shipped_campaigns_are_valid() {
+    let ex = Sweep::new(SweepFile::from_toml_str(compare::sweep::EXAMPLE).unwrap(), space_robot::Scenario::paper(), &Default::default()).unwrap();
+    assert_eq!(ex.case_count(), 16);
+    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../examples");
+    let grid = Sweep::from_file(&root.join("hexagon-grid.toml"), &Default::default()).unwrap();
+    assert_eq!(grid.case_count(), 400);
+    // The grid holds the paper's position (0.90, 0.72) within half a step (0.0079 m).
+    let near = (0..400).map(|i| grid.case(i)).any(|c| {
+        let x = compare::sweep::as_number(&c.values[0].1).unwrap();
+        let y = compare::sweep::as_number(&c.values[1].1).unwrap();
+        (x - 0.90).abs() < 0.008 && (y - 0.72).abs() < 0.008
+    });
+    assert!(near);
+    let mc = Sweep::from_file(&root.join("gains-masses-monte-carlo.toml"), &Default::default()).unwrap();
+    assert_eq!(mc.case_count(), 100);
+}
