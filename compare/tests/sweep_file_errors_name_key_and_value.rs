@@ -58,7 +58,8 @@ fn bad_sweep_files_are_refused_naming_key_and_value() {
 
 #[test]
 fn the_printed_example_and_the_shipped_campaigns_are_valid() {
-    let ex = Sweep::new(SweepFile::from_toml_str(compare::sweep::EXAMPLE).unwrap(), space_robot::Scenario::paper(), &Default::default()).unwrap();
+    let ex = Sweep::new(SweepFile::from_toml_str(compare::sweep::EXAMPLE).unwrap(), space_robot::Scenario::paper(), &Default::default())
+        .unwrap();
     assert_eq!(ex.case_count(), 16);
     let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../examples");
     let grid = Sweep::from_file(&root.join("hexagon-grid.toml"), &Default::default()).unwrap();

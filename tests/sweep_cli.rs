@@ -1,0 +1,43 @@
+//! Guards `xcheck sweep`'s command line: the printed example, refusals with exit 2, a
+//! campaign with exit 0, a merge missing a shard with exit 3.
+
+use std::process::Command;
+
+fn xcheck(args: &[&str]) -> (i32, String, String) {
+    let out = Command::new(env!("CARGO_BIN_EXE_xcheck")).args(args).output().unwrap();
+    (out.status.code().unwrap_or(-1), String::from_utf8_lossy(&out.stdout).into(), String::from_utf8_lossy(&out.stderr).into())
+}
+
+#[test]
+fn sweep_exit_codes_follow_the_scheme() {
+    let (code, example, _) = xcheck(&["sweep", "--example"]);
+    assert_eq!(code, 0);
+    assert!(example.contains("[[vary]]"));
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    // A base of 1 s of stage I only, and two cases.
+    let mut base = space_robot::Scenario::paper();
+    base.stages.truncate(1);
+    base.duration = 1.0;
+    std::fs::write(d.join("base.toml"), base.to_toml_string()).unwrap();
+    let sweep = "name = \"cli\"\nbase = \"base.toml\"\n[[vary]]\nkey = \"tip_pid.kp\"\nvalues = [2900.0, 3100.0]\n";
+    std::fs::write(d.join("s.toml"), sweep).unwrap();
+    std::fs::write(d.join("bad.toml"), sweep.replace("tip_pid.kp", "tip_pid.kx")).unwrap();
+    let p = |n: &str| d.join(n).display().to_string();
+    let (code, _, err) = xcheck(&["sweep", &p("bad.toml"), "--out", &p("o")]);
+    assert_eq!(code, 2, "{err}");
+    assert!(err.contains("vary[0].key = tip_pid.kx") && err.trim().lines().count() == 1, "{err}");
+    let (code, _, err) = xcheck(&["sweep", &p("s.toml"), "--out", &p("o"), "--shard", "2/2"]);
+    assert_eq!(code, 2, "{err}");
+    assert!(err.contains("--shard = 2/2"), "{err}");
+    let (code, out, err) = xcheck(&["sweep", &p("s.toml"), "--out", &p("all")]);
+    assert_eq!(code, 0, "{out}{err}");
+    assert!(out.contains("agree 2, disagree 0, contact 0"), "{out}");
+    let (code, _, err) = xcheck(&["sweep", &p("s.toml"), "--out", &p("half"), "--shard", "1/2"]);
+    assert_eq!(code, 0, "{err}");
+    let (code, _, err) = xcheck(&["sweep", "merge", &p("half"), "--out", &p("merged")]);
+    assert_eq!(code, 3, "{err}");
+    assert!(err.contains("1 of 2 cases"), "{err}");
+    let (code, _, err) = xcheck(&["sweep", "report", &p("all"), "7"]);
+    assert_eq!(code, 2, "{err}");
+}
