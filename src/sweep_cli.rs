@@ -27,7 +27,7 @@ pub struct SweepArgs {
     file: Option<PathBuf>,
     /// The campaign folder: `cases/<id>.json` per case, `summary.csv`, `.json`, `.parquet`,
     /// `timings.csv`, `sweep.html`. Rerunning into it skips the cases already done.
-    #[arg(long, required_unless_present = "example")]
+    #[arg(long, required_unless_present_any = ["example", "profile"])]
     out: Option<PathBuf>,
     /// Run only the cases with index ≡ K (mod N), e.g. `--shard 0/4`; join the folders with
     /// `xcheck sweep merge`.
@@ -80,12 +80,12 @@ pub fn sweep(a: &SweepArgs, limits: space_robot::Limits) -> Result<i32, Failure>
         Some(SweepCommand::Merge { dirs, out }) => merge(dirs, out, &limits),
         Some(SweepCommand::Report { dir, case }) => report(dir, case, &limits),
         None => {
+            if let (Some(file), Some(n)) = (&a.file, a.profile) {
+                return profile(file, n, &limits);
+            }
             let (Some(file), Some(out)) = (&a.file, &a.out) else {
                 return Err(Failure::BadInput(anyhow::anyhow!("xcheck sweep FILE --out DIR: both are needed")));
             };
-            if let Some(n) = a.profile {
-                return profile(file, n, &limits);
-            }
             run(file, out, a.shard.as_deref(), a.threads, &limits)
         }
     }
