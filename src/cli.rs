@@ -521,14 +521,15 @@ fn methods(
         IntegratorKind::Rk4 => bondgraph_model::Method::Rk4 { dt: solver.dt.unwrap_or(5e-6) },
     };
     let max_steps = limits().max_steps;
-    if let bondgraph_model::Method::Rk4 { dt } = method {
-        if dt > 0.0 && s.duration / dt > max_steps as f64 {
-            return Err(bad(anyhow::anyhow!(
-                "--dt = {dt}: RK4 needs {:.3e} steps for {} s, over the limit of {max_steps} (raise it with --limit steps=N)",
-                s.duration / dt,
-                s.duration
-            )));
-        }
+    if let bondgraph_model::Method::Rk4 { dt } = method
+        && dt > 0.0
+        && s.duration / dt > max_steps as f64
+    {
+        return Err(bad(anyhow::anyhow!(
+            "--dt = {dt}: RK4 needs {:.3e} steps for {} s, over the limit of {max_steps} (raise it with --limit steps=N)",
+            s.duration / dt,
+            s.duration
+        )));
     }
     let model = space_robot::Model::new(s);
     let pairs = stage_pairs(s, stage);

@@ -155,19 +155,6 @@ impl BondGraphModel {
         }))
     }
 
-    /// Kinetic energy of the I elements plus potential energy of the pads' C elements, J.
-    pub fn stored_energy(&self, x: &[Real]) -> Real {
-        let (l, robot) = (&self.layout, &self.model.robot);
-        let kinetic: Real = (0..=l.n)
-            .map(|k| {
-                let i = l.momentum(k);
-                Layout::vec2(x, i).norm_squared() / (2.0 * robot.body_mass(k)) + x[i + 2] * x[i + 2] / (2.0 * robot.body_inertia(k))
-            })
-            .sum();
-        let pads: Real = (1..=l.n).map(|j| 0.5 * self.pad_stiffness * Layout::vec2(x, l.pad(j)).norm_squared()).sum();
-        kinetic + pads
-    }
-
     /// Power delivered by the controller's Se elements, W (needs a prior [`Self::rhs`]).
     pub fn control_power(&self, ws: &Workspace) -> Real {
         ws.tau.iter().zip(&ws.qdot).map(|(t, w)| t * w).sum()

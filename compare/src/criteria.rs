@@ -178,16 +178,6 @@ impl Column {
     }
 }
 
-/// Collision intervals of one column of obstacle `k` over `rows`.
-pub fn column_intervals(rows: &[Row], k: usize, which: &str, merge_gap: Real) -> Vec<Interval> {
-    let col = match which {
-        "pseudo" => Column::Pseudo,
-        "pseudo_arm" => Column::PseudoArm,
-        _ => Column::Clearance,
-    };
-    intervals_of(rows, k, col, merge_gap)
-}
-
 fn intervals_of(rows: &[Row], k: usize, col: Column, merge_gap: Real) -> Vec<Interval> {
     let t: Vec<Real> = rows.iter().map(|r| r.t).collect();
     let v: Vec<Real> = rows.iter().map(|r| col.get(&r.obstacles[k])).collect();

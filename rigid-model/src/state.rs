@@ -40,10 +40,6 @@ impl Layout {
     pub fn is_empty(&self) -> bool {
         false
     }
-    /// Number of generalised coordinates: n + 3.
-    pub fn dofs(&self) -> usize {
-        self.n + 3
-    }
     /// Index of θ_j (1-based).
     pub fn joint(&self, j: usize) -> usize {
         2 + j

@@ -60,11 +60,6 @@ pub fn negative_intervals(times: &[Real], values: &[Real], merge_gap: Real) -> V
     merged
 }
 
-/// Whether two interval sets are the same events within `tol` at each end (model.md §7).
-pub fn same_intervals(a: &[Interval], b: &[Interval], tol: Real) -> bool {
-    a.len() == b.len() && a.iter().zip(b).all(|(x, y)| (x.start - y.start).abs() <= tol && (x.end - y.end).abs() <= tol)
-}
-
 /// Human-readable list, e.g. `12.61–17.08 s`, or `none`.
 pub fn describe(iv: &[Interval]) -> String {
     if iv.is_empty() {

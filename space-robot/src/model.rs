@@ -85,10 +85,4 @@ impl Model {
             })
             .collect()
     }
-
-    /// The sample times 0, Δ, 2Δ, … duration (computed as k Δ, never accumulated).
-    pub fn sample_times(&self) -> impl Iterator<Item = Real> + '_ {
-        let dt = self.scenario.sample_interval;
-        (0..self.scenario.n_samples()).map(move |k| k as Real * dt)
-    }
 }

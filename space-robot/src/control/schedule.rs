@@ -17,22 +17,6 @@ impl Schedule {
     pub fn from_stage(stage: &StageParams) -> Option<Self> {
         stage.switches().map(|sw| Self { switches: sw.iter().map(|s| (s.time, sorted(s.active))).collect() })
     }
-
-    /// The active pair at time t (a switch at exactly t already counts).
-    pub fn pair_at(&self, t: Real) -> [usize; 2] {
-        let mut pair = self.switches[0].1;
-        for &(ts, p) in &self.switches {
-            if ts <= t {
-                pair = p;
-            }
-        }
-        pair
-    }
-
-    /// Switch times strictly after 0, in order: where an integrator step must end.
-    pub fn switch_times(&self) -> impl Iterator<Item = Real> + '_ {
-        self.switches.iter().skip(1).map(|s| s.0)
-    }
 }
 
 /// The pair with its smaller joint first.

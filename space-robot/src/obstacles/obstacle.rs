@@ -102,23 +102,6 @@ impl Motion {
         pose(self.center_at(t), self.angle_at(t))
     }
 
-    /// Velocity of the centre at time t (right-sided at the waypoints), m/s.
-    pub fn velocity_at(&self, t: Real) -> Vec2 {
-        match &self.path {
-            Path::Static => Vec2::zeros(),
-            Path::Linear { velocity } => *velocity,
-            Path::Orbit { pivot, rate } => *rate * crate::math::perp(self.center_at(t) - pivot),
-            Path::Waypoints { times, points } => {
-                let k = times.partition_point(|&x| x <= t);
-                if k == times.len() {
-                    return Vec2::zeros();
-                }
-                let (t0, p0) = if k == 0 { (0.0, self.start) } else { (times[k - 1], points[k - 1]) };
-                (points[k] - p0) / (times[k] - t0)
-            }
-        }
-    }
-
     /// Bound on the speed of any point within `radius` of the centre, at any time, m/s.
     pub fn max_point_speed(&self, radius: Real) -> Real {
         let centre = match &self.path {

@@ -116,13 +116,6 @@ pub struct Sample {
 }
 
 impl Sample {
-    /// The sample of an in-memory row (index `i`), every derived column present.
-    pub fn of_row(i: usize, r: &Row) -> Self {
-        let mut s = Sample::default();
-        s.set_from_row(i, r);
-        s
-    }
-
     /// Overwrites `self` with row `i`, reusing its buffers.
     pub fn set_from_row(&mut self, i: usize, r: &Row) {
         self.line = i as u64 + 2;

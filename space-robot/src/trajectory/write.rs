@@ -6,7 +6,6 @@
 //! extras `momentum_x, momentum_y, angular_momentum` (kg m/s, kg m²/s) that the models write.
 
 use std::fmt::Write as _;
-use std::path::Path;
 
 use crate::error::TrajectoryError;
 use crate::math::{Real, Vec2};
@@ -129,11 +128,5 @@ impl Trajectory {
             out.push('\n');
         }
         Ok(out)
-    }
-
-    /// Writes the CSV through [`crate::write_file`]: a whole file or nothing (a FIFO, a
-    /// device or `-` is streamed into); refuses non-finite values before touching `path`.
-    pub fn write_csv(&self, path: &Path) -> Result<(), TrajectoryError> {
-        Ok(crate::output::write_file(path, self.to_csv()?.as_bytes())?)
     }
 }
