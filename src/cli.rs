@@ -633,7 +633,7 @@ fn compare(a: &CompareArgs) -> Result<i32, Failure> {
             pb.set_position((t * 100.0).round() as u64);
         }
     };
-    let results = compare::harness::compare_all(&s, stages.as_deref(), &opts, &progress);
+    let results = compare::compare_all(&s, stages.as_deref(), &opts, &progress);
     bars.iter().for_each(|(_, pb)| pb.finish_and_clear());
     let results = results.map_err(compare_failure)?;
     if crate::outputs::human() {
@@ -648,7 +648,7 @@ fn compare(a: &CompareArgs) -> Result<i32, Failure> {
         extra.push(study.figure().map_err(compare_failure)?);
     }
     let mut set = space_robot::OutputSet::new();
-    compare::write::stage_outputs_with(&mut set, &a.out, &s, &results, &prov, &extra).map_err(compare_failure)?;
+    compare::stage_outputs_with(&mut set, &a.out, &s, &results, &prov, &extra).map_err(compare_failure)?;
     if !plans.is_empty() {
         // How each automatic schedule was chosen: decisions and every candidate's scores.
         let doc = compare::json::PlansDocument { provenance: &prov, plans: &plans };
@@ -669,7 +669,7 @@ fn models_of(
     method: bondgraph_model::Method,
     step: rapier_model::StepSettings,
 ) -> Result<Vec<std::sync::Arc<dyn space_robot::simulator::Simulator>>, Failure> {
-    let settings = compare::models::ModelSettings {
+    let settings = compare::ModelSettings {
         rigid: rigid_model::RigidSimulator { method, ..Default::default() },
         bondgraph: bondgraph_model::BondGraphSimulator { method },
         rapier: rapier_model::RapierSimulator {
@@ -678,7 +678,7 @@ fn models_of(
             max_steps: Some(step.max_steps),
         },
     };
-    let mut ids: Vec<String> = a.models.clone().unwrap_or_else(|| compare::models::BUILTIN.iter().map(|s| s.to_string()).collect());
+    let mut ids: Vec<String> = a.models.clone().unwrap_or_else(|| compare::BUILTIN.iter().map(|s| s.to_string()).collect());
     if let Some(r) = &a.reference {
         if !ids.contains(r) {
             return Err(bad(anyhow::anyhow!("--reference = {r}: not among the models run ({})", ids.join(", "))));
@@ -692,9 +692,8 @@ fn models_of(
         if !seen.insert(id.clone()) {
             return Err(bad(anyhow::anyhow!("--models: {id} is named twice")));
         }
-        let m = compare::models::builtin(id, &settings).ok_or_else(|| {
-            bad(anyhow::anyhow!("--models: unknown model {id:?}; the models are {}", compare::models::BUILTIN.join(", ")))
-        })?;
+        let m = compare::builtin(id, &settings)
+            .ok_or_else(|| bad(anyhow::anyhow!("--models: unknown model {id:?}; the models are {}", compare::BUILTIN.join(", "))))?;
         out.push(m);
     }
     if out.len() < 2 {

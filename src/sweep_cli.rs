@@ -218,7 +218,7 @@ fn process_cpu() -> f64 {
 
 /// `--profile N`: the per-case cost, part by part, in CPU seconds of one thread.
 fn profile(file: &Path, n: usize, limits: &space_robot::Limits) -> Result<i32, Failure> {
-    use compare::criteria::{Judged, compare_pair, conservation};
+    use compare::{Judged, compare_pair, conservation};
     let sweep = Sweep::from_file(file, limits).map_err(sweep_failure)?;
     let n = n.min(sweep.case_count());
     if n == 0 {

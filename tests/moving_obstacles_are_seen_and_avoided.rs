@@ -4,7 +4,7 @@
 //! least-bad schedule and its contact are reported.
 
 use compare::StageResult;
-use compare::harness::{CompareOptions, compare_all};
+use compare::{CompareOptions, compare_all};
 use rigid_model::RigidModel;
 use space_robot::Scenario;
 use space_robot::integrate::Method;

@@ -5,7 +5,7 @@
 use bondgraph_model::planner::plan;
 use bondgraph_model::{BondGraphModel, Method};
 use compare::StageResult;
-use compare::harness::{CompareOptions, compare_all};
+use compare::{CompareOptions, compare_all};
 use space_robot::Scenario;
 use space_robot::run::NoProgress;
 

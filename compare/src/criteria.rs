@@ -10,7 +10,7 @@
 //! tips part by more than the tip tolerance.
 //!
 //! ```
-//! use compare::criteria::{compare_pair, Judged, Tolerances};
+//! use compare::{compare_pair, Judged, Tolerances};
 //! use space_robot::{simulator::AgreementTolerances, trajectory::Trajectory};
 //! let empty = Trajectory::default();
 //! let a = Judged { id: "a", trajectory: &empty, tolerances: AgreementTolerances::default() };

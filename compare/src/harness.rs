@@ -13,7 +13,7 @@ use space_robot::summary::RunSummary;
 use crate::audit::{AuditSettings, audit_model};
 use crate::criteria::{Judged, Tolerances, compare_pair, conservation};
 use crate::error::CompareError;
-use crate::models::{ModelSettings, all};
+use crate::models::{ModelSettings, all_builtin};
 use crate::result::{ModelRun, StageResult};
 
 /// Everything that can be set for a comparison.
@@ -30,7 +30,7 @@ pub struct CompareOptions {
 impl Default for CompareOptions {
     /// Every built-in model at its defaults, model.md §7's tolerances, the full audit.
     fn default() -> Self {
-        Self { models: all(&ModelSettings::default()), tolerances: Tolerances::default(), audit: AuditSettings::default() }
+        Self { models: all_builtin(&ModelSettings::default()), tolerances: Tolerances::default(), audit: AuditSettings::default() }
     }
 }
 

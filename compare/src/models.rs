@@ -33,6 +33,6 @@ pub fn builtin(id: &str, settings: &ModelSettings) -> Option<Arc<dyn Simulator>>
 }
 
 /// Every built-in model, in [`BUILTIN`] order.
-pub fn all(settings: &ModelSettings) -> Vec<Arc<dyn Simulator>> {
+pub fn all_builtin(settings: &ModelSettings) -> Vec<Arc<dyn Simulator>> {
     BUILTIN.iter().filter_map(|id| builtin(id, settings)).collect()
 }

@@ -62,7 +62,7 @@ fn opt_t(t: Option<f64>) -> String {
 /// The tolerances a pair was judged with, as one sentence.
 ///
 /// ```
-/// use compare::criteria::{compare_pair, Judged, Tolerances};
+/// use compare::{compare_pair, Judged, Tolerances};
 /// use space_robot::{simulator::AgreementTolerances, trajectory::Trajectory};
 /// let empty = Trajectory::default();
 /// let a = Judged { id: "a", trajectory: &empty, tolerances: AgreementTolerances::default() };

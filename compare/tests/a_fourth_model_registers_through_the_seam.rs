@@ -4,8 +4,8 @@
 
 use std::sync::Arc;
 
-use compare::harness::{CompareOptions, compare_stage};
-use compare::models::{ModelSettings, builtin};
+use compare::{CompareOptions, compare_stage};
+use compare::{ModelSettings, builtin};
 use rigid_model::RigidSimulator;
 use space_robot::Scenario;
 use space_robot::integrate::{Method, Tolerances};

@@ -2,7 +2,7 @@
 //! joint, a missing or an extra collision interval, momentum drift) must fail exactly the
 //! criterion concerned, and identical ones must pass.
 
-use compare::criteria::{Judged, StageComparison, Tolerances, compare_pair, conservation};
+use compare::{Judged, StageComparison, Tolerances, compare_pair, conservation};
 use space_robot::math::Vec2;
 use space_robot::simulator::AgreementTolerances;
 use space_robot::trajectory::{ObstacleColumns, Row, Trajectory};

@@ -3,9 +3,9 @@
 
 use std::sync::Arc;
 
-use compare::harness::{CompareOptions, compare_stage};
-use compare::models::{ModelSettings, all};
 use compare::{CompareError, exit_code, write_outputs};
+use compare::{CompareOptions, compare_stage};
+use compare::{ModelSettings, all_builtin};
 use rapier_model::RapierSimulator;
 use space_robot::Scenario;
 
@@ -86,7 +86,7 @@ fn unknown_stage_is_a_scenario_error() {
 #[test]
 fn bad_step_is_a_simulation_error_naming_the_model() {
     let settings = ModelSettings { rapier: RapierSimulator { dt: Some(3e-3), ..Default::default() }, ..Default::default() };
-    let models: Vec<Arc<dyn space_robot::simulator::Simulator>> = all(&settings);
+    let models: Vec<Arc<dyn space_robot::simulator::Simulator>> = all_builtin(&settings);
     let e = compare_stage(&short(), "I", &CompareOptions::with_models(models), &|_, _| {}).unwrap_err();
     match &e {
         CompareError::Simulation { model, .. } => assert_eq!(model, "rapier"),

@@ -2,8 +2,8 @@
 //! show them escaped, never as markup (a name could otherwise put a working `<script>` in
 //! the page), and the page must stay well formed and self-contained.
 
-use compare::harness::{CompareOptions, compare_stage};
 use compare::write_outputs;
+use compare::{CompareOptions, compare_stage};
 use space_robot::Scenario;
 
 const EVIL: &str = "<script>alert(1)</script> \"q\" & 'a'";

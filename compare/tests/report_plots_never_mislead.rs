@@ -2,8 +2,8 @@
 //! drew the square's clearance flat at 0.6 m where it reaches 0.85 m), values a log axis
 //! cannot show are counted, and the tolerance lines carry the tolerances in force.
 
-use compare::harness::{CompareOptions, compare_stage};
 use compare::plots::{PanelAxes, decimate, stage_plot_axes, stage_plots};
+use compare::{CompareOptions, compare_stage};
 use space_robot::trajectory::Row;
 use space_robot::{Model, Scenario};
 
