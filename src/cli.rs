@@ -822,6 +822,12 @@ fn run_model(model: ModelKind, s: &Scenario, stage: &str, solver: &SolverArgs, p
     })
 }
 
+/// Whether two output paths name one file: equal as written, or (when both exist) the same
+/// file on disk.
+fn same_file(a: &Path, b: &Path) -> bool {
+    a == b || matches!((std::fs::canonicalize(a), std::fs::canonicalize(b)), (Ok(x), Ok(y)) if x == y)
+}
+
 fn simulate(a: &SimulateArgs) -> Result<i32, Failure> {
     let s = a.scenario.load()?;
     let prov = crate::outputs::provenance(&s);
@@ -835,6 +841,16 @@ fn simulate(a: &SimulateArgs) -> Result<i32, Failure> {
         && is_stdout(&path)
     {
         return Err(bad(anyhow::anyhow!("--out - and --json -: only one of them can go to standard output")));
+    }
+    if let Some(json) = &a.json
+        && !is_stdout(json)
+        && same_file(json, &path)
+    {
+        return Err(bad(anyhow::anyhow!(
+            "--out {} and --json {}: the same file; the JSON would replace the trajectory",
+            path.display(),
+            json.display()
+        )));
     }
     space_robot::check_target(&path).map_err(write_failure)?;
     if is_stdout(&path) {

@@ -1,5 +1,6 @@
 //! `xcheck sweep`: validation campaigns (compare::sweep) on the command line.
 
+use crate::outputs::say;
 use std::path::{Path, PathBuf};
 
 use clap::{Args, Subcommand};
@@ -115,7 +116,7 @@ fn run(file: &Path, out: &Path, shard: Option<&str>, threads: Option<usize>, lim
     });
     pb.finish_and_clear();
     let report = report.map_err(sweep_failure)?;
-    println!(
+    say!(
         "{}: {} cases in this shard ({} run now, {} already done), {} of {} recorded in {}",
         sweep.file.name,
         report.in_shard,
@@ -132,7 +133,7 @@ fn run(file: &Path, out: &Path, shard: Option<&str>, threads: Option<usize>, lim
 fn finish(report: &CampaignReport, out: &Path) -> Result<i32, Failure> {
     let rows: Vec<&compare::sweep::StageRecord> = report.records.iter().flat_map(|r| &r.stages).collect();
     let count = |f: &dyn Fn(&compare::sweep::StageRecord) -> bool| rows.iter().filter(|s| f(s)).count();
-    println!(
+    say!(
         "  rows {}: agree {}, disagree {}, contact {}, no plan {}, invalid {}, failed {}",
         rows.len(),
         count(&|s| s.status == Status::Ok && s.agree == Some(true)),
@@ -142,13 +143,13 @@ fn finish(report: &CampaignReport, out: &Path) -> Result<i32, Failure> {
         count(&|s| s.status == Status::Invalid),
         count(&|s| s.status == Status::Failed),
     );
-    println!("  open {}", out.join("sweep.html").display());
+    say!("  open {}", out.join("sweep.html").display());
     Ok(if report.negative() { 1 } else { 0 })
 }
 
 fn merge(dirs: &[PathBuf], out: &Path, limits: &space_robot::Limits) -> Result<i32, Failure> {
     let report = compare::sweep::merge(dirs, out, limits).map_err(sweep_failure)?;
-    println!("merged {} folders: {} of {} cases into {}", dirs.len(), report.records.len(), report.total, out.display());
+    say!("merged {} folders: {} of {} cases into {}", dirs.len(), report.records.len(), report.total, out.display());
     let missing = report.total - report.records.len();
     let code = finish(&report, out)?;
     if missing > 0 {
@@ -201,10 +202,12 @@ fn report(dir: &Path, case: &str, limits: &space_robot::Limits) -> Result<i32, F
     let results = compare::compare_all(&s, Some(&sweep.stages), &opts, &|_, _, _| pb.tick());
     pb.finish_and_clear();
     let results = results.map_err(|e| Failure::Runtime(e.into()))?;
-    print!("{}", compare::report::text_summary(&results));
+    if crate::outputs::human() {
+        print!("{}", compare::report::text_summary(&results));
+    }
     let out = dir.join("reports").join(&c.id);
     let files = compare::write_outputs(&out, &s, &results).map_err(|e| Failure::Runtime(e.into()))?;
-    println!("wrote {} files; open {}", files.len(), out.join("report.html").display());
+    say!("wrote {} files; open {}", files.len(), out.join("report.html").display());
     Ok(compare::exit_code(&results))
 }
 

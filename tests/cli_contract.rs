@@ -141,3 +141,16 @@ fn the_moving_example_checks_and_a_plan_without_a_clear_schedule_exits_1_with_it
     }
     assert!(!dir.join("out").exists(), "no report without a plan");
 }
+
+/// `simulate --out F --json F` would let the JSON replace the trajectory: refused up front.
+#[test]
+fn simulate_refuses_one_file_for_trajectory_and_json() {
+    let d = scratch("same-file");
+    let f = d.join("same.x");
+    let out = xcheck(&["simulate", "--model", "rigid", "--out", f.to_str().unwrap(), "--json", f.to_str().unwrap()]);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{err}");
+    assert!(err.contains("the same file"), "{err}");
+    assert!(!f.exists(), "something was written");
+    std::fs::remove_dir_all(&d).ok();
+}

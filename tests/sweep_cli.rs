@@ -41,3 +41,30 @@ fn sweep_exit_codes_follow_the_scheme() {
     let (code, _, err) = xcheck(&["sweep", "report", &p("all"), "7"]);
     assert_eq!(code, 2, "{err}");
 }
+
+/// What a hostile user found: `--quiet` must silence the campaign's summary, a name with a
+/// newline is refused like a scenario's, and a summary path that is a directory is refused
+/// before any case runs (no case record written).
+#[test]
+fn sweep_quiet_names_and_unwritable_summaries() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    let mut base = space_robot::Scenario::paper();
+    base.stages.truncate(1);
+    base.duration = 1.0;
+    std::fs::write(d.join("base.toml"), base.to_toml_string()).unwrap();
+    let sweep = "name = \"q\"\nbase = \"base.toml\"\n[[vary]]\nkey = \"tip_pid.kp\"\nvalues = [3000.0]\n";
+    std::fs::write(d.join("s.toml"), sweep).unwrap();
+    std::fs::write(d.join("nl.toml"), sweep.replace("name = \"q\"", "name = \"a\\nb\"")).unwrap();
+    let p = |n: &str| d.join(n).display().to_string();
+    let (code, out, err) = xcheck(&["--quiet", "sweep", &p("s.toml"), "--out", &p("quiet")]);
+    assert_eq!(code, 0, "{err}");
+    assert_eq!(out, "", "--quiet printed on stdout");
+    let (code, _, err) = xcheck(&["sweep", &p("nl.toml"), "--out", &p("nl")]);
+    assert_eq!(code, 2, "{err}");
+    assert!(err.contains("name") && err.contains("control characters"), "{err}");
+    std::fs::create_dir_all(d.join("blocked").join("sweep.html")).unwrap();
+    let (code, _, err) = xcheck(&["sweep", &p("s.toml"), "--out", &p("blocked")]);
+    assert_eq!(code, 2, "{err}");
+    assert!(!d.join("blocked").join("cases").exists(), "cases ran although the summary could not be written");
+}

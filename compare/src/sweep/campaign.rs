@@ -130,6 +130,7 @@ fn read_record(dir: &Path, id: &str) -> Result<Option<CaseRecord>, SweepError> {
 /// Runs the cases of `shard` not yet done in `dir`, in parallel on the current rayon pool;
 /// `done(finished, to_run)` is called after each. Then rebuilds the summaries.
 pub fn run_campaign(sweep: &Sweep, dir: &Path, shard: Shard, done: &(dyn Fn(usize, usize) + Sync)) -> Result<CampaignReport, SweepError> {
+    check_summary_targets(dir)?;
     prepare(sweep, dir)?;
     let total = sweep.case_count();
     let mine: Vec<usize> = (0..total).filter(|&i| shard.has(i)).collect();
@@ -169,6 +170,17 @@ fn gather(sweep: &Sweep, dir: &Path) -> Result<Vec<CaseRecord>, SweepError> {
     Ok(out)
 }
 
+/// The summaries' names in a campaign folder.
+const SUMMARY_FILES: [&str; 5] = ["summary.csv", "summary.json", "summary.parquet", "timings.csv", "sweep.html"];
+
+/// Refuses, before any case runs, a summary path that cannot be written (e.g. a directory).
+fn check_summary_targets(dir: &Path) -> Result<(), SweepError> {
+    for name in SUMMARY_FILES {
+        space_robot::check_target(&dir.join(name))?;
+    }
+    Ok(())
+}
+
 /// Writes `summary.csv`, `summary.json`, `summary.parquet`, `timings.csv` and `sweep.html`
 /// of `records`, all or nothing.
 pub fn write_summaries(sweep: &Sweep, dir: &Path, records: &[CaseRecord]) -> Result<Vec<PathBuf>, SweepError> {
@@ -190,6 +202,7 @@ pub fn write_summaries(sweep: &Sweep, dir: &Path, records: &[CaseRecord]) -> Res
 /// has a case wins), the summaries rebuilt. Returns the report; cases no folder has are
 /// counted as missing (`total - records.len()`).
 pub fn merge(dirs: &[PathBuf], out: &Path, limits: &Limits) -> Result<CampaignReport, SweepError> {
+    check_summary_targets(out)?;
     let mut manifest: Option<(PathBuf, Manifest)> = None;
     for d in dirs {
         let m = read_manifest(d)?.ok_or_else(|| folder_err(d, "has no sweep.json: not a campaign folder"))?;

@@ -48,7 +48,7 @@ pub enum SweepError {
         reason: String,
     },
     /// The base scenario is invalid.
-    #[error("base scenario: {0}")]
+    #[error("base scenario")]
     Base(#[from] space_robot::ScenarioError),
     /// A campaign folder that does not hold this sweep, or a damaged record in it.
     #[error("{path}: {reason}")]
@@ -317,6 +317,9 @@ impl SweepFile {
     pub fn validate(&self) -> Result<Vec<Spread>, SweepError> {
         if self.name.chars().count() > space_robot::scenario::MAX_NAME_CHARS {
             return Err(SweepError::invalid("name", self.name.chars().take(40).collect::<String>() + "…", "longer than 100 characters"));
+        }
+        if self.name.chars().any(char::is_control) {
+            return Err(SweepError::invalid("name", self.name.escape_debug().to_string(), "must not contain control characters"));
         }
         if self.vary.is_empty() {
             return Err(SweepError::invalid("vary", "[]", "a sweep needs at least one [[vary]] key"));

@@ -133,13 +133,18 @@ pub fn finite(x: f64) -> Option<f64> {
     x.is_finite().then_some(x)
 }
 
+/// An error message on one line: its lines joined by "; " (a summary row is one line).
+fn one_line(message: &str) -> String {
+    message.lines().map(str::trim).filter(|l| !l.is_empty()).collect::<Vec<_>>().join("; ")
+}
+
 impl StageRecord {
     /// A stage that did not run.
     pub fn not_run(stage: &str, status: Status, message: String) -> Self {
         Self {
             stage: stage.into(),
             status,
-            message,
+            message: one_line(&message),
             agree: None,
             contact: None,
             planned: None,
