@@ -8,18 +8,24 @@ fn xcheck(args: &[&str]) -> (i32, String, String) {
     (out.status.code().unwrap_or(-1), String::from_utf8_lossy(&out.stdout).into(), String::from_utf8_lossy(&out.stderr).into())
 }
 
+/// A scratch folder holding `base.toml`: the paper's stage I for 1 s.
+fn folder_with_short_base() -> tempfile::TempDir {
+    let dir = tempfile::tempdir().unwrap();
+    let mut base = space_robot::Scenario::paper();
+    base.stages.truncate(1);
+    base.duration = 1.0;
+    std::fs::write(dir.path().join("base.toml"), base.to_toml_string()).unwrap();
+    dir
+}
+
 #[test]
 fn sweep_exit_codes_follow_the_scheme() {
     let (code, example, _) = xcheck(&["sweep", "--example"]);
     assert_eq!(code, 0);
     assert!(example.contains("[[vary]]"));
-    let dir = tempfile::tempdir().unwrap();
-    let d = dir.path();
     // A base of 1 s of stage I only, and two cases.
-    let mut base = space_robot::Scenario::paper();
-    base.stages.truncate(1);
-    base.duration = 1.0;
-    std::fs::write(d.join("base.toml"), base.to_toml_string()).unwrap();
+    let dir = folder_with_short_base();
+    let d = dir.path();
     let sweep = "name = \"cli\"\nbase = \"base.toml\"\n[[vary]]\nkey = \"tip_pid.kp\"\nvalues = [2900.0, 3100.0]\n";
     std::fs::write(d.join("s.toml"), sweep).unwrap();
     std::fs::write(d.join("bad.toml"), sweep.replace("tip_pid.kp", "tip_pid.kx")).unwrap();
@@ -47,12 +53,8 @@ fn sweep_exit_codes_follow_the_scheme() {
 /// before any case runs (no case record written).
 #[test]
 fn sweep_quiet_names_and_unwritable_summaries() {
-    let dir = tempfile::tempdir().unwrap();
+    let dir = folder_with_short_base();
     let d = dir.path();
-    let mut base = space_robot::Scenario::paper();
-    base.stages.truncate(1);
-    base.duration = 1.0;
-    std::fs::write(d.join("base.toml"), base.to_toml_string()).unwrap();
     let sweep = "name = \"q\"\nbase = \"base.toml\"\n[[vary]]\nkey = \"tip_pid.kp\"\nvalues = [3000.0]\n";
     std::fs::write(d.join("s.toml"), sweep).unwrap();
     std::fs::write(d.join("nl.toml"), sweep.replace("name = \"q\"", "name = \"a\\nb\"")).unwrap();
