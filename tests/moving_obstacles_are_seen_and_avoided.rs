@@ -95,6 +95,9 @@ fn a_square_crossing_the_fixed_pair_arm_is_a_contact_in_every_model_at_the_right
     let s = with_falling_square();
     let r = &compare_all(&s, Some(&["I".into()]), &CompareOptions::default(), &|_, _, _| {}).unwrap()[0];
     assert_eq!(r.runs.len(), 3, "rigid, bond graph and Rapier");
+    // The models agree on the motion, but a contact is a negative finding all the same.
+    assert!(r.agree());
+    assert_eq!(compare::exit_code(std::slice::from_ref(r)), 1, "a contact must give exit 1");
     for m in &r.runs {
         let rows = &m.output.trajectory.rows;
         let (first, last) = overlap_times(rows).expect("the square crosses link 5");

@@ -77,7 +77,9 @@ impl StageResult {
     }
 }
 
-/// Process exit code of a comparison: 0 when every stage agrees, 1 otherwise.
+/// Process exit code of a comparison (model.md, exit codes): 0 when every stage agrees and
+/// no model's exact audit finds a contact, 1 for either negative finding.
 pub fn exit_code(results: &[StageResult]) -> i32 {
-    if !results.is_empty() && results.iter().all(StageResult::agree) { 0 } else { 1 }
+    let clear = results.iter().all(|r| r.runs.iter().all(|m| !m.audit.any_contact));
+    if !results.is_empty() && results.iter().all(StageResult::agree) && clear { 0 } else { 1 }
 }
