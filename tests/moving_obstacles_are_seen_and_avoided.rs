@@ -98,6 +98,14 @@ fn a_square_crossing_the_fixed_pair_arm_is_a_contact_in_every_model_at_the_right
     // The models agree on the motion, but a contact is a negative finding all the same.
     assert!(r.agree());
     assert_eq!(compare::exit_code(std::slice::from_ref(r)), 1, "a contact must give exit 1");
+    let page = compare::report::html(
+        &s,
+        std::slice::from_ref(r),
+        &[(Vec::new(), String::new())],
+        &space_robot::provenance::Provenance::library(&s),
+        &[],
+    );
+    assert!(page.contains("The exact collision audit finds a contact"), "the report's headline hides the contact");
     for m in &r.runs {
         let rows = &m.output.trajectory.rows;
         let (first, last) = overlap_times(rows).expect("the square crosses link 5");

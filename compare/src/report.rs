@@ -87,9 +87,38 @@ pub fn tolerance_sentence(c: &StageComparison) -> String {
 struct Page<'a> {
     scenario: &'a str,
     agree: bool,
+    /// "stage I, rapier: debris 23.19–24.32 s" for every run whose exact audit finds a contact.
+    contacts: Vec<String>,
     stages: Vec<StageView>,
     provenance: ProvenanceView<'a>,
     extra: Vec<FigureView>,
+}
+
+/// One line per run whose exact audit finds a contact with an obstacle or itself.
+fn contact_lines(results: &[StageResult]) -> Vec<String> {
+    let mut out = Vec::new();
+    for r in results {
+        for m in r.runs.iter().filter(|m| m.audit.any_contact) {
+            let mut what: Vec<String> = m
+                .audit
+                .obstacles
+                .iter()
+                .filter(|o| !o.contacts.is_empty())
+                .map(|o| {
+                    format!(
+                        "{} {}",
+                        o.name,
+                        o.contacts.iter().map(|c| format!("{:.2}–{:.2} s", c.start, c.end)).collect::<Vec<_>>().join(", ")
+                    )
+                })
+                .collect();
+            if !m.audit.self_contacts.is_empty() {
+                what.push("itself".into());
+            }
+            out.push(format!("stage {}, {}: {}", r.stage, m.id, what.join("; ")));
+        }
+    }
+    out
 }
 
 /// The provenance table at the foot of the page.
@@ -389,6 +418,7 @@ pub fn html(
     let page = Page {
         scenario: &scenario.name,
         agree: !results.is_empty() && results.iter().all(|r| r.agree()),
+        contacts: contact_lines(results),
         stages: results.iter().zip(plots).enumerate().map(|(i, (r, (figs, anim)))| stage_view(i, r, figs, anim, &obstacles)).collect(),
         provenance: ProvenanceView::of(provenance),
         extra: extra
