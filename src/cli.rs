@@ -864,7 +864,7 @@ fn simulate(a: &SimulateArgs) -> Result<i32, Failure> {
     pb.finish_and_clear();
     let out = out?;
     let csv = out.trajectory.to_csv().with_context(|| format!("writing {}", path.display()))?;
-    space_robot::write_file(&path, csv.as_bytes()).map_err(write_failure)?;
+    space_robot::write_file(&path, csv).map_err(write_failure)?;
     let names: Vec<String> = s.obstacles.iter().map(|o| o.name.clone()).collect();
     let summary = RunSummary::of(&out.trajectory, &names);
     if crate::outputs::human() {

@@ -6,15 +6,16 @@
 //! its link. A motion vector is (ω, v_O): angular rate and the velocity of the body point at
 //! the world origin; a force vector is (moment about the origin, force).
 //!
-//! * Mass matrix: the composite-rigid-body algorithm, M_ij = S_iᵀ I^c_max(i,j) S_j with
-//!   I^c_d the summed inertia of every body at or beyond joint d.
-//! * Bias c = RNEA(q, q̇, q̈ = 0): velocities and velocity-product accelerations outward,
-//!   body forces f = I a + v ×* I v inward.
-//!
-//! CRBA + RNEA rather than the articulated-body algorithm: the mass matrix is needed anyway
-//! (base rates from the momenta, kinetic energy), and for 9 coordinates the dense Cholesky
-//! solve costs less than a second pass. Base rates come from the conserved momenta h =
-//! (P, L_O): p_base = (P_x, P_y, L_O − r_b × P) = M_bb v_b + M_bθ θ̇.
+//! * Right-hand side: the articulated-body algorithm ([`RigidModel::accelerations`]), O(n):
+//!   velocities and velocity-product accelerations outward, articulated inertias and bias
+//!   forces inward, accelerations outward. No mass matrix is formed.
+//! * Base rates from the conserved momenta h = (P, L_O): p_base = (P_x, P_y, L_O − r_b × P)
+//!   = M_bb v_b + M_bθ θ̇, where M_bb and M_bθ θ̇ come from the composite inertias, O(n).
+//! * Reference: the composite-rigid-body mass matrix ([`RigidModel::mass_matrix`],
+//!   M_ij = S_iᵀ I^c_max(i,j) S_j with I^c_d the summed inertia of every body at or beyond
+//!   joint d) with the bias c = RNEA(q, q̇, q̈ = 0), solved by Cholesky, O(n³):
+//!   [`RigidModel::accelerations_crba`]. The kinetic energy and the momenta of a state given
+//!   by its rates use M; a test checks that both algorithms give the same q̈.
 //!
 //! The right-hand side allocates nothing: every buffer lives in [`Workspace`].
 
@@ -56,7 +57,7 @@ pub struct Workspace {
     pub body: Vec<Inertia>,
     /// Composite inertia of every body at or beyond coordinate d.
     pub composite: Vec<Inertia>,
-    /// M(q), row-major (n + 3)²; overwritten by its Cholesky factor in [`RigidModel::accelerations`].
+    /// M(q), row-major (n + 3)²; overwritten by its Cholesky factor in [`RigidModel::accelerations_crba`].
     pub mass_matrix: Vec<Real>,
     /// q̇: base rates ẋ, ẏ, φ̇ (from the momenta), then θ̇.
     pub qdot: Vec<Real>,
@@ -68,6 +69,16 @@ pub struct Workspace {
     pub acc: Vec<Spatial>,
     /// Forces transmitted across each joint (RNEA).
     pub force: Vec<Spatial>,
+    /// Articulated inertia of the subtree at each coordinate (ABA).
+    pub articulated: Vec<Inertia>,
+    /// Articulated bias force of the subtree at each coordinate (ABA).
+    pub bias_force: Vec<Spatial>,
+    /// U_d = I^A_d S_d (ABA).
+    pub u_vec: Vec<Spatial>,
+    /// D_d = S_dᵀ U_d (ABA).
+    pub d_inv: Vec<Real>,
+    /// u_d = Q_d − S_dᵀ p^A_d (ABA).
+    pub u_force: Vec<Real>,
     /// Control torques of the shared controller, N m.
     pub tau: Vec<Real>,
     /// z rate ż = e_p, m.
@@ -89,6 +100,11 @@ impl Workspace {
             vel: vec![[0.0; 3]; d],
             acc: vec![[0.0; 3]; d],
             force: vec![[0.0; 3]; d],
+            articulated: vec![[[0.0; 3]; 3]; d],
+            bias_force: vec![[0.0; 3]; d],
+            u_vec: vec![[0.0; 3]; d],
+            d_inv: vec![0.0; d],
+            u_force: vec![0.0; d],
             tau: vec![0.0; n],
             z_dot: Vec2::zeros(),
         }
@@ -145,9 +161,9 @@ impl RigidModel {
         self.layout.initial_state(&self.model.robot)
     }
 
-    /// Kinematics, joint axes, body and composite inertias and M(q) of the coordinates in
-    /// `x`. Writes `ws.kin`, `ws.axis`, `ws.body`, `ws.composite`, `ws.mass_matrix`.
-    pub fn mass_matrix(&self, x: &[Real], ws: &mut Workspace) {
+    /// Kinematics, joint axes, body and composite inertias of the coordinates in `x`, O(n).
+    /// Writes `ws.kin`, `ws.axis`, `ws.body`, `ws.composite`.
+    pub fn inertias(&self, x: &[Real], ws: &mut Workspace) {
         let (n, robot) = (self.layout.n, &self.model.robot);
         let d = n + 3;
         let base = Vec2::new(x[0], x[1]);
@@ -170,6 +186,13 @@ impl RigidModel {
         }
         ws.composite[1] = ws.composite[2];
         ws.composite[0] = ws.composite[2];
+    }
+
+    /// [`Self::inertias`] and M(q), O(n²). Writes what [`Self::inertias`] writes and
+    /// `ws.mass_matrix`.
+    pub fn mass_matrix(&self, x: &[Real], ws: &mut Workspace) {
+        self.inertias(x, ws);
+        let d = self.layout.n + 3;
         for j in 0..d {
             let f = mul(&ws.composite[j], &ws.axis[j]);
             for i in 0..=j {
@@ -180,30 +203,34 @@ impl RigidModel {
         }
     }
 
-    /// q̇ of a state: θ̇ from `x`, the base rates from the momenta. Needs a prior
-    /// [`Self::mass_matrix`]; writes `ws.qdot`.
+    /// q̇ of a state: θ̇ from `x`, the base rates from the momenta, O(n). Needs a prior
+    /// [`Self::inertias`]; writes `ws.qdot`.
     pub fn rates(&self, x: &[Real], ws: &mut Workspace) {
         let (n, l) = (self.layout.n, &self.layout);
-        let d = n + 3;
         let h = &x[l.momentum()..l.momentum() + 3];
+        let theta_dot = &x[l.joint_rate(1)..l.joint_rate(1) + n];
+        // M_bθ θ̇ = S_bᵀ Σ_k I^c_k S_k θ̇_k, M_bb = S_bᵀ I^c_total S_b.
+        let mut w = [0.0; 3];
+        for k in 0..n {
+            w = add(&w, &mul(&ws.composite[3 + k], &ws.axis[3 + k]), theta_dot[k]);
+        }
         let r_cross_p = x[0] * h[1] - x[1] * h[0];
         let mut b = [h[0], h[1], h[2] - r_cross_p];
         let mut a = [0.0; 9];
         for i in 0..3 {
+            let f = mul(&ws.composite[2], &ws.axis[i]);
             for j in 0..3 {
-                a[3 * i + j] = ws.mass_matrix[i * d + j];
+                a[3 * i + j] = dot(&ws.axis[j], &f);
             }
-            for k in 0..n {
-                b[i] -= ws.mass_matrix[i * d + 3 + k] * x[l.joint_rate(k + 1)];
-            }
+            b[i] -= dot(&ws.axis[i], &w);
         }
         cholesky_solve(&mut a, 3, &mut b);
         ws.qdot[..3].copy_from_slice(&b);
-        ws.qdot[3..].copy_from_slice(&x[l.joint_rate(1)..l.joint_rate(1) + n]);
+        ws.qdot[3..].copy_from_slice(theta_dot);
     }
 
     /// Bias forces c(q, q̇) by recursive Newton–Euler with q̈ = 0. Needs prior
-    /// [`Self::mass_matrix`] and [`Self::rates`]; writes `ws.vel`, `ws.acc`, `ws.force`, `ws.qddot`.
+    /// [`Self::inertias`] and [`Self::rates`]; writes `ws.vel`, `ws.acc`, `ws.force`, `ws.qddot`.
     pub fn bias(&self, ws: &mut Workspace) {
         let d = self.layout.n + 3;
         let (mut v, mut a) = ([0.0; 3], [0.0; 3]);
@@ -223,13 +250,11 @@ impl RigidModel {
         }
     }
 
-    /// q̈ of a state under joint modes `modes` at time `t`: Q − c solved with M. Writes every
-    /// buffer of `ws` (the mass matrix becomes its Cholesky factor); allocates nothing.
-    pub fn accelerations(&self, t: Real, x: &[Real], modes: &JointModes, ws: &mut Workspace) {
+    /// The generalised forces Q into `ws.u_force` (zero on the base, the controller's
+    /// torques minus the joint damping on the joints) and ż into `ws.z_dot`. Needs prior
+    /// [`Self::inertias`] and [`Self::rates`]; writes `ws.kin`, `ws.tau`, `ws.u_force`, `ws.z_dot`.
+    fn generalised_forces(&self, t: Real, x: &[Real], modes: &JointModes, ws: &mut Workspace) {
         let (n, l, robot) = (self.layout.n, &self.layout, &self.model.robot);
-        self.mass_matrix(x, ws);
-        self.rates(x, ws);
-        self.bias(ws);
         let measured = Measured {
             base: Vec2::new(x[0], x[1]),
             phi: x[2],
@@ -241,12 +266,78 @@ impl RigidModel {
         let z = Vec2::new(x[l.integral()], x[l.integral() + 1]);
         let out = self.model.controller.joint_torques(robot, t, &measured, z, modes, &mut ws.kin, &mut ws.tau);
         ws.z_dot = out.z_dot;
-        for k in 0..3 {
-            ws.qddot[k] = -ws.qddot[k];
-        }
+        ws.u_force[..3].fill(0.0);
         for j in 0..n {
-            let q_j = ws.tau[j] + self.disturbance_torque[j] - robot.joint_damping * ws.qdot[3 + j];
-            ws.qddot[3 + j] = q_j - ws.qddot[3 + j];
+            ws.u_force[3 + j] = ws.tau[j] + self.disturbance_torque[j] - robot.joint_damping * ws.qdot[3 + j];
+        }
+    }
+
+    /// q̈ of a state under joint modes `modes` at time `t` by the articulated-body
+    /// algorithm, O(n), into `ws.qddot`. Writes every buffer of `ws` but the mass matrix;
+    /// allocates nothing.
+    pub fn accelerations(&self, t: Real, x: &[Real], modes: &JointModes, ws: &mut Workspace) {
+        let d = self.layout.n + 3;
+        self.inertias(x, ws);
+        self.rates(x, ws);
+        self.generalised_forces(t, x, modes, ws);
+        // Outward: velocities v_k, velocity-product accelerations c_k = v_k ×ₘ S_k q̇_k,
+        // and each body's own inertia and bias force v ×* I v.
+        let mut v = [0.0; 3];
+        for k in 0..d {
+            v = add(&v, &ws.axis[k], ws.qdot[k]);
+            ws.vel[k] = v;
+            let s_qd = [ws.axis[k][0] * ws.qdot[k], ws.axis[k][1] * ws.qdot[k], ws.axis[k][2] * ws.qdot[k]];
+            ws.acc[k] = cross_motion(&v, &s_qd);
+            ws.articulated[k] = ws.body[k];
+            ws.bias_force[k] = cross_force(&v, &mul(&ws.body[k], &v));
+        }
+        // Inward: articulated inertias and bias forces.
+        for k in (0..d).rev() {
+            let s = ws.axis[k];
+            let u = mul(&ws.articulated[k], &s);
+            let d_k = dot(&s, &u);
+            let d_inv = 1.0 / d_k;
+            let uf = ws.u_force[k] - dot(&s, &ws.bias_force[k]);
+            ws.u_vec[k] = u;
+            ws.d_inv[k] = d_inv;
+            ws.u_force[k] = uf;
+            if k > 0 {
+                let mut ia = ws.articulated[k];
+                for r in 0..3 {
+                    for c in 0..3 {
+                        ia[r][c] -= u[r] * u[c] * d_inv;
+                    }
+                }
+                let pa = add(&add(&ws.bias_force[k], &mul(&ia, &ws.acc[k]), 1.0), &u, uf * d_inv);
+                for r in 0..3 {
+                    for c in 0..3 {
+                        ws.articulated[k - 1][r][c] += ia[r][c];
+                    }
+                }
+                ws.bias_force[k - 1] = add(&ws.bias_force[k - 1], &pa, 1.0);
+            }
+        }
+        // Outward: accelerations.
+        let mut a = [0.0; 3];
+        for k in 0..d {
+            let a_in = add(&a, &ws.acc[k], 1.0);
+            let qdd = (ws.u_force[k] - dot(&ws.u_vec[k], &a_in)) * ws.d_inv[k];
+            ws.qddot[k] = qdd;
+            a = add(&a_in, &ws.axis[k], qdd);
+        }
+    }
+
+    /// q̈ as [`Self::accelerations`] gives it, by the reference algorithm instead: the
+    /// composite-rigid-body mass matrix, the Newton–Euler bias and a Cholesky solve, O(n³).
+    /// Writes every buffer of `ws` (the mass matrix becomes its Cholesky factor).
+    pub fn accelerations_crba(&self, t: Real, x: &[Real], modes: &JointModes, ws: &mut Workspace) {
+        let n = self.layout.n;
+        self.mass_matrix(x, ws);
+        self.rates(x, ws);
+        self.bias(ws);
+        self.generalised_forces(t, x, modes, ws);
+        for k in 0..n + 3 {
+            ws.qddot[k] = ws.u_force[k] - ws.qddot[k];
         }
         cholesky_solve(&mut ws.mass_matrix, n + 3, &mut ws.qddot);
     }
@@ -279,7 +370,7 @@ impl RigidModel {
     /// Total linear momentum and angular momentum about the system CM, from the body
     /// velocities (not from the stored momenta). Writes `ws`.
     pub fn momentum(&self, x: &[Real], ws: &mut Workspace) -> SystemMomentum {
-        self.mass_matrix(x, ws);
+        self.inertias(x, ws);
         self.rates(x, ws);
         let q = &ws.qdot;
         SystemMomentum::of_rigid_robot(&self.model.robot, &ws.kin, Vec2::new(q[0], q[1]), q[2], &q[3..])

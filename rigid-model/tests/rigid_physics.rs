@@ -1,6 +1,6 @@
 //! Guards the rigid model's physics: momentum conserved to round-off, energy conserved
 //! without control and damping, accelerations equal to an independent Euler–Lagrange
-//! computation, and the locked-joint reference problem.
+//! computation and to the mass-matrix algorithm, and the locked-joint reference problem.
 
 use nalgebra::{DMatrix, DVector};
 use proptest::prelude::*;
@@ -140,7 +140,7 @@ fn mass_by_polarisation(m: &RigidModel, kin: &mut Kinematics, q: &[Real]) -> DMa
 proptest! {
     #![proptest_config(ProptestConfig::with_cases(64))]
 
-    /// q̈ from CRBA + RNEA equals M⁻¹ (Q − Ṁ q̇ + ∂T/∂q), with M and the derivatives of T
+    /// q̈ from the articulated-body algorithm equals M⁻¹ (Q − Ṁ q̇ + ∂T/∂q), with M and the derivatives of T
     /// taken by polarisation and central differences of the shared body velocities.
     #[test]
     fn accelerations_equal_a_finite_difference_lagrangian(
@@ -193,7 +193,38 @@ proptest! {
         // inertia (~0.05 kg m²) that is ~1e-8 in q̈, whose size here is up to ~100 rad/s².
         let scale = 1.0 + want.amax();
         for i in 0..9 {
-            prop_assert!((got[i] - want[i]).abs() < 1e-6 * scale, "q̈[{i}]: CRBA/RNEA {} vs Lagrangian {}", got[i], want[i]);
+            prop_assert!((got[i] - want[i]).abs() < 1e-6 * scale, "q̈[{i}]: ABA {} vs Lagrangian {}", got[i], want[i]);
+        }
+    }
+
+    /// The O(n) articulated-body algorithm and the O(n³) composite-rigid-body mass matrix
+    /// with Newton–Euler bias and Cholesky give the same q̈, on the paper's arm and on a
+    /// 24-link one, with an active pair and locks.
+    #[test]
+    fn articulated_body_equals_mass_matrix_accelerations(
+        links in prop_oneof![Just(6usize), Just(24usize)],
+        seed_q in proptest::collection::vec(-1.0..1.0f64, 27),
+        seed_qdot in proptest::collection::vec(-1.0..1.0f64, 27),
+        z in proptest::collection::vec(-0.01..0.01f64, 2),
+        t in 0.0..60.0f64,
+    ) {
+        let s = Scenario::paper_links(links).unwrap();
+        let m = RigidModel::new(&s);
+        let d = links + 3;
+        let q: Vec<Real> = (0..d).map(|i| seed_q[i % 27] * if i < 3 { 1.0 } else { 0.5 }).collect();
+        let qdot: Vec<Real> = (0..d).map(|i| 0.3 * seed_qdot[(i * 7) % 27]).collect();
+        let lock: Vec<Real> = q[3..].iter().map(|a| a + 0.01).collect();
+        let mut modes = JointModes::all_locked(&lock);
+        modes.active = [1, links / 2 + 1];
+        let x = m.state_from_rates(&q, &qdot, Vec2::new(z[0], z[1]));
+        let (mut ws, mut ws_ref) = (m.workspace(), m.workspace());
+        m.accelerations(t, &x, &modes, &mut ws);
+        m.accelerations_crba(t, &x, &modes, &mut ws_ref);
+        // Both are exact algorithms; they differ by round-off: the Cholesky solve of an M
+        // whose condition number is below 1e6 here loses at most ~1e-10 relative.
+        let scale = 1.0 + ws_ref.qddot.iter().fold(0.0, |a: Real, v| a.max(v.abs()));
+        for i in 0..d {
+            prop_assert!((ws.qddot[i] - ws_ref.qddot[i]).abs() < 1e-9 * scale, "{links} links, q̈[{i}]: ABA {} vs CRBA {}", ws.qddot[i], ws_ref.qddot[i]);
         }
     }
 }

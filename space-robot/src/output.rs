@@ -75,9 +75,9 @@ impl OutputError {
 /// let e = space_robot::write_file(dir.path(), b"x").unwrap_err();
 /// assert!(e.is_bad_input() && e.to_string().contains("is a directory"));
 /// ```
-pub fn write_file(path: &Path, bytes: &[u8]) -> Result<(), OutputError> {
+pub fn write_file(path: &Path, bytes: impl Into<Vec<u8>>) -> Result<(), OutputError> {
     let mut set = OutputSet::new();
-    set.add(path, bytes.to_vec())?;
+    set.add(path, bytes.into())?;
     set.commit().map(drop)
 }
 

@@ -41,16 +41,17 @@ pub fn simulate_span<M: OdeModel + ?Sized>(
     method.check(dt)?;
     let k0 = (ic.t / dt - TIME_EPS).ceil().max(0.0) as u64;
     let times: Vec<Real> = (k0..).map(|k| k as Real * dt).take_while(|&s| s <= t_end + TIME_EPS).collect();
-    let mut rec = Recorder { m, ws: m.workspace(), times, rows: Vec::new(), progress, busy: 0.0 };
+    let mut rec = Recorder::new(m, times, progress);
     let segs = segments(schedule, ic.t, t_end);
     let start = Instant::now();
     let (mut stats, end) = match method {
         Method::Rk4 { dt } => rk4::run(m, ic, &segs, dt, &mut rec)?,
         Method::Tsit45(tol) | Method::Bdf(tol) | Method::Esdirk34(tol) => diffsol_run::run(m, ic, &segs, method, tol, &mut rec)?,
     };
+    let rows = rec.rows();
     stats.wall_time = start.elapsed().as_secs_f64();
     stats.output_time = rec.busy;
-    let trajectory = Trajectory { rows: rec.rows, extra_columns: m.extra_columns() };
+    let trajectory = Trajectory { rows, extra_columns: m.extra_columns() };
     Ok((RunOutput { trajectory, stats, method: method.label() }, end))
 }
 

@@ -9,10 +9,10 @@ use crate::trajectory::Row;
 /// A model written as dx/dt = f(t, x; modes), integrable by [`crate::integrate::simulate`].
 ///
 /// The model itself is read-only; every buffer an evaluation needs lives in its
-/// [`OdeModel::Workspace`], allocated once per run.
-pub trait OdeModel {
+/// [`OdeModel::Workspace`], allocated once per run (and once per thread that builds rows).
+pub trait OdeModel: Sync {
     /// Mutable buffers of one right-hand-side evaluation.
-    type Workspace;
+    type Workspace: Send;
 
     /// The shared read-only model (robot, controller, obstacles, scenario).
     fn model(&self) -> &Model;
@@ -33,7 +33,8 @@ pub trait OdeModel {
     fn check_state(&self, t: Real, x: &[Real]) -> Result<(), SimulationError>;
     /// Human-readable name of state entry `i`, for error messages.
     fn state_name(&self, i: usize) -> String;
-    /// The CSV row of a state (through [`Model::sample`]), extra columns appended.
+    /// The CSV row of a state (through [`Model::sample`]), extra columns appended; a
+    /// function of `t`, `x` and `modes` alone (rows are built in parallel after the run).
     fn sample(&self, t: Real, x: &[Real], modes: &JointModes, ws: &mut Self::Workspace) -> Row;
     /// Names of the model's extra CSV columns, in the order [`OdeModel::sample`] appends them.
     fn extra_columns(&self) -> Vec<String>;

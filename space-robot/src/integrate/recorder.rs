@@ -3,6 +3,8 @@
 
 use std::time::Instant;
 
+use rayon::prelude::*;
+
 use super::ode_model::OdeModel;
 use crate::control::{JointModes, Schedule};
 use crate::math::Real;
@@ -12,21 +14,37 @@ use crate::trajectory::Row;
 /// Two times this close (s) are the same instant of the schedule or sample grid.
 pub(super) const TIME_EPS: Real = 1e-9;
 
-/// Collects the sampled rows and reports progress.
+/// Samples per parallel task when the rows are built (one workspace each).
+const ROWS_PER_TASK: usize = 256;
+
+/// Collects the states at the sample times during the run, and builds their rows after it.
+///
+/// Recording is cheap (the state is checked and copied); the rows (kinematics,
+/// pseudo-distances, exact clearances, momenta) are built by [`Recorder::rows`] on every
+/// core, each row from its own state alone, so the rows do not depend on the thread count.
 pub(super) struct Recorder<'a, M: OdeModel + ?Sized> {
     pub(super) m: &'a M,
-    pub(super) ws: M::Workspace,
     pub(super) times: Vec<Real>,
-    pub(super) rows: Vec<Row>,
+    /// The recorded states, one after another (`state_len` each).
+    states: Vec<Real>,
+    /// Joint modes from each sample index on (the first entry at sample 0).
+    modes: Vec<(usize, JointModes)>,
+    recorded: usize,
     pub(super) progress: &'a dyn Progress,
-    /// Time spent in [`Recorder::record`], s.
+    /// Time spent recording and building rows, s.
     pub(super) busy: f64,
 }
 
-impl<M: OdeModel + ?Sized> Recorder<'_, M> {
-    /// The next sample time not yet written.
+impl<'a, M: OdeModel + ?Sized> Recorder<'a, M> {
+    /// A recorder of `m` at `times` (s).
+    pub(super) fn new(m: &'a M, times: Vec<Real>, progress: &'a dyn Progress) -> Self {
+        let states = Vec::with_capacity(times.len() * m.state_len());
+        Self { m, times, states, modes: Vec::new(), recorded: 0, progress, busy: 0.0 }
+    }
+
+    /// The next sample time not yet recorded.
     pub(super) fn next_time(&self) -> Option<Real> {
-        self.times.get(self.rows.len()).copied()
+        self.times.get(self.recorded).copied()
     }
 
     /// Whether the next sample falls at or before `t` (strictly before when `!inclusive`).
@@ -34,14 +52,46 @@ impl<M: OdeModel + ?Sized> Recorder<'_, M> {
         self.next_time().filter(|&s| if inclusive { s <= t + TIME_EPS } else { s < t - TIME_EPS })
     }
 
+    /// Records the state `x` at sample time `t` under `modes`; fails if the state has
+    /// blown up.
     pub(super) fn record(&mut self, t: Real, x: &[Real], modes: &JointModes) -> Result<(), SimulationError> {
         let start = Instant::now();
         self.m.check_state(t, x)?;
-        let row = self.m.sample(t, x, modes, &mut self.ws);
-        self.rows.push(row);
+        self.states.extend_from_slice(x);
+        if self.modes.last().is_none_or(|(_, m)| m != modes) {
+            self.modes.push((self.recorded, modes.clone()));
+        }
+        self.recorded += 1;
         self.progress.advance(t);
         self.busy += start.elapsed().as_secs_f64();
         Ok(())
+    }
+
+    /// The rows of every recorded sample, in time order, built in parallel.
+    pub(super) fn rows(&mut self) -> Vec<Row> {
+        let start = Instant::now();
+        let (m, len) = (self.m, self.m.state_len());
+        let modes = &self.modes;
+        let times = &self.times;
+        let rows = self
+            .states
+            .par_chunks(len * ROWS_PER_TASK)
+            .enumerate()
+            .flat_map_iter(|(c, chunk)| {
+                let mut ws = m.workspace();
+                chunk
+                    .chunks(len)
+                    .enumerate()
+                    .map(|(i, x)| {
+                        let k = c * ROWS_PER_TASK + i;
+                        let at = modes.partition_point(|(from, _)| *from <= k) - 1;
+                        m.sample(times[k], x, &modes[at].1, &mut ws)
+                    })
+                    .collect::<Vec<_>>()
+            })
+            .collect();
+        self.busy += start.elapsed().as_secs_f64();
+        rows
     }
 }
 

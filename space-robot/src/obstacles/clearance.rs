@@ -72,16 +72,17 @@ impl Shapes {
 
     /// Least signed clearance over every body (base and links) to obstacle i at time t, m.
     ///
-    /// Bodies whose bounding circle is farther from the obstacle's than the least clearance
-    /// found so far cannot be the nearest and are skipped: the gap between two shapes is at
-    /// least the gap between their bounding circles.
+    /// The gap between two shapes is at least the gap between their bounding circles, so the
+    /// body with the nearest bounding circle is queried first, and any other body whose
+    /// circle is no nearer than the least clearance found is skipped. The result is the
+    /// exact least clearance, the same value as querying every body.
     pub fn robot_clearance(&self, kin: &Kinematics, i: usize, t: Real) -> Real {
-        let mut least = Real::INFINITY;
         let center = self.obstacle_motions[i].center_at(t);
-        for k in 0..self.bodies.len() {
-            let (c, _) = kin.body_pose(k);
-            let bound = (c - center).norm() - self.body_radii[k] - self.obstacle_radii[i];
-            if bound < least {
+        let bound = |k: usize| (kin.body_pose(k).0 - center).norm() - self.body_radii[k] - self.obstacle_radii[i];
+        let nearest = (0..self.bodies.len()).map(|k| (bound(k), k)).min_by(|a, b| a.0.total_cmp(&b.0)).map_or(0, |(_, k)| k);
+        let mut least = self.body_clearance(kin, nearest, i, t);
+        for k in (0..self.bodies.len()).filter(|&k| k != nearest) {
+            if bound(k) < least {
                 least = least.min(self.body_clearance(kin, k, i, t));
             }
         }

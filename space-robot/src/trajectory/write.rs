@@ -7,6 +7,8 @@
 
 use std::fmt::Write as _;
 
+use rayon::prelude::*;
+
 use crate::error::TrajectoryError;
 use crate::math::{Real, Vec2};
 
@@ -90,43 +92,67 @@ impl Trajectory {
         self.rows.first().map_or(0, |r| r.q.len())
     }
 
-    /// Renders the CSV; refuses any non-finite value, naming its row time and column.
+    /// Renders the CSV; refuses any non-finite value, naming its row time and column (the
+    /// earliest such row). Rows are formatted in parallel, in chunks joined in order.
     pub fn to_csv(&self) -> Result<String, TrajectoryError> {
         let Some(first) = self.rows.first() else { return Ok(String::new()) };
         let extras = first.momentum.is_some() && first.angular_momentum.is_some();
         let mut cols = header(first.q.len(), first.obstacles.len(), extras);
         cols.extend(self.extra_columns.iter().cloned());
+        let chunks: Vec<Result<String, TrajectoryError>> = self
+            .rows
+            .par_chunks(ROWS_PER_TASK)
+            .map(|rows| {
+                let mut out = String::with_capacity(rows.len() * (cols.len() * 20 + 8));
+                let mut fields: Vec<Real> = Vec::with_capacity(cols.len());
+                for row in rows {
+                    row.write_csv(&cols, extras, &mut fields, &mut out)?;
+                }
+                Ok(out)
+            })
+            .collect();
         let mut out = cols.join(",");
         out.push('\n');
-        out.reserve(self.rows.len() * (cols.len() * 20 + 8));
-        let mut fields: Vec<Real> = Vec::with_capacity(cols.len());
-        for row in &self.rows {
-            fields.clear();
-            fields.extend(row.values());
-            let n_main = fields.len();
-            if extras {
-                let m = row.momentum.unwrap_or(Vec2::repeat(Real::NAN));
-                fields.extend([m.x, m.y, row.angular_momentum.unwrap_or(Real::NAN)]);
-            }
-            fields.extend(row.extra.iter().copied());
-            // Column names skip `active`, which sits between the main fields and the extras.
-            let name = |i: usize| if i < n_main { &cols[i] } else { &cols[i + 1] };
-            if let Some(i) = fields.iter().position(|v| !v.is_finite()) {
-                return Err(TrajectoryError::NonFinite { t: row.t, column: name(i).clone() });
-            }
-            for (i, v) in fields.iter().enumerate() {
-                if i == n_main {
-                    let _ = write!(out, "{}-{},", row.active[0], row.active[1]);
-                }
-                crate::float_text::push_display(&mut out, *v);
-                out.push(',');
-            }
-            if fields.len() == n_main {
-                let _ = write!(out, "{}-{},", row.active[0], row.active[1]);
-            }
-            out.pop();
-            out.push('\n');
+        out.reserve(chunks.iter().map(|c| c.as_ref().map_or(0, String::len)).sum());
+        for chunk in chunks {
+            out.push_str(&chunk?);
         }
         Ok(out)
+    }
+}
+
+/// Rows per parallel formatting task.
+const ROWS_PER_TASK: usize = 512;
+
+impl Row {
+    /// Appends the row as one CSV line to `out` (`cols` the header, `fields` a scratch
+    /// buffer); refuses a non-finite value.
+    fn write_csv(&self, cols: &[String], extras: bool, fields: &mut Vec<Real>, out: &mut String) -> Result<(), TrajectoryError> {
+        fields.clear();
+        fields.extend(self.values());
+        let n_main = fields.len();
+        if extras {
+            let m = self.momentum.unwrap_or(Vec2::repeat(Real::NAN));
+            fields.extend([m.x, m.y, self.angular_momentum.unwrap_or(Real::NAN)]);
+        }
+        fields.extend(self.extra.iter().copied());
+        // Column names skip `active`, which sits between the main fields and the extras.
+        let name = |i: usize| if i < n_main { &cols[i] } else { &cols[i + 1] };
+        if let Some(i) = fields.iter().position(|v| !v.is_finite()) {
+            return Err(TrajectoryError::NonFinite { t: self.t, column: name(i).clone() });
+        }
+        for (i, v) in fields.iter().enumerate() {
+            if i == n_main {
+                let _ = write!(out, "{}-{},", self.active[0], self.active[1]);
+            }
+            crate::float_text::push_display(out, *v);
+            out.push(',');
+        }
+        if fields.len() == n_main {
+            let _ = write!(out, "{}-{},", self.active[0], self.active[1]);
+        }
+        out.pop();
+        out.push('\n');
+        Ok(())
     }
 }
