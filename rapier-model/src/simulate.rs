@@ -6,6 +6,8 @@
 
 use std::time::Instant;
 
+use rayon::prelude::*;
+
 use space_robot::control::Measured;
 use space_robot::control::{JointModes, Schedule};
 use space_robot::math::{Real, Vec2};
@@ -150,19 +152,14 @@ pub fn simulate(
     apply_modes(&mut world, m, &modes);
     let mut kin = Kinematics::new(m.robot.n);
     let mut z = Vec2::zeros();
-    let mut rows = Vec::with_capacity(sc.n_samples());
+    let mut samples: Vec<(Real, MultibodyState, JointModes)> = Vec::with_capacity(sc.n_samples());
     let mut stats = RunStats::default();
     let start = Instant::now();
 
-    let mut output_time = 0.0;
-    let mut record = |t: Real, s: &MultibodyState, modes: &JointModes, kin: &mut Kinematics| {
-        let t0 = Instant::now();
-        kin.update(&m.robot, s.base, s.phi, &s.q);
-        let momentum = SystemMomentum::of_rigid_robot(&m.robot, kin, s.v_base, s.omega, &s.qdot);
-        let sample = SampleState { t, base: s.base, phi: s.phi, q: &s.q, tip: kin.tip(), momentum };
-        rows.push(m.sample(&sample, modes, kin));
+    // The states are kept during the run; their rows are built in parallel after it.
+    let mut record = |t: Real, s: &MultibodyState, modes: &JointModes| {
+        samples.push((t, s.clone(), modes.clone()));
         progress.advance(t);
-        output_time += t0.elapsed().as_secs_f64();
     };
 
     let switches: Vec<(Real, [usize; 2])> = schedule.switches[1..].to_vec();
@@ -170,7 +167,7 @@ pub fn simulate(
     let n_samples = sc.n_samples() as u64;
     let mut t = 0.0;
     let mut state = world.state();
-    record(0.0, &state, &modes, &mut kin);
+    record(0.0, &state, &modes);
     // Time is counted in whole steps (k dt) plus the offset of a shortened step at a switch.
     let mut k: u64 = 0;
     let total = (n_samples - 1) * per_sample;
@@ -207,13 +204,30 @@ pub fn simulate(
             next_switch += 1;
         }
         if k.is_multiple_of(per_sample) {
-            record((k / per_sample) as Real * sc.sample_interval, &state, &modes, &mut kin);
+            record((k / per_sample) as Real * sc.sample_interval, &state, &modes);
         }
     }
+    let t0 = Instant::now();
+    let rows = samples
+        .par_chunks(256)
+        .flat_map_iter(|chunk| {
+            let mut kin = Kinematics::new(m.robot.n);
+            chunk.iter().map(move |(t, s, modes)| sample_row(m, *t, s, modes, &mut kin)).collect::<Vec<_>>()
+        })
+        .collect();
+    let output_time = t0.elapsed().as_secs_f64();
     stats.wall_time = start.elapsed().as_secs_f64();
     stats.output_time = output_time;
     let method = format!("rapier dt={:e} substeps={}", settings.dt, settings.substeps);
     Ok(RunOutput { trajectory: Trajectory { rows, extra_columns: Vec::new() }, stats, method })
+}
+
+/// The CSV row of a multibody state at time t. Writes `kin`.
+fn sample_row(m: &Model, t: Real, s: &MultibodyState, modes: &JointModes, kin: &mut Kinematics) -> space_robot::trajectory::Row {
+    kin.update(&m.robot, s.base, s.phi, &s.q);
+    let momentum = SystemMomentum::of_rigid_robot(&m.robot, kin, s.v_base, s.omega, &s.qdot);
+    let sample = SampleState { t, base: s.base, phi: s.phi, q: &s.q, tip: kin.tip(), momentum };
+    m.sample(&sample, modes, kin)
 }
 
 /// One Rapier step of length `h` from `state` at time `t`.
