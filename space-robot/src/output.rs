@@ -505,13 +505,13 @@ mod tests {
         let dir = tempfile::tempdir().unwrap();
         let p = dir.path().join("shared.csv");
         let contents: Vec<Vec<u8>> = (0..4u8).map(|k| vec![b'a' + k; 64 * 1024 + usize::from(k) * 1000]).collect();
-        write_file(&p, &contents[0]).unwrap();
+        write_file(&p, contents[0].as_slice()).unwrap();
         std::thread::scope(|s| {
             for c in &contents {
                 let p = &p;
                 s.spawn(move || {
                     for _ in 0..50 {
-                        write_file(p, c).unwrap();
+                        write_file(p, c.as_slice()).unwrap();
                     }
                 });
             }
