@@ -86,7 +86,7 @@ enum Command {
         /// Output directory.
         #[arg(long, default_value = "out/bench")]
         out: PathBuf,
-        /// Runs per setting (the wall time is their median).
+        /// Runs per setting (the wall time is their median; with --scale the least is kept).
         #[arg(long, default_value_t = 3)]
         repeats: usize,
         /// A few settings only (a quick look; the full study takes minutes).
@@ -96,6 +96,14 @@ enum Command {
         /// over the first S seconds of the stage.
         #[arg(long, value_name = "S")]
         convergence: Option<f64>,
+        /// Instead: the scaling study (BENCHMARKS.md): the stage of `xcheck scenario --links
+        /// N` for every N of --links and every model of --models; the least in-process time
+        /// of --repeats runs (the simulate call plus its CSV text), per simulated second, the
+        /// tip error, the fitted exponent of time ∝ N^p; writes scale.{csv,md,json,png,svg}.
+        #[arg(long, conflicts_with_all = ["convergence", "quick", "scenario"])]
+        scale: bool,
+        #[command(flatten)]
+        scale_args: ScaleArgs,
     },
     /// Print the bond graph of the scenario's robot (elements, bonds, causality).
     Bondgraph {
@@ -161,6 +169,30 @@ impl ScenarioArgs {
             None => Ok(Scenario::paper()),
         }
     }
+}
+
+/// The flags of `xcheck bench --scale` (with `--stage`, `--repeats` and `--out` of `bench`).
+#[derive(Args, Clone)]
+struct ScaleArgs {
+    /// Link counts, comma-separated, each a multiple of 6 within the links limit (default:
+    /// 6,12,24,48,96).
+    #[arg(long, value_delimiter = ',', value_name = "N,N,…", requires = "scale")]
+    links: Option<Vec<usize>>,
+    /// The models, comma-separated (default: every built-in model).
+    #[arg(long, value_delimiter = ',', requires = "scale")]
+    models: Option<Vec<String>>,
+    /// Simulate only the first S seconds of the stage (default: all 60 s).
+    #[arg(long, value_name = "S", requires = "scale")]
+    duration: Option<f64>,
+    /// Relative tolerance of the timed ODE runs (BDF).
+    #[arg(long, default_value = "1e-6", requires = "scale")]
+    rtol: f64,
+    /// Absolute tolerance of the timed ODE runs (BDF).
+    #[arg(long, default_value = "1e-8", requires = "scale")]
+    atol: f64,
+    /// Run Rapier only up to N links (one run at 96 links takes minutes).
+    #[arg(long, value_name = "N", default_value_t = compare::scale::RAPIER_MAX_LINKS, requires = "scale")]
+    rapier_max_links: usize,
 }
 
 #[derive(Args, Clone)]
@@ -329,6 +361,7 @@ pub fn run() -> i32 {
         Command::Simulate(a) => simulate(&a),
         Command::Bondgraph { scenario, dot, joint } => bondgraph(&scenario, dot, joint),
         Command::Compare(a) => compare(&a),
+        Command::Bench { stage, out, repeats, scale: true, scale_args, .. } => scale(&scale_args, &stage, &out, repeats),
         Command::Bench { scenario, stage, out, convergence: Some(d), .. } => convergence(&scenario, &stage, &out, d),
         Command::Bench { scenario, stage, out, repeats, quick, .. } => bench(&scenario, &stage, &out, repeats, quick),
         Command::Audit(a) => audit(&a),
@@ -729,13 +762,7 @@ fn bench(scenario: &ScenarioArgs, stage: &str, out: &Path, repeats: usize, quick
     }
     plan.repeats = repeats;
     space_robot::check_target(&out.join("study.csv")).map_err(write_failure)?;
-    let pb = if crate::outputs::quiet() { ProgressBar::hidden() } else { ProgressBar::new(plan.settings.len() as u64 + 1) };
-    pb.set_style(
-        ProgressStyle::with_template("{prefix:>12} [{bar:40}] {pos}/{len} {msg} ({elapsed})")
-            .expect("valid template")
-            .progress_chars("=> "),
-    );
-    pb.set_prefix("study");
+    let pb = count_bar(plan.settings.len() + 1, "study");
     let study = run_study(&s, &plan, &|i, label| {
         pb.set_position(i as u64);
         pb.set_message(label.to_string());
@@ -746,6 +773,58 @@ fn bench(scenario: &ScenarioArgs, stage: &str, out: &Path, repeats: usize, quick
         print!("{}", study.to_markdown());
     }
     let files = study.write(out, &crate::outputs::provenance(&s)).map_err(compare_failure)?;
+    say!("wrote {} files in {}", files.len(), out.display());
+    Ok(0)
+}
+
+/// A progress bar over `len` runs of a study (`xcheck bench`, `--scale`), drawn only on a
+/// terminal (hidden with `--quiet`); its message names the current run.
+fn count_bar(len: usize, prefix: &str) -> ProgressBar {
+    if crate::outputs::quiet() {
+        return ProgressBar::hidden();
+    }
+    let pb = ProgressBar::new(len as u64);
+    pb.set_style(
+        ProgressStyle::with_template("{prefix:>12} [{bar:40}] {pos}/{len} {msg} ({elapsed})")
+            .expect("valid template")
+            .progress_chars("=> "),
+    );
+    pb.set_prefix(prefix.to_string());
+    // A run can take minutes (Rapier at 48 links): the elapsed time keeps moving meanwhile.
+    pb.enable_steady_tick(std::time::Duration::from_secs(1));
+    pb
+}
+
+/// `xcheck bench --scale`: the flags into a [`compare::scale::ScalePlan`], checked before
+/// anything runs; progress per run; the outputs.
+fn scale(a: &ScaleArgs, stage: &str, out: &Path, repeats: usize) -> Result<i32, Failure> {
+    use compare::scale::{ScalePlan, run};
+    let defaults = ScalePlan::default();
+    let plan = ScalePlan {
+        links: a.links.clone().unwrap_or(defaults.links),
+        models: a.models.clone().unwrap_or(defaults.models),
+        stage: stage.into(),
+        duration: a.duration,
+        tolerances: bondgraph_model::Tolerances { rtol: a.rtol, atol: a.atol },
+        repeats,
+        rapier_max_links: a.rapier_max_links,
+        limits: limits(),
+        ..defaults
+    };
+    plan.check().map_err(bad)?;
+    let base = plan.base_scenario().map_err(bad)?;
+    space_robot::check_target(&out.join("scale.csv")).map_err(write_failure)?;
+    let pb = count_bar(plan.run_count(), "scale");
+    let study = run(&plan, &|i, label| {
+        pb.set_position(i as u64);
+        pb.set_message(label.to_string());
+    });
+    pb.finish_and_clear();
+    let study = study.map_err(compare_failure)?;
+    if crate::outputs::human() {
+        print!("{}", study.to_markdown());
+    }
+    let files = study.write(out, &crate::outputs::provenance(&base)).map_err(compare_failure)?;
     say!("wrote {} files in {}", files.len(), out.display());
     Ok(0)
 }

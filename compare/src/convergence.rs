@@ -17,11 +17,12 @@ use plotters::prelude::*;
 use serde::Serialize;
 use space_robot::integrate::{Method, simulate};
 use space_robot::math::Real;
-use space_robot::run::{NoProgress, RunOutput};
-use space_robot::{OutputSet, Scenario};
+use space_robot::run::NoProgress;
+use space_robot::{Limits, OutputSet, Scenario};
 
 use crate::error::CompareError;
 use crate::plots::{Ctx, DrawResult, Figure, draw_legend, legend_line, render};
+use crate::study::{first_seconds, log_log_slope, max_tip_distance};
 
 /// Pad stiffnesses of the study, N/m (the paper's 5e4 first).
 pub const PAD_STIFFNESSES: [Real; 3] = [5e4, 5e5, 5e6];
@@ -58,31 +59,10 @@ fn model_error(e: space_robot::run::SimulationError, model: &str, stage: &str) -
     CompareError::Simulation { model: model.into(), stage: stage.into(), source: e }
 }
 
-/// Largest tip distance between two runs on the same grid, m.
-fn tip_difference(a: &RunOutput, b: &RunOutput) -> Real {
-    a.trajectory.rows.iter().zip(&b.trajectory.rows).map(|(x, y)| (x.tip - y.tip).norm()).fold(0.0, Real::max)
-}
-
-/// Least-squares slope of log y against log x.
-fn slope(points: &[(Real, Real)]) -> Real {
-    let l: Vec<(Real, Real)> = points.iter().map(|&(x, y)| (x.ln(), y.ln())).collect();
-    let n = l.len() as Real;
-    let (mx, my) = (l.iter().map(|p| p.0).sum::<Real>() / n, l.iter().map(|p| p.1).sum::<Real>() / n);
-    let cov: Real = l.iter().map(|p| (p.0 - mx) * (p.1 - my)).sum();
-    let var: Real = l.iter().map(|p| (p.0 - mx).powi(2)).sum();
-    cov / var
-}
-
 /// Runs the study on the first `duration` s of `stage`.
 pub fn run(s: &Scenario, stage: &str, duration: Real) -> Result<Study, CompareError> {
-    let mut s = s.clone();
-    let mut st = s.stage(stage)?.clone();
-    if let space_robot::scenario::StageSchedule::Given(v) = &mut st.schedule {
-        v.retain(|e| e.time < duration);
-    }
-    s.duration = duration;
-    s.stages = vec![st.clone()];
-    s.validate()?;
+    let s = first_seconds(s, stage, duration, &Limits::default())?;
+    let st = s.stages[0].clone();
     let rigid =
         simulate(&rigid_model::RigidModel::new(&s), &st, Method::default(), &NoProgress).map_err(|e| model_error(e, "rigid", stage))?;
     let mut pads = Vec::new();
@@ -92,17 +72,17 @@ pub fn run(s: &Scenario, stage: &str, duration: Real) -> Result<Study, CompareEr
         sk.pads.stiffness = k;
         let out = simulate(&bondgraph_model::BondGraphModel::new(&sk), &st, Method::default(), &NoProgress)
             .map_err(|e| model_error(e, "bondgraph", stage))?;
-        pads.push(Point { parameter: k, tip_difference: tip_difference(&out, &rigid) });
+        pads.push(Point { parameter: k, tip_difference: max_tip_distance(&out.trajectory, &rigid.trajectory) });
     }
     let mut rapier = Vec::new();
     for dt in RAPIER_STEPS {
         let step = rapier_model::StepSettings { dt, ..Default::default() };
         let out = rapier_model::simulate(&rapier_model::RapierModel::new(&s), &st, step, &NoProgress)
             .map_err(|e| model_error(e, "rapier", stage))?;
-        rapier.push(Point { parameter: dt, tip_difference: tip_difference(&out, &rigid) });
+        rapier.push(Point { parameter: dt, tip_difference: max_tip_distance(&out.trajectory, &rigid.trajectory) });
     }
-    let pad_order = -slope(&pads.iter().map(|p| (p.parameter, p.tip_difference)).collect::<Vec<_>>());
-    let rapier_order = slope(&rapier.iter().map(|p| (p.parameter, p.tip_difference)).collect::<Vec<_>>());
+    let pad_order = -log_log_slope(&pads.iter().map(|p| (p.parameter, p.tip_difference)).collect::<Vec<_>>());
+    let rapier_order = log_log_slope(&rapier.iter().map(|p| (p.parameter, p.tip_difference)).collect::<Vec<_>>());
     Ok(Study { stage: stage.into(), duration, pads, rapier, pad_order, rapier_order })
 }
 

@@ -1,6 +1,6 @@
 //! The JSON documents xcheck writes, each with its [`Provenance`]: `report.json`
 //! ([`Report`]), the audit ([`AuditDocument`]), the plans ([`PlansDocument`]), the bench
-//! studies ([`StudyDocument`], [`ConvergenceDocument`]) and a run's summary
+//! studies ([`StudyDocument`], [`ConvergenceDocument`], [`ScaleDocument`]) and a run's summary
 //! ([`SimulateDocument`]); [`schemas`] gives the JSON Schema of each.
 
 use schemars::JsonSchema;
@@ -152,6 +152,17 @@ pub struct ConvergenceDocument<'a> {
     pub study: &'a crate::convergence::Study,
 }
 
+/// `scale.json` of `xcheck bench --scale`: the study's fields, and its provenance (its
+/// scenario is the 6-link base; each size is its `Scenario::paper_links(n)`).
+#[derive(Debug, Clone, Serialize, JsonSchema)]
+pub struct ScaleDocument<'a> {
+    /// Where it came from.
+    pub provenance: &'a Provenance,
+    /// The scaling study.
+    #[serde(flatten)]
+    pub study: &'a crate::scale::Study,
+}
+
 /// `xcheck simulate --json`: one run's summary.
 #[derive(Debug, Clone, Serialize, JsonSchema)]
 pub struct SimulateDocument<'a> {
@@ -184,7 +195,7 @@ pub fn to_json<T: Serialize>(doc: &T) -> String {
 }
 
 /// The JSON Schema of every document, by file stem: `report`, `audit`, `plans`,
-/// `bench-study`, `convergence`, `simulate`.
+/// `bench-study`, `convergence`, `scale`, `simulate`.
 ///
 /// ```
 /// let names: Vec<&str> = compare::json::schemas().iter().map(|(n, _)| *n).collect();
@@ -197,6 +208,7 @@ pub fn schemas() -> Vec<(&'static str, schemars::Schema)> {
         ("plans", schemars::schema_for!(PlansDocument<'static>)),
         ("bench-study", schemars::schema_for!(StudyDocument<'static>)),
         ("convergence", schemars::schema_for!(ConvergenceDocument<'static>)),
+        ("scale", schemars::schema_for!(ScaleDocument<'static>)),
         ("simulate", schemars::schema_for!(SimulateDocument<'static>)),
     ]
 }

@@ -3,7 +3,7 @@
 //! the reference ([`compare_pair`], [`conservation`]), audits each run's collisions with the
 //! exact shapes, between samples too ([`audit`]), and writes CSVs, a JSON report, plots and a
 //! self-contained HTML page ([`write_outputs`], [`json`], [`report`], [`plots`],
-//! [`animation`]). The studies: [`convergence`], [`work_precision`], campaigns ([`sweep`]).
+//! [`animation`]). The studies: [`convergence`], [`work_precision`], [`scale`], campaigns ([`sweep`]).
 //!
 //! The core (registry, harness, criteria, results, writing) is private modules re-exported
 //! here; the subsystems with their own vocabulary stay namespaces.
@@ -13,6 +13,7 @@ mod error;
 mod harness;
 mod models;
 mod result;
+mod study;
 mod write;
 
 pub mod animation;
@@ -21,6 +22,7 @@ pub mod convergence;
 pub mod json;
 pub mod plots;
 pub mod report;
+pub mod scale;
 pub mod sweep;
 pub mod work_precision;
 

@@ -21,10 +21,10 @@ use space_robot::OutputSet;
 use space_robot::Scenario;
 use space_robot::math::Real;
 use space_robot::run::{NoProgress, RunOutput};
-use space_robot::trajectory::Trajectory;
 
 use crate::error::CompareError;
 use crate::plots::{Ctx, DrawResult, Figure, draw_legend, legend_line, render};
+use crate::study::max_tip_distance;
 
 /// One method setting to measure.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -195,10 +195,6 @@ pub struct Study {
     pub points: Vec<StudyPoint>,
 }
 
-fn max_tip_error(a: &Trajectory, reference: &Trajectory) -> Real {
-    a.rows.iter().zip(&reference.rows).map(|(x, y)| (x.tip - y.tip).norm()).fold(0.0, Real::max)
-}
-
 fn run_setting(s: &Scenario, stage: &str, setting: Setting) -> Result<RunOutput, CompareError> {
     let st = s.stage(stage)?;
     let err = |model: &str| {
@@ -252,7 +248,7 @@ pub fn run_study(s: &Scenario, plan: &StudyPlan, progress: &dyn Fn(usize, &str))
             real_time_factor: s.duration / wall,
             steps: out.stats.steps,
             rhs_evals: out.stats.rhs_evals,
-            max_tip_error: max_tip_error(&out.trajectory, &against.trajectory),
+            max_tip_error: max_tip_distance(&out.trajectory, &against.trajectory),
             max_linear_momentum: rows.iter().filter_map(|r| r.momentum.map(|p| p.norm())).fold(0.0, Real::max),
             max_angular_momentum: rows.iter().filter_map(|r| r.angular_momentum.map(Real::abs)).fold(0.0, Real::max),
         });
@@ -263,7 +259,7 @@ pub fn run_study(s: &Scenario, plan: &StudyPlan, progress: &dyn Fn(usize, &str))
         duration: s.duration,
         reference: reference.method.clone(),
         reference_wall_time: reference.stats.wall_time,
-        reference_check_difference: max_tip_error(&check_run.trajectory, &reference.trajectory),
+        reference_check_difference: max_tip_distance(&check_run.trajectory, &reference.trajectory),
         reference_check: check.label(),
         rigid_reference: rigid_reference.map(|r| format!("rigid {}", r.method)),
         points,
