@@ -3,8 +3,8 @@
 use std::cell::{Cell, RefCell};
 
 use diffsol::{
-    FaerSparseLU, FaerSparseMat, FaerVec, NalgebraLU, NalgebraMat, NalgebraVec, NonLinearOp, OdeBuilder, OdeEquations, OdeSolverMethod,
-    OdeSolverProblem, OdeSolverStopReason, Op, VectorCommon,
+    FaerLU, FaerMat, FaerSparseLU, FaerSparseMat, FaerVec, NalgebraLU, NalgebraMat, NalgebraVec, NonLinearOp, OdeBuilder, OdeEquations,
+    OdeSolverMethod, OdeSolverProblem, OdeSolverStopReason, Op, VectorCommon,
 };
 
 use super::method::{Method, Tolerances};
@@ -21,6 +21,12 @@ use crate::run::{RunStats, SimulationError};
 /// threshold lies between the measured sizes and is not tuned.
 pub const SPARSE_FROM: usize = 116;
 
+/// State length from which a dense Jacobian is factorised by faer's blocked LU instead of
+/// nalgebra's unblocked one: the rigid model from 28 links on, the bond graph from 10 links
+/// until its sparse path takes over (at 96 links, 200 states, nalgebra's LU was 30 % of the
+/// rigid model's run). Below, the paper's runs keep their bytes.
+pub const FAER_DENSE_FROM: usize = 64;
+
 pub(super) fn run<Mo: OdeModel + ?Sized>(
     m: &Mo,
     ic: &InitialCondition,
@@ -30,7 +36,13 @@ pub(super) fn run<Mo: OdeModel + ?Sized>(
     rec: &mut Recorder<Mo>,
 ) -> Result<(RunStats, InitialCondition), SimulationError> {
     let sparse = m.jacobian_is_sparse() && m.state_len() >= SPARSE_FROM && !matches!(method, Method::Tsit45(_));
-    if sparse { run_sparse(m, ic, segs, method, tol, rec) } else { run_dense(m, ic, segs, method, tol, rec) }
+    if sparse {
+        run_sparse(m, ic, segs, method, tol, rec)
+    } else if m.state_len() >= FAER_DENSE_FROM && !matches!(method, Method::Tsit45(_)) {
+        run_faer_dense(m, ic, segs, method, tol, rec)
+    } else {
+        run_dense(m, ic, segs, method, tol, rec)
+    }
 }
 
 /// One run on diffsol with matrix type `$M` and linear solver `$LS`.
@@ -139,6 +151,7 @@ macro_rules! run_with {
 
 run_with!(run_dense, NalgebraMat<Real>, NalgebraLU<Real>);
 run_with!(run_sparse, FaerSparseMat<Real>, FaerSparseLU<Real>);
+run_with!(run_faer_dense, FaerMat<Real>, FaerLU<Real>);
 
 /// Step budgets: the stiff methods' (a run needing more is pathological), and the explicit
 /// method's, which stability bounds to 6–12 million steps on the paper's stage.

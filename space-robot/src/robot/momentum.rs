@@ -13,7 +13,7 @@
 
 use super::geometry::Robot;
 use super::kinematics::Kinematics;
-use crate::math::{Real, Vec2, cross};
+use crate::math::{Real, Vec2, cross, perp};
 
 /// Motion of one rigid body.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -57,12 +57,54 @@ impl SystemMomentum {
     }
 
     /// The momenta of the rigid robot at `kin` (which must be up to date) moving with base
-    /// velocity `v_base`, base rate `omega` and joint rates `qdot`.
+    /// velocity `v_base`, base rate `omega` and joint rates `qdot`, in O(n).
+    ///
+    /// Link k's CM velocity v_base + Σ_{j ≤ k} w_j perp(c_k − p_j) (w_0 = ω about the base
+    /// CM p_0, w_j = θ̇_j about joint j) is written W_k perp(c_k) − S_k with the running sums
+    /// W_k = Σ w_j (the link's rate) and S_k = Σ w_j perp(p_j).
     pub fn of_rigid_robot(robot: &Robot, kin: &Kinematics, v_base: Vec2, omega: Real, qdot: &[Real]) -> Self {
-        Self::of_bodies((0..=robot.n).map(|k| {
-            let (position, _) = kin.body_pose(k);
-            let (velocity, w) = kin.body_velocity(k, v_base, omega, qdot);
-            BodyMotion { mass: robot.body_mass(k), inertia: robot.body_inertia(k), position, velocity, omega: w }
-        }))
+        let (mut w, mut s) = (omega, omega * perp(kin.base));
+        let mut bodies = Vec::with_capacity(robot.n + 1);
+        bodies.push(BodyMotion { mass: robot.body_mass(0), inertia: robot.body_inertia(0), position: kin.base, velocity: v_base, omega });
+        for k in 1..=robot.n {
+            w += qdot[k - 1];
+            s += qdot[k - 1] * perp(kin.joint(k));
+            let c = kin.link_cm[k - 1];
+            bodies.push(BodyMotion {
+                mass: robot.body_mass(k),
+                inertia: robot.body_inertia(k),
+                position: c,
+                velocity: v_base + w * perp(c) - s,
+                omega: w,
+            });
+        }
+        Self::of_bodies(bodies.into_iter())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::scenario::Scenario;
+
+    /// The O(n) running sums give the momenta of the per-body velocities
+    /// ([`Kinematics::body_velocity`]) on a 24-link arm in motion.
+    #[test]
+    fn running_sums_equal_per_body_velocities() {
+        let s = Scenario::paper_links(24).unwrap();
+        let robot = Robot::from_scenario(&s);
+        let mut kin = Kinematics::new(robot.n);
+        let q: Vec<Real> = (0..robot.n).map(|j| 0.3 * (j as Real * 0.7).sin()).collect();
+        let qdot: Vec<Real> = (0..robot.n).map(|j| 0.2 * (j as Real * 1.3).cos()).collect();
+        let (base, v_base, omega) = (Vec2::new(0.3, -0.2), Vec2::new(0.01, -0.02), 0.05);
+        kin.update(&robot, base, 0.1, &q);
+        let fast = SystemMomentum::of_rigid_robot(&robot, &kin, v_base, omega, &qdot);
+        let slow = SystemMomentum::of_bodies((0..=robot.n).map(|k| {
+            let (velocity, w) = kin.body_velocity(k, v_base, omega, &qdot);
+            BodyMotion { mass: robot.body_mass(k), inertia: robot.body_inertia(k), position: kin.body_pose(k).0, velocity, omega: w }
+        }));
+        // Momenta of order 1 kg m/s: both sums round at ~1e-16 per term over 25 bodies.
+        assert!(fast.linear.norm() > 0.1, "the test needs a moving arm");
+        assert!((fast.linear - slow.linear).norm() < 1e-13 && (fast.angular - slow.angular).abs() < 1e-13, "{fast:?} vs {slow:?}");
     }
 }
