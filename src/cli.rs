@@ -185,10 +185,10 @@ struct ScaleArgs {
     #[arg(long, value_name = "S", requires = "scale")]
     duration: Option<f64>,
     /// Relative tolerance of the timed ODE runs (BDF).
-    #[arg(long, default_value = "1e-6", requires = "scale")]
+    #[arg(long, default_value = "5e-7", requires = "scale")]
     rtol: f64,
     /// Absolute tolerance of the timed ODE runs (BDF).
-    #[arg(long, default_value = "1e-8", requires = "scale")]
+    #[arg(long, default_value = "5e-9", requires = "scale")]
     atol: f64,
     /// Run Rapier only up to N links (one run at 96 links takes minutes).
     #[arg(long, value_name = "N", default_value_t = compare::scale::RAPIER_MAX_LINKS, requires = "scale")]

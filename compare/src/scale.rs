@@ -72,8 +72,10 @@ pub struct ScalePlan {
     /// Simulated time, s: the first `duration` s of the stage, its later switches dropped;
     /// `None` (default): the scenario's whole 60 s.
     pub duration: Option<Real>,
-    /// BDF tolerances of the timed ODE runs; default rtol 1e-6, atol 1e-8 (the loosest that
-    /// keeps the paper's tip error under 1e-6 m). Rapier runs at its default step.
+    /// BDF tolerances of the timed ODE runs; default rtol 5e-7, atol 5e-9: at rtol 1e-6 the
+    /// rigid model's tip error passes 1e-6 m from 48 links on (1.09e-6 m at 48, 1.43e-6 m at
+    /// 96), at 5e-7 every model stays under it up to 96 links (largest 7.6e-7 m) at about
+    /// the same cost. Rapier runs at its default step.
     pub tolerances: Tolerances,
     /// BDF tolerances of the tight runs the errors are measured against; default rtol
     /// 1e-12, atol 1e-14.
@@ -94,7 +96,7 @@ impl Default for ScalePlan {
             models: BUILTIN.iter().map(|s| s.to_string()).collect(),
             stage: "III".into(),
             duration: None,
-            tolerances: Tolerances { rtol: 1e-6, atol: 1e-8 },
+            tolerances: Tolerances { rtol: 5e-7, atol: 5e-9 },
             reference: Tolerances { rtol: 1e-12, atol: 1e-14 },
             repeats: 3,
             rapier_max_links: RAPIER_MAX_LINKS,
