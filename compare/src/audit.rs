@@ -1035,14 +1035,19 @@ pub fn audit_reader<R: std::io::Read>(
     type Batch = std::sync::Arc<Vec<Sample>>;
     let (tx_o, rx_o) = std::sync::mpsc::sync_channel::<Batch>(4);
     let (tx_s, rx_s) = std::sync::mpsc::sync_channel::<Batch>(4);
+    // Set when the reader fails: the auditors then stop without finishing, so a truncated
+    // stream's "no samples" never hides the reader's error (which names its line). An
+    // auditor's own error is about a line before the one the reader failed on, and wins.
+    let read_failed = std::sync::atomic::AtomicBool::new(false);
     std::thread::scope(|scope| {
         let run = |rx: std::sync::mpsc::Receiver<Batch>, part: Part| {
-            move || {
+            let read_failed = &read_failed;
+            move || -> Result<Option<AuditReport>, CompareError> {
                 let mut a = StreamingAudit::of_part(model, settings, false, part);
                 for batch in rx {
                     batch.iter().try_for_each(|s| a.push(s))?;
                 }
-                a.finish()
+                if read_failed.load(std::sync::atomic::Ordering::SeqCst) { Ok(None) } else { a.finish().map(Some) }
             }
         };
         let obstacles = scope.spawn(run(rx_o, Part::Obstacles));
@@ -1054,6 +1059,9 @@ pub fn audit_reader<R: std::io::Read>(
                 let done = !matches!(next, Ok(Some(_)));
                 if let Ok(Some(s)) = next {
                     batch.push(s.clone());
+                }
+                if next.is_err() {
+                    read_failed.store(true, std::sync::atomic::Ordering::SeqCst);
                 }
                 if (done || batch.len() == BATCH) && !batch.is_empty() {
                     let b = std::sync::Arc::new(std::mem::replace(&mut batch, Vec::with_capacity(BATCH)));
@@ -1067,14 +1075,16 @@ pub fn audit_reader<R: std::io::Read>(
             }
         })();
         drop((tx_o, tx_s));
-        let join = |h: std::thread::ScopedJoinHandle<'_, Result<AuditReport, CompareError>>| {
+        let join = |h: std::thread::ScopedJoinHandle<'_, Result<Option<AuditReport>, CompareError>>| {
             h.join().unwrap_or_else(|p| std::panic::resume_unwind(p))
         };
         let (o, sp) = (join(obstacles), join(self_pairs));
         match (o, sp, read) {
             (Err(e), _, _) | (_, Err(e), _) => Err(e),
-            (Ok(_), Ok(_), Err(e)) => Err(e.into()),
-            (Ok(o), Ok(sp), Ok(())) => Ok(o.with_self_pairs(sp)),
+            (_, _, Err(e)) => Err(e.into()),
+            (Ok(Some(o)), Ok(Some(sp)), Ok(())) => Ok(o.with_self_pairs(sp)),
+            // The reader stopped without an error of its own only when an auditor did.
+            _ => Err(CompareError::Mismatch { what: "audit".into(), reason: "the auditors stopped without a report".into() }),
         }
     })
 }

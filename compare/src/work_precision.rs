@@ -100,7 +100,8 @@ impl StudyPlan {
 
     /// A small study for tests and quick looks (seconds): the stiff methods and Rapier. The
     /// explicit methods, held to about 5e-6 s steps by stability, take half a minute each
-    /// and are left to the full study; the reference is checked by ESDIRK34 instead of RK4.
+    /// (the rigid model's RK4 at 5e-6 s: 39 s) and are left to the full study; the reference
+    /// is checked by ESDIRK34 instead of RK4.
     pub fn quick(stage: &str) -> Self {
         let tol = |rtol: Real| Tolerances { rtol, atol: rtol * 1e-2 };
         Self {
@@ -115,7 +116,7 @@ impl StudyPlan {
                 Setting::Rapier(StepSettings { dt: 1e-3, ..StepSettings::default() }),
                 Setting::Rapier(StepSettings { dt: 5e-4, ..StepSettings::default() }),
                 Setting::Rigid(Method::Bdf(tol(1e-6))),
-                Setting::Rigid(Method::Rk4 { dt: 5e-6 }),
+                Setting::Rigid(Method::Esdirk34(tol(1e-6))),
             ],
         }
     }

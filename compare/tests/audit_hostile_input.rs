@@ -139,6 +139,13 @@ fn other_robots_and_broken_files_are_refused_clearly() {
     l[12].pop();
     let m = error_of(&join(&l));
     assert!(m.contains("line 13:") && m.contains("fields, the header has"), "{m}");
+    // A short first data row is named too, not reported as "no samples".
+    for first_short in [1, 2] {
+        let mut l = lines.clone();
+        l[first_short].truncate(3);
+        let m = error_of(&join(&l));
+        assert!(m.contains(&format!("line {}: 3 fields, the header has", first_short + 1)), "{m}");
+    }
     assert_eq!(error_of(""), "no samples: a header line and at least one row are needed");
     assert_eq!(error_of(&join(&lines[..1])), "no samples: a header line and at least one row are needed");
     let mut l = lines.clone();

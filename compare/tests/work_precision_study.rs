@@ -24,9 +24,8 @@ fn the_study_is_reproducible_and_errors_fall_with_tolerance() {
     let bdf: Vec<f64> = a.points.iter().filter(|p| p.family == "bdf").map(|p| p.max_tip_error).collect();
     assert!(bdf[1] < bdf[0] / 10.0, "BDF 1e-8 must beat BDF 1e-5 by far: {bdf:?}");
     // The rigid family is judged against the rigid reference, not the bond graph's: the
-    // pads' deflection (about 1.8e-4 m) would otherwise floor its error. Rigid BDF at 1e-6
-    // and RK4 at 5e-6 s (its stiff PD locks diverge RK4 at 1e-5 s) are far
-    // below that floor.
+    // pads' deflection (about 1.8e-4 m) would otherwise floor its error. Rigid BDF and
+    // ESDIRK34 at 1e-6 are far below that floor.
     assert!(a.rigid_reference.as_deref().is_some_and(|r| r.starts_with("rigid bdf")), "{:?}", a.rigid_reference);
     let rigid: Vec<&compare::work_precision::StudyPoint> = a.points.iter().filter(|p| p.family.starts_with("rigid")).collect();
     assert_eq!(rigid.len(), 2);
