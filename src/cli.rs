@@ -762,17 +762,31 @@ fn bench(scenario: &ScenarioArgs, stage: &str, out: &Path, repeats: usize, quick
     }
     plan.repeats = repeats;
     space_robot::check_target(&out.join("study.csv")).map_err(write_failure)?;
-    let pb = count_bar(plan.settings.len() + 1, "study");
-    let study = run_study(&s, &plan, &|i, label| {
+    let study = with_count_bar(plan.settings.len() + 1, "study", |p| run_study(&s, &plan, p))?;
+    study_outputs(&study.to_markdown(), study.write(out, &crate::outputs::provenance(&s)), out)
+}
+
+/// Runs a study under a [`count_bar`].
+fn with_count_bar<S>(
+    len: usize,
+    prefix: &str,
+    run: impl FnOnce(&dyn Fn(usize, &str)) -> Result<S, compare::CompareError>,
+) -> Result<S, Failure> {
+    let pb = count_bar(len, prefix);
+    let study = run(&|i, label| {
         pb.set_position(i as u64);
         pb.set_message(label.to_string());
     });
     pb.finish_and_clear();
-    let study = study.map_err(compare_failure)?;
+    study.map_err(compare_failure)
+}
+
+/// Prints a study's markdown (unless quiet) and says where its files went.
+fn study_outputs(markdown: &str, written: Result<Vec<PathBuf>, compare::CompareError>, out: &Path) -> Result<i32, Failure> {
     if crate::outputs::human() {
-        print!("{}", study.to_markdown());
+        print!("{markdown}");
     }
-    let files = study.write(out, &crate::outputs::provenance(&s)).map_err(compare_failure)?;
+    let files = written.map_err(compare_failure)?;
     say!("wrote {} files in {}", files.len(), out.display());
     Ok(0)
 }
@@ -814,19 +828,8 @@ fn scale(a: &ScaleArgs, stage: &str, out: &Path, repeats: usize) -> Result<i32, 
     plan.check().map_err(bad)?;
     let base = plan.base_scenario().map_err(bad)?;
     space_robot::check_target(&out.join("scale.csv")).map_err(write_failure)?;
-    let pb = count_bar(plan.run_count(), "scale");
-    let study = run(&plan, &|i, label| {
-        pb.set_position(i as u64);
-        pb.set_message(label.to_string());
-    });
-    pb.finish_and_clear();
-    let study = study.map_err(compare_failure)?;
-    if crate::outputs::human() {
-        print!("{}", study.to_markdown());
-    }
-    let files = study.write(out, &crate::outputs::provenance(&base)).map_err(compare_failure)?;
-    say!("wrote {} files in {}", files.len(), out.display());
-    Ok(0)
+    let study = with_count_bar(plan.run_count(), "scale", |p| run(&plan, p))?;
+    study_outputs(&study.to_markdown(), study.write(out, &crate::outputs::provenance(&base)), out)
 }
 
 /// `xcheck audit`: streams the trajectory through the audit.

@@ -18,7 +18,7 @@ use serde::Serialize;
 use space_robot::integrate::{Method, simulate};
 use space_robot::math::Real;
 use space_robot::run::NoProgress;
-use space_robot::{Limits, OutputSet, Scenario};
+use space_robot::{Limits, Scenario};
 
 use crate::error::CompareError;
 use crate::plots::{Ctx, DrawResult, Figure, draw_legend, legend_line, render};
@@ -120,17 +120,8 @@ impl Study {
     /// Writes `convergence.{md,json,svg,png}` into `dir`; the JSON carries `provenance`.
     pub fn write(&self, dir: &Path, provenance: &space_robot::provenance::Provenance) -> Result<Vec<PathBuf>, CompareError> {
         let plot = render(&Convergence { study: self }, "convergence", "Convergence".into(), true)?;
-        let mut set = OutputSet::new();
-        set.add(&dir.join("convergence.md"), self.to_markdown().into_bytes())?;
-        set.add(
-            &dir.join("convergence.json"),
-            crate::json::to_json(&crate::json::ConvergenceDocument { provenance, study: self }).into_bytes(),
-        )?;
-        set.add(&dir.join("convergence.svg"), plot.svg.into_bytes())?;
-        if let Some(png) = plot.png {
-            set.add(&dir.join("convergence.png"), png)?;
-        }
-        Ok(set.commit()?)
+        let json = crate::json::to_json(&crate::json::ConvergenceDocument { provenance, study: self });
+        crate::study::write_study_files(dir, "convergence", None, self.to_markdown(), json, plot)
     }
 }
 

@@ -42,7 +42,7 @@ use space_robot::math::Real;
 use space_robot::run::NoProgress;
 use space_robot::simulator::Simulator;
 use space_robot::trajectory::Trajectory;
-use space_robot::{Limits, OutputSet, Scenario, ScenarioError};
+use space_robot::{Limits, Scenario, ScenarioError};
 
 use crate::error::CompareError;
 use crate::models::{BUILTIN, ModelSettings, builtin};
@@ -147,6 +147,9 @@ impl ScalePlan {
             if !(v > 0.0 && v.is_finite()) {
                 return Err(ScenarioError::invalid(key, v, "must be a finite number > 0"));
             }
+        }
+        if self.tolerances.rtol >= 1.0 {
+            return Err(ScenarioError::invalid("--rtol", self.tolerances.rtol, "must lie in (0, 1)"));
         }
         if !(1..=100).contains(&self.repeats) {
             return Err(ScenarioError::invalid("--repeats", self.repeats, "must lie in 1..=100 (the least time is kept)"));
@@ -445,19 +448,7 @@ impl Study {
     pub fn write(&self, dir: &Path, provenance: &space_robot::provenance::Provenance) -> Result<Vec<PathBuf>, CompareError> {
         let json = crate::json::to_json(&crate::json::ScaleDocument { provenance, study: self });
         let plot = render(&ScalePlot { study: self }, "scale", "Scaling with the number of links".into(), true)?;
-        let mut set = OutputSet::new();
-        for (name, bytes) in [
-            ("scale.csv", self.to_csv().into_bytes()),
-            ("scale.md", self.to_markdown().into_bytes()),
-            ("scale.json", json.into_bytes()),
-            ("scale.svg", plot.svg.into_bytes()),
-        ] {
-            set.add(&dir.join(name), bytes)?;
-        }
-        if let Some(png) = plot.png {
-            set.add(&dir.join("scale.png"), png)?;
-        }
-        Ok(set.commit()?)
+        crate::study::write_study_files(dir, "scale", Some(self.to_csv()), self.to_markdown(), json, plot)
     }
 }
 
@@ -597,6 +588,7 @@ mod tests {
         refused(ScalePlan { models: vec![], ..Default::default() }, "--models");
         refused(ScalePlan { tolerances: Tolerances { rtol: f64::NAN, atol: 1e-8 }, ..Default::default() }, "--rtol = NaN");
         refused(ScalePlan { tolerances: Tolerances { rtol: 1e-6, atol: f64::INFINITY }, ..Default::default() }, "--atol = inf");
+        refused(ScalePlan { tolerances: Tolerances { rtol: 1e300, atol: 1e-8 }, ..Default::default() }, "--rtol = 1e300");
         refused(ScalePlan { repeats: 0, ..Default::default() }, "--repeats = 0");
         refused(ScalePlan { duration: Some(0.0), ..Default::default() }, "--duration = 0.0");
         refused(ScalePlan { stage: "IV".into(), ..Default::default() }, "--stage");

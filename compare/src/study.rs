@@ -1,10 +1,16 @@
 //! What the studies ([`crate::convergence`], [`crate::work_precision`], [`crate::scale`])
-//! share: the error measure, the log-log fit, and a scenario cut to its first seconds.
+//! share: the error measure, the log-log fit, a scenario cut to its first seconds, and
+//! writing their files.
+
+use std::path::{Path, PathBuf};
 
 use space_robot::math::Real;
 use space_robot::scenario::StageSchedule;
 use space_robot::trajectory::Trajectory;
-use space_robot::{Limits, Scenario, ScenarioError};
+use space_robot::{Limits, OutputSet, Scenario, ScenarioError};
+
+use crate::error::CompareError;
+use crate::plots::Plot;
 
 /// Largest tip distance between two runs on the same sample grid, m.
 pub(crate) fn max_tip_distance(a: &Trajectory, b: &Trajectory) -> Real {
@@ -62,4 +68,25 @@ mod tests {
         assert_eq!((s.duration, s.stages.len()), (10.0, 1));
         assert_eq!(s.stages[0].switches().unwrap().len(), 2, "III switches at 0 and 9 s, then at 17.5 s");
     }
+}
+
+/// Writes a study's `<stem>.csv`, `<stem>.md`, `<stem>.json` and its plot (`<name>.svg`,
+/// `<name>.png`, the plot's own name) into `dir`, all or nothing.
+pub(crate) fn write_study_files(
+    dir: &Path,
+    stem: &str,
+    csv: String,
+    md: String,
+    json: String,
+    plot: Plot,
+) -> Result<Vec<PathBuf>, CompareError> {
+    let mut set = OutputSet::new();
+    for (ext, bytes) in [("csv", csv), ("md", md), ("json", json)] {
+        set.add(&dir.join(format!("{stem}.{ext}")), bytes.into_bytes())?;
+    }
+    set.add(&dir.join(format!("{}.svg", plot.name)), plot.svg.into_bytes())?;
+    if let Some(png) = plot.png {
+        set.add(&dir.join(format!("{}.png", plot.name)), png)?;
+    }
+    Ok(set.commit()?)
 }

@@ -17,7 +17,6 @@ use plotters::coord::Shift;
 use plotters::prelude::*;
 use rapier_model::{RapierModel, StepSettings};
 use serde::Serialize;
-use space_robot::OutputSet;
 use space_robot::Scenario;
 use space_robot::math::Real;
 use space_robot::run::{NoProgress, RunOutput};
@@ -307,19 +306,7 @@ impl Study {
     pub fn write(&self, dir: &Path, provenance: &space_robot::provenance::Provenance) -> Result<Vec<PathBuf>, CompareError> {
         let json = crate::json::to_json(&crate::json::StudyDocument { provenance, study: self });
         let plot = render(&WorkPrecision { study: self }, "work_precision", "Work-precision".into(), true)?;
-        let mut set = OutputSet::new();
-        for (name, bytes) in [
-            ("study.csv", self.to_csv().into_bytes()),
-            ("study.md", self.to_markdown().into_bytes()),
-            ("study.json", json.into_bytes()),
-            ("work_precision.svg", plot.svg.into_bytes()),
-        ] {
-            set.add(&dir.join(name), bytes)?;
-        }
-        if let Some(png) = plot.png {
-            set.add(&dir.join("work_precision.png"), png)?;
-        }
-        Ok(set.commit()?)
+        crate::study::write_study_files(dir, "study", Some(self.to_csv()), self.to_markdown(), json, plot)
     }
 }
 

@@ -60,8 +60,11 @@ impl Method {
 
     /// Refuses settings that cannot work with rows every `sample_interval` s.
     pub(crate) fn check(&self, sample_interval: Real) -> Result<(), SimulationError> {
-        let bad =
-            |key: &str, v: Real, reason: &str| SimulationError::BadSetting { key: key.into(), value: v.to_string(), reason: reason.into() };
+        let bad = |key: &str, v: Real, reason: &str| SimulationError::BadSetting {
+            key: key.into(),
+            value: if v.abs() >= 1e6 { sci(v) } else { v.to_string() },
+            reason: reason.into(),
+        };
         match *self {
             Method::Rk4 { dt } if !(dt > 0.0 && dt.is_finite()) => Err(bad("--dt", dt, "must be > 0")),
             Method::Rk4 { dt } if dt > sample_interval => Err(bad("--dt", dt, "must not exceed sample_interval")),
