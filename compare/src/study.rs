@@ -70,19 +70,21 @@ mod tests {
     }
 }
 
-/// Writes a study's `<stem>.csv`, `<stem>.md`, `<stem>.json` and its plot (`<name>.svg`,
-/// `<name>.png`, the plot's own name) into `dir`, all or nothing.
+/// Writes a study's `<stem>.csv` (if it has one), `<stem>.md`, `<stem>.json` and its plot
+/// (`<name>.svg`, `<name>.png`, the plot's own name) into `dir`, all or nothing.
 pub(crate) fn write_study_files(
     dir: &Path,
     stem: &str,
-    csv: String,
+    csv: Option<String>,
     md: String,
     json: String,
     plot: Plot,
 ) -> Result<Vec<PathBuf>, CompareError> {
     let mut set = OutputSet::new();
-    for (ext, bytes) in [("csv", csv), ("md", md), ("json", json)] {
-        set.add(&dir.join(format!("{stem}.{ext}")), bytes.into_bytes())?;
+    for (ext, bytes) in [("csv", csv), ("md", Some(md)), ("json", Some(json))] {
+        if let Some(bytes) = bytes {
+            set.add(&dir.join(format!("{stem}.{ext}")), bytes.into_bytes())?;
+        }
     }
     set.add(&dir.join(format!("{}.svg", plot.name)), plot.svg.into_bytes())?;
     if let Some(png) = plot.png {
