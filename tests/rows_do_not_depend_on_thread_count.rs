@@ -27,7 +27,7 @@ fn every_models_csv_is_the_same_on_one_thread_and_on_four() {
         let one = csvs_on(1, &s);
         assert_eq!(one.len(), 3);
         for ((id, a), (_, b)) in one.iter().zip(csvs_on(4, &s)) {
-            assert_eq!(a.lines().count(), 501, "{id}: 5 s at 0.01 s, and the header");
+            assert_eq!(a.lines().count(), 502, "{id}: samples at 0, 0.01, …, 5 s, and the header");
             assert!(*a == b, "{links} links, {id}: the CSV depends on the thread count");
         }
     }
