@@ -404,11 +404,19 @@ fn load(path: &Path) -> Result<Scenario, Failure> {
 
 /// Plans every automatic stage of `s` (or only `only`), printing progress and the result.
 pub fn plan_stages(s: &Scenario, only: Option<&str>, planner: PlannerModel) -> Result<Vec<space_robot::planner::Plan>, Failure> {
+    let (plans, failure) = plan_every_stage(s, only, planner);
+    failure.map_or(Ok(plans), Err)
+}
+
+/// Plans every automatic stage of `s` (or only `only`): the plans, a stage without a clear
+/// schedule giving its least-bad one (with its contacts), and the first failure.
+fn plan_every_stage(s: &Scenario, only: Option<&str>, planner: PlannerModel) -> (Vec<space_robot::planner::Plan>, Option<Failure>) {
     let (rigid, bond_graph) = match planner {
         PlannerModel::Rigid => (Some(rigid_model::RigidModel::new(s)), None),
         PlannerModel::Bondgraph => (None, Some(bondgraph_model::BondGraphModel::new(s))),
     };
     let mut plans = Vec::new();
+    let mut failure = None;
     for (st, strategy) in s.stages.iter().filter_map(|st| Some((st, st.strategy()?))).filter(|(st, _)| only.is_none_or(|o| o == st.name)) {
         let pb = progress_bar(s.duration, &format!("planning {}", st.name));
         let progress = |t: f64| pb.set_position((t * 100.0).round() as u64);
@@ -419,26 +427,35 @@ pub fn plan_stages(s: &Scenario, only: Option<&str>, planner: PlannerModel) -> R
             (None, None) => unreachable!("one planner model is built"),
         };
         pb.finish_and_clear();
-        let p = p.map_err(|e| match e {
-            bondgraph_model::planner::PlanError::NoAdmissiblePair { .. } => {
-                Failure::Negative(anyhow::Error::new(e).context(format!("no clear plan for stage {}", st.name)))
+        let p = match p {
+            Ok(p) => p,
+            Err(e) => {
+                let least_bad = match &e {
+                    bondgraph_model::planner::PlanError::NoAdmissiblePair { least_bad, .. } => Some((**least_bad).clone()),
+                    _ => None,
+                };
+                let context = if least_bad.is_some() { "no clear plan for stage" } else { "planning stage" };
+                let e = anyhow::Error::new(e).context(format!("{context} {}", st.name));
+                failure.get_or_insert(if least_bad.is_some() { Failure::Negative(e) } else { Failure::Runtime(e) });
+                match least_bad {
+                    Some(p) => p,
+                    None => continue,
+                }
             }
-            e => Failure::Runtime(anyhow::Error::new(e).context(format!("planning stage {}", st.name))),
-        })?;
-        say!(
-            "stage {}: planned by the {} planner in {:.2} s ({} look-aheads)",
-            st.name,
-            format!("{:?}", p.found_by).to_lowercase(),
-            p.wall_time,
-            p.simulations
-        );
+        };
+        let by = match p.found_by {
+            space_robot::planner::FoundBy::Greedy => "planned by the greedy planner",
+            space_robot::planner::FoundBy::Search => "planned by the search",
+            space_robot::planner::FoundBy::LeastBad => "no clear schedule; the least-bad one found",
+        };
+        say!("stage {}: {by} in {:.2} s ({} look-aheads)", st.name, p.wall_time, p.simulations);
         for d in &p.decisions {
             say!("  {:6.2} s: {}-{} -> {}-{} ({})", d.t, d.from[0], d.from[1], d.to[0], d.to[1], d.reason);
         }
         say!("  {}", p.toml_line());
         plans.push(p);
     }
-    Ok(plans)
+    (plans, failure)
 }
 
 /// The scenario with every automatic stage replaced by its plan.
@@ -466,15 +483,17 @@ fn plan(scenario: Option<&Path>, stage: Option<&str>, json: Option<&Path>, plann
     if let Some(path) = json {
         claim_json_target(path)?;
     }
-    let plans = plan_stages(&s, stage, planner)?;
-    if plans.is_empty() {
+    let (plans, failure) = plan_every_stage(&s, stage, planner);
+    if plans.is_empty() && failure.is_none() {
         return Err(bad(anyhow::anyhow!("the scenario has no stage with schedule = \"auto\"")));
     }
-    if let Some(path) = json {
+    // Without a clear schedule the JSON still carries every plan, the least-bad ones with
+    // their contacts (found_by = least-bad), and the exit code says so.
+    if let Some(path) = json.filter(|_| !plans.is_empty()) {
         let prov = crate::outputs::provenance(&s);
         write_json(path, &compare::json::PlansDocument { provenance: &prov, plans: &plans })?;
     }
-    Ok(0)
+    failure.map_or(Ok(0), Err)
 }
 
 fn bondgraph(scenario: &ScenarioArgs, dot: bool, joint: Option<usize>) -> Result<i32, Failure> {

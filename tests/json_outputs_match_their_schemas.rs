@@ -161,6 +161,28 @@ fn simulate_and_audit_json_validate_and_own_stdout() {
 }
 
 #[test]
+fn a_failed_plan_still_writes_its_least_bad_schedule() {
+    // The hexagon moved onto the arm: no pair is clear at t = 0, so no schedule is.
+    let dir = scratch("failed-plan");
+    let mut s = space_robot::Scenario::paper_auto();
+    s.obstacles[0].center = [1.4, 0.72];
+    let scenario = dir.join("blocked.toml");
+    std::fs::write(&scenario, s.to_toml_string()).unwrap();
+    let sc = scenario.to_str().unwrap();
+    let out = dir.join("plans.json");
+    let args = ["--quiet", "plan", "--scenario", sc, "--json", out.to_str().unwrap()];
+    let o = xcheck(&args);
+    assert_eq!(o.status.code(), Some(1), "no clear plan is a negative finding: {}", String::from_utf8_lossy(&o.stderr));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("no clear plan for stage auto"));
+    let v = validated("plans", &std::fs::read_to_string(&out).unwrap());
+    check_provenance(&v, &scenario, &args);
+    let plan = &v["plans"][0];
+    assert_eq!(plan["found_by"], "least-bad");
+    let contacts = plan["contacts"].as_array().unwrap();
+    assert!(contacts.first().is_some_and(|c| c["obstacle"] == "hexagon" && c["start"] == 0.0), "{contacts:?}");
+}
+
+#[test]
 fn plan_and_compare_json_validate() {
     let dir = scratch("compare");
     let scenario = short(&dir, "2.0", true);

@@ -181,12 +181,12 @@ fn without_a_clear_schedule_the_least_bad_one_and_its_contact_are_reported() {
     let m = RigidModel::new(&s);
     let strategy = s.stage("auto").unwrap().strategy().unwrap();
     let budget = SearchParams { max_lookaheads: 2000, ..Default::default() };
-    let Err(PlanError::NoAdmissiblePair { least_bad, contacts, .. }) =
-        plan_with(&m, "auto", strategy, &budget, Method::default(), &NoProgress)
+    let Err(PlanError::NoAdmissiblePair { least_bad, .. }) = plan_with(&m, "auto", strategy, &budget, Method::default(), &NoProgress)
     else {
         panic!("a square 4.7 cm into the arm's path leaves no clear schedule");
     };
     assert_eq!(least_bad.found_by, FoundBy::LeastBad);
+    let contacts = least_bad.contacts.clone();
     assert!(!contacts.is_empty());
     // The reported contact is the drop's, while it sits on the arm, and it is what an
     // independent run of the least-bad schedule on the bond graph shows (the models agree

@@ -67,7 +67,8 @@ fn moved_obstacles_that_stage_one_hits_are_avoided() {
 fn expect_no_admissible_pair<M: OdeModel + Sync>(s: &Scenario, m: &M) {
     let st = s.stage("auto").unwrap();
     match plan(m, "auto", st.strategy().unwrap(), Method::default(), &NoProgress) {
-        Err(PlanError::NoAdmissiblePair { t, obstacle, best_clearance, least_bad, contacts, .. }) => {
+        Err(PlanError::NoAdmissiblePair { t, obstacle, best_clearance, least_bad, .. }) => {
+            let contacts = &least_bad.contacts;
             assert_eq!(t, 0.0);
             assert_eq!(obstacle, "hexagon");
             assert!(best_clearance < 0.0);

@@ -95,6 +95,7 @@ pub fn plan_with<M: OdeModel + Sync + ?Sized>(
         simulations: la.count(),
         wall_time: start.elapsed().as_secs_f64(),
         found_by,
+        contacts: Vec::new(),
     };
     let mut snapshots = Vec::new();
     let (end, outcome) = greedy::run(&la, &checks, root, false, Some(&mut snapshots), progress)?;
@@ -111,8 +112,8 @@ pub fn plan_with<M: OdeModel + Sync + ?Sized>(
     }
     let lb = least_bad.expect("the greedy failure is offered");
     let (node, _) = greedy::run(&la, &checks, lb.node, true, None, &NoProgress)?;
-    let plan = finish(node, FoundBy::LeastBad);
-    let contacts = contacts_of(m, &plan, method)?;
+    let mut plan = finish(node, FoundBy::LeastBad);
+    plan.contacts = contacts_of(m, &plan, method)?;
     Err(PlanError::NoAdmissiblePair {
         t: t_fail,
         obstacle: model.obstacles.get(first.obstacle).map_or(String::new(), |o| o.name.clone()),
@@ -120,7 +121,6 @@ pub fn plan_with<M: OdeModel + Sync + ?Sized>(
         best_clearance: first.least_clearance,
         best_tracking: first.max_tracking_error,
         least_bad: Box::new(plan),
-        contacts,
     })
 }
 

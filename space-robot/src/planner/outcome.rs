@@ -64,6 +64,9 @@ pub struct Plan {
     pub wall_time: f64,
     /// Which planner produced it.
     pub found_by: FoundBy,
+    /// Where the schedule, run over the whole stage, touches an obstacle: empty for a
+    /// greedy or searched plan (those are clear); the contacts of a least-bad one.
+    pub contacts: Vec<PlanContact>,
 }
 
 impl Plan {
@@ -103,7 +106,7 @@ pub enum PlanError {
     #[error(
         "at t = {t:.2} s no pair keeps the arm clear and tracking: best is {best_pair:?} with least clearance {best_clearance:.4} m to obstacle '{obstacle}' and tracking error {best_tracking:.2e} m; the search found nothing better within its budget; the least-bad schedule {}{}",
         least_bad.toml_line(),
-        describe(contacts)
+        describe(&least_bad.contacts)
     )]
     NoAdmissiblePair {
         /// The greedy look-ahead's first failure, s.
@@ -117,10 +120,8 @@ pub enum PlanError {
         /// Its largest tracking error, m.
         best_tracking: Real,
         /// The schedule that got farthest before failing, completed by taking the best pair
-        /// at every check (`found_by` = least-bad).
+        /// at every check (`found_by` = least-bad), with its contacts over the whole stage.
         least_bad: Box<Plan>,
-        /// Its contacts over the whole stage.
-        contacts: Vec<PlanContact>,
     },
     /// A look-ahead simulation failed.
     #[error("look-ahead simulation: {0}")]
