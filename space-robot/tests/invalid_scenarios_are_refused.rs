@@ -266,7 +266,20 @@ fn moving_obstacles_are_validated() {
     assert_says(&moving("motion = { kind = \"linear\", velocity = [nan, 0.0] }"), &["obstacles[0].motion.velocity[0]", "NaN"]);
     assert_says(&moving("motion = { kind = \"linear\", velocity = [1e300, 0.0] }"), &["obstacles[0].motion.velocity[0]", "1e300"]);
     assert_says(&moving("motion = { kind = \"linear\", velocity = [100.0, 0.0] }"), &["obstacles[0].motion.velocity", "beyond"]);
-    assert_says(&moving("motion = { kind = \"linear\", velocity = [1.0] }"), &["obstacles[0].motion", "exactly 2", "line"]);
+    assert_says(&moving("motion = { kind = \"linear\", velocity = [1.0] }"), &["obstacles[0].motion.velocity", "exactly 2", "line"]);
+    // A malformed value is named by its own key, a field of another kind or a missing one
+    // by the kind.
+    assert_says(&moving("motion = { kind = \"orbit\", center = [1.0, 0.8], period = \"x\" }"), &["obstacles[0].motion.period", "string"]);
+    assert_says(&moving("motion = { kind = \"orbit\", center = [1.0, 0.8] }"), &["obstacles[0].motion", "needs `period`"]);
+    assert_says(
+        &moving("motion = { kind = \"linear\", velocity = [0.0, 0.0], period = 3.0 }"),
+        &["obstacles[0].motion", "`period` is not a field of kind = \"linear\""],
+    );
+    assert_says(
+        &moving("motion = { kind = \"waypoints\", times = [1.0], points = [[1.0, 1.0, 2.0]] }"),
+        &["obstacles[0].motion.points", "point [0]"],
+    );
+    assert_says(&moving("motion = 3"), &["obstacles[0].motion", "a table such as"]);
     assert_says(&moving("motion = { kind = \"spiral\" }"), &["spiral"]);
     assert_says(&moving("motion = { kind = \"linear\", velocity = [0.0, 0.0], colour = 1 }"), &["colour"]);
     assert_says(&moving("motion = { kind = \"orbit\", center = [1.0, 0.8], period = 0.0 }"), &["obstacles[0].motion.period", "0.0"]);

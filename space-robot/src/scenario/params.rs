@@ -175,19 +175,17 @@ pub struct ObstacleParams {
 /// assert!(s.obstacles.iter().any(|o| o.motion.is_some()));
 /// ```
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(tag = "kind", rename_all = "lowercase", deny_unknown_fields)]
+#[serde(tag = "kind", rename_all = "lowercase", try_from = "MotionTable")]
 pub enum MotionParams {
     /// Constant velocity: c(t) = center + v t.
     Linear {
         /// m/s.
-        #[serde(deserialize_with = "exact::array")]
         velocity: [Real; 2],
     },
     /// A circle about `center` through the obstacle's `center`, one turn per `period`
     /// seconds, counter-clockwise (clockwise when `period` < 0).
     Orbit {
         /// Centre of the circle, m.
-        #[serde(deserialize_with = "exact::array")]
         center: [Real; 2],
         /// s per turn, ≠ 0; its sign is the direction.
         period: Real,
@@ -197,9 +195,66 @@ pub enum MotionParams {
         /// s, > 0 and strictly increasing.
         times: Vec<Real>,
         /// m, one per time.
-        #[serde(deserialize_with = "exact::points")]
         points: Vec<[Real; 2]>,
     },
+}
+
+/// The `motion` table as written: its kind and every field of any kind, so that a bad value
+/// is named by its own key (`obstacles[i].motion.velocity`); [`MotionParams`] is made from
+/// it, refusing a field its kind does not have and naming one it lacks.
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields, expecting = "a table such as { kind = \"linear\", velocity = [vx, vy] }")]
+struct MotionTable {
+    kind: MotionKind,
+    #[serde(default, deserialize_with = "exact::some_array")]
+    velocity: Option<[Real; 2]>,
+    #[serde(default, deserialize_with = "exact::some_array")]
+    center: Option<[Real; 2]>,
+    period: Option<Real>,
+    times: Option<Vec<Real>>,
+    #[serde(default, deserialize_with = "exact::some_points")]
+    points: Option<Vec<[Real; 2]>>,
+}
+
+/// The `kind` of a `motion` table.
+#[derive(Debug, Clone, Copy, PartialEq, Deserialize)]
+#[serde(rename_all = "lowercase")]
+enum MotionKind {
+    Linear,
+    Orbit,
+    Waypoints,
+}
+
+impl TryFrom<MotionTable> for MotionParams {
+    type Error = String;
+
+    fn try_from(t: MotionTable) -> Result<Self, String> {
+        let (name, own): (&str, &[&str]) = match t.kind {
+            MotionKind::Linear => ("linear", &["velocity"]),
+            MotionKind::Orbit => ("orbit", &["center", "period"]),
+            MotionKind::Waypoints => ("waypoints", &["times", "points"]),
+        };
+        let given = [
+            ("velocity", t.velocity.is_some()),
+            ("center", t.center.is_some()),
+            ("period", t.period.is_some()),
+            ("times", t.times.is_some()),
+            ("points", t.points.is_some()),
+        ];
+        if let Some((field, _)) = given.iter().find(|(f, set)| *set && !own.contains(f)) {
+            return Err(format!("`{field}` is not a field of kind = \"{name}\" (its fields: {})", own.join(", ")));
+        }
+        let missing = |field: &str| format!("kind = \"{name}\" needs `{field}`");
+        Ok(match t.kind {
+            MotionKind::Linear => Self::Linear { velocity: t.velocity.ok_or_else(|| missing("velocity"))? },
+            MotionKind::Orbit => {
+                Self::Orbit { center: t.center.ok_or_else(|| missing("center"))?, period: t.period.ok_or_else(|| missing("period"))? }
+            }
+            MotionKind::Waypoints => {
+                Self::Waypoints { times: t.times.ok_or_else(|| missing("times"))?, points: t.points.ok_or_else(|| missing("points"))? }
+            }
+        })
+    }
 }
 
 /// A regular polygon centred on the obstacle's centre.
@@ -431,6 +486,16 @@ mod exact {
         let v: Vec<T> = Vec::deserialize(d)?;
         let len = v.len();
         v.try_into().map_err(|_| D::Error::custom(format!("expected a list of exactly {N} entries, found {len}")))
+    }
+
+    /// [`array`] of a field that may be absent (with `#[serde(default)]`).
+    pub fn some_array<'de, D: Deserializer<'de>, T: Deserialize<'de>, const N: usize>(d: D) -> Result<Option<[T; N]>, D::Error> {
+        array(d).map(Some)
+    }
+
+    /// [`points`] of a field that may be absent (with `#[serde(default)]`).
+    pub fn some_points<'de, D: Deserializer<'de>>(d: D) -> Result<Option<Vec<[f64; 2]>>, D::Error> {
+        points(d).map(Some)
     }
 
     /// A list of points `[[x, y], ...]`, each exactly two numbers.
