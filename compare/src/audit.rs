@@ -375,6 +375,21 @@ impl<'a> Auditor<'a> {
         }
     }
 
+    /// The largest turn of either shape of `pair` from a to b over `dt`, rad.
+    fn max_turn(&mut self, a: &Config, b: &Config, dt: Real, pair: PairKind) -> Real {
+        let mut turn = |k: usize| -> Real {
+            self.kin.update(&self.model.robot, a.base, a.phi, &a.q);
+            let a0 = self.kin.body_pose(k).1;
+            self.kin.update(&self.model.robot, b.base, b.phi, &b.q);
+            wrap(self.kin.body_pose(k).1 - a0).abs()
+        };
+        let model: &Model = self.model;
+        match pair {
+            PairKind::Obstacle { body, obstacle } => turn(body).max((model.shapes.obstacle_motions[obstacle].rotation_rate * dt).abs()),
+            PairKind::SelfPair { a: ka, b: kb } => turn(ka).max(turn(kb)),
+        }
+    }
+
     /// parry's nonlinear cast of the pair between the two sample poses; time of impact
     /// from the interval start, s, if inside [0, dt].
     fn cast(&mut self, a: &Config, b: &Config, dt: Real, pair: PairKind) -> Option<Real> {
@@ -447,8 +462,9 @@ impl<'a> Auditor<'a> {
             return;
         }
         let dt = t1 - t0;
-        // Step 2: the shape cast, checked by the true signed distance at its time of impact.
-        let toi = if dt > 0.0 { self.cast(a, b, dt, pair) } else { None };
+        // Step 2: the shape cast, checked by the true signed distance at its time of impact;
+        // skipped when a shape turns far (parry's nonlinear cast then takes unbounded time).
+        let toi = if dt > 0.0 && self.max_turn(a, b, dt, pair) <= MAX_CAST_TURN { self.cast(a, b, dt, pair) } else { None };
         let mut found: Option<(Real, Real)> = None; // (fraction, clearance < 0)
         if let Some(toi) = toi {
             // The cast stops at first touch; probe a little past it as well.
@@ -573,6 +589,14 @@ pub fn audited_pairs(n_links: usize, n_obstacles: usize) -> (Vec<Vec<PairKind>>,
 
 /// Steps whose median sets the time scale of the gap check: the first this many.
 pub const MEDIAN_WINDOW: usize = 1000;
+
+/// Largest turn of the base angle or a joint angle between two samples, rad (π/2): past it
+/// the linear interpolation between them is a guess, and the turn's direction ambiguous.
+pub const MAX_TURN: Real = std::f64::consts::FRAC_PI_2;
+
+/// Largest turn of a shape over an interval for which parry's nonlinear shape cast is
+/// tried, rad: its work grows without bound with the turn; the subdivision alone is exact.
+const MAX_CAST_TURN: Real = 0.5;
 
 /// Zero crossing of the segment (t0, v0)–(t1, v1), as [`space_robot::intervals::negative_intervals`] computes it.
 fn crossing(t0: Real, v0: Real, t1: Real, v1: Real) -> Real {
@@ -839,6 +863,13 @@ impl<'m> StreamingAudit<'m> {
                 return Err(
                     TrajectoryError::Gap { line: s.line, previous: prev.t, step, median, ratio: self.settings.max_step_ratio }.into()
                 );
+            }
+            if self.settings.continuous {
+                let turns = std::iter::once(("base_angle".to_string(), wrap(s.phi - prev.cfg.phi)))
+                    .chain(s.q.iter().zip(&prev.cfg.q).enumerate().map(|(j, (a, b))| (format!("q{}", j + 1), wrap(a - b))));
+                if let Some((column, turn)) = turns.into_iter().find(|(_, d)| d.abs() > MAX_TURN) {
+                    return Err(TrajectoryError::TooCoarse { line: s.line, column, turn }.into());
+                }
             }
         } else {
             self.first_t = s.t;

@@ -161,3 +161,19 @@ fn line_numbers_count_the_header_with_crlf_and_a_bom() {
     let text = format!("\u{feff}{}", join(&l).replace('\n', "\r\n"));
     assert_eq!(error_of(&text), "line 4, column `q2`: bad value \"x\"");
 }
+
+#[test]
+fn an_angle_turning_too_far_between_samples_is_refused_not_audited_for_ever() {
+    // Two samples 1e6 s apart with the base turned by 900 000 rad (2.82 rad once wrapped):
+    // parry's nonlinear cast over that turn ran without end; the interpolation is a guess.
+    let q = "0.17453292519943295,0.5235987755982988,0.5235987755982988,-0.5235987755982988,-0.5235987755982988,-0.5235987755982988";
+    let text = format!("t,base_x,base_y,base_angle,q1,q2,q3,q4,q5,q6\n0,0,0,0,{q}\n1e6,0,0,900000,{q}\n");
+    let m = error_of(&text);
+    assert!(m.contains("line 3, column `base_angle`: turns by 2.820 rad") && m.contains("too coarse"), "{m}");
+    // A joint's turn is named by its column; a quarter turn less is still audited.
+    let text =
+        format!("t,base_x,base_y,base_angle,q1,q2,q3,q4,q5,q6\n0,0,0,0,{q}\n1,0,0,0,{}\n", q.replacen("0.5235987755982988", "2.2", 1));
+    assert!(error_of(&text).contains("line 3, column `q2`"), "{}", error_of(&text));
+    let text = format!("t,base_x,base_y,base_angle,q1,q2,q3,q4,q5,q6\n0,0,0,0,{q}\n1,0,0,1.2,{q}\n");
+    assert_eq!(run(&text).unwrap().samples, 2);
+}

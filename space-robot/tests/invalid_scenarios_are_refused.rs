@@ -304,3 +304,11 @@ fn moving_obstacles_are_validated() {
     );
     assert_says(&moving("rotation_rate = inf"), &["obstacles[0].rotation_rate", "inf"]);
 }
+
+#[test]
+fn an_unknown_stage_is_named_on_one_line_even_with_control_characters() {
+    let s = Scenario::paper();
+    assert_eq!(s.stage("IV").unwrap_err().to_string(), "--stage = IV: no such stage; the scenario has I, II, III");
+    let e = s.stage("I\nII\u{1b}[31m").unwrap_err().to_string();
+    assert!(!e.contains('\n') && !e.contains('\u{1b}') && e.contains(r#""I\nII\u{1b}[31m""#), "{e}");
+}

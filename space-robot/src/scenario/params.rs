@@ -541,7 +541,12 @@ impl Scenario {
     pub fn stage(&self, name: &str) -> Result<&StageParams, ScenarioError> {
         self.stages.iter().find(|s| s.name == name).ok_or_else(|| ScenarioError::Invalid {
             key: "--stage".into(),
-            value: name.into(),
+            // Quoted and escaped when it would not read as one plain word.
+            value: if name.is_empty() || name.chars().any(|c| c.is_control() || c.is_whitespace()) {
+                format!("{name:?}")
+            } else {
+                name.into()
+            },
             reason: format!(
                 "no such stage; the scenario has {}",
                 self.stages.iter().map(|s| s.name.as_str()).collect::<Vec<_>>().join(", ")
