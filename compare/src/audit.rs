@@ -36,7 +36,9 @@
 //!    velocity Δψ/Δt about the CM), a moving obstacle likewise (its centre's chord, its
 //!    rotation rate). Its status is not trusted (it may say `Failed` with a
 //!    correct time of impact); a reported time of impact inside the interval is checked by
-//!    evaluating the true signed distance there, under the joint-interpolated motion.
+//!    evaluating the true signed distance there, under the joint-interpolated motion. The
+//!    cast is skipped when a shape turns by more than 0.5 rad over the interval (its work
+//!    then grows without bound); the subdivision below does not need it.
 //! 3. **Subdivision.** Whatever the cast said, the interval is bisected recursively with
 //!    the certificate of step 1 on each half (the clearance is evaluated at every
 //!    midpoint) until each piece is certified clear or a negative clearance is found, down
@@ -57,7 +59,8 @@
 //! Any tool's trajectory: only the poses are needed ([`space_robot::trajectory`]);
 //! our derived columns, when present, are checked against them ([`ColumnCheck`]). Times
 //! must increase, and no step may exceed `max_step_ratio` (10) × the median of the first
-//! [`MEDIAN_WINDOW`] steps: across a longer one the interpolated motion is a guess.
+//! [`MEDIAN_WINDOW`] steps: across a longer one the interpolated motion is a guess. Nor may
+//! the base angle or a joint angle turn by more than [`MAX_TURN`] (π/2) between two samples.
 //! [`StreamingAudit`] holds two samples at a time; [`audit_reader`] parses on one thread
 //! and audits the obstacle and the self pairs on two more.
 //!
