@@ -23,14 +23,14 @@ const ROWS_PER_TASK: usize = 256;
 /// pseudo-distances, exact clearances, momenta) are built by [`Recorder::rows`] on every
 /// core, each row from its own state alone, so the rows do not depend on the thread count.
 pub(super) struct Recorder<'a, M: OdeModel + ?Sized> {
-    pub(super) m: &'a M,
-    pub(super) times: Vec<Real>,
+    m: &'a M,
+    times: Vec<Real>,
     /// The recorded states, one after another (`state_len` each).
     states: Vec<Real>,
     /// Joint modes from each sample index on (the first entry at sample 0).
     modes: Vec<(usize, JointModes)>,
     recorded: usize,
-    pub(super) progress: &'a dyn Progress,
+    progress: &'a dyn Progress,
     /// Time spent recording and building rows, s.
     pub(super) busy: f64,
 }
