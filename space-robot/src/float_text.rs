@@ -31,14 +31,19 @@ pub fn push_display(out: &mut String, v: Real) {
     }
     let mut buf = ryu::Buffer::new();
     let text = buf.format_finite(v);
+    // Without an exponent Ryū already writes `Display`'s digits, but for an integer's ".0".
+    // It writes none from 1e-5 to 1e16; the range test spares a search of the text.
+    let plain = (1e-4..1e15).contains(&v.abs()) || !text.as_bytes().contains(&b'e');
+    if plain {
+        out.push_str(text.strip_suffix(".0").unwrap_or(text));
+        return;
+    }
     let (sign, text) = match text.strip_prefix('-') {
         Some(rest) => ("-", rest),
         None => ("", text),
     };
-    let (mantissa, exp) = match text.split_once(['e', 'E']) {
-        Some((m, e)) => (m, e.parse::<i32>().expect("Ryū writes a decimal exponent")),
-        None => (text, 0),
-    };
+    let (mantissa, exp) = text.split_once('e').expect("an exponent");
+    let exp = exp.parse::<i32>().expect("Ryū writes a decimal exponent");
     // The digits without the point, and the point's place in them: value = 0.d1d2… × 10^point.
     let (int, frac) = mantissa.split_once('.').unwrap_or((mantissa, ""));
     let mut digits = [0u8; 40];
