@@ -87,7 +87,7 @@ fn pseudo_distance_is_eq_28() {
 }
 
 proptest::proptest! {
-    /// The bounding-circle pruning of `robot_clearance` never changes the answer: it equals
+    /// The bounding circles and capsules of `robot_clearance` never change the answer: it equals
     /// the least clearance over every body, computed one by one.
     #[test]
     fn robot_clearance_is_the_least_over_all_bodies(

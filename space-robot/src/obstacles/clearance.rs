@@ -19,6 +19,7 @@ use parry2d_f64::shape::{ConvexPolygon, Cuboid, Shape};
 
 use super::obstacle::Motion;
 use super::obstacle::Obstacle;
+use super::pseudo_distance::closest_on_segment;
 use crate::glam_adapter::{pose, to_glam};
 use crate::math::{Real, Vec2};
 use crate::robot::Kinematics;
@@ -72,17 +73,37 @@ impl Shapes {
 
     /// Least signed clearance over every body (base and links) to obstacle i at time t, m.
     ///
-    /// The gap between two shapes is at least the gap between their bounding circles, so the
-    /// body with the nearest bounding circle is queried first, and any other body whose
-    /// circle is no nearer than the least clearance found is skipped. The result is the
-    /// exact least clearance, the same value as querying every body.
+    /// The gap between two shapes is at least the gap between shapes that hold them: the
+    /// obstacle's bounding circle and, for a body, its bounding circle or (a link) the
+    /// capsule around its centreline of radius half its width, whichever bound is larger.
+    /// The body with the least bound is queried first, and any other whose bound is not
+    /// below the least clearance found is skipped. The result is the exact least clearance,
+    /// the same value as querying every body.
     pub fn robot_clearance(&self, kin: &Kinematics, i: usize, t: Real) -> Real {
         let center = self.obstacle_motions[i].center_at(t);
-        let bound = |k: usize| (kin.body_pose(k).0 - center).norm() - self.body_radii[k] - self.obstacle_radii[i];
-        let nearest = (0..self.bodies.len()).map(|k| (bound(k), k)).min_by(|a, b| a.0.total_cmp(&b.0)).map_or(0, |(_, k)| k);
+        let bound = |k: usize| {
+            let circle = (kin.body_pose(k).0 - center).norm() - self.body_radii[k];
+            let body = if k == 0 {
+                circle
+            } else {
+                let axis = closest_on_segment(kin.points[k - 1], kin.points[k], center);
+                circle.max((axis - center).norm() - self.bodies[k].half_extents.y)
+            };
+            body - self.obstacle_radii[i]
+        };
+        // The bounds on the stack for up to 32 bodies.
+        let (mut stack, mut heap) = ([0.0; 32], Vec::new());
+        let bounds: &mut [Real] = if self.bodies.len() <= stack.len() {
+            &mut stack[..self.bodies.len()]
+        } else {
+            heap.resize(self.bodies.len(), 0.0);
+            &mut heap
+        };
+        bounds.iter_mut().enumerate().for_each(|(k, b)| *b = bound(k));
+        let nearest = (0..bounds.len()).min_by(|&a, &b| bounds[a].total_cmp(&bounds[b])).unwrap_or(0);
         let mut least = self.body_clearance(kin, nearest, i, t);
-        for k in (0..self.bodies.len()).filter(|&k| k != nearest) {
-            if bound(k) < least {
+        for k in (0..bounds.len()).filter(|&k| k != nearest) {
+            if bounds[k] < least {
                 least = least.min(self.body_clearance(kin, k, i, t));
             }
         }
