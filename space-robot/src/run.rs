@@ -15,8 +15,10 @@ pub struct RunStats {
     pub rejected_steps: u64,
     /// Wall-clock time of the whole run, s.
     pub wall_time: f64,
-    /// Part of `wall_time` spent producing the output rows (kinematics, pseudo-distances,
-    /// exact clearances, momenta), s; the rest is the integration itself.
+    /// Part of `wall_time` spent on the output rows (kinematics, pseudo-distances, exact
+    /// clearances, momenta) that the integration did not hide: recording the samples, and
+    /// waiting for the rows after the last step (they are built on other cores during the
+    /// run), s; the rest is the integration itself.
     pub output_time: f64,
 }
 

@@ -5,7 +5,7 @@ use std::time::Instant;
 
 use super::method::Method;
 use super::ode_model::{InitialCondition, OdeModel};
-use super::recorder::{Recorder, TIME_EPS, segments};
+use super::recorder::{Recorder, TIME_EPS, rows_alongside, segments};
 use super::{diffsol_run, rk4};
 use crate::control::{JointModes, Schedule};
 use crate::math::Real;
@@ -41,16 +41,21 @@ pub fn simulate_span<M: OdeModel + ?Sized>(
     method.check(dt)?;
     let k0 = (ic.t / dt - TIME_EPS).ceil().max(0.0) as u64;
     let times: Vec<Real> = (k0..).map(|k| k as Real * dt).take_while(|&s| s <= t_end + TIME_EPS).collect();
-    let mut rec = Recorder::new(m, times, progress);
     let segs = segments(schedule, ic.t, t_end);
     let start = Instant::now();
-    let (mut stats, end) = match method {
-        Method::Rk4 { dt } => rk4::run(m, ic, &segs, dt, &mut rec)?,
-        Method::Tsit45(tol) | Method::Bdf(tol) | Method::Esdirk34(tol) => diffsol_run::run(m, ic, &segs, method, tol, &mut rec)?,
-    };
-    let rows = rec.rows();
+    let (run, rows) = rows_alongside(m, |sink| {
+        let mut rec = Recorder::new(m, times, progress, sink);
+        let run = match method {
+            Method::Rk4 { dt } => rk4::run(m, ic, &segs, dt, &mut rec),
+            Method::Tsit45(tol) | Method::Bdf(tol) | Method::Esdirk34(tol) => diffsol_run::run(m, ic, &segs, method, tol, &mut rec),
+        };
+        rec.hand_over();
+        run.map(|r| (r, rec.busy, start.elapsed().as_secs_f64()))
+    });
+    let ((mut stats, end), recording, integrated) = run?;
     stats.wall_time = start.elapsed().as_secs_f64();
-    stats.output_time = rec.busy;
+    // Recording, and waiting for the rows once the integration is over.
+    stats.output_time = recording + (stats.wall_time - integrated);
     let trajectory = Trajectory { rows, extra_columns: m.extra_columns() };
     Ok((RunOutput { trajectory, stats, method: method.label() }, end))
 }

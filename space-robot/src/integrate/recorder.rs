@@ -1,9 +1,8 @@
 //! What every integrator of the driver shares: the sample recorder and the schedule cut into
 //! segments of constant modes.
 
+use std::sync::Mutex;
 use std::time::Instant;
-
-use rayon::prelude::*;
 
 use super::ode_model::OdeModel;
 use crate::control::{JointModes, Schedule};
@@ -14,32 +13,48 @@ use crate::trajectory::Row;
 /// Two times this close (s) are the same instant of the schedule or sample grid.
 pub(super) const TIME_EPS: Real = 1e-9;
 
-/// Samples per parallel task when the rows are built (one workspace each).
+/// Samples per row-building task (one workspace each).
 const ROWS_PER_TASK: usize = 256;
 
-/// Collects the states at the sample times during the run, and builds their rows after it.
+/// Collects the states at the sample times during the run and hands them, 256 at a time, to
+/// a [`RowSink`], which builds their rows on another core while the run goes on.
 ///
-/// Recording is cheap (the state is checked and copied); the rows (kinematics,
-/// pseudo-distances, exact clearances, momenta) are built by [`Recorder::rows`] on every
-/// core, each row from its own state alone, so the rows do not depend on the thread count.
+/// Recording is cheap (the state is checked and copied); a row (kinematics,
+/// pseudo-distances, exact clearances, momenta) is built from its own state alone, so the
+/// rows do not depend on the thread count or on when they were built.
 pub(super) struct Recorder<'a, M: OdeModel + ?Sized> {
     m: &'a M,
     times: Vec<Real>,
-    /// The recorded states, one after another (`state_len` each).
+    /// The states of the samples not yet handed over, one after another (`state_len` each).
     states: Vec<Real>,
     /// Joint modes from each sample index on (the first entry at sample 0).
     modes: Vec<(usize, JointModes)>,
     recorded: usize,
     progress: &'a dyn Progress,
-    /// Time spent recording and building rows, s.
+    sink: &'a dyn RowSink,
+    /// Time spent recording, s.
     pub(super) busy: f64,
 }
 
+/// Samples handed over for their rows: `first` is the index of the first, `modes` the
+/// modes from each sample index on (the first entry at or before `first`).
+pub(super) struct Samples {
+    pub(super) first: usize,
+    pub(super) times: Vec<Real>,
+    pub(super) states: Vec<Real>,
+    pub(super) modes: Vec<(usize, JointModes)>,
+}
+
+/// Where the recorder hands its samples (see [`rows_alongside`]).
+pub(super) trait RowSink: Sync {
+    fn take(&self, samples: Samples);
+}
+
 impl<'a, M: OdeModel + ?Sized> Recorder<'a, M> {
-    /// A recorder of `m` at `times` (s).
-    pub(super) fn new(m: &'a M, times: Vec<Real>, progress: &'a dyn Progress) -> Self {
-        let states = Vec::with_capacity(times.len() * m.state_len());
-        Self { m, times, states, modes: Vec::new(), recorded: 0, progress, busy: 0.0 }
+    /// A recorder of `m` at `times` (s), handing its samples to `sink`.
+    pub(super) fn new(m: &'a M, times: Vec<Real>, progress: &'a dyn Progress, sink: &'a dyn RowSink) -> Self {
+        let states = Vec::with_capacity(ROWS_PER_TASK * m.state_len());
+        Self { m, times, states, modes: Vec::new(), recorded: 0, progress, sink, busy: 0.0 }
     }
 
     /// The next sample time not yet recorded.
@@ -62,37 +77,75 @@ impl<'a, M: OdeModel + ?Sized> Recorder<'a, M> {
             self.modes.push((self.recorded, modes.clone()));
         }
         self.recorded += 1;
+        if self.recorded % ROWS_PER_TASK == 0 {
+            self.hand_over();
+        }
         self.progress.advance(t);
         self.busy += start.elapsed().as_secs_f64();
         Ok(())
     }
 
-    /// The rows of every recorded sample, in time order, built in parallel.
-    pub(super) fn rows(&mut self) -> Vec<Row> {
-        let start = Instant::now();
-        let (m, len) = (self.m, self.m.state_len());
-        let modes = &self.modes;
-        let times = &self.times;
-        let rows = self
-            .states
-            .par_chunks(len * ROWS_PER_TASK)
-            .enumerate()
-            .flat_map_iter(|(c, chunk)| {
-                let mut ws = m.workspace();
-                chunk
-                    .chunks(len)
-                    .enumerate()
-                    .map(|(i, x)| {
-                        let k = c * ROWS_PER_TASK + i;
-                        let at = modes.partition_point(|(from, _)| *from <= k) - 1;
-                        m.sample(times[k], x, &modes[at].1, &mut ws)
-                    })
-                    .collect::<Vec<_>>()
-            })
-            .collect();
-        self.busy += start.elapsed().as_secs_f64();
-        rows
+    /// Hands the samples not yet handed over to the sink.
+    pub(super) fn hand_over(&mut self) {
+        let len = self.m.state_len();
+        let count = self.states.len() / len;
+        if count == 0 {
+            return;
+        }
+        let first = self.recorded - count;
+        let from = self.modes.partition_point(|(k, _)| *k <= first) - 1;
+        let states = std::mem::replace(&mut self.states, Vec::with_capacity(ROWS_PER_TASK * len));
+        let samples = Samples { first, times: self.times[first..self.recorded].to_vec(), states, modes: self.modes[from..].to_vec() };
+        self.sink.take(samples);
     }
+}
+
+/// Runs `run` (an integration feeding a [`Recorder`] through the sink it is given) while
+/// the rows of its samples are built on the other cores, and returns its result with every
+/// row in time order once all are built. Inside a parallel caller (a sweep, the planner) the
+/// row tasks share its threads.
+pub(super) fn rows_alongside<M, R, F>(m: &M, run: F) -> (R, Vec<Row>)
+where
+    M: OdeModel + ?Sized,
+    R: Send,
+    F: FnOnce(&dyn RowSink) -> R + Send,
+{
+    struct Spawner<'s, 'scope, M: OdeModel + ?Sized> {
+        scope: &'s rayon::Scope<'scope>,
+        m: &'scope M,
+        built: &'scope Mutex<Vec<(usize, Vec<Row>)>>,
+    }
+    impl<M: OdeModel + ?Sized> RowSink for Spawner<'_, '_, M> {
+        fn take(&self, samples: Samples) {
+            let (m, built) = (self.m, self.built);
+            self.scope.spawn(move |_| {
+                let rows = build_rows(m, &samples);
+                built.lock().unwrap_or_else(|e| e.into_inner()).push((samples.first, rows));
+            });
+        }
+    }
+    let built = Mutex::new(Vec::new());
+    let out = rayon::scope(|scope| run(&Spawner { scope, m, built: &built }));
+    let mut parts = built.into_inner().unwrap_or_else(|e| e.into_inner());
+    parts.sort_unstable_by_key(|(first, _)| *first);
+    (out, parts.into_iter().flat_map(|(_, rows)| rows).collect())
+}
+
+/// The rows of `samples`, one workspace for all.
+fn build_rows<M: OdeModel + ?Sized>(m: &M, samples: &Samples) -> Vec<Row> {
+    let mut ws = m.workspace();
+    let len = m.state_len();
+    samples
+        .states
+        .chunks(len)
+        .zip(&samples.times)
+        .enumerate()
+        .map(|(i, (x, &t))| {
+            let k = samples.first + i;
+            let at = samples.modes.partition_point(|(from, _)| *from <= k) - 1;
+            m.sample(t, x, &samples.modes[at].1, &mut ws)
+        })
+        .collect()
 }
 
 /// A stretch of constant modes: (end time, pair to switch to at its start (None for the
