@@ -964,8 +964,8 @@ fn simulate(a: &SimulateArgs) -> Result<i32, Failure> {
     let out = run_model(a.model, &s, &stage, &a.solver, &pb);
     pb.finish_and_clear();
     let out = out?;
-    let csv = out.trajectory.to_csv().with_context(|| format!("writing {}", path.display()))?;
-    space_robot::write_file(&path, csv).map_err(write_failure)?;
+    let csv = out.trajectory.to_csv_parts().with_context(|| format!("writing {}", path.display()))?;
+    space_robot::write_file_parts(&path, csv.into_iter().map(String::into_bytes).collect()).map_err(write_failure)?;
     let names: Vec<String> = s.obstacles.iter().map(|o| o.name.clone()).collect();
     let summary = RunSummary::of(&out.trajectory, &names);
     if crate::outputs::human() {

@@ -41,7 +41,10 @@ pub fn stage_outputs_with(
     for r in results {
         let sdir = dir.join(scenario.stage(&r.stage).map_or_else(|_| "stage".into(), |s| s.folder_name()));
         for run in &r.runs {
-            set.add(&sdir.join(format!("{}.csv", run.id)), run.output.trajectory.to_csv()?.into_bytes())?;
+            set.add_parts(
+                &sdir.join(format!("{}.csv", run.id)),
+                run.output.trajectory.to_csv_parts()?.into_iter().map(String::into_bytes).collect(),
+            )?;
         }
         let plots = crate::plots::stage_plots(&model, r, true)?;
         for p in &plots {

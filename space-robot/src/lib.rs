@@ -34,5 +34,5 @@ mod validate;
 
 pub use error::{ScenarioError, TrajectoryError};
 pub use model::Model;
-pub use output::{OutputError, OutputSet, TEMP_PREFIX, check_target, exit_removing_temps, write_file};
+pub use output::{OutputError, OutputSet, TEMP_PREFIX, check_target, exit_removing_temps, write_file, write_file_parts};
 pub use scenario::{Limits, Scenario};

@@ -76,8 +76,14 @@ impl OutputError {
 /// assert!(e.is_bad_input() && e.to_string().contains("is a directory"));
 /// ```
 pub fn write_file(path: &Path, bytes: impl Into<Vec<u8>>) -> Result<(), OutputError> {
+    write_file_parts(path, vec![bytes.into()])
+}
+
+/// Writes the concatenation of `parts` to `path`, as [`write_file`] does, without joining
+/// them in memory first.
+pub fn write_file_parts(path: &Path, parts: Vec<Vec<u8>>) -> Result<(), OutputError> {
     let mut set = OutputSet::new();
-    set.add(path, bytes.into())?;
+    set.add_parts(path, parts)?;
     set.commit().map(drop)
 }
 
@@ -125,8 +131,9 @@ pub struct OutputSet {
 enum Staged {
     /// A temporary file to rename to `target`; `shown` is the path as given.
     Temp { shown: PathBuf, target: PathBuf, temp: LiveTemp },
-    /// Bytes to stream into a FIFO, a character device or standard output (`None`).
-    Stream { shown: PathBuf, target: Option<PathBuf>, bytes: Vec<u8> },
+    /// Bytes (in consecutive parts) to stream into a FIFO, a character device or standard
+    /// output (`None`).
+    Stream { shown: PathBuf, target: Option<PathBuf>, parts: Vec<Vec<u8>> },
 }
 
 impl OutputSet {
@@ -138,13 +145,18 @@ impl OutputSet {
     /// Stages `bytes` for `path`: for a file, creates its folder and a temporary file beside
     /// it holding the bytes; for a stream, keeps the bytes until [`OutputSet::commit`].
     pub fn add(&mut self, path: &Path, bytes: Vec<u8>) -> Result<(), OutputError> {
+        self.add_parts(path, vec![bytes])
+    }
+
+    /// Stages the concatenation of `parts` for `path`, as [`OutputSet::add`] does.
+    pub fn add_parts(&mut self, path: &Path, parts: Vec<Vec<u8>>) -> Result<(), OutputError> {
         let staged = match resolve(path)? {
-            Target::Stdout => Staged::Stream { shown: path.into(), target: None, bytes },
-            Target::Stream(target) => Staged::Stream { shown: path.into(), target: Some(target), bytes },
+            Target::Stdout => Staged::Stream { shown: path.into(), target: None, parts },
+            Target::Stream(target) => Staged::Stream { shown: path.into(), target: Some(target), parts },
             Target::Replace { path: target, mode } => {
                 self.create_parents(&target)?;
                 let mut temp = LiveTemp::beside(&target, mode)?;
-                temp.write(&bytes).map_err(|e| io_error(&target, &e))?;
+                temp.write(&parts).map_err(|e| io_error(&target, &e))?;
                 Staged::Temp { shown: path.into(), target, temp }
             }
         };
@@ -157,8 +169,8 @@ impl OutputSet {
     pub fn commit(mut self) -> Result<Vec<PathBuf>, OutputError> {
         let mut written = Vec::with_capacity(self.staged.len());
         for s in &self.staged {
-            if let Staged::Stream { shown, target, bytes } = s {
-                stream(target.as_deref(), bytes).map_err(|e| io_error(shown, &e))?;
+            if let Staged::Stream { shown, target, parts } = s {
+                stream(target.as_deref(), parts).map_err(|e| io_error(shown, &e))?;
             }
         }
         for s in std::mem::take(&mut self.staged) {
@@ -267,19 +279,15 @@ fn resolve(path: &Path) -> Result<Target, OutputError> {
 }
 
 /// Writes `bytes` into an existing FIFO or character device, or standard output (`None`).
-fn stream(target: Option<&Path>, bytes: &[u8]) -> io::Result<()> {
-    match target {
-        None => {
-            let mut out = io::stdout().lock();
-            out.write_all(bytes)?;
-            out.flush()
-        }
-        Some(p) => {
-            let mut f = OpenOptions::new().write(true).open(p)?;
-            f.write_all(bytes)?;
-            f.flush()
-        }
+fn stream(target: Option<&Path>, parts: &[Vec<u8>]) -> io::Result<()> {
+    let mut out: Box<dyn Write> = match target {
+        None => Box::new(io::stdout().lock()),
+        Some(p) => Box::new(OpenOptions::new().write(true).open(p)?),
+    };
+    for p in parts {
+        out.write_all(p)?;
     }
+    out.flush()
 }
 
 /// A temporary file recorded in the registry until it is renamed or dropped (removed).
@@ -310,9 +318,11 @@ impl LiveTemp {
         Ok(temp)
     }
 
-    fn write(&mut self, bytes: &[u8]) -> io::Result<()> {
+    fn write(&mut self, parts: &[Vec<u8>]) -> io::Result<()> {
         let Some(f) = self.file.as_mut() else { return Ok(()) };
-        f.write_all(bytes)?;
+        for p in parts {
+            f.write_all(p)?;
+        }
         f.as_file().sync_data()
     }
 

@@ -95,7 +95,14 @@ impl Trajectory {
     /// Renders the CSV; refuses any non-finite value, naming its row time and column (the
     /// earliest such row). Rows are formatted in parallel, in chunks joined in order.
     pub fn to_csv(&self) -> Result<String, TrajectoryError> {
-        let Some(first) = self.rows.first() else { return Ok(String::new()) };
+        Ok(self.to_csv_parts()?.concat())
+    }
+
+    /// The CSV as consecutive parts (the header line, then chunks of rows) for writing one
+    /// after another without joining them ([`crate::write_file_parts`]); as [`Self::to_csv`]
+    /// otherwise.
+    pub fn to_csv_parts(&self) -> Result<Vec<String>, TrajectoryError> {
+        let Some(first) = self.rows.first() else { return Ok(Vec::new()) };
         let extras = first.momentum.is_some() && first.angular_momentum.is_some();
         let mut cols = header(first.q.len(), first.obstacles.len(), extras);
         cols.extend(self.extra_columns.iter().cloned());
@@ -111,13 +118,9 @@ impl Trajectory {
                 Ok(out)
             })
             .collect();
-        let mut out = cols.join(",");
-        out.push('\n');
-        out.reserve(chunks.iter().map(|c| c.as_ref().map_or(0, String::len)).sum());
-        for chunk in chunks {
-            out.push_str(&chunk?);
-        }
-        Ok(out)
+        let mut head = cols.join(",");
+        head.push('\n');
+        std::iter::once(Ok(head)).chain(chunks).collect()
     }
 }
 
