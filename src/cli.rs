@@ -128,7 +128,7 @@ pub enum ModelKind {
     Bondgraph,
     /// The rapier2d-f64 multibody.
     Rapier,
-    /// The rigid reference: reduced coordinates, no pads (CRBA + RNEA).
+    /// The rigid reference: reduced coordinates, no pads (articulated-body algorithm).
     Rigid,
 }
 
@@ -907,9 +907,16 @@ fn audit(a: &AuditArgs) -> Result<i32, Failure> {
 
 fn run_model(model: ModelKind, s: &Scenario, stage: &str, solver: &SolverArgs, pb: &ProgressBar) -> Result<RunOutput, Failure> {
     let st = s.stage(stage).map_err(bad)?;
+    // Called at every sample: nothing when hidden, the message each 0.1 s of simulated time.
     let progress = |t: f64| {
-        pb.set_position((t * 100.0).round() as u64);
-        pb.set_message(format!("t = {t:5.2} s"));
+        if pb.is_hidden() {
+            return;
+        }
+        let pos = (t * 100.0).round() as u64;
+        if pos / 10 != pb.position() / 10 {
+            pb.set_message(format!("t = {t:5.2} s"));
+        }
+        pb.set_position(pos);
     };
     let (method, step) = methods(solver, s, Some(stage), model == ModelKind::Rapier)?;
     let out = match model {

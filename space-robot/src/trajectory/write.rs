@@ -110,7 +110,7 @@ impl Trajectory {
             .rows
             .par_chunks(ROWS_PER_TASK)
             .map(|rows| {
-                let mut out = String::with_capacity(rows.len() * (cols.len() * 20 + 8));
+                let mut out = String::with_capacity(rows.len() * (cols.len() * 24 + 8));
                 let mut fields: Vec<Real> = Vec::with_capacity(cols.len());
                 for row in rows {
                     row.write_csv(&cols, extras, &mut fields, &mut out)?;
