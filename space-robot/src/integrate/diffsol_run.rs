@@ -3,8 +3,8 @@
 use std::cell::{Cell, RefCell};
 
 use diffsol::{
-    FaerLU, FaerMat, FaerSparseLU, FaerSparseMat, FaerVec, NalgebraLU, NalgebraMat, NalgebraVec, NonLinearOp, OdeBuilder, OdeEquations,
-    OdeSolverMethod, OdeSolverProblem, OdeSolverStopReason, Op, VectorCommon,
+    FaerLU, FaerMat, FaerSparseMat, FaerVec, NalgebraLU, NalgebraMat, NalgebraVec, NonLinearOp, OdeBuilder, OdeEquations, OdeSolverMethod,
+    OdeSolverProblem, OdeSolverStopReason, Op, VectorCommon,
 };
 
 use super::method::{Method, Tolerances};
@@ -150,7 +150,7 @@ macro_rules! run_with {
 }
 
 run_with!(run_dense, NalgebraMat<Real>, NalgebraLU<Real>);
-run_with!(run_sparse, FaerSparseMat<Real>, FaerSparseLU<Real>);
+run_with!(run_sparse, FaerSparseMat<Real>, super::supernodal_lu::SupernodalLu);
 run_with!(run_faer_dense, FaerMat<Real>, FaerLU<Real>);
 
 /// Step budgets: the stiff methods' (a run needing more is pathological), and the explicit

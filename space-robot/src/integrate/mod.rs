@@ -20,6 +20,7 @@ mod method;
 mod ode_model;
 mod recorder;
 mod rk4;
+mod supernodal_lu;
 
 pub use diffsol_run::SPARSE_FROM;
 pub use driver::{locked_joint_deflection, simulate, simulate_span};
