@@ -3,7 +3,7 @@
 use std::cell::{Cell, RefCell};
 
 use diffsol::{
-    FaerLU, FaerMat, FaerSparseMat, FaerVec, NalgebraLU, NalgebraMat, NalgebraVec, NonLinearOp, OdeBuilder, OdeEquations, OdeSolverMethod,
+    FaerMat, FaerSparseMat, FaerVec, NalgebraLU, NalgebraMat, NalgebraVec, NonLinearOp, OdeBuilder, OdeEquations, OdeSolverMethod,
     OdeSolverProblem, OdeSolverStopReason, Op, VectorCommon,
 };
 
@@ -151,7 +151,7 @@ macro_rules! run_with {
 
 run_with!(run_dense, NalgebraMat<Real>, NalgebraLU<Real>);
 run_with!(run_sparse, FaerSparseMat<Real>, super::supernodal_lu::SupernodalLu);
-run_with!(run_faer_dense, FaerMat<Real>, FaerLU<Real>);
+run_with!(run_faer_dense, FaerMat<Real>, super::partial_pivot_lu::PartialPivotLu);
 
 /// Step budgets: the stiff methods' (a run needing more is pathological), and the explicit
 /// method's, which stability bounds to 6–12 million steps on the paper's stage.

@@ -18,6 +18,7 @@ mod diffsol_run;
 mod driver;
 mod method;
 mod ode_model;
+mod partial_pivot_lu;
 mod recorder;
 mod rk4;
 mod supernodal_lu;
