@@ -1,5 +1,6 @@
-//! Guards issue 14's row bullet: the rows of every model are built and formatted in
-//! parallel after the run, yet each model's CSV is the same bytes on 1 thread and on 4, on
+//! Guards issue 14's row bullet: the rows of every model are built on other cores while the
+//! run goes on and formatted in parallel, yet each model's CSV is the same bytes on 1 thread
+//! and on 4, on
 //! the paper's arm and on a 24-link one (whose bond graph takes the sparse path and whose
 //! rigid model takes faer's dense LU).
 

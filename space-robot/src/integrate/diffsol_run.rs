@@ -15,14 +15,14 @@ use crate::math::Real;
 use crate::run::{RunStats, SimulationError};
 
 /// State length from which a model with a sparse Jacobian ([`OdeModel::jacobian_is_sparse`])
-/// is solved with diffsol's sparse matrices, a coloured Jacobian and faer's sparse LU: the
+/// is solved with diffsol's sparse matrices, a coloured Jacobian and faer's supernodal LU: the
 /// bond graph from 18 links on. Below, the dense path is kept unchanged (the paper's 6 links
 /// give the same bytes as before); at 24 links the sparse path takes 2.5× less CPU. The
 /// threshold lies between the measured sizes and is not tuned.
 pub const SPARSE_FROM: usize = 116;
 
-/// State length from which a dense Jacobian is factorised by faer's blocked LU instead of
-/// nalgebra's unblocked one: the rigid model from 28 links on, the bond graph from 10 links
+/// State length from which a dense Jacobian is factorised by faer's blocked partial-pivoting
+/// LU (`partial_pivot_lu.rs`) instead of nalgebra's unblocked one: the rigid model from 28 links on, the bond graph from 10 links
 /// until its sparse path takes over (at 96 links, 200 states, nalgebra's LU was 30 % of the
 /// rigid model's run). Below, the paper's runs keep their bytes.
 pub const FAER_DENSE_FROM: usize = 64;

@@ -6,8 +6,10 @@
 //!   sample and switch times exactly.
 //! * [`Method::Tsit45`]: diffsol's adaptive explicit Tsitouras 5(4) pair.
 //! * [`Method::Bdf`] (default) and [`Method::Esdirk34`]: diffsol's adaptive stiff methods with
-//!   a dense LU; the Jacobian is built by diffsol from our Jacobian–vector products, which
-//!   are forward differences of the right-hand side.
+//!   an LU of the Newton matrix (nalgebra's dense one on small states, ours on faer from 64
+//!   states: `partial_pivot_lu.rs` dense, `supernodal_lu.rs` sparse); the Jacobian is built by
+//!   diffsol from our Jacobian–vector products, which are forward differences of the
+//!   right-hand side.
 //!
 //! Samples between steps of the adaptive methods come from each method's own interpolant.
 //! At a switch the controller's locks change discontinuously: the solver stops exactly there

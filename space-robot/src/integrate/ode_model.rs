@@ -34,7 +34,7 @@ pub trait OdeModel: Sync {
     /// Human-readable name of state entry `i`, for error messages.
     fn state_name(&self, i: usize) -> String;
     /// The CSV row of a state (through [`Model::sample`]), extra columns appended; a
-    /// function of `t`, `x` and `modes` alone (rows are built in parallel after the run).
+    /// function of `t`, `x` and `modes` alone (rows are built on other cores during the run).
     fn sample(&self, t: Real, x: &[Real], modes: &JointModes, ws: &mut Self::Workspace) -> Row;
     /// Names of the model's extra CSV columns, in the order [`OdeModel::sample`] appends them.
     fn extra_columns(&self) -> Vec<String>;

@@ -4,8 +4,8 @@
 //! and supernodal (dense blocks) numeric factorisations, and on the bond graph's chain it
 //! chooses the simplicial one, which was half of a 96-link run. The supernodal one takes
 //! 0.80×, 0.68× and 0.45× of the whole run's time at 24, 48 and 96 links. The symbolic
-//! analysis (column ordering, structure) is done once per run; a singular matrix makes the
-//! next solve fail (an error diffsol reports) instead of panicking.
+//! analysis (column ordering, structure) is done once per run; a singular matrix or a failed
+//! analysis makes the next solve fail (an error diffsol reports) instead of panicking.
 
 use std::cell::RefCell;
 
@@ -40,8 +40,11 @@ impl LinearSolver<FaerSparseMat<Real>> for SupernodalLu {
     fn set_sparsity<C: LaLinearOp<T = Real, V = FaerVec<Real>, M = FaerSparseMat<Real>, C = FaerContext>>(&mut self, op: &C) {
         let a = FaerSparseMat::new_from_sparsity(op.nrows(), op.ncols(), op.sparsity(), *op.context());
         let params = LuSymbolicParams { supernodal_flop_ratio_threshold: SupernodalThreshold::FORCE_SUPERNODAL, ..Default::default() };
-        // The structure comes from diffsol's sparsity probe, square and within bounds.
-        let symbolic = factorize_symbolic_lu(a.inner()[0].symbolic(), params).expect("a square sparsity pattern");
+        // A failed analysis (out of memory) leaves no factors: the first solve then fails.
+        let Ok(symbolic) = factorize_symbolic_lu(a.inner()[0].symbolic(), params) else {
+            self.lu = None;
+            return;
+        };
         let factor_scratch = MemBuffer::new(symbolic.factorize_numeric_lu_scratch::<Real>(Par::Seq, Default::default()));
         let solve_scratch = RefCell::new(MemBuffer::new(
             symbolic.solve_in_place_scratch::<Real>(1, Par::Seq).or(symbolic.solve_transpose_in_place_scratch::<Real>(1, Par::Seq)),
