@@ -43,7 +43,7 @@ pub fn simulate_span<M: OdeModel + ?Sized>(
     let times: Vec<Real> = (k0..).map(|k| k as Real * dt).take_while(|&s| s <= t_end + TIME_EPS).collect();
     let segs = segments(schedule, ic.t, t_end);
     let start = Instant::now();
-    let (run, rows) = rows_alongside(m, |sink| {
+    let (run, rows) = rows_alongside(m, times.len(), |sink| {
         let mut rec = Recorder::new(m, times, progress, sink);
         let run = match method {
             Method::Rk4 { dt } => rk4::run(m, ic, &segs, dt, &mut rec),

@@ -102,9 +102,12 @@ impl<'a, M: OdeModel + ?Sized> Recorder<'a, M> {
 
 /// Runs `run` (an integration feeding a [`Recorder`] through the sink it is given) while
 /// the rows of its samples are built on the other cores, and returns its result with every
-/// row in time order once all are built. Inside a parallel caller (a sweep, the planner) the
-/// row tasks share its threads.
-pub(super) fn rows_alongside<M, R, F>(m: &M, run: F) -> (R, Vec<Row>)
+/// row in time order once all are built. Inside a parallel caller (a sweep, the planner,
+/// `compare`) its own tasks keep every core busy, and for a short span (under 1 024 samples,
+/// e.g. the planner's look-aheads) handing the run to the thread pool and waking it costs
+/// more than it saves (a sixth of the planner's CPU went to scheduling): there the rows are
+/// built by the running task itself as the samples are handed over.
+pub(super) fn rows_alongside<M, R, F>(m: &M, samples: usize, run: F) -> (R, Vec<Row>)
 where
     M: OdeModel + ?Sized,
     R: Send,
@@ -124,8 +127,22 @@ where
             });
         }
     }
+    struct Inline<'a, M: OdeModel + ?Sized> {
+        m: &'a M,
+        built: &'a Mutex<Vec<(usize, Vec<Row>)>>,
+    }
+    impl<M: OdeModel + ?Sized> RowSink for Inline<'_, M> {
+        fn take(&self, samples: Samples) {
+            let rows = build_rows(self.m, &samples);
+            self.built.lock().unwrap_or_else(|e| e.into_inner()).push((samples.first, rows));
+        }
+    }
     let built = Mutex::new(Vec::new());
-    let out = rayon::scope(|scope| run(&Spawner { scope, m, built: &built }));
+    let out = if rayon::current_thread_index().is_some() || samples < 4 * ROWS_PER_TASK {
+        run(&Inline { m, built: &built })
+    } else {
+        rayon::scope(|scope| run(&Spawner { scope, m, built: &built }))
+    };
     let mut parts = built.into_inner().unwrap_or_else(|e| e.into_inner());
     parts.sort_unstable_by_key(|(first, _)| *first);
     (out, parts.into_iter().flat_map(|(_, rows)| rows).collect())
