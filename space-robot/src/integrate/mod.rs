@@ -18,6 +18,8 @@
 
 mod diffsol_run;
 mod driver;
+#[cfg(test)]
+mod matrix_op;
 mod method;
 mod ode_model;
 mod partial_pivot_lu;

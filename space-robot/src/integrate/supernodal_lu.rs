@@ -4,8 +4,9 @@
 //! and supernodal (dense blocks) numeric factorisations, and on the bond graph's chain it
 //! chooses the simplicial one, which was half of a 96-link run. The supernodal one takes
 //! 0.80×, 0.68× and 0.45× of the whole run's time at 24, 48 and 96 links. The symbolic
-//! analysis (column ordering, structure) is done once per run; a singular matrix or a failed
-//! analysis makes the next solve fail (an error diffsol reports) instead of panicking.
+//! analysis (column ordering, structure) is done once per run. A failed analysis, or a zero
+//! pivot (faer's numeric LU does not refuse one: the solve comes out non-finite), makes the
+//! solve fail (an error diffsol reports) instead of panicking or returning infinities.
 
 use std::cell::RefCell;
 
@@ -87,6 +88,53 @@ impl SupernodalLu {
                 lu.solve_in_place_with_conj(Conj::No, rhs, Par::Seq, MemStack::new(&mut scratch));
             }
         }
+        // faer's numeric LU does not fail on a zero pivot; the solve then divides by it.
+        if (0..data.ncols()).any(|c| data.col(c).iter().any(|v| !v.is_finite())) {
+            return Err(LinearSolverError::LuSolveFailed.into());
+        }
         Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use diffsol::{FaerContext, FaerSparseMat, FaerVec, Matrix, Vector};
+    use diffsol_la::LinearSolver;
+
+    use super::SupernodalLu;
+    use crate::integrate::matrix_op::{MatrixOp, chain_entries, residual};
+
+    fn op(entries: &[(usize, usize, f64)], n: usize) -> MatrixOp<FaerSparseMat<f64>> {
+        let (ij, v) = entries.iter().map(|&(i, j, v)| ((i, j), v)).unzip();
+        MatrixOp { matrix: FaerSparseMat::try_from_triplets(n, n, ij, v, FaerContext::default()).unwrap() }
+    }
+
+    #[test]
+    fn solves_a_chain_with_dense_rows_and_zero_pivots_to_rounding() {
+        let n = 150;
+        let entries = chain_entries(n);
+        let mut lu = SupernodalLu::default();
+        let a = op(&entries, n);
+        lu.set_sparsity(&a);
+        lu.set_linearisation(&a);
+        let b: Vec<f64> = (0..n).map(|i| (i as f64 * 0.37).sin()).collect();
+        let mut x = FaerVec::from_vec(b.clone(), FaerContext::default());
+        lu.solve_in_place(&mut x).unwrap();
+        // Entries of order 1–10 and |x| ≤ 1: a backward-stable solve leaves ~1e-15.
+        assert!(residual(&entries, x.clone_as_vec().as_slice(), &b) < 1e-12);
+    }
+
+    #[test]
+    fn a_singular_matrix_is_a_solve_error_not_a_panic() {
+        let n = 150;
+        let entries: Vec<_> = chain_entries(n).into_iter().filter(|&(i, _, _)| i != 40).collect();
+        let mut lu = SupernodalLu::default();
+        let mut entries_with_row = entries.clone();
+        entries_with_row.push((40, 40, 0.0)); // row 40 structurally present, all zero
+        let a = op(&entries_with_row, n);
+        lu.set_sparsity(&a);
+        lu.set_linearisation(&a);
+        let mut x = FaerVec::from_vec(vec![1.0; n], FaerContext::default());
+        assert!(lu.solve_in_place(&mut x).is_err());
     }
 }
