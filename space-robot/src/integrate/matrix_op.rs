@@ -38,7 +38,7 @@ impl<M: Matrix<T = Real>> LinearOp for MatrixOp<M> {
 /// [[0, 1], [1, 0]] on the diagonal every 7 states, which only pivoting can factorise.
 pub fn chain_entries(n: usize) -> Vec<(usize, usize, Real)> {
     // States i and i + 1 of a swapped block (i a multiple of 7).
-    let swapped = |i: usize| (i % 7 == 0 && i + 1 < n) || (i % 7 == 1);
+    let swapped = |i: usize| (i.is_multiple_of(7) && i + 1 < n) || (i % 7 == 1);
     let mut e = Vec::new();
     for i in 0..n {
         for j in i.saturating_sub(2)..(i + 3).min(n) {

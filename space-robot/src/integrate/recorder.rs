@@ -77,7 +77,7 @@ impl<'a, M: OdeModel + ?Sized> Recorder<'a, M> {
             self.modes.push((self.recorded, modes.clone()));
         }
         self.recorded += 1;
-        if self.recorded % ROWS_PER_TASK == 0 {
+        if self.recorded.is_multiple_of(ROWS_PER_TASK) {
             self.hand_over();
         }
         self.progress.advance(t);
