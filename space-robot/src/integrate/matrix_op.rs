@@ -1,13 +1,13 @@
-//! A fixed matrix as diffsol's linear operator, and a chain-shaped test matrix: what the
-//! tests of our LUs factorise.
+//! The tests of our LUs: a chain-shaped matrix (a band, dense rows, zero pivots) as diffsol's
+//! linear operator, solved to rounding, and a singular one refused.
 
-use diffsol_la::{LinearOp, Matrix, MatrixSparsityRef};
+use diffsol_la::{LinearOp, LinearSolver, Matrix, MatrixSparsityRef, Vector};
 
 use crate::math::Real;
 
 /// `matrix` as the operator diffsol hands a linear solver.
-pub struct MatrixOp<M: Matrix> {
-    pub matrix: M,
+struct MatrixOp<M: Matrix> {
+    matrix: M,
 }
 
 impl<M: Matrix<T = Real>> LinearOp for MatrixOp<M> {
@@ -36,7 +36,7 @@ impl<M: Matrix<T = Real>> LinearOp for MatrixOp<M> {
 /// The entries of an `n`×`n` matrix shaped like the bond graph's Newton matrix: a band of
 /// half-width 2, two dense rows (the driven joints read the whole chain), and 2×2 blocks
 /// [[0, 1], [1, 0]] on the diagonal every 7 states, which only pivoting can factorise.
-pub fn chain_entries(n: usize) -> Vec<(usize, usize, Real)> {
+fn chain_entries(n: usize) -> Vec<(usize, usize, Real)> {
     // States i and i + 1 of a swapped block (i a multiple of 7).
     let swapped = |i: usize| (i.is_multiple_of(7) && i + 1 < n) || (i % 7 == 1);
     let mut e = Vec::new();
@@ -61,10 +61,54 @@ pub fn chain_entries(n: usize) -> Vec<(usize, usize, Real)> {
 }
 
 /// ‖A x − b‖∞ for the entries of A.
-pub fn residual(entries: &[(usize, usize, Real)], x: &[Real], b: &[Real]) -> Real {
+fn residual(entries: &[(usize, usize, Real)], x: &[Real], b: &[Real]) -> Real {
     let mut r = b.iter().map(|v| -v).collect::<Vec<_>>();
     for &(i, j, v) in entries {
         r[i] += v * x[j];
     }
     r.iter().fold(0.0, |a: Real, v| a.max(v.abs()))
+}
+
+/// The chain matrix of 150 states as an `M`, with row 40 zeroed when `singular`.
+fn chain<M: Matrix<T = Real>>(singular: bool) -> (Vec<(usize, usize, Real)>, MatrixOp<M>)
+where
+    M::C: Default,
+{
+    let n = 150;
+    let mut entries: Vec<_> = chain_entries(n).into_iter().filter(|&(i, _, _)| !singular || i != 40).collect();
+    if singular {
+        entries.push((40, 40, 0.0)); // the row stays in the structure, all zero
+    }
+    let (ij, v) = entries.iter().map(|&(i, j, v)| ((i, j), v)).unzip();
+    let matrix = M::try_from_triplets(n, n, ij, v, M::C::default()).expect("valid triplets");
+    (entries, MatrixOp { matrix })
+}
+
+/// `LS` solves the chain matrix: the residual is at rounding level (entries of order 1–10,
+/// |b| ≤ 1: a backward-stable solve leaves about 1e-15).
+pub fn check_chain_solve<M: Matrix<T = Real>, LS: LinearSolver<M>>()
+where
+    M::C: Default,
+{
+    let (entries, a) = chain::<M>(false);
+    let mut lu = LS::default();
+    lu.set_sparsity(&a);
+    lu.set_linearisation(&a);
+    let b: Vec<Real> = (0..a.nrows()).map(|i| (i as Real * 0.37).sin()).collect();
+    let mut x = M::V::from_vec(b.clone(), M::C::default());
+    lu.solve_in_place(&mut x).expect("a regular matrix");
+    assert!(residual(&entries, &x.clone_as_vec(), &b) < 1e-12);
+}
+
+/// `LS` refuses to solve with a singular matrix, without panicking.
+pub fn check_singular_is_an_error<M: Matrix<T = Real>, LS: LinearSolver<M>>()
+where
+    M::C: Default,
+{
+    let (_, a) = chain::<M>(true);
+    let mut lu = LS::default();
+    lu.set_sparsity(&a);
+    lu.set_linearisation(&a);
+    let mut x = M::V::from_vec(vec![1.0; a.nrows()], M::C::default());
+    assert!(lu.solve_in_place(&mut x).is_err());
 }

@@ -100,41 +100,18 @@ impl PartialPivotLu {
 
 #[cfg(test)]
 mod tests {
-    use diffsol::{FaerContext, FaerMat, FaerVec, Matrix, Vector};
-    use diffsol_la::LinearSolver;
+    use diffsol::FaerMat;
 
     use super::PartialPivotLu;
-    use crate::integrate::matrix_op::{MatrixOp, chain_entries, residual};
-
-    fn op(entries: &[(usize, usize, f64)], n: usize) -> MatrixOp<FaerMat<f64>> {
-        let (ij, v) = entries.iter().map(|&(i, j, v)| ((i, j), v)).unzip();
-        MatrixOp { matrix: FaerMat::try_from_triplets(n, n, ij, v, FaerContext::default()).unwrap() }
-    }
+    use crate::integrate::matrix_op::{check_chain_solve, check_singular_is_an_error};
 
     #[test]
     fn solves_a_chain_with_dense_rows_and_zero_pivots_to_rounding() {
-        let n = 150;
-        let entries = chain_entries(n);
-        let mut lu = PartialPivotLu::default();
-        let a = op(&entries, n);
-        lu.set_sparsity(&a);
-        lu.set_linearisation(&a);
-        let b: Vec<f64> = (0..n).map(|i| (i as f64 * 0.37).sin()).collect();
-        let mut x = FaerVec::from_vec(b.clone(), FaerContext::default());
-        lu.solve_in_place(&mut x).unwrap();
-        // Entries of order 1–10 and |x| ≤ 1: a backward-stable solve leaves ~1e-15.
-        assert!(residual(&entries, x.clone_as_vec().as_slice(), &b) < 1e-12);
+        check_chain_solve::<FaerMat<f64>, PartialPivotLu>();
     }
 
     #[test]
     fn a_singular_matrix_is_a_solve_error_not_a_panic() {
-        let n = 150;
-        let entries: Vec<_> = chain_entries(n).into_iter().filter(|&(i, _, _)| i != 40).collect();
-        let mut lu = PartialPivotLu::default();
-        let a = op(&entries, n);
-        lu.set_sparsity(&a);
-        lu.set_linearisation(&a);
-        let mut x = FaerVec::from_vec(vec![1.0; n], FaerContext::default());
-        assert!(lu.solve_in_place(&mut x).is_err());
+        check_singular_is_an_error::<FaerMat<f64>, PartialPivotLu>();
     }
 }
