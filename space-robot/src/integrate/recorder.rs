@@ -39,10 +39,10 @@ pub(super) struct Recorder<'a, M: OdeModel + ?Sized> {
 /// Samples handed over for their rows: `first` is the index of the first, `modes` the
 /// modes from each sample index on (the first entry at or before `first`).
 pub(super) struct Samples {
-    pub(super) first: usize,
-    pub(super) times: Vec<Real>,
-    pub(super) states: Vec<Real>,
-    pub(super) modes: Vec<(usize, JointModes)>,
+    first: usize,
+    times: Vec<Real>,
+    states: Vec<Real>,
+    modes: Vec<(usize, JointModes)>,
 }
 
 /// Where the recorder hands its samples (see [`rows_alongside`]).
@@ -113,39 +113,39 @@ where
     R: Send,
     F: FnOnce(&dyn RowSink) -> R + Send,
 {
-    struct Spawner<'s, 'scope, M: OdeModel + ?Sized> {
-        scope: &'s rayon::Scope<'scope>,
+    /// Builds each hand-over's rows on the pool (`scope`) or at once (`None`).
+    struct Sink<'s, 'scope, M: OdeModel + ?Sized> {
+        scope: Option<&'s rayon::Scope<'scope>>,
         m: &'scope M,
-        built: &'scope Mutex<Vec<(usize, Vec<Row>)>>,
+        built: &'scope Built,
     }
-    impl<M: OdeModel + ?Sized> RowSink for Spawner<'_, '_, M> {
+    impl<M: OdeModel + ?Sized> RowSink for Sink<'_, '_, M> {
         fn take(&self, samples: Samples) {
             let (m, built) = (self.m, self.built);
-            self.scope.spawn(move |_| {
-                let rows = build_rows(m, &samples);
-                built.lock().unwrap_or_else(|e| e.into_inner()).push((samples.first, rows));
-            });
-        }
-    }
-    struct Inline<'a, M: OdeModel + ?Sized> {
-        m: &'a M,
-        built: &'a Mutex<Vec<(usize, Vec<Row>)>>,
-    }
-    impl<M: OdeModel + ?Sized> RowSink for Inline<'_, M> {
-        fn take(&self, samples: Samples) {
-            let rows = build_rows(self.m, &samples);
-            self.built.lock().unwrap_or_else(|e| e.into_inner()).push((samples.first, rows));
+            match self.scope {
+                Some(scope) => scope.spawn(move |_| build_into(m, built, samples)),
+                None => build_into(m, built, samples),
+            }
         }
     }
     let built = Mutex::new(Vec::new());
     let out = if rayon::current_thread_index().is_some() || samples < 4 * ROWS_PER_TASK {
-        run(&Inline { m, built: &built })
+        run(&Sink { scope: None, m, built: &built })
     } else {
-        rayon::scope(|scope| run(&Spawner { scope, m, built: &built }))
+        rayon::scope(|scope| run(&Sink { scope: Some(scope), m, built: &built }))
     };
     let mut parts = built.into_inner().unwrap_or_else(|e| e.into_inner());
     parts.sort_unstable_by_key(|(first, _)| *first);
     (out, parts.into_iter().flat_map(|(_, rows)| rows).collect())
+}
+
+/// Built rows, each batch under the index of its first sample.
+type Built = Mutex<Vec<(usize, Vec<Row>)>>;
+
+/// Builds the rows of `samples` and puts them in `built`.
+fn build_into<M: OdeModel + ?Sized>(m: &M, built: &Built, samples: Samples) {
+    let rows = build_rows(m, &samples);
+    built.lock().unwrap_or_else(|e| e.into_inner()).push((samples.first, rows));
 }
 
 /// The rows of `samples`, one workspace for all.
