@@ -3,8 +3,8 @@
 //! its blow-up check bounds the pads too.
 
 use space_robot::control::JointModes;
-use space_robot::integrate::OdeModel;
 pub use space_robot::integrate::{InitialCondition, Method, Tolerances, sci, simulate, simulate_span};
+use space_robot::integrate::{LowRankNewton, NewtonSystem, OdeModel};
 use space_robot::math::{Real, Vec2};
 use space_robot::model::{Model, SampleState};
 use space_robot::run::{MAX_EXTENT, MAX_RATE, SimulationError, check_value};
@@ -94,9 +94,9 @@ impl OdeModel for BondGraphModel {
         vec![PAD_COLUMN.to_string()]
     }
 
-    /// Each body's rates depend on its neighbours' states through the pads; only the tip
-    /// controller's torques (two joints) and its integral read the whole chain.
-    fn jacobian_is_sparse(&self) -> bool {
-        true
+    /// The sparse part by coloured differences, the controller as a rank-4 update
+    /// (`newton.rs`).
+    fn newton_system(&self) -> Option<Box<dyn NewtonSystem>> {
+        Some(Box::new(LowRankNewton::new(self.clone())))
     }
 }

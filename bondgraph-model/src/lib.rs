@@ -5,6 +5,7 @@
 pub mod equations;
 pub mod graph;
 pub mod integrate;
+mod newton;
 pub mod state;
 
 pub use equations::{BondGraphModel, Workspace};

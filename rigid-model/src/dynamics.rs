@@ -121,15 +121,15 @@ pub fn revolute(p: Vec2) -> Spatial {
     [1.0, p.y, -p.x]
 }
 
-fn mul(i: &Inertia, v: &Spatial) -> Spatial {
+pub(crate) fn mul(i: &Inertia, v: &Spatial) -> Spatial {
     [0, 1, 2].map(|r| i[r][0] * v[0] + i[r][1] * v[1] + i[r][2] * v[2])
 }
 
-fn dot(a: &Spatial, b: &Spatial) -> Real {
+pub(crate) fn dot(a: &Spatial, b: &Spatial) -> Real {
     a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
 }
 
-fn add(a: &Spatial, b: &Spatial, s: Real) -> Spatial {
+pub(crate) fn add(a: &Spatial, b: &Spatial, s: Real) -> Spatial {
     [a[0] + s * b[0], a[1] + s * b[1], a[2] + s * b[2]]
 }
 
@@ -399,7 +399,7 @@ impl RigidModel {
 
 /// Solves A y = b for symmetric positive-definite A (row-major n × n, overwritten by its
 /// Cholesky factor L in the lower triangle); b becomes y. Allocates nothing.
-fn cholesky_solve(a: &mut [Real], n: usize, b: &mut [Real]) {
+pub(crate) fn cholesky_solve(a: &mut [Real], n: usize, b: &mut [Real]) {
     for j in 0..n {
         let mut s = a[j * n + j];
         for k in 0..j {

@@ -2,13 +2,14 @@
 //! rigid forward kinematics, the momenta come from the body velocities; no extra columns.
 
 use space_robot::control::JointModes;
-use space_robot::integrate::OdeModel;
+use space_robot::integrate::{NewtonSystem, OdeModel};
 use space_robot::math::{Real, Vec2};
 use space_robot::model::{Model, SampleState};
 use space_robot::run::{MAX_EXTENT, MAX_RATE, SimulationError, check_value};
 use space_robot::trajectory::Row;
 
 use crate::dynamics::{RigidModel, Workspace};
+use crate::newton::RigidNewton;
 
 impl OdeModel for RigidModel {
     type Workspace = Workspace;
@@ -73,5 +74,9 @@ impl OdeModel for RigidModel {
 
     fn extra_columns(&self) -> Vec<String> {
         Vec::new()
+    }
+
+    fn newton_system(&self) -> Option<Box<dyn NewtonSystem>> {
+        Some(Box::new(RigidNewton::new(self.clone())))
     }
 }

@@ -28,10 +28,12 @@
 
 pub mod dynamics;
 mod integrate;
+mod newton;
 pub mod reference;
 mod simulator;
 pub mod state;
 
 pub use dynamics::{RigidModel, Workspace};
+pub use newton::RigidNewton;
 pub use simulator::RigidSimulator;
 pub use state::Layout;

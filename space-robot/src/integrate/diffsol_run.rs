@@ -10,21 +10,15 @@ use diffsol::{
 use super::method::{Method, Tolerances};
 use super::ode_model::{InitialCondition, OdeModel};
 use super::recorder::{Recorder, Segment, TIME_EPS};
+use super::structured_newton;
 use crate::control::JointModes;
 use crate::math::Real;
 use crate::run::{RunStats, SimulationError};
 
-/// State length from which a model with a sparse Jacobian ([`OdeModel::jacobian_is_sparse`])
-/// is solved with diffsol's sparse matrices, a coloured Jacobian and faer's supernodal LU: the
-/// bond graph from 18 links on. Below, the dense path is kept unchanged (the paper's 6 links
-/// give the same bytes as before); at 24 links the sparse path takes 2.5× less CPU. The
-/// threshold lies between the measured sizes and is not tuned.
-pub const SPARSE_FROM: usize = 116;
-
-/// State length from which a dense Jacobian is factorised by faer's blocked partial-pivoting
-/// LU (`partial_pivot_lu.rs`) instead of nalgebra's unblocked one: the rigid model from 28 links on, the bond graph from 10 links
-/// until its sparse path takes over (at 96 links, 200 states, nalgebra's LU was 30 % of the
-/// rigid model's run). Below, the paper's runs keep their bytes.
+/// State length from which a dense Jacobian (a model without its own
+/// [`OdeModel::newton_system`]) is factorised by faer's blocked partial-pivoting LU
+/// (`partial_pivot_lu.rs`) instead of nalgebra's unblocked one (at 200 states nalgebra's LU
+/// was 30 % of a run).
 pub const FAER_DENSE_FROM: usize = 64;
 
 pub(super) fn run<Mo: OdeModel + ?Sized>(
@@ -35,17 +29,22 @@ pub(super) fn run<Mo: OdeModel + ?Sized>(
     tol: Tolerances,
     rec: &mut Recorder<Mo>,
 ) -> Result<(RunStats, InitialCondition), SimulationError> {
-    let sparse = m.jacobian_is_sparse() && m.state_len() >= SPARSE_FROM && !matches!(method, Method::Tsit45(_));
-    if sparse {
-        run_sparse(m, ic, segs, method, tol, rec)
-    } else if m.state_len() >= FAER_DENSE_FROM && !matches!(method, Method::Tsit45(_)) {
-        run_faer_dense(m, ic, segs, method, tol, rec)
+    let stiff = !matches!(method, Method::Tsit45(_));
+    // A model's own Newton systems take precedence over every LU.
+    let system = if stiff { m.newton_system() } else { None };
+    if let Some(system) = system {
+        let _installed = structured_newton::install(system);
+        run_structured(m, ic, segs, method, tol, rec, Some(structured_newton::MARKER))
+    } else if stiff && m.state_len() >= FAER_DENSE_FROM {
+        run_faer_dense(m, ic, segs, method, tol, rec, None)
     } else {
-        run_dense(m, ic, segs, method, tol, rec)
+        run_dense(m, ic, segs, method, tol, rec, None)
     }
 }
 
-/// One run on diffsol with matrix type `$M` and linear solver `$LS`.
+/// One run on diffsol with matrix type `$M` and linear solver `$LS`. With a `marker`, the
+/// Jacobian diffsol sees is that one entry and the installed [`structured_newton`] system
+/// solves the Newton systems.
 macro_rules! run_with {
     ($name:ident, $M:ty, $LS:ty) => {
         fn $name<Mo: OdeModel + ?Sized>(
@@ -55,6 +54,7 @@ macro_rules! run_with {
             method: Method,
             tol: Tolerances,
             rec: &mut Recorder<Mo>,
+            marker: Option<(usize, usize)>,
         ) -> Result<(RunStats, InitialCondition), SimulationError> {
             type M = $M;
             type LS = $LS;
@@ -65,19 +65,21 @@ macro_rules! run_with {
             let rhs_count = Cell::new(0u64);
             // Forward-difference Jacobian–vector products reuse f(x) while x is unchanged.
             let fd = RefCell::new((vec![Real::NAN; n], vec![0.0; n], vec![0.0; n], vec![0.0; n]));
-            // Every mode of the run: diffsol finds the Jacobian's non-zeros once, by a product with
-            // NaN entries, so the pattern must hold for every active pair of the run.
-            let mut all_modes = vec![ic.modes.clone()];
-            for pair in segs.iter().filter_map(|s| s.1) {
-                let mut md = ic.modes.clone();
-                md.switch_to(pair, &m.joint_angles(&ic.x));
-                all_modes.push(md);
-            }
             let rhs = |x: &[Real], _p: &[Real], t: Real, y: &mut [Real]| {
                 rhs_count.set(rhs_count.get() + 1);
                 m.rhs(t, x, &modes.borrow(), &mut ws.borrow_mut(), y);
             };
             let jac_mul = |x: &[Real], _p: &[Real], t: Real, v: &[Real], y: &mut [Real]| {
+                if let Some((r, c)) = marker {
+                    // diffsol recomputes its Jacobian at x: the system's linearisation point.
+                    // (A NaN in v is diffsol's sparsity probe of the stand-in.)
+                    if !v.iter().any(|vi| vi.is_nan()) {
+                        structured_newton::with_system(|s| s.linearise(t, x, &modes.borrow()));
+                    }
+                    y.fill(0.0);
+                    y[r] = v[c];
+                    return;
+                }
                 let mut fd = fd.borrow_mut();
                 let (x_cached, f0, xp, f1) = &mut *fd;
                 let mut ws = ws.borrow_mut();
@@ -86,20 +88,6 @@ macro_rules! run_with {
                     x_cached.copy_from_slice(x);
                     m.rhs(t, x, &modes, &mut ws, f0);
                     rhs_count.set(rhs_count.get() + 1);
-                }
-                if v.iter().any(|vi| vi.is_nan()) {
-                    // The sparsity probe: y_i is NaN where f_i depends on an entry v marks as NaN.
-                    y.fill(0.0);
-                    for md in &all_modes {
-                        for i in 0..n {
-                            xp[i] = x[i] + v[i];
-                        }
-                        m.rhs(t, xp, md, &mut ws, f1);
-                        for i in 0..n {
-                            y[i] += f1[i] - f1[i];
-                        }
-                    }
-                    return;
                 }
                 let vnorm = v.iter().fold(0.0, |a: Real, b| a.max(b.abs()));
                 if vnorm == 0.0 {
@@ -142,7 +130,8 @@ macro_rules! run_with {
                 Method::Rk4 { .. } => unreachable!("RK4 is not a diffsol method"),
             };
             let (mut stats, t_end, x_end) = stats;
-            stats.rhs_evals = rhs_count.get();
+            let own = if marker.is_some() { structured_newton::with_system(|s| s.rhs_evals()).unwrap_or(0) } else { 0 };
+            stats.rhs_evals = rhs_count.get() + own;
             stats.jacobian_evals = problem.eqn.rhs().statistics().number_of_matrix_evals as u64;
             Ok((stats, InitialCondition { t: t_end, x: x_end, modes: modes.into_inner() }))
         }
@@ -150,8 +139,8 @@ macro_rules! run_with {
 }
 
 run_with!(run_dense, NalgebraMat<Real>, NalgebraLU<Real>);
-run_with!(run_sparse, FaerSparseMat<Real>, super::supernodal_lu::SupernodalLu);
 run_with!(run_faer_dense, FaerMat<Real>, super::partial_pivot_lu::PartialPivotLu);
+run_with!(run_structured, FaerSparseMat<Real>, structured_newton::StructuredNewtonLu);
 
 /// Step budgets: the stiff methods' (a run needing more is pathological), and the explicit
 /// method's, which stability bounds to 6–12 million steps on the paper's stage.

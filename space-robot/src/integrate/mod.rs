@@ -5,11 +5,12 @@
 //! * [`Method::Rk4`]: classical fixed-step Runge–Kutta (ours); steps are shortened to land on
 //!   sample and switch times exactly.
 //! * [`Method::Tsit45`]: diffsol's adaptive explicit Tsitouras 5(4) pair.
-//! * [`Method::Bdf`] (default) and [`Method::Esdirk34`]: diffsol's adaptive stiff methods with
-//!   an LU of the Newton matrix (nalgebra's dense one on small states, ours on faer from 64
-//!   states: `partial_pivot_lu.rs` dense, `supernodal_lu.rs` sparse); the Jacobian is built by
-//!   diffsol from our Jacobian–vector products, which are forward differences of the
-//!   right-hand side.
+//! * [`Method::Bdf`] (default) and [`Method::Esdirk34`]: diffsol's adaptive stiff methods.
+//!   Their Newton systems are solved by the model's own [`NewtonSystem`] when it has one, in
+//!   O(n) (`structured_newton.rs`; the rigid model's articulated-body solve, the bond graph's
+//!   sparse-plus-rank-4 split of `low_rank_newton.rs`). Otherwise by an LU (nalgebra's, or
+//!   faer's partial-pivoting one from 64 states, `partial_pivot_lu.rs`) of the Jacobian
+//!   diffsol builds from our forward-difference Jacobian–vector products.
 //!
 //! Samples between steps of the adaptive methods come from each method's own interpolant.
 //! At a switch the controller's locks change discontinuously: the solver stops exactly there
@@ -18,6 +19,7 @@
 
 mod diffsol_run;
 mod driver;
+mod low_rank_newton;
 #[cfg(test)]
 mod matrix_op;
 mod method;
@@ -25,9 +27,10 @@ mod ode_model;
 mod partial_pivot_lu;
 mod recorder;
 mod rk4;
-mod supernodal_lu;
+mod structured_newton;
 
-pub use diffsol_run::SPARSE_FROM;
 pub use driver::{locked_joint_deflection, simulate, simulate_span};
+pub use low_rank_newton::{LowRankNewton, MAX_SIGNALS, SplitJacobian};
 pub use method::{Method, Tolerances, sci};
 pub use ode_model::{InitialCondition, OdeModel};
+pub use structured_newton::NewtonSystem;

@@ -6,6 +6,8 @@ use crate::model::Model;
 use crate::run::SimulationError;
 use crate::trajectory::Row;
 
+use super::structured_newton::NewtonSystem;
+
 /// A model written as dx/dt = f(t, x; modes), integrable by [`crate::integrate::simulate`].
 ///
 /// The model itself is read-only; every buffer an evaluation needs lives in its
@@ -38,11 +40,11 @@ pub trait OdeModel: Sync {
     fn sample(&self, t: Real, x: &[Real], modes: &JointModes, ws: &mut Self::Workspace) -> Row;
     /// Names of the model's extra CSV columns, in the order [`OdeModel::sample`] appends them.
     fn extra_columns(&self) -> Vec<String>;
-    /// Whether most entries of ∂f/∂x are structurally zero (default false): the stiff
-    /// methods then use sparse matrices and a sparse LU on large states. The right-hand side
-    /// must then propagate a NaN in x to every entry of dx that depends on it.
-    fn jacobian_is_sparse(&self) -> bool {
-        false
+    /// The model's own solver of the stiff methods' Newton systems, O(n) where a Jacobian
+    /// matrix costs O(n²) or more (`structured_newton.rs`); default none. When there is one,
+    /// BDF and ESDIRK34 use it at every size instead of an LU.
+    fn newton_system(&self) -> Option<Box<dyn NewtonSystem>> {
+        None
     }
 }
 

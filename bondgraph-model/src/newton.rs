@@ -1,0 +1,185 @@
+//! The bond graph's Jacobian split for [`LowRankNewton`]: every element acts between
+//! neighbouring bodies except the tip controller, whose driven-joint torques τ_a, τ_b and
+//! integrator rate ż = e_p read the whole chain. Those four signals are held in the sparse
+//! part, and their gradients are written out here, O(n), in the bodies' absolute angles:
+//! the measured tip is p_tip = X + Σ_k s_k with s_k the segment body k spans (base CM to
+//! joint 1, joint k to joint k + 1), so ∂p_tip/∂ψ_k = ẑ × s_k, and its rate is
+//! v_tip = v_0 + Σ_k ω_k ẑ × s_k.
+
+use space_robot::control::JointModes;
+use space_robot::integrate::{MAX_SIGNALS, SplitJacobian};
+use space_robot::math::{Real, Vec2, perp};
+
+use crate::equations::{BondGraphModel, Workspace, efforts, flows, rates};
+
+impl SplitJacobian for BondGraphModel {
+    type Workspace = Workspace;
+
+    fn state_len(&self) -> usize {
+        self.layout.len()
+    }
+
+    fn split_workspace(&self) -> Workspace {
+        self.workspace()
+    }
+
+    /// τ_a, τ_b (N m, with any disturbance torque), then e_p (m); e_p alone with no pair.
+    fn signals(&self, t: Real, x: &[Real], modes: &JointModes, ws: &mut Workspace, s: &mut [Real; MAX_SIGNALS]) -> usize {
+        flows(self, x, ws);
+        let out = efforts(self, t, x, modes, ws);
+        if modes.has_active() {
+            let [a, b] = modes.active;
+            *s = [ws.tau[a - 1], ws.tau[b - 1], out.z_dot.x, out.z_dot.y];
+            4
+        } else {
+            s[0] = out.z_dot.x;
+            s[1] = out.z_dot.y;
+            2
+        }
+    }
+
+    fn rhs_held(&self, t: Real, x: &[Real], modes: &JointModes, ws: &mut Workspace, held: &[Real], dx: &mut [Real]) {
+        flows(self, x, ws);
+        let mut out = efforts(self, t, x, modes, ws);
+        let b = self.model.robot.joint_damping;
+        let ep = if modes.has_active() {
+            for (i, &j) in modes.active.iter().enumerate() {
+                ws.tau[j - 1] = held[i];
+                ws.joint_torque[j - 1] = held[i] - b * ws.qdot[j - 1];
+            }
+            2
+        } else {
+            0
+        };
+        out.z_dot = Vec2::new(held[ep], held[ep + 1]);
+        rates(self, x, ws, &out, dx);
+    }
+
+    fn signal_gradients(
+        &self,
+        t: Real,
+        x: &[Real],
+        modes: &JointModes,
+        ws: &mut Workspace,
+        grad: &mut [Vec<Real>],
+        enters: &mut Vec<(usize, usize, Real)>,
+    ) {
+        let (l, robot, pid) = (&self.layout, &self.model.robot, &self.model.controller.pid);
+        let n = l.n;
+        flows(self, x, ws);
+        let out = efforts(self, t, x, modes, ws);
+        for g in grad.iter_mut() {
+            g.fill(0.0);
+        }
+        enters.clear();
+        let (ib, iz) = (l.base_position(), l.integral());
+        let pts = &ws.kin.points;
+        let base = Vec2::new(x[ib], x[ib + 1]);
+        let seg = |k: usize| if k == 0 { pts[0] - base } else { pts[k] - pts[k - 1] };
+        let ep = if modes.has_active() { 2 } else { 0 };
+        // e_p = p_ref − p_tip.
+        for d in 0..2 {
+            grad[ep + d][ib + d] = -1.0;
+            for k in 0..=n {
+                grad[ep + d][l.angle(k)] = -perp(seg(k))[d];
+            }
+            enters.push((ep + d, iz + d, 1.0));
+        }
+        if !modes.has_active() {
+            return;
+        }
+        // τ = c · F with c = ẑ × (p_tip − p_j) = Σ_{k ≥ j} ẑ × s_k and
+        // F = K_P (p_ref − p_tip) + K_I z + K_D (v_ref − v_tip).
+        let f = out.force;
+        let tip = ws.kin.tip();
+        for (i, &j) in modes.active.iter().enumerate() {
+            let c = perp(tip - ws.kin.joint(j));
+            let g = &mut grad[i];
+            for d in 0..2 {
+                g[ib + d] = -pid.kp * c[d];
+                g[iz + d] = pid.ki * c[d];
+                g[l.momentum(0) + d] = -pid.kd / robot.body_mass(0) * c[d];
+            }
+            for k in 0..=n {
+                let s = seg(k);
+                let df_dpsi = -pid.kp * perp(s) + pid.kd * ws.omega[k] * s;
+                g[l.angle(k)] = c.dot(&df_dpsi) - if k >= j { s.dot(&f) } else { 0.0 };
+                g[l.momentum(k) + 2] = -pid.kd / robot.body_inertia(k) * c.dot(&perp(s));
+            }
+            // The torque turns link j and reacts on body j − 1.
+            enters.push((i, l.momentum(j) + 2, 1.0));
+            enters.push((i, l.momentum(j - 1) + 2, -1.0));
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use nalgebra::{DMatrix, DVector};
+    use space_robot::Scenario;
+    use space_robot::control::JointModes;
+    use space_robot::integrate::{LowRankNewton, NewtonSystem, OdeModel};
+    use space_robot::math::Real;
+
+    use crate::BondGraphModel;
+
+    /// The paper's robot moving: every body turned off its start and moving, every pad
+    /// deflected, the integral non-zero.
+    fn moving(m: &BondGraphModel) -> Vec<Real> {
+        let l = m.layout;
+        let mut x = m.initial_state();
+        for (i, v) in x.iter_mut().enumerate() {
+            let w = (1.7 * i as Real + 0.3).sin();
+            *v += if (l.pad(1)..l.angle(0)).contains(&i) { 1e-5 * w } else { 0.05 * w };
+        }
+        x
+    }
+
+    /// The Newton solve with J_s + E Gᵀ against I − c J, J the right-hand side's own
+    /// Jacobian by central differences: this checks the split, the held right-hand side and
+    /// the signals' hand-written gradients together.
+    #[test]
+    fn the_split_newton_solve_solves_the_whole_jacobians_system() {
+        let mut s = Scenario::paper();
+        s.links.joint_damping = 0.3;
+        let m = BondGraphModel::new(&s);
+        let (x, t, len) = (moving(&m), 0.5, m.layout.len());
+        let q = m.joint_angles(&x);
+        let mut ws = m.workspace();
+        let b = DVector::from_fn(len, |i, _| (1.3 * i as Real).sin() + 0.2);
+        let shifted: Vec<Real> = q.iter().map(|v| v + 0.01).collect();
+        for modes in [JointModes::initial([2, 5], &shifted), JointModes::all_locked(&shifted)] {
+            let mut jac = DMatrix::zeros(len, len);
+            let (mut fp, mut fm) = (vec![0.0; len], vec![0.0; len]);
+            for k in 0..len {
+                let h = 1e-6 * x[k].abs().max(1e-3);
+                let (mut xp, mut xm) = (x.clone(), x.clone());
+                xp[k] += h;
+                xm[k] -= h;
+                m.rhs(t, &xp, &modes, &mut ws, &mut fp);
+                m.rhs(t, &xm, &modes, &mut ws, &mut fm);
+                for i in 0..len {
+                    jac[(i, k)] = (fp[i] - fm[i]) / (2.0 * h);
+                }
+            }
+            let mut sys = LowRankNewton::new(m.clone());
+            sys.linearise(t, &x, &modes);
+            for c in [1e-6, 1e-3, 0.05, 0.3] {
+                let a = DMatrix::identity(len, len) - c * &jac;
+                assert!(sys.factor(c));
+                let mut y = b.as_slice().to_vec();
+                assert!(sys.solve(&mut y));
+                let y = DVector::from_vec(y);
+                // Componentwise backward error (Oettli–Prager), row by row: A is stiff
+                // (entries to 1e5 c), so a forward comparison would measure cond(A).
+                let r = &a * &y - &b;
+                let err = (0..len)
+                    .map(|i| r[i].abs() / ((0..len).map(|j| (a[(i, j)] * y[j]).abs()).sum::<Real>() + b[i].abs()))
+                    .fold(0.0, Real::max);
+                // Measured at most 4.1e-5 (J_s is a forward difference, step √ε |x|);
+                // dropping either term of ∂τ/∂ψ_k gives at least 1.3e-4.
+                assert!(err < 1e-4, "active {}, c {c}: backward error {err:.2e}", modes.has_active());
+            }
+        }
+    }
+}
