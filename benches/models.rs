@@ -1,12 +1,15 @@
 //! Criterion benchmarks: the bond graph's right-hand side, one Rapier step, one exact
-//! clearance query, one output row, one finite-difference Jacobian (6 and 48 links), and a
-//! whole 60 s stage-III run per method.
+//! clearance query, one output row, one finite-difference Jacobian (6 and 48 links), one
+//! Newton-system setup and solve of each ODE model (6, 48, 96 links), and a whole 60 s
+//! stage-III run per method.
 
 use bondgraph_model::{BondGraphModel, Method, Tolerances, simulate};
 use criterion::{Criterion, criterion_group, criterion_main};
 use rapier_model::{RapierModel, RobotWorld, StepSettings};
+use rigid_model::{RigidModel, RigidNewton};
 use space_robot::control::JointModes;
-use space_robot::integrate::OdeModel;
+use space_robot::integrate::{LowRankNewton, NewtonSystem, OdeModel};
+use space_robot::math::Real;
 use space_robot::robot::Kinematics;
 use space_robot::run::NoProgress;
 use space_robot::{Model, Scenario};
@@ -93,5 +96,34 @@ fn jacobian(c: &mut Criterion) {
     }
 }
 
-criterion_group!(benches, rhs, rapier_step, clearance, output_row, jacobian, whole_runs);
+/// What BDF does when it recomputes its Jacobian, with each model's own Newton system:
+/// linearise at a state, factorise I − c J̃ (c = 0.05 s, a typical BDF step), solve once.
+fn newton_system(c: &mut Criterion) {
+    fn bench<S: NewtonSystem>(c: &mut Criterion, name: &str, mut sys: S, x: &[Real], modes: &JointModes) {
+        let mut b = vec![1.0; x.len()];
+        c.bench_function(name, |bch| {
+            bch.iter(|| {
+                sys.linearise(1.0, black_box(x), modes);
+                assert!(sys.factor(0.05));
+                b.fill(1.0);
+                assert!(sys.solve(&mut b));
+                black_box(&b);
+            })
+        });
+    }
+    for n in [6, 48, 96] {
+        let s = Scenario::paper_links(n).unwrap();
+        let pair = [1, 3 * n / 6 + 1];
+        let bg = BondGraphModel::new(&s);
+        let (x, modes) = (bg.initial_state(), JointModes::initial(pair, &bg.model.robot.initial_q));
+        let name = format!("bondgraph Newton system (split, rank 4), {n} links: linearise, factor, solve");
+        bench(c, &name, LowRankNewton::new(bg), &x, &modes);
+        let rigid = RigidModel::new(&s);
+        let x = rigid.initial_state();
+        let name = format!("rigid Newton system (articulated body, rank 2), {n} links: linearise, factor, solve");
+        bench(c, &name, RigidNewton::new(rigid), &x, &modes);
+    }
+}
+
+criterion_group!(benches, rhs, rapier_step, clearance, output_row, jacobian, newton_system, whole_runs);
 criterion_main!(benches);

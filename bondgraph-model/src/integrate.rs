@@ -4,7 +4,7 @@
 
 use space_robot::control::JointModes;
 pub use space_robot::integrate::{InitialCondition, Method, Tolerances, sci, simulate, simulate_span};
-use space_robot::integrate::{LowRankNewton, NewtonSystem, OdeModel};
+use space_robot::integrate::{LowRankNewton, NEWTON_SYSTEM_FROM_LINKS, NewtonSystem, OdeModel};
 use space_robot::math::{Real, Vec2};
 use space_robot::model::{Model, SampleState};
 use space_robot::run::{MAX_EXTENT, MAX_RATE, SimulationError, check_value};
@@ -94,9 +94,9 @@ impl OdeModel for BondGraphModel {
         vec![PAD_COLUMN.to_string()]
     }
 
-    /// The sparse part by coloured differences, the controller as a rank-4 update
-    /// (`newton.rs`).
+    /// From [`NEWTON_SYSTEM_FROM_LINKS`] links: the sparse part by coloured differences, the
+    /// controller as a rank-4 update (`newton.rs`).
     fn newton_system(&self) -> Option<Box<dyn NewtonSystem>> {
-        Some(Box::new(LowRankNewton::new(self.clone())))
+        (self.layout.n >= NEWTON_SYSTEM_FROM_LINKS).then(|| Box::new(LowRankNewton::new(self.clone())) as Box<dyn NewtonSystem>)
     }
 }

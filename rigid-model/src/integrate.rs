@@ -2,7 +2,7 @@
 //! rigid forward kinematics, the momenta come from the body velocities; no extra columns.
 
 use space_robot::control::JointModes;
-use space_robot::integrate::{NewtonSystem, OdeModel};
+use space_robot::integrate::{NEWTON_SYSTEM_FROM_LINKS, NewtonSystem, OdeModel};
 use space_robot::math::{Real, Vec2};
 use space_robot::model::{Model, SampleState};
 use space_robot::run::{MAX_EXTENT, MAX_RATE, SimulationError, check_value};
@@ -76,7 +76,8 @@ impl OdeModel for RigidModel {
         Vec::new()
     }
 
+    /// From [`NEWTON_SYSTEM_FROM_LINKS`] links: the articulated-body solve (`newton.rs`).
     fn newton_system(&self) -> Option<Box<dyn NewtonSystem>> {
-        Some(Box::new(RigidNewton::new(self.clone())))
+        (self.layout.n >= NEWTON_SYSTEM_FROM_LINKS).then(|| Box::new(RigidNewton::new(self.clone())) as Box<dyn NewtonSystem>)
     }
 }

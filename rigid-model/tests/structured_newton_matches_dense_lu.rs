@@ -54,13 +54,15 @@ impl<M: OdeModel> OdeModel for Dense<M> {
 }
 
 /// The largest tip distance between the structured and the dense-LU run of `m` over 12 s of
-/// stage III at 24 links (crossing its first switch, at 9 s), and their right-hand sides.
+/// stage III at 36 links (crossing its first switch, at 9 s), and their right-hand sides.
 fn structured_and_dense<M: OdeModel>(m: impl Fn(&Scenario) -> M) -> (Real, u64, u64) {
-    let mut s = Scenario::paper_links(24).unwrap();
+    let mut s = Scenario::paper_links(36).unwrap();
     s.duration = 12.0;
     let stage = s.stage("III").unwrap().clone();
     let method = Method::Bdf(Tolerances::default());
-    let own = integrate::simulate(&m(&s), &stage, method, &NoProgress).unwrap();
+    let model = m(&s);
+    assert!(model.newton_system().is_some(), "36 links must take the structured path");
+    let own = integrate::simulate(&model, &stage, method, &NoProgress).unwrap();
     let dense = integrate::simulate(&Dense(m(&s)), &stage, method, &NoProgress).unwrap();
     let (a, b) = (&own.trajectory.rows, &dense.trajectory.rows);
     assert_eq!(a.len(), b.len());
@@ -72,7 +74,7 @@ fn structured_and_dense<M: OdeModel>(m: impl Fn(&Scenario) -> M) -> (Real, u64, 
 fn the_bond_graphs_split_newton_gives_the_dense_lus_run() {
     let (worst, own, dense) = structured_and_dense(BondGraphModel::new);
     // The same equations at rtol 1e-8, atol 1e-10, and the same Jacobian up to its forward
-    // differences: they differ by the Newton iteration's residuals (measured: 2.6e-11 m).
+    // differences: they differ by the Newton iteration's residuals (measured: 1.9e-10 m).
     assert!(worst < 1e-9, "split and dense runs differ by {worst:e} m");
     assert!(own < dense, "{own} vs {dense} right-hand sides");
 }
@@ -81,7 +83,7 @@ fn the_bond_graphs_split_newton_gives_the_dense_lus_run() {
 fn the_rigid_models_articulated_newton_gives_the_dense_lus_run() {
     let (worst, own, dense) = structured_and_dense(RigidModel::new);
     // An approximate Jacobian changes the Newton iterates, not what they converge to: the
-    // runs differ by the error control's tolerance at the tip (measured: 8.7e-9 m).
+    // runs differ by the error control's tolerance at the tip (measured: 6.1e-9 m).
     assert!(worst < 1e-7, "articulated and dense runs differ by {worst:e} m");
     assert!(own < dense, "{own} vs {dense} right-hand sides");
 }

@@ -15,6 +15,13 @@ use crate::control::JointModes;
 use crate::math::Real;
 use crate::run::{RunStats, SimulationError};
 
+/// Number of links from which both built-in models supply their own
+/// [`OdeModel::newton_system`]. Below, the dense LU of a Jacobian of at most 44 states is as
+/// cheap (paired whole-process runs of stage III, own system against dense LU: 1.09× bond
+/// graph, 0.98× rigid at 6 links; 0.96× both at 12; 0.89× and 0.90× at 24), and the paper's
+/// runs keep their bytes.
+pub const NEWTON_SYSTEM_FROM_LINKS: usize = 12;
+
 /// State length from which a dense Jacobian (a model without its own
 /// [`OdeModel::newton_system`]) is factorised by faer's blocked partial-pivoting LU
 /// (`partial_pivot_lu.rs`) instead of nalgebra's unblocked one (at 200 states nalgebra's LU
@@ -30,7 +37,6 @@ pub(super) fn run<Mo: OdeModel + ?Sized>(
     rec: &mut Recorder<Mo>,
 ) -> Result<(RunStats, InitialCondition), SimulationError> {
     let stiff = !matches!(method, Method::Tsit45(_));
-    // A model's own Newton systems take precedence over every LU.
     let system = if stiff { m.newton_system() } else { None };
     if let Some(system) = system {
         let _installed = structured_newton::install(system);

@@ -6,8 +6,8 @@
 //!   sample and switch times exactly.
 //! * [`Method::Tsit45`]: diffsol's adaptive explicit Tsitouras 5(4) pair.
 //! * [`Method::Bdf`] (default) and [`Method::Esdirk34`]: diffsol's adaptive stiff methods.
-//!   Their Newton systems are solved by the model's own [`NewtonSystem`] when it has one, in
-//!   O(n) (`structured_newton.rs`; the rigid model's articulated-body solve, the bond graph's
+//!   Their Newton systems are solved by the model's own [`NewtonSystem`] when it has one
+//!   (the built-in models from [`NEWTON_SYSTEM_FROM_LINKS`] links), in O(n) (`structured_newton.rs`; the rigid model's articulated-body solve, the bond graph's
 //!   sparse-plus-rank-4 split of `low_rank_newton.rs`). Otherwise by an LU (nalgebra's, or
 //!   faer's partial-pivoting one from 64 states, `partial_pivot_lu.rs`) of the Jacobian
 //!   diffsol builds from our forward-difference Jacobian–vector products.
@@ -29,6 +29,7 @@ mod recorder;
 mod rk4;
 mod structured_newton;
 
+pub use diffsol_run::NEWTON_SYSTEM_FROM_LINKS;
 pub use driver::{locked_joint_deflection, simulate, simulate_span};
 pub use low_rank_newton::{LowRankNewton, MAX_SIGNALS, SplitJacobian};
 pub use method::{Method, Tolerances, sci};

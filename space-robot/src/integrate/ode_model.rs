@@ -41,8 +41,9 @@ pub trait OdeModel: Sync {
     /// Names of the model's extra CSV columns, in the order [`OdeModel::sample`] appends them.
     fn extra_columns(&self) -> Vec<String>;
     /// The model's own solver of the stiff methods' Newton systems, O(n) where a Jacobian
-    /// matrix costs O(n²) or more (`structured_newton.rs`); default none. When there is one,
-    /// BDF and ESDIRK34 use it at every size instead of an LU.
+    /// matrix costs O(n²) or more (`structured_newton.rs`); default none. BDF and ESDIRK34
+    /// use it instead of an LU whenever there is one; the built-in models supply one from
+    /// [`super::NEWTON_SYSTEM_FROM_LINKS`] links on.
     fn newton_system(&self) -> Option<Box<dyn NewtonSystem>> {
         None
     }
