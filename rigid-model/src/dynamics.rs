@@ -133,6 +133,27 @@ pub(crate) fn add(a: &Spatial, b: &Spatial, s: Real) -> Spatial {
     [a[0] + s * b[0], a[1] + s * b[1], a[2] + s * b[2]]
 }
 
+/// The articulated inertia a subtree passes across its joint: I^A − U Uᵀ / D, with U = I^A S
+/// and `d_inv` = 1 / D.
+pub(crate) fn transmitted(ia: &Inertia, u: &Spatial, d_inv: Real) -> Inertia {
+    let mut t = *ia;
+    for r in 0..3 {
+        for c in 0..3 {
+            t[r][c] -= u[r] * u[c] * d_inv;
+        }
+    }
+    t
+}
+
+/// `into` += `i`.
+pub(crate) fn add_inertia(into: &mut Inertia, i: &Inertia) {
+    for r in 0..3 {
+        for c in 0..3 {
+            into[r][c] += i[r][c];
+        }
+    }
+}
+
 /// v ×ₘ m (motion cross product).
 fn cross_motion(v: &Spatial, m: &Spatial) -> Spatial {
     [0.0, v[2] * m[0] - v[0] * m[2], v[0] * m[1] - v[1] * m[0]]
@@ -302,18 +323,9 @@ impl RigidModel {
             ws.d_inv[k] = d_inv;
             ws.u_force[k] = uf;
             if k > 0 {
-                let mut ia = ws.articulated[k];
-                for r in 0..3 {
-                    for c in 0..3 {
-                        ia[r][c] -= u[r] * u[c] * d_inv;
-                    }
-                }
+                let ia = transmitted(&ws.articulated[k], &u, d_inv);
                 let pa = add(&add(&ws.bias_force[k], &mul(&ia, &ws.acc[k]), 1.0), &u, uf * d_inv);
-                for r in 0..3 {
-                    for c in 0..3 {
-                        ws.articulated[k - 1][r][c] += ia[r][c];
-                    }
-                }
+                add_inertia(&mut ws.articulated[k - 1], &ia);
                 ws.bias_force[k - 1] = add(&ws.bias_force[k - 1], &pa, 1.0);
             }
         }

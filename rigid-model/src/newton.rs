@@ -22,7 +22,7 @@ use space_robot::control::JointModes;
 use space_robot::integrate::NewtonSystem;
 use space_robot::math::{Real, Vec2, perp};
 
-use crate::dynamics::{Inertia, RigidModel, Spatial, Workspace, add, cholesky_solve, dot, mul};
+use crate::dynamics::{Inertia, RigidModel, Spatial, Workspace, add, add_inertia, cholesky_solve, dot, mul, transmitted};
 
 /// [`NewtonSystem`] of a [`RigidModel`].
 pub struct RigidNewton {
@@ -203,13 +203,8 @@ impl NewtonSystem for RigidNewton {
             self.u_vec[k] = u;
             self.d[k] = dk;
             if k > 0 {
-                let mut ia = self.articulated[k];
-                for r in 0..3 {
-                    for col in 0..3 {
-                        ia[r][col] -= u[r] * u[col] / dk;
-                        self.articulated[k - 1][r][col] += ia[r][col];
-                    }
-                }
+                let ia = transmitted(&self.articulated[k], &u, 1.0 / dk);
+                add_inertia(&mut self.articulated[k - 1], &ia);
             }
         }
         let Some([a, b]) = self.active() else { return true };
