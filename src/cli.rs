@@ -135,7 +135,9 @@ pub enum ModelKind {
 /// Model of the planner's look-ahead simulations.
 #[derive(Clone, Copy, ValueEnum, PartialEq, Eq, Debug, Default)]
 pub enum PlannerModel {
-    /// The rigid reference (default: the same plans as the bond graph, faster).
+    /// The rigid reference (default, faster). Its plans can differ from the bond graph's: on
+    /// the paper's automatic stage the switch times agree but it picks 4-5 and 1-5 where the
+    /// bond graph picks 4-6 and 1-6.
     #[default]
     Rigid,
     /// The bond graph with soft pads.
