@@ -23,21 +23,6 @@ impl SplitJacobian for BondGraphModel {
         self.workspace()
     }
 
-    /// τ_a, τ_b (N m, with any disturbance torque), then e_p (m); e_p alone with no pair.
-    fn signals(&self, t: Real, x: &[Real], modes: &JointModes, ws: &mut Workspace, s: &mut [Real; MAX_SIGNALS]) -> usize {
-        flows(self, x, ws);
-        let out = efforts(self, t, x, modes, ws);
-        if modes.has_active() {
-            let [a, b] = modes.active;
-            *s = [ws.tau[a - 1], ws.tau[b - 1], out.z_dot.x, out.z_dot.y];
-            4
-        } else {
-            s[0] = out.z_dot.x;
-            s[1] = out.z_dot.y;
-            2
-        }
-    }
-
     fn rhs_held(&self, t: Real, x: &[Real], modes: &JointModes, ws: &mut Workspace, held: &[Real], dx: &mut [Real]) {
         flows(self, x, ws);
         let mut out = efforts(self, t, x, modes, ws);
@@ -55,15 +40,17 @@ impl SplitJacobian for BondGraphModel {
         rates(self, x, ws, &out, dx);
     }
 
-    fn signal_gradients(
+    /// τ_a, τ_b (N m, with any disturbance torque), then e_p (m); e_p alone with no pair.
+    fn signals(
         &self,
         t: Real,
         x: &[Real],
         modes: &JointModes,
         ws: &mut Workspace,
+        s: &mut [Real; MAX_SIGNALS],
         grad: &mut [Vec<Real>],
         enters: &mut Vec<(usize, usize, Real)>,
-    ) {
+    ) -> usize {
         let (l, robot, pid) = (&self.layout, &self.model.robot, &self.model.controller.pid);
         let n = l.n;
         flows(self, x, ws);
@@ -76,7 +63,15 @@ impl SplitJacobian for BondGraphModel {
         let pts = &ws.kin.points;
         let base = Vec2::new(x[ib], x[ib + 1]);
         let seg = |k: usize| if k == 0 { pts[0] - base } else { pts[k] - pts[k - 1] };
-        let ep = if modes.has_active() { 2 } else { 0 };
+        let ep = if modes.has_active() {
+            let [a, b] = modes.active;
+            *s = [ws.tau[a - 1], ws.tau[b - 1], out.z_dot.x, out.z_dot.y];
+            2
+        } else {
+            s[0] = out.z_dot.x;
+            s[1] = out.z_dot.y;
+            0
+        };
         // e_p = p_ref − p_tip.
         for d in 0..2 {
             grad[ep + d][ib + d] = -1.0;
@@ -86,7 +81,7 @@ impl SplitJacobian for BondGraphModel {
             enters.push((ep + d, iz + d, 1.0));
         }
         if !modes.has_active() {
-            return;
+            return 2;
         }
         // τ = c · F with c = ẑ × (p_tip − p_j) = Σ_{k ≥ j} ẑ × s_k and
         // F = K_P (p_ref − p_tip) + K_I z + K_D (v_ref − v_tip).
@@ -110,6 +105,7 @@ impl SplitJacobian for BondGraphModel {
             enters.push((i, l.momentum(j) + 2, 1.0));
             enters.push((i, l.momentum(j - 1) + 2, -1.0));
         }
+        4
     }
 }
 

@@ -29,8 +29,6 @@ pub struct RigidNewton {
     model: RigidModel,
     ws: Workspace,
     modes: JointModes,
-    /// Base position (x, y) at the linearisation point, m.
-    base: Vec2,
     /// M_bb⁻¹, row-major 3 × 3.
     mbb_inv: [Real; 9],
     /// G columns: ∂q̇_b/∂θ̇_j.
@@ -71,7 +69,6 @@ impl RigidNewton {
         Self {
             ws: model.workspace(),
             modes: JointModes::all_locked(&vec![0.0; n]),
-            base: Vec2::zeros(),
             mbb_inv: [0.0; 9],
             g: vec![[0.0; 3]; n],
             b_h: [0.0; 9],
@@ -144,7 +141,6 @@ impl NewtonSystem for RigidNewton {
         self.modes.clone_from(modes);
         self.model.inertias(x, &mut self.ws);
         let ws = &self.ws;
-        self.base = Vec2::new(x[0], x[1]);
         let mut mbb = [0.0; 9];
         for i in 0..3 {
             let f = mul(&ws.composite[2], &ws.axis[i]);
@@ -168,7 +164,7 @@ impl NewtonSystem for RigidNewton {
             }
         }
         let tip = ws.kin.tip();
-        self.j_b = [Vec2::new(1.0, 0.0), Vec2::new(0.0, 1.0), perp(tip - self.base)];
+        self.j_b = [Vec2::new(1.0, 0.0), Vec2::new(0.0, 1.0), perp(tip - Vec2::new(x[0], x[1]))];
         for j in 0..n {
             let f = mul(&ws.composite[3 + j], &ws.axis[3 + j]);
             let m = [0, 1, 2].map(|i| dot(&ws.axis[i], &f));

@@ -33,24 +33,24 @@ pub trait SplitJacobian: 'static {
     fn state_len(&self) -> usize;
     /// A fresh workspace.
     fn split_workspace(&self) -> Self::Workspace;
-    /// The signals' values at (t, x) into `s`; returns how many there are under `modes`.
-    fn signals(&self, t: Real, x: &[Real], modes: &JointModes, ws: &mut Self::Workspace, s: &mut [Real; MAX_SIGNALS]) -> usize;
     /// dx/dt with the signals held at `held`. A NaN in x reaches every entry of dx that
     /// depends on it other than through the signals; with every joint locked
     /// ([`JointModes::all_locked`]) it reaches at least the entries it reaches under any
     /// active pair (the pattern is probed once, that way).
     fn rhs_held(&self, t: Real, x: &[Real], modes: &JointModes, ws: &mut Self::Workspace, held: &[Real], dx: &mut [Real]);
-    /// The signals' gradients at (t, x): `grad[i]` = ∂s_i/∂x (written in full), and where
-    /// each signal enters dx, as (signal, row, weight) into `enters` (cleared first).
-    fn signal_gradients(
+    /// The signals at (t, x): their values into `s`, their gradients into `grad` (`grad[i]`
+    /// = ∂s_i/∂x, written in full) and where each enters dx, as (signal, row, weight) into
+    /// `enters` (cleared first). Returns how many there are under `modes`.
+    fn signals(
         &self,
         t: Real,
         x: &[Real],
         modes: &JointModes,
         ws: &mut Self::Workspace,
+        s: &mut [Real; MAX_SIGNALS],
         grad: &mut [Vec<Real>],
         enters: &mut Vec<(usize, usize, Real)>,
-    );
+    ) -> usize;
 }
 
 /// J_s's structure: the Newton matrix I − c J_s in compressed columns (diagonal included),
@@ -60,9 +60,8 @@ struct Pattern {
     row_idx: Vec<usize>,
     /// Position of each column's diagonal entry.
     diag: Vec<usize>,
-    /// Colour of each column: columns of one colour share no row of J_s.
-    colour: Vec<usize>,
-    colours: usize,
+    /// The columns of each colour: columns of one colour share no row of J_s.
+    groups: Vec<Vec<usize>>,
     symbolic: Option<SymbolicLu<usize>>,
     sym_mat: SymbolicSparseColMat<usize>,
 }
@@ -72,13 +71,9 @@ pub struct LowRankNewton<S: SplitJacobian> {
     model: S,
     ws: S::Workspace,
     pattern: Option<Pattern>,
-    t: Real,
-    modes: JointModes,
-    x: Vec<Real>,
     f0: Vec<Real>,
     xp: Vec<Real>,
     f1: Vec<Real>,
-    held: [Real; MAX_SIGNALS],
     k: usize,
     grad: Vec<Vec<Real>>,
     enters: Vec<(usize, usize, Real)>,
@@ -91,9 +86,8 @@ pub struct LowRankNewton<S: SplitJacobian> {
     /// W = (I − c J_s)⁻¹ E, one column per signal, and (I − c Gᵀ W)⁻¹.
     w: Vec<Vec<Real>>,
     s_inv: [[Real; MAX_SIGNALS]; MAX_SIGNALS],
-    /// The LU's scratch, large enough for every pattern's analysis.
+    /// The LU's scratch.
     scratch: MemBuffer,
-    scratch_need: StackReq,
     /// Calls of the held right-hand side: NaN probes and differences.
     evals: u64,
 }
@@ -105,13 +99,9 @@ impl<S: SplitJacobian> LowRankNewton<S> {
         Self {
             ws: model.split_workspace(),
             pattern: None,
-            t: 0.0,
-            modes: JointModes::all_locked(&[]),
-            x: vec![0.0; n],
             f0: vec![0.0; n],
             xp: vec![0.0; n],
             f1: vec![0.0; n],
-            held: [0.0; MAX_SIGNALS],
             k: 0,
             grad: vec![vec![0.0; n]; MAX_SIGNALS],
             enters: Vec::new(),
@@ -122,7 +112,6 @@ impl<S: SplitJacobian> LowRankNewton<S> {
             w: vec![vec![0.0; n]; MAX_SIGNALS],
             s_inv: [[0.0; MAX_SIGNALS]; MAX_SIGNALS],
             scratch: MemBuffer::new(StackReq::EMPTY),
-            scratch_need: StackReq::EMPTY,
             evals: 0,
             model,
         }
@@ -140,22 +129,21 @@ impl<S: SplitJacobian> LowRankNewton<S> {
             self.xp[j] = Real::NAN;
             self.model.rhs_held(t, &self.xp, modes, &mut self.ws, &held, &mut self.f1);
             self.evals += 1;
-            let mut col: Vec<usize> = (0..n).filter(|&i| self.f1[i].is_nan() || i == j).collect();
-            col.sort_unstable();
-            rows.push(col);
+            rows.push((0..n).filter(|&i| self.f1[i].is_nan() || i == j).collect());
         }
         // Greedy colouring: a column takes the first colour none of its rows holds yet.
-        let mut colour = vec![0; n];
+        let mut groups: Vec<Vec<usize>> = Vec::new();
         let mut taken: Vec<Vec<bool>> = Vec::new();
         for (j, col) in rows.iter().enumerate() {
-            let c = (0..).find(|&c| taken.get(c).is_none_or(|t: &Vec<bool>| col.iter().all(|&i| !t[i]))).unwrap_or(0);
+            let c = (0..taken.len()).find(|&c| col.iter().all(|&i| !taken[c][i])).unwrap_or(taken.len());
             if c == taken.len() {
                 taken.push(vec![false; n]);
+                groups.push(Vec::new());
             }
             for &i in col {
                 taken[c][i] = true;
             }
-            colour[j] = c;
+            groups[c].push(j);
         }
         let mut col_ptr = vec![0];
         let mut row_idx = Vec::new();
@@ -173,10 +161,9 @@ impl<S: SplitJacobian> LowRankNewton<S> {
                 sym.factorize_numeric_lu_scratch::<Real>(Par::Seq, Default::default()),
                 sym.solve_in_place_scratch::<Real>(1, Par::Seq),
             ]);
-            self.scratch_need = StackReq::any_of(&[self.scratch_need, need]);
-            self.scratch = MemBuffer::new(self.scratch_need);
+            self.scratch = MemBuffer::new(need);
         }
-        Pattern { col_ptr, row_idx, diag, colours: taken.len(), colour, symbolic, sym_mat }
+        Pattern { col_ptr, row_idx, diag, groups, symbolic, sym_mat }
     }
 
     /// b ← (I − c J_s)⁻¹ b; false if the factorisation is missing or the result not finite.
@@ -192,37 +179,32 @@ impl<S: SplitJacobian> LowRankNewton<S> {
 
 impl<S: SplitJacobian> NewtonSystem for LowRankNewton<S> {
     fn linearise(&mut self, t: Real, x: &[Real], modes: &JointModes) {
-        let n = x.len();
-        self.t = t;
-        self.modes.clone_from(modes);
-        self.x.copy_from_slice(x);
         if self.pattern.is_none() {
             self.pattern = Some(self.probe(t, x, modes));
         }
-        self.k = self.model.signals(t, x, modes, &mut self.ws, &mut self.held);
-        let held = self.held;
+        let mut held = [0.0; MAX_SIGNALS];
+        self.k = self.model.signals(t, x, modes, &mut self.ws, &mut held, &mut self.grad, &mut self.enters);
         self.model.rhs_held(t, x, modes, &mut self.ws, &held, &mut self.f0);
         let Some(p) = &self.pattern else { return };
-        self.evals += 1 + p.colours as u64;
+        self.evals += 1 + p.groups.len() as u64;
         self.js.clear();
         self.js.resize(p.row_idx.len(), 0.0);
         // One forward difference per colour, the step scaled as in the dense route.
-        for c in 0..p.colours {
-            let xnorm = (0..n).filter(|&j| p.colour[j] == c).fold(0.0, |a: Real, j| a.max(x[j].abs()));
+        for group in &p.groups {
+            let xnorm = group.iter().fold(0.0, |a: Real, &j| a.max(x[j].abs()));
             let eps = Real::EPSILON.sqrt() * xnorm.max(1e-6);
             self.xp.copy_from_slice(x);
-            for j in (0..n).filter(|&j| p.colour[j] == c) {
+            for &j in group {
                 self.xp[j] += eps;
             }
             self.model.rhs_held(t, &self.xp, modes, &mut self.ws, &held, &mut self.f1);
-            for j in (0..n).filter(|&j| p.colour[j] == c) {
+            for &j in group {
                 for e in p.col_ptr[j]..p.col_ptr[j + 1] {
                     let i = p.row_idx[e];
                     self.js[e] = (self.f1[i] - self.f0[i]) / eps;
                 }
             }
         }
-        self.model.signal_gradients(t, x, modes, &mut self.ws, &mut self.grad, &mut self.enters);
     }
 
     fn factor(&mut self, c: Real) -> bool {

@@ -1,5 +1,5 @@
-//! The tests of our LUs: a chain-shaped matrix (a band, dense rows, zero pivots) as diffsol's
-//! linear operator, solved to rounding, and a singular one refused.
+//! The tests of our dense LU (`partial_pivot_lu.rs`): a chain-shaped matrix (a band, dense rows,
+//! zero pivots) as diffsol's linear operator, solved to rounding, and a singular one refused.
 
 use diffsol_la::{LinearOp, LinearSolver, Matrix, MatrixSparsityRef, Vector};
 
@@ -84,17 +84,26 @@ where
     (entries, MatrixOp { matrix })
 }
 
+/// `LS` with the chain matrix (singular or not) factorised, its entries and its size.
+fn factorised<M: Matrix<T = Real>, LS: LinearSolver<M>>(singular: bool) -> (Vec<(usize, usize, Real)>, LS, usize)
+where
+    M::C: Default,
+{
+    let (entries, a) = chain::<M>(singular);
+    let mut lu = LS::default();
+    lu.set_sparsity(&a);
+    lu.set_linearisation(&a);
+    (entries, lu, a.nrows())
+}
+
 /// `LS` solves the chain matrix: the residual is at rounding level (entries of order 1–10,
 /// |b| ≤ 1: a backward-stable solve leaves about 1e-15).
 pub fn check_chain_solve<M: Matrix<T = Real>, LS: LinearSolver<M>>()
 where
     M::C: Default,
 {
-    let (entries, a) = chain::<M>(false);
-    let mut lu = LS::default();
-    lu.set_sparsity(&a);
-    lu.set_linearisation(&a);
-    let b: Vec<Real> = (0..a.nrows()).map(|i| (i as Real * 0.37).sin()).collect();
+    let (entries, lu, n) = factorised::<M, LS>(false);
+    let b: Vec<Real> = (0..n).map(|i| (i as Real * 0.37).sin()).collect();
     let mut x = M::V::from_vec(b.clone(), M::C::default());
     lu.solve_in_place(&mut x).expect("a regular matrix");
     assert!(residual(&entries, &x.clone_as_vec(), &b) < 1e-12);
@@ -105,10 +114,7 @@ pub fn check_singular_is_an_error<M: Matrix<T = Real>, LS: LinearSolver<M>>()
 where
     M::C: Default,
 {
-    let (_, a) = chain::<M>(true);
-    let mut lu = LS::default();
-    lu.set_sparsity(&a);
-    lu.set_linearisation(&a);
-    let mut x = M::V::from_vec(vec![1.0; a.nrows()], M::C::default());
+    let (_, lu, n) = factorised::<M, LS>(true);
+    let mut x = M::V::from_vec(vec![1.0; n], M::C::default());
     assert!(lu.solve_in_place(&mut x).is_err());
 }
