@@ -28,8 +28,9 @@ struct Cli {
 
 /// The exit-code scheme of every command.
 pub const EXIT_CODES: &str = "Exit codes (every command):
-  0  success: models agree, no contact, planned, valid
-  1  a negative finding: models disagree, a contact found, no clear plan
+  0  success: models agree, every run certified clear by the exact audit, planned, valid
+  1  a negative finding: models disagree, a contact found, a span the audit cannot
+     certify, no clear plan
   2  bad input: scenario, trajectory, flag, unusable output path
   3  runtime failure: a simulation diverged, an I/O error while writing";
 
@@ -71,10 +72,10 @@ enum Command {
     },
     /// Run one model on one stage and write the trajectory CSV.
     Simulate(SimulateArgs),
-    /// Run both models on every stage (or one), compare, audit, and write the report.
+    /// Run every model on every stage (or one), compare, audit, and write the report.
     Compare(CompareArgs),
-    /// Audit any tool's trajectory CSV with the exact shapes, between samples too (exit 0 no
-    /// contact, 1 a contact, 2 bad input, 3 I/O failure).
+    /// Audit any tool's trajectory CSV with the exact shapes, between samples too (exit 0
+    /// certified clear, 1 a contact or a span not certified, 2 bad input, 3 I/O failure).
     Audit(AuditArgs),
     /// Work-precision study: every integrator and Rapier step against one reference.
     Bench {
@@ -424,18 +425,16 @@ fn plan_every_stage(s: &Scenario, only: Option<&str>, planner: PlannerModel) -> 
         let progress = |t: f64| pb.set_position((t * 100.0).round() as u64);
         let method = space_robot::integrate::Method::default();
         let p = match (&rigid, &bond_graph) {
-            (Some(m), _) => space_robot::planner::plan(m, &st.name, strategy, method, &progress),
-            (_, Some(m)) => space_robot::planner::plan(m, &st.name, strategy, method, &progress),
+            (Some(m), _) => compare::plan::plan_certified(m, &st.name, strategy, method, &Default::default(), &progress),
+            (_, Some(m)) => compare::plan::plan_certified(m, &st.name, strategy, method, &Default::default(), &progress),
             (None, None) => unreachable!("one planner model is built"),
         };
         pb.finish_and_clear();
+        let clear = p.is_ok();
         let p = match p {
             Ok(p) => p,
             Err(e) => {
-                let least_bad = match &e {
-                    bondgraph_model::planner::PlanError::NoAdmissiblePair { least_bad, .. } => Some((**least_bad).clone()),
-                    _ => None,
-                };
+                let least_bad = e.fallback().cloned();
                 let context = if least_bad.is_some() { "no clear plan for stage" } else { "planning stage" };
                 let e = anyhow::Error::new(e).context(format!("{context} {}", st.name));
                 failure.get_or_insert(if least_bad.is_some() { Failure::Negative(e) } else { Failure::Runtime(e) });
@@ -450,7 +449,8 @@ fn plan_every_stage(s: &Scenario, only: Option<&str>, planner: PlannerModel) -> 
             space_robot::planner::FoundBy::Search => "planned by the search",
             space_robot::planner::FoundBy::LeastBad => "no clear schedule; the least-bad one found",
         };
-        say!("stage {}: {by} in {:.2} s ({} look-aheads)", st.name, p.wall_time, p.simulations);
+        let audit = if clear || p.found_by == space_robot::planner::FoundBy::LeastBad { "" } else { ", NOT certified by the exact audit" };
+        say!("stage {}: {by}{audit} in {:.2} s ({} look-aheads)", st.name, p.wall_time, p.simulations);
         for d in &p.decisions {
             say!("  {:6.2} s: {}-{} -> {}-{} ({})", d.t, d.from[0], d.from[1], d.to[0], d.to[1], d.reason);
         }
@@ -462,13 +462,7 @@ fn plan_every_stage(s: &Scenario, only: Option<&str>, planner: PlannerModel) -> 
 
 /// The scenario with every automatic stage replaced by its plan.
 pub fn with_plans(s: &Scenario, plans: &[space_robot::planner::Plan]) -> Scenario {
-    let mut out = s.clone();
-    for p in plans {
-        if let Some(st) = out.stages.iter_mut().find(|st| st.name == p.stage) {
-            *st = p.stage();
-        }
-    }
-    out
+    compare::plan::splice_all(s, plans)
 }
 
 fn plan(scenario: Option<&Path>, stage: Option<&str>, json: Option<&Path>, planner: PlannerModel) -> Result<i32, Failure> {
@@ -878,7 +872,7 @@ fn audit(a: &AuditArgs) -> Result<i32, Failure> {
     let settings = AuditSettings::default();
     let result = if a.trajectory.as_os_str() == "-" {
         SampleReader::with_source(std::io::stdin().lock(), "standard input", n, n_obs, &opts)
-            .map_err(compare::CompareError::from)
+            .map_err(compare::audit::AuditError::from)
             .and_then(|r| audit_reader(&model, r, &settings))
     } else {
         let name = a.trajectory.display().to_string();
@@ -887,14 +881,14 @@ fn audit(a: &AuditArgs) -> Result<i32, Failure> {
         }
         match std::fs::File::open(&a.trajectory) {
             Ok(f) => SampleReader::with_source(f, &name, n, n_obs, &opts)
-                .map_err(compare::CompareError::from)
+                .map_err(compare::audit::AuditError::from)
                 .and_then(|r| audit_reader(&model, r, &settings)),
             Err(e) => return Err(bad(anyhow::anyhow!("{name}: {e}"))),
         }
     };
     let report = match result {
         Ok(r) => r,
-        Err(e @ compare::CompareError::Trajectory(space_robot::TrajectoryError::Io { .. })) => return io_failure(&e),
+        Err(e) if !e.is_bad_input() => return io_failure(&e),
         Err(e) => return Err(bad(e)),
     };
     if crate::outputs::human() {

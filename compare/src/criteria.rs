@@ -173,7 +173,7 @@ impl Column {
         match self {
             Column::Pseudo => "pseudo-distance intervals (joints and tip)",
             Column::PseudoArm => "pseudo-distance intervals (along the arm)",
-            Column::Clearance => "exact clearance intervals",
+            Column::Clearance => "exact clearance intervals (at the samples)",
         }
     }
 }

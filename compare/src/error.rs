@@ -23,6 +23,9 @@ pub enum CompareError {
         #[source]
         source: SimulationError,
     },
+    /// An audit could not be made.
+    #[error(transparent)]
+    Audit(#[from] audit::AuditError),
     /// A trajectory does not fit the scenario it is audited or compared against.
     #[error("{what}: {reason}")]
     Mismatch {

@@ -10,7 +10,7 @@ use space_robot::run::Progress;
 use space_robot::simulator::Simulator;
 use space_robot::summary::RunSummary;
 
-use crate::audit::{AuditSettings, audit_model};
+use crate::audit::{AuditReport, AuditSettings, audit_model};
 use crate::criteria::{Judged, Tolerances, compare_pair, conservation};
 use crate::error::CompareError;
 use crate::models::{ModelSettings, all_builtin};
@@ -75,7 +75,7 @@ pub fn compare_stage(
             let tolerances = sim.tolerances();
             let conservation = conservation(&Judged { id: &id, trajectory: &output.trajectory, tolerances }, &opts.tolerances);
             Ok(ModelRun {
-                summary: RunSummary::of(&output.trajectory, &names),
+                summary: audited_summary(RunSummary::of(&output.trajectory, &names), &audit),
                 method: output.method.clone(),
                 id,
                 output,
@@ -95,6 +95,16 @@ pub fn compare_stage(
         }
     }
     Ok(StageResult { stage: stage.to_string(), schedule: schedule.switches, runs, pairs })
+}
+
+/// The run's summary with its exact-clearance facts taken from the audit, so that every
+/// line and record says what the audit found between samples too.
+fn audited_summary(mut summary: RunSummary, audit: &AuditReport) -> RunSummary {
+    for (o, a) in summary.obstacles.iter_mut().zip(&audit.obstacles) {
+        o.clearance.clone_from(&a.contacts);
+        o.min_clearance = a.min_clearance;
+    }
+    summary
 }
 
 /// Runs several stages one after the other (`None`: every stage of the scenario).

@@ -71,6 +71,8 @@ pub struct StageReport<'a> {
     pub schedule: &'a [(f64, [usize; 2])],
     /// Whether every pair agrees and every model conserves momentum.
     pub agree: bool,
+    /// Whether every model's run is certified clear by the exact audit.
+    pub certified_clear: bool,
     /// The reference model's id.
     pub reference: &'a str,
     /// Every model's run, the reference first.
@@ -86,8 +88,15 @@ pub struct Report<'a> {
     pub provenance: &'a Provenance,
     /// The scenario's name.
     pub scenario: &'a str,
-    /// Every stage agrees.
+    /// Every stage agrees: every pair within its criteria, every model conserving momentum.
     pub agree: bool,
+    /// Every model's run of every stage is certified clear by the exact audit (no contact,
+    /// nothing unresolved).
+    pub certified_clear: bool,
+    /// Some model's run of some stage has a contact (obstacle or self).
+    pub contact: bool,
+    /// The command's exit code for these results: 0 only when `agree` and `certified_clear`.
+    pub exit_code: i32,
     /// Per stage.
     pub stages: Vec<StageReport<'a>>,
 }
@@ -97,13 +106,17 @@ pub fn report<'a>(scenario: &'a Scenario, results: &'a [StageResult], provenance
     Report {
         provenance,
         scenario: &scenario.name,
-        agree: exit_code(results) == 0,
+        agree: !results.is_empty() && results.iter().all(StageResult::agree),
+        certified_clear: results.iter().all(StageResult::certified_clear),
+        contact: results.iter().any(|r| r.runs.iter().any(|m| m.audit.any_contact)),
+        exit_code: exit_code(results),
         stages: results
             .iter()
             .map(|r| StageReport {
                 stage: &r.stage,
                 schedule: &r.schedule,
                 agree: r.agree(),
+                certified_clear: r.certified_clear(),
                 reference: &r.reference().id,
                 runs: r.runs.iter().map(RunInfo::of).collect(),
                 pairs: &r.pairs,

@@ -17,16 +17,18 @@ mod study;
 mod write;
 
 pub mod animation;
-pub mod audit;
 pub mod convergence;
 pub mod json;
+pub mod plan;
 pub mod plots;
 pub mod report;
 pub mod scale;
 pub mod sweep;
 pub mod work_precision;
 
-pub use audit::{AuditReport, AuditSettings, audit};
+/// The exact collision audit (its own crate, re-exported).
+pub use ::audit;
+pub use ::audit::{AuditReport, AuditSettings, audit};
 pub use criteria::{
     Criterion, Judge, Judged, MIN_JUDGED_SAMPLES, StageComparison, Tolerances, compare_pair, conservation, interval_shift, tracking_lost_at,
 };

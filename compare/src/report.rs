@@ -443,7 +443,8 @@ fn strip_xml_decl(svg: &str) -> &str {
 pub fn text_summary(results: &[StageResult]) -> String {
     let mut s = String::new();
     for r in results {
-        let _ = writeln!(s, "stage {}: {} (reference {})", r.stage, if r.agree() { "agree" } else { "DISAGREE" }, r.reference().id);
+        let verdict = if r.agree() { "agree" } else { "DISAGREE" };
+        let _ = writeln!(s, "stage {}: {verdict} (reference {}){}", r.stage, r.reference().id, r.audit_note());
         let _ = writeln!(
             s,
             "  {:<11} {:>10} {:>10} {:>10} {:>10}  collision intervals: pseudo (joints) / pseudo (arm) / exact",

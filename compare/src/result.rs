@@ -53,6 +53,27 @@ impl StageResult {
         !self.pairs.is_empty() && self.pairs.iter().all(|p| p.agree) && self.runs.iter().all(ModelRun::conserves)
     }
 
+    /// Whether every model's run is certified clear by the exact audit.
+    pub fn certified_clear(&self) -> bool {
+        self.runs.iter().all(|m| m.audit.certified_clear)
+    }
+
+    /// What the exact audit says of the stage, for a verdict line: empty when every run is
+    /// certified clear, else `; CONTACT (rigid, rapier)` or `; NOT CERTIFIED clear (…)`.
+    pub fn audit_note(&self) -> String {
+        let with = |f: fn(&ModelRun) -> bool| self.runs.iter().filter(|m| f(m)).map(|m| m.id.as_str()).collect::<Vec<_>>().join(", ");
+        let contact = with(|m| m.audit.any_contact);
+        let uncertified = with(|m| !m.audit.any_contact && !m.audit.certified_clear);
+        let mut s = String::new();
+        if !contact.is_empty() {
+            s += &format!("; CONTACT in the exact audit ({contact})");
+        }
+        if !uncertified.is_empty() {
+            s += &format!("; NOT CERTIFIED clear by the exact audit ({uncertified}: unresolved spans)");
+        }
+        s
+    }
+
     /// The reference model's run.
     pub fn reference(&self) -> &ModelRun {
         &self.runs[0]
@@ -78,8 +99,9 @@ impl StageResult {
 }
 
 /// Process exit code of a comparison (model.md, exit codes): 0 when every stage agrees and
-/// no model's exact audit finds a contact, 1 for either negative finding.
+/// every model's run is certified clear by the exact audit, 1 for either negative finding
+/// (a disagreement, a contact, or a span the audit could not certify).
 pub fn exit_code(results: &[StageResult]) -> i32 {
-    let clear = results.iter().all(|r| r.runs.iter().all(|m| !m.audit.any_contact));
+    let clear = results.iter().all(StageResult::certified_clear);
     if !results.is_empty() && results.iter().all(StageResult::agree) && clear { 0 } else { 1 }
 }

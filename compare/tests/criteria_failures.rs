@@ -102,10 +102,10 @@ fn missing_collision_interval_fails_the_interval_criteria() {
     let b = run(None);
     let c = compare_trajectories("T", &a, &b, &names(), &Tolerances::default());
     let failing = c.failing();
-    assert!(failing.contains(&"exact clearance intervals, hexagon"), "{failing:?}");
+    assert!(failing.contains(&"exact clearance intervals (at the samples), hexagon"), "{failing:?}");
     assert!(failing.contains(&"pseudo-distance intervals (along the arm), hexagon"));
     assert!(!failing.contains(&"tip position"));
-    let k = c.criterion("exact clearance intervals, hexagon").unwrap();
+    let k = c.criterion("exact clearance intervals (at the samples), hexagon").unwrap();
     assert_eq!(k.value, None); // different numbers of intervals: no shift to measure
     assert!(k.detail.contains("rapier: none"), "{}", k.detail);
 }
@@ -119,7 +119,7 @@ fn extra_collision_interval_fails() {
         r.obstacles[0].clearance = -0.01;
     }
     let c = compare_trajectories("T", &a, &b, &names(), &Tolerances::default());
-    assert_eq!(c.failing(), vec!["exact clearance intervals, hexagon"]);
+    assert_eq!(c.failing(), vec!["exact clearance intervals (at the samples), hexagon"]);
 }
 
 #[test]
@@ -130,7 +130,7 @@ fn interval_shifted_beyond_tolerance_fails_within_passes() {
     let tol = Tolerances::default();
     assert!(compare_trajectories("T", &a, &near, &names(), &tol).agree);
     let c = compare_trajectories("T", &a, &far, &names(), &tol);
-    let k = c.criterion("exact clearance intervals, hexagon").unwrap();
+    let k = c.criterion("exact clearance intervals (at the samples), hexagon").unwrap();
     assert!(!k.pass && (k.value.unwrap() - 0.2).abs() < 1e-6, "{k:?}");
 }
 

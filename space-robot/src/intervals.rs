@@ -34,30 +34,72 @@ fn crossing(t0: Real, v0: Real, t1: Real, v1: Real) -> Real {
 
 /// The intervals where `values` (sampled at `times`) is below zero.
 pub fn negative_intervals(times: &[Real], values: &[Real], merge_gap: Real) -> Vec<Interval> {
-    let mut out: Vec<Interval> = Vec::new();
-    let mut start: Option<Real> = None;
-    for k in 0..times.len() {
-        let neg = values[k] < 0.0;
-        match (start, neg) {
-            (None, true) => start = Some(if k == 0 { times[0] } else { crossing(times[k - 1], values[k - 1], times[k], values[k]) }),
-            (Some(s), false) => {
-                out.push(Interval { start: s, end: crossing(times[k - 1], values[k - 1], times[k], values[k]) });
-                start = None;
+    let mut b = NegativeIntervals::new(merge_gap);
+    times.iter().zip(values).for_each(|(&t, &v)| b.push(t, v));
+    b.finish()
+}
+
+/// [`negative_intervals`] built one sample at a time, in constant memory but for its output.
+#[derive(Debug, Clone)]
+pub struct NegativeIntervals {
+    merge_gap: Real,
+    prev: Option<(Real, Real)>,
+    start: Option<Real>,
+    out: Vec<Interval>,
+}
+
+impl NegativeIntervals {
+    /// An empty builder merging across gaps shorter than `merge_gap`, s.
+    pub fn new(merge_gap: Real) -> Self {
+        Self { merge_gap, prev: None, start: None, out: Vec::new() }
+    }
+
+    /// The next sample: value `v` at time `t`.
+    pub fn push(&mut self, t: Real, v: Real) {
+        match (self.start, v < 0.0, self.prev) {
+            (None, true, None) => self.start = Some(t),
+            (None, true, Some((t0, v0))) => self.start = Some(crossing(t0, v0, t, v)),
+            (Some(s), false, Some((t0, v0))) => {
+                merge_into(&mut self.out, Interval { start: s, end: crossing(t0, v0, t, v) }, self.merge_gap);
+                self.start = None;
             }
             _ => {}
         }
+        self.prev = Some((t, v));
     }
-    if let (Some(s), Some(&t_end)) = (start, times.last()) {
-        out.push(Interval { start: s, end: t_end });
-    }
-    let mut merged: Vec<Interval> = Vec::new();
-    for iv in out {
-        match merged.last_mut() {
-            Some(last) if iv.start - last.end < merge_gap => last.end = iv.end,
-            _ => merged.push(iv),
+
+    /// The intervals; one still open ends at the last sample.
+    pub fn finish(mut self) -> Vec<Interval> {
+        if let (Some(s), Some((t, _))) = (self.start, self.prev) {
+            merge_into(&mut self.out, Interval { start: s, end: t }, self.merge_gap);
         }
+        self.out
     }
-    merged
+}
+
+/// Appends `iv` (starting no earlier than the last interval) to `out`, merged with the
+/// last one when the gap between them is shorter than `merge_gap`.
+fn merge_into(out: &mut Vec<Interval>, iv: Interval, merge_gap: Real) {
+    match out.last_mut() {
+        Some(last) if iv.start - last.end < merge_gap => last.end = last.end.max(iv.end),
+        _ => out.push(iv),
+    }
+}
+
+/// Union of two interval sets, merged across gaps shorter than `merge_gap`.
+///
+/// ```
+/// use space_robot::intervals::{Interval, union};
+/// let a = [Interval { start: 0.0, end: 1.0 }];
+/// let b = [Interval { start: 1.05, end: 2.0 }, Interval { start: 5.0, end: 6.0 }];
+/// assert_eq!(union(&a, &b, 0.1), vec![Interval { start: 0.0, end: 2.0 }, Interval { start: 5.0, end: 6.0 }]);
+/// ```
+pub fn union(a: &[Interval], b: &[Interval], merge_gap: Real) -> Vec<Interval> {
+    let mut all: Vec<Interval> = a.iter().chain(b).copied().collect();
+    all.sort_by(|x, y| x.start.total_cmp(&y.start));
+    let mut out = Vec::with_capacity(all.len());
+    all.into_iter().for_each(|iv| merge_into(&mut out, iv, merge_gap));
+    out
 }
 
 /// Human-readable list, e.g. `12.61–17.08 s`, or `none`.

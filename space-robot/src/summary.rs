@@ -21,11 +21,13 @@ pub struct ObstacleSummary {
     pub pseudo: Vec<Interval>,
     /// Where `pseudo_arm_k` < 0 (along the arm).
     pub pseudo_arm: Vec<Interval>,
-    /// Where `clearance_k` < 0 (exact shapes, at the samples).
+    /// Where `clearance_k` < 0 (exact shapes, at the samples; in a comparison, the exact
+    /// audit's contacts, between samples too).
     pub clearance: Vec<Interval>,
     /// Least pseudo-distance, m², and least clearance, m.
     pub min_pseudo: Real,
-    /// Least exact clearance over the run, m.
+    /// Least exact clearance over the run, m (in a comparison, the audit's, between samples
+    /// too).
     pub min_clearance: Real,
 }
 

@@ -46,18 +46,11 @@ pub fn plan_stage(s: &Scenario, name: &str) -> Result<Option<Scenario>, (Status,
     let st = s.stage(name).map_err(|e| (Status::Invalid, e.to_string()))?;
     let Some(strategy) = st.strategy() else { return Ok(None) };
     let model = rigid_model::RigidModel::new(s);
-    match space_robot::planner::plan(&model, name, strategy, Method::default(), &|_t: f64| {}) {
-        Ok(p) => {
-            let mut out = s.clone();
-            if let Some(stage) = out.stages.iter_mut().find(|x| x.name == name) {
-                *stage = p.stage();
-            }
-            Ok(Some(out))
-        }
-        Err(e @ space_robot::planner::PlanError::NoAdmissiblePair { .. }) => {
-            Err((Status::Unplanned, format!("no clear plan: {}", chain(&e))))
-        }
-        Err(e) => Err((Status::Failed, format!("planning: {}", chain(&e)))),
+    let audit = crate::audit::AuditSettings::default();
+    match crate::plan::plan_certified(&model, name, strategy, Method::default(), &audit, &space_robot::run::NoProgress) {
+        Ok(p) => Ok(Some(crate::plan::splice(s, &p))),
+        Err(e @ space_robot::planner::PlanError::Simulation(_)) => Err((Status::Failed, format!("planning: {}", chain(&e)))),
+        Err(e) => Err((Status::Unplanned, format!("no clear plan: {}", chain(&e)))),
     }
 }
 

@@ -23,8 +23,10 @@
 //! reported with [`PlanError::NoAdmissiblePair`].
 //!
 //! The result is an ordinary schedule, the same whatever the number of threads.
-//! Candidates are judged by simulation and exact clearance at the samples; between-sample
-//! contacts are the audit's job (the compare crate), which the tests run on every plan.
+//! Candidates are judged by simulation and exact clearance at the samples. A plan is not
+//! yet certified: between samples, and against fast motion that the samples alias, only the
+//! exact audit can tell; the judge (`compare::plan`) runs every plan through it and calls it
+//! clear only when the audit certifies it ([`PlanError::NotCertified`] otherwise).
 
 mod greedy;
 mod lookahead;
@@ -147,12 +149,17 @@ pub fn look_ahead<M: OdeModel + Sync + ?Sized>(
     Ok(Lookahead::new(m, strategy, method).evaluate(ic, sorted(pair))?.0)
 }
 
-/// The intervals of negative exact clearance of `plan`'s schedule run over the whole stage.
-fn contacts_of<M: OdeModel + ?Sized>(m: &M, plan: &Plan, method: Method) -> Result<Vec<PlanContact>, SimulationError> {
+/// `plan`'s schedule run over the whole stage by `m`, from the stage's start.
+pub fn run_plan<M: OdeModel + ?Sized>(m: &M, plan: &Plan, method: Method) -> Result<crate::trajectory::Trajectory, SimulationError> {
     let schedule = Schedule { switches: plan.schedule.clone() };
     let ic = InitialCondition::start(m, &schedule);
-    let (out, _) = simulate_span(m, &ic, &schedule, m.model().scenario.duration, method, &NoProgress)?;
-    let rows = &out.trajectory.rows;
+    Ok(simulate_span(m, &ic, &schedule, m.model().scenario.duration, method, &NoProgress)?.0.trajectory)
+}
+
+/// The intervals of negative exact clearance at the samples of `plan`'s schedule run over
+/// the whole stage.
+fn contacts_of<M: OdeModel + ?Sized>(m: &M, plan: &Plan, method: Method) -> Result<Vec<PlanContact>, SimulationError> {
+    let rows = run_plan(m, plan, method)?.rows;
     let times: Vec<Real> = rows.iter().map(|r| r.t).collect();
     let mut contacts = Vec::new();
     for (i, o) in m.model().obstacles.iter().enumerate() {

@@ -64,8 +64,8 @@ pub struct Plan {
     pub wall_time: f64,
     /// Which planner produced it.
     pub found_by: FoundBy,
-    /// Where the schedule, run over the whole stage, touches an obstacle: empty for a
-    /// greedy or searched plan (those are clear); the contacts of a least-bad one.
+    /// Where the schedule, run over the whole stage, touches an obstacle or itself: empty
+    /// for a certified plan; the contacts of a least-bad or uncertified one.
     pub contacts: Vec<PlanContact>,
 }
 
@@ -123,9 +123,39 @@ pub enum PlanError {
         /// at every check (`found_by` = least-bad), with its contacts over the whole stage.
         least_bad: Box<Plan>,
     },
+    /// The plan passed the planner's checks at the samples, but the exact audit of its run
+    /// over the whole stage finds contact, or cannot certify every sample interval.
+    #[error("the plan `{}` passes the planner's checks at the samples, but the exact audit between samples{}", plan.toml_line(), audit_finding(plan, unresolved))]
+    NotCertified {
+        /// The plan, with the audit's contacts.
+        plan: Box<Plan>,
+        /// Where the audit could not decide (start, end), s.
+        unresolved: Vec<(Real, Real)>,
+    },
     /// A look-ahead simulation failed.
     #[error("look-ahead simulation: {0}")]
     Simulation(#[from] crate::run::SimulationError),
+}
+
+fn audit_finding(plan: &Plan, unresolved: &[(Real, Real)]) -> String {
+    let mut s = if plan.contacts.is_empty() { String::new() } else { describe(&plan.contacts) };
+    if let Some((a, b)) = unresolved.first() {
+        let and = if s.is_empty() { "" } else { ";" };
+        s += &format!("{and} cannot certify {} span(s), the first {a:.4}–{b:.4} s", unresolved.len());
+    }
+    s
+}
+
+impl PlanError {
+    /// The schedule that stands in for a plan when there is no clear one: the least-bad
+    /// schedule, or the uncertified plan, with its contacts.
+    pub fn fallback(&self) -> Option<&Plan> {
+        match self {
+            PlanError::NoAdmissiblePair { least_bad, .. } => Some(least_bad),
+            PlanError::NotCertified { plan, .. } => Some(plan),
+            PlanError::Simulation(_) => None,
+        }
+    }
 }
 
 fn describe(contacts: &[PlanContact]) -> String {

@@ -3,8 +3,8 @@
 //! CRLF) exactly as it judges our own full CSV of the same motion: same verdict, same
 //! contact intervals.
 
+use audit::{AuditReport, AuditSettings, audit_model, audit_reader};
 use bondgraph_model::{BondGraphModel, Method, simulate};
-use compare::audit::{AuditReport, AuditSettings, audit_model, audit_reader};
 use space_robot::run::NoProgress;
 use space_robot::trajectory::Trajectory;
 use space_robot::trajectory::{ReadOptions, SampleReader};

@@ -1,7 +1,7 @@
 //! The audit must flag self-collision between non-adjacent bodies on a folded arm, and
 //! must not flag the always-overlapping adjacent links of a straight arm.
 
-use compare::audit::{AuditSettings, PairKind, audit_model};
+use audit::{AuditSettings, PairKind, audit_model};
 use space_robot::Model;
 use space_robot::math::Vec2;
 use space_robot::scenario::Scenario;

@@ -1,7 +1,7 @@
 //! The audit must catch a contact that falls between two samples: a straight arm that
 //! swings through the hexagon between two samples at both of which it is clear.
 
-use compare::audit::{AuditSettings, audit_model};
+use audit::{AuditSettings, audit_model};
 use space_robot::Model;
 use space_robot::math::Vec2;
 use space_robot::scenario::Scenario;

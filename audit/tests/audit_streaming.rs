@@ -1,8 +1,8 @@
 //! Guards the streaming core: its interval builder equals the batch `negative_intervals`,
 //! and the audit streamed from CSV on three threads equals the one of the rows in memory.
 
+use audit::{AuditSettings, NegativeIntervals, audit_model, audit_reader};
 use bondgraph_model::{BondGraphModel, Method, simulate};
-use compare::audit::{AuditSettings, NegativeIntervals, audit_model, audit_reader};
 use proptest::prelude::*;
 use space_robot::intervals::negative_intervals;
 use space_robot::run::NoProgress;

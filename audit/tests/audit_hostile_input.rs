@@ -5,9 +5,9 @@
 use std::sync::OnceLock;
 use std::time::{Duration, Instant};
 
+use audit::AuditError;
+use audit::{AuditReport, AuditSettings, audit_reader};
 use bondgraph_model::{BondGraphModel, Method, simulate};
-use compare::CompareError;
-use compare::audit::{AuditReport, AuditSettings, audit_reader};
 use proptest::prelude::*;
 use space_robot::run::NoProgress;
 use space_robot::trajectory::{ReadOptions, SampleReader};
@@ -30,7 +30,7 @@ fn join(lines: &[Vec<String>]) -> String {
     lines.iter().map(|l| l.join(",")).collect::<Vec<_>>().join("\n") + "\n"
 }
 
-fn run(text: &str) -> Result<AuditReport, CompareError> {
+fn run(text: &str) -> Result<AuditReport, AuditError> {
     let (model, _) = real();
     let r = SampleReader::new(text.as_bytes(), model.robot.n, model.obstacles.len(), &ReadOptions::default())?;
     audit_reader(model, r, &AuditSettings::default())
@@ -107,21 +107,25 @@ fn a_huge_angle_is_refused_naming_line_column_and_limit() {
 }
 
 #[test]
-fn times_not_increasing_and_gaps_name_the_line() {
+fn times_not_increasing_name_the_line_and_gaps_are_audited_as_coarse_spans() {
     let (_, lines) = real();
     let mut l = lines.clone();
     l[5][0] = l[4][0].clone();
     let m = error_of(&join(&l));
     assert!(m.contains("line 6, column `t`") && m.contains("not after"), "{m}");
-    // Rows 20–39 missing: the step 0.01 → 0.21 s is 21 × the median 0.01 s.
+    // Rows 20–39 missing: the step 0.01 → 0.21 s is 21 × the median 0.01 s: its samples
+    // are audited, the step itself is a coarse span, never certified.
     let mut l = lines.clone();
     l.drain(20..40);
-    let m = error_of(&join(&l));
-    assert!(m.contains("line 21, column `t`") && m.contains("gap"), "{m}");
-    // Nine rows missing (a 10 × step) is still accepted.
+    let r = run(&join(&l)).unwrap();
+    assert_eq!(r.coarse.len(), 1, "{:?}", r.coarse);
+    assert!((r.coarse[0].start - 0.18).abs() < 1e-9 && (r.coarse[0].end - 0.39).abs() < 1e-9, "{:?}", r.coarse);
+    assert!(r.coarse[0].reason.contains("more than 10 × the median step"), "{:?}", r.coarse);
+    assert!(!r.certified_clear && r.exit_code() == 1 && r.text().contains("NOT CERTIFIED"));
+    // Nine rows missing (a 10 × step) is still searched between its samples.
     let mut l = lines.clone();
     l.drain(20..29);
-    assert!(run(&join(&l)).is_ok());
+    assert!(run(&join(&l)).unwrap().coarse.is_empty());
 }
 
 #[test]
@@ -163,17 +167,37 @@ fn line_numbers_count_the_header_with_crlf_and_a_bom() {
 }
 
 #[test]
-fn an_angle_turning_too_far_between_samples_is_refused_not_audited_for_ever() {
+fn an_angle_turning_too_far_between_samples_is_a_coarse_span_audited_at_its_samples() {
     // Two samples 1e6 s apart with the base turned by 900 000 rad (2.82 rad once wrapped):
     // parry's nonlinear cast over that turn ran without end; the interpolation is a guess.
     let q = "0.17453292519943295,0.5235987755982988,0.5235987755982988,-0.5235987755982988,-0.5235987755982988,-0.5235987755982988";
     let text = format!("t,base_x,base_y,base_angle,q1,q2,q3,q4,q5,q6\n0,0,0,0,{q}\n1e6,0,0,900000,{q}\n");
-    let m = error_of(&text);
-    assert!(m.contains("line 3, column `base_angle`: turns by 2.820 rad") && m.contains("too coarse"), "{m}");
-    // A joint's turn is named by its column; a quarter turn less is still audited.
+    let r = run(&text).unwrap();
+    assert_eq!(r.samples, 2);
+    assert_eq!(r.coarse.len(), 1);
+    assert!(r.coarse[0].reason.starts_with("base_angle turns 2.820 rad"), "{:?}", r.coarse);
+    // The jump of 900 000 rad is read as a wrap, and said so.
+    assert_eq!(r.wraps.len(), 1);
+    assert!(r.text().contains("base_angle: 1 jump(s) of more than π read as the shorter turn"), "{}", r.text());
+    // A joint's turn is named by its column; a quarter turn less is searched between samples.
     let text =
         format!("t,base_x,base_y,base_angle,q1,q2,q3,q4,q5,q6\n0,0,0,0,{q}\n1,0,0,0,{}\n", q.replacen("0.5235987755982988", "2.2", 1));
-    assert!(error_of(&text).contains("line 3, column `q2`"), "{}", error_of(&text));
+    assert!(run(&text).unwrap().coarse[0].reason.starts_with("q2 turns"));
     let text = format!("t,base_x,base_y,base_angle,q1,q2,q3,q4,q5,q6\n0,0,0,0,{q}\n1,0,0,1.2,{q}\n");
-    assert_eq!(run(&text).unwrap().samples, 2);
+    let r = run(&text).unwrap();
+    assert!(r.coarse.is_empty() && r.wraps.is_empty());
+}
+
+#[test]
+fn a_folded_arm_in_a_coarse_log_is_a_certain_self_contact() {
+    // Every joint turned by 2.5 rad (beyond π/2) from a straight arm between samples 0.3 s
+    // apart: the interval is coarse, but the folded samples self-collide, a certain finding.
+    let straight = "0,0,0,0,0,0";
+    let folded = "0,2.5,2.5,2.5,2.5,2.5";
+    let text = format!("t,base_x,base_y,base_angle,q1,q2,q3,q4,q5,q6\n0,0,0,0,{straight}\n0.3,0,0,0,{folded}\n0.6,0,0,0,{folded}\n");
+    let r = run(&text).unwrap();
+    assert_eq!(r.coarse.len(), 1, "{:?}", r.coarse);
+    assert!(r.any_contact && !r.self_contacts.is_empty(), "{}", r.text());
+    assert!(r.self_contacts[0].start <= 0.3 + 1e-9, "{:?}", r.self_contacts);
+    assert_eq!(r.exit_code(), 1);
 }

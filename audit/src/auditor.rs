@@ -1,0 +1,106 @@
+//! The audit engine of one model: the kinematics workspace, the reach bounds behind the
+//! displacement certificate, and the signed clearance of a pair at a configuration and time.
+
+use space_robot::Model;
+use space_robot::math::Real;
+use space_robot::robot::Kinematics;
+
+use crate::motion::{Config, wrap};
+use crate::pairs::PairKind;
+use crate::report::ContinuousStats;
+use crate::settings::AuditSettings;
+
+/// Shapes, workspaces and reach bounds of one model; counts its own work.
+pub(crate) struct Auditor<'a> {
+    pub model: &'a Model,
+    pub kin: Kinematics,
+    /// Scratch configuration of [`Auditor::clearance_at`].
+    scratch: Config,
+    /// ρ_k: bound on the distance of a point of body k from the base CM.
+    rho_base: Vec<Real>,
+    /// ρ_{jk}: bound on the distance of a point of link k from joint j (`[k][j-1]`).
+    rho_joint: Vec<Vec<Real>>,
+    pub settings: AuditSettings,
+    pub stats: ContinuousStats,
+    /// Time of the configuration in `kin`, s: where the obstacles are.
+    t: Real,
+    /// (t0, t1) of the interval under a between-sample check.
+    pub span: (Real, Real),
+    /// Bound on the speed of any point of obstacle i, m/s (0 for a static one).
+    obstacle_speed: Vec<Real>,
+}
+
+impl<'a> Auditor<'a> {
+    pub fn new(model: &'a Model, settings: AuditSettings) -> Self {
+        let r = &model.robot;
+        let n = r.n;
+        let half_diag = 0.5 * (r.base_size[0].powi(2) + r.base_size[1].powi(2)).sqrt();
+        let mut rho_base = vec![half_diag];
+        let mut rho_joint = vec![Vec::new()];
+        for k in 1..=n {
+            let to_k: Real = r.length[..k].iter().sum();
+            rho_base.push(r.joint1_offset + to_k + 0.5 * r.link_width);
+            rho_joint.push((1..=k).map(|j| r.length[j - 1..k].iter().sum::<Real>() + 0.5 * r.link_width).collect());
+        }
+        Self {
+            model,
+            kin: Kinematics::new(n),
+            scratch: Config::zeros(n),
+            rho_base,
+            rho_joint,
+            settings,
+            stats: ContinuousStats::default(),
+            t: 0.0,
+            span: (0.0, 0.0),
+            obstacle_speed: model.obstacles.iter().map(|o| o.motion.max_point_speed(o.radius())).collect(),
+        }
+    }
+
+    /// The robot at configuration c and the obstacles at time t.
+    pub fn set(&mut self, c: &Config, t: Real) {
+        self.kin.update(&self.model.robot, c.base, c.phi, &c.q);
+        self.t = t;
+    }
+
+    /// The signed clearance of `pair` at the configuration and time last [`Auditor::set`], m.
+    pub fn clearance(&mut self, pair: PairKind) -> Real {
+        self.stats.distance_evals += 1;
+        let sh = &self.model.shapes;
+        match pair {
+            PairKind::Obstacle { body, obstacle } => sh.body_clearance(&self.kin, body, obstacle, self.t),
+            PairKind::SelfPair { a, b } => sh.body_body_clearance(&self.kin, a, b),
+        }
+    }
+
+    /// Clearance of `pair` at fraction s of [`Auditor::span`] between configurations a and b.
+    pub fn clearance_at(&mut self, a: &Config, b: &Config, s: Real, pair: PairKind) -> Real {
+        let mut c = std::mem::replace(&mut self.scratch, Config::zeros(0));
+        a.lerp_into(b, s, &mut c);
+        let (t0, t1) = self.span;
+        self.set(&c, t0 + s * (t1 - t0));
+        self.scratch = c;
+        self.clearance(pair)
+    }
+
+    /// Max displacement of any point of body k from a to b under linear interpolation:
+    /// D_k = |Δbase| + |Δφ| ρ_k + Σ_{j ≤ k} |Δq_j| ρ_{jk}.
+    pub fn displacement(&self, a: &Config, b: &Config, k: usize) -> Real {
+        let mut d = (b.base - a.base).norm() + wrap(b.phi - a.phi).abs() * self.rho_base[k];
+        for j in 1..=k {
+            d += wrap(b.q[j - 1] - a.q[j - 1]).abs() * self.rho_joint[k][j - 1];
+        }
+        d
+    }
+
+    /// Max displacement of any point of either shape of `pair` over an interval of `dt`,
+    /// from the per-body bounds `d` ([`Auditor::displacement`] of each body) and, for an
+    /// obstacle, its point-speed bound × dt. Both parts shrink in proportion on any
+    /// sub-interval (the robot's coordinates move linearly in time, the obstacle's speed
+    /// bound holds at every time), which the search's certificate relies on.
+    pub fn pair_displacement(&self, d: &[Real], pair: PairKind, dt: Real) -> Real {
+        match pair {
+            PairKind::Obstacle { body, obstacle } => d[body] + self.obstacle_speed[obstacle] * dt,
+            PairKind::SelfPair { a, b } => d[a] + d[b],
+        }
+    }
+}

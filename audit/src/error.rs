@@ -1,0 +1,38 @@
+//! Why an audit could not be made.
+
+use space_robot::TrajectoryError;
+
+/// Why an audit failed: the trajectory could not be read, or does not fit the scenario.
+#[derive(Debug, thiserror::Error)]
+pub enum AuditError {
+    /// The trajectory could not be read or parsed, or a sample is unusable.
+    #[error(transparent)]
+    Trajectory(#[from] TrajectoryError),
+    /// A sample does not fit the scenario (joint or obstacle count).
+    #[error(
+        "audit: line {line}: {joints} joint angles and {obstacles} obstacles, the scenario has {links} links and {scenario_obstacles} obstacles"
+    )]
+    Mismatch {
+        /// 1-based line in the file.
+        line: u64,
+        /// Joint angles in the sample.
+        joints: usize,
+        /// Obstacle column groups in the sample.
+        obstacles: usize,
+        /// Links of the scenario.
+        links: usize,
+        /// Obstacles of the scenario.
+        scenario_obstacles: usize,
+    },
+    /// The auditing threads stopped without a report (they only do after an error).
+    #[error("audit: the auditors stopped without a report")]
+    Stopped,
+}
+
+impl AuditError {
+    /// Whether the fault is the input's (exit 2) rather than the machine's (exit 3: an
+    /// I/O error while reading).
+    pub fn is_bad_input(&self) -> bool {
+        !matches!(self, AuditError::Trajectory(TrajectoryError::Io { .. }) | AuditError::Stopped)
+    }
+}

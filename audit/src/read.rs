@@ -1,0 +1,119 @@
+//! The audit's entry points: a trajectory in memory, or any tool's CSV streamed on
+//! threads of its own.
+
+use space_robot::trajectory::{ReadOptions, Sample, SampleReader, Trajectory};
+use space_robot::{Model, Scenario, TrajectoryError};
+
+use crate::error::AuditError;
+use crate::report::AuditReport;
+use crate::settings::AuditSettings;
+use crate::stream::{Part, StreamingAudit};
+
+/// Audits a trajectory held in memory against a scenario (the scenario gives the shapes and
+/// obstacles), keeping the per-sample plot series.
+pub fn audit(scenario: &Scenario, tr: &Trajectory, settings: &AuditSettings) -> Result<AuditReport, AuditError> {
+    audit_model(&Model::new(scenario), tr, settings)
+}
+
+/// [`audit`] with a model already built.
+pub fn audit_model(model: &Model, tr: &Trajectory, settings: &AuditSettings) -> Result<AuditReport, AuditError> {
+    let mut a = StreamingAudit::new(model, settings, true);
+    let mut s = Sample::default();
+    for (i, r) in tr.rows.iter().enumerate() {
+        s.set_from_row(i, r);
+        a.push(&s)?;
+    }
+    a.finish()
+}
+
+/// Samples handed from the reading thread to the auditing ones at a time.
+const BATCH: usize = 1024;
+
+type Batch = std::sync::Arc<Vec<Sample>>;
+
+/// Audits samples as they are read, in bounded memory (no plot series): this thread parses
+/// the CSV while two more audit the obstacle pairs and the self pairs, a few batches of
+/// [`BATCH`] samples apart. Errors are those of the earliest line at fault, as if read and
+/// audited in one pass.
+pub fn audit_reader<R: std::io::Read>(
+    model: &Model,
+    mut reader: SampleReader<R>,
+    settings: &AuditSettings,
+) -> Result<AuditReport, AuditError> {
+    let (tx_o, rx_o) = std::sync::mpsc::sync_channel::<Batch>(4);
+    let (tx_s, rx_s) = std::sync::mpsc::sync_channel::<Batch>(4);
+    // Set when the reader fails: the auditors then stop without finishing, so a truncated
+    // stream's "no samples" never hides the reader's error (which names its line). An
+    // auditor's own error is about a line before the one the reader failed on, and wins.
+    let read_failed = std::sync::atomic::AtomicBool::new(false);
+    std::thread::scope(|scope| {
+        let run = |rx: std::sync::mpsc::Receiver<Batch>, part: Part| {
+            let read_failed = &read_failed;
+            move || -> Result<Option<AuditReport>, AuditError> {
+                let mut a = StreamingAudit::of_part(model, settings, false, part);
+                for batch in rx {
+                    batch.iter().try_for_each(|s| a.push(s))?;
+                }
+                if read_failed.load(std::sync::atomic::Ordering::SeqCst) { Ok(None) } else { a.finish().map(Some) }
+            }
+        };
+        let obstacles = scope.spawn(run(rx_o, Part::Obstacles));
+        let self_pairs = scope.spawn(run(rx_s, Part::SelfPairs));
+        let read = feed(&mut reader, &tx_o, &tx_s, &read_failed);
+        drop((tx_o, tx_s));
+        let join = |h: std::thread::ScopedJoinHandle<'_, Result<Option<AuditReport>, AuditError>>| {
+            h.join().unwrap_or_else(|p| std::panic::resume_unwind(p))
+        };
+        match (join(obstacles), join(self_pairs), read) {
+            (Err(e), _, _) | (_, Err(e), _) => Err(e),
+            (_, _, Err(e)) => Err(e.into()),
+            (Ok(Some(o)), Ok(Some(sp)), Ok(())) => Ok(o.with_self_pairs(sp)),
+            // The reader stopped without an error of its own only when an auditor did.
+            _ => Err(AuditError::Stopped),
+        }
+    })
+}
+
+/// Reads every sample and hands them on in batches to both auditors.
+fn feed<R: std::io::Read>(
+    reader: &mut SampleReader<R>,
+    tx_o: &std::sync::mpsc::SyncSender<Batch>,
+    tx_s: &std::sync::mpsc::SyncSender<Batch>,
+    read_failed: &std::sync::atomic::AtomicBool,
+) -> Result<(), TrajectoryError> {
+    let mut batch = Vec::with_capacity(BATCH);
+    loop {
+        let next = reader.next_sample();
+        let done = !matches!(next, Ok(Some(_)));
+        if let Ok(Some(s)) = next {
+            batch.push(s.clone());
+        }
+        if next.is_err() {
+            read_failed.store(true, std::sync::atomic::Ordering::SeqCst);
+        }
+        if (done || batch.len() == BATCH) && !batch.is_empty() {
+            let b = std::sync::Arc::new(std::mem::replace(&mut batch, Vec::with_capacity(BATCH)));
+            if tx_o.send(b.clone()).is_err() || tx_s.send(b).is_err() {
+                return Ok(()); // an auditor stopped at an error of its own
+            }
+        }
+        if done {
+            return next.map(|_| ());
+        }
+    }
+}
+
+/// Reads a trajectory CSV sized for `scenario` (our column names) and audits it, streaming.
+pub fn audit_csv(scenario: &Scenario, path: &std::path::Path, settings: &AuditSettings) -> Result<AuditReport, AuditError> {
+    let file = std::fs::File::open(path).map_err(|e| TrajectoryError::Io { path: path.display().to_string(), message: e.to_string() })?;
+    let name = path.display().to_string();
+    let reader = SampleReader::with_source(file, &name, scenario.n_links(), scenario.obstacles.len(), &ReadOptions::default())?;
+    audit_reader(&Model::new(scenario), reader, settings)
+}
+
+impl AuditReport {
+    /// Writes the JSON report through [`space_robot::write_file`] (whole or not at all).
+    pub fn write_json(&self, path: &std::path::Path) -> Result<(), space_robot::OutputError> {
+        space_robot::write_file(path, self.to_json().as_bytes())
+    }
+}

@@ -1,0 +1,45 @@
+//! The audit's settings.
+
+use serde::Serialize;
+use space_robot::intervals::MERGE_GAP;
+use space_robot::math::Real;
+
+/// Settings of the audit.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, schemars::JsonSchema)]
+pub struct AuditSettings {
+    /// Intervals separated by less than this are merged, s (model.md §7: 0.1 s).
+    pub merge_gap: Real,
+    /// Resolution of the search between two samples: the finest piece is
+    /// Δt / 2^max_depth (default 16).
+    pub max_depth: u32,
+    /// Signed-distance evaluations one pair may spend on one sample interval (default
+    /// 2^16); what is left unexplored when they run out is reported unresolved.
+    pub max_evaluations: u64,
+    /// Whether to check between samples at all.
+    pub continuous: bool,
+    /// A step between samples longer than this multiple of the median of the first
+    /// [`crate::MEDIAN_WINDOW`] steps (default 10) is not certified: the interpolated
+    /// motion across it is a guess, so it is reported as a coarse span.
+    pub max_step_ratio: Real,
+    /// Tolerance of the file's `tip_x, tip_y` against the rigid forward kinematics, m
+    /// (default 1e-3, the models' tip tolerance; the bond graph's tip includes its pads'
+    /// deflection).
+    pub tip_tolerance: Real,
+    /// Tolerance of `ref_x, ref_y`, `clearance_k` (m) and `pseudo_k`, `pseudo_arm_k` (m²)
+    /// against their recomputation (default 1e-6; our own files agree to rounding).
+    pub derived_tolerance: Real,
+}
+
+impl Default for AuditSettings {
+    fn default() -> Self {
+        Self {
+            merge_gap: MERGE_GAP,
+            max_depth: 16,
+            max_evaluations: 1 << 16,
+            continuous: true,
+            max_step_ratio: 10.0,
+            tip_tolerance: 1e-3,
+            derived_tolerance: 1e-6,
+        }
+    }
+}

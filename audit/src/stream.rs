@@ -1,0 +1,454 @@
+//! The audit fed one sample at a time, in bounded memory: it keeps the previous sample (the
+//! search between samples needs only two), running minima and interval builders, never the
+//! trajectory.
+
+use space_robot::intervals::{Interval, NegativeIntervals, union};
+use space_robot::math::Real;
+use space_robot::obstacles::pseudo_distance;
+use space_robot::trajectory::Sample;
+use space_robot::{Model, TrajectoryError};
+
+use crate::auditor::Auditor;
+use crate::columns::ColumnChecks;
+use crate::error::AuditError;
+use crate::motion::{Config, wrap};
+use crate::pairs::{PairKind, audited_pairs, body_label};
+use crate::report::{AngleWrap, AuditReport, BarrierCheck, BetweenSampleContact, CoarseSpan, ObstacleAudit, PairAudit};
+use crate::settings::AuditSettings;
+
+/// Steps whose median sets the time scale of the coarse-step check: the first this many.
+pub const MEDIAN_WINDOW: usize = 1000;
+
+/// Largest turn of the base angle or a joint angle between two samples that is searched
+/// between them, rad (π/2): past it the linear interpolation is a guess, and the turn's
+/// direction ambiguous, so the interval is reported as a coarse span.
+pub const MAX_TURN: Real = std::f64::consts::FRAC_PI_2;
+
+/// One audited sample: time, configuration and the sampled clearance of every pair.
+#[derive(Debug, Clone)]
+struct Point {
+    t: Real,
+    cfg: Config,
+    clear: Vec<Real>,
+}
+
+/// Per obstacle, the streamed barrier check and the optional plot series.
+#[derive(Debug, Clone)]
+struct ObstacleStream {
+    barrier: NegativeIntervals,
+    joints: NegativeIntervals,
+    exact: NegativeIntervals,
+    false_alarms: NegativeIntervals,
+    misses: NegativeIntervals,
+    clearance_series: Vec<Real>,
+    pseudo_arm_series: Vec<Real>,
+}
+
+impl ObstacleStream {
+    fn new(g: Real) -> Self {
+        let b = || NegativeIntervals::new(g);
+        Self {
+            barrier: b(),
+            joints: b(),
+            exact: b(),
+            false_alarms: b(),
+            misses: b(),
+            clearance_series: Vec::new(),
+            pseudo_arm_series: Vec::new(),
+        }
+    }
+}
+
+/// Which pairs an audit covers: all, or one of the two halves run on separate threads.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) enum Part {
+    All,
+    Obstacles,
+    SelfPairs,
+}
+
+/// The streamed audit. Every entry point ([`crate::audit_model`], [`crate::audit_reader`])
+/// runs through it.
+///
+/// The first [`MEDIAN_WINDOW`] + 1 samples are held back until the median step is known;
+/// then each step is compared with `max_step_ratio` × that median.
+pub struct StreamingAudit<'m> {
+    model: &'m Model,
+    settings: AuditSettings,
+    au: Auditor<'m>,
+    pairs: Vec<PairKind>,
+    audits: Vec<PairAudit>,
+    sampled: Vec<NegativeIntervals>,
+    /// Per pair, every contact run the search found, as times.
+    found: Vec<Vec<Interval>>,
+    obstacles: Vec<ObstacleStream>,
+    record_series: bool,
+    part: Part,
+    checks: ColumnChecks,
+    coarse: Vec<CoarseSpan>,
+    wraps: Vec<AngleWrap>,
+    warmup: Vec<Sample>,
+    median_step: Option<Real>,
+    last: Option<Real>,
+    prev: Option<Point>,
+    /// The point before `prev`, kept for its buffers.
+    spare: Option<Point>,
+    /// Per body, the displacement bound of the current sample interval, m.
+    body_displacement: Vec<Real>,
+    samples: usize,
+    first_t: Real,
+}
+
+/// A pair's audit before any sample.
+fn empty_audit(pair: PairKind, names: &[&str]) -> PairAudit {
+    let label = match pair {
+        PairKind::Obstacle { body, obstacle } => format!("{} – {}", body_label(body), names[obstacle]),
+        PairKind::SelfPair { a, b } => format!("{} – {}", body_label(a), body_label(b)),
+    };
+    PairAudit {
+        pair,
+        label,
+        min_clearance: Real::INFINITY,
+        min_at: 0.0,
+        contacts: Vec::new(),
+        between_samples: Vec::new(),
+        unresolved: Vec::new(),
+    }
+}
+
+impl<'m> StreamingAudit<'m> {
+    /// An audit of `model`'s robot and obstacles; `record_series` keeps the per-sample
+    /// plot series ([`ObstacleAudit::clearance_series`], …), which grow with the trajectory.
+    pub fn new(model: &'m Model, settings: &AuditSettings, record_series: bool) -> Self {
+        Self::of_part(model, settings, record_series, Part::All)
+    }
+
+    pub(crate) fn of_part(model: &'m Model, settings: &AuditSettings, record_series: bool, part: Part) -> Self {
+        let n = model.robot.n;
+        let n_obs = if part == Part::SelfPairs { 0 } else { model.obstacles.len() };
+        let (obstacle_pairs, self_pairs) = audited_pairs(n, n_obs);
+        let self_pairs = if part == Part::Obstacles { Vec::new() } else { self_pairs };
+        let pairs: Vec<PairKind> = obstacle_pairs.iter().flatten().copied().chain(self_pairs).collect();
+        let names: Vec<&str> = model.obstacles.iter().map(|o| o.name.as_str()).collect();
+        let g = settings.merge_gap;
+        Self {
+            model,
+            settings: *settings,
+            au: Auditor::new(model, *settings),
+            audits: pairs.iter().map(|p| empty_audit(*p, &names)).collect(),
+            sampled: vec![NegativeIntervals::new(g); pairs.len()],
+            found: vec![Vec::new(); pairs.len()],
+            obstacles: (0..n_obs).map(|_| ObstacleStream::new(g)).collect(),
+            checks: ColumnChecks::new(n_obs, settings.tip_tolerance, settings.derived_tolerance),
+            pairs,
+            record_series,
+            part,
+            coarse: Vec::new(),
+            wraps: Vec::new(),
+            warmup: Vec::new(),
+            median_step: None,
+            last: None,
+            prev: None,
+            spare: None,
+            body_displacement: vec![0.0; n + 1],
+            samples: 0,
+            first_t: 0.0,
+        }
+    }
+
+    /// Audits the next sample. Refuses a sample of another robot, a time not after the
+    /// previous one, and geometry that is not finite.
+    pub fn push(&mut self, s: &Sample) -> Result<(), AuditError> {
+        let (n, n_obs) = (self.model.robot.n, self.model.obstacles.len());
+        if s.q.len() != n || s.obstacles.len() != n_obs {
+            let (joints, obstacles) = (s.q.len(), s.obstacles.len());
+            return Err(AuditError::Mismatch { line: s.line, joints, obstacles, links: n, scenario_obstacles: n_obs });
+        }
+        if let Some(previous) = self.last.filter(|&t| s.t.partial_cmp(&t) != Some(std::cmp::Ordering::Greater)) {
+            return Err(TrajectoryError::NotIncreasing { line: s.line, t: s.t, previous }.into());
+        }
+        self.last = Some(s.t);
+        if self.median_step.is_some() {
+            return self.process(s);
+        }
+        self.warmup.push(s.clone());
+        if self.warmup.len() > MEDIAN_WINDOW { self.flush_warmup() } else { Ok(()) }
+    }
+
+    /// Fixes the median step from the held-back samples and audits them.
+    fn flush_warmup(&mut self) -> Result<(), AuditError> {
+        let mut steps: Vec<Real> = self.warmup.windows(2).map(|w| w[1].t - w[0].t).collect();
+        let median = if steps.is_empty() {
+            Real::INFINITY
+        } else {
+            let mid = (steps.len() - 1) / 2;
+            *steps.select_nth_unstable_by(mid, Real::total_cmp).1
+        };
+        self.median_step = Some(median);
+        let held = std::mem::take(&mut self.warmup);
+        held.iter().try_for_each(|s| self.process(s))
+    }
+
+    fn process(&mut self, s: &Sample) -> Result<(), AuditError> {
+        let prev = self.prev.take();
+        let coarse = prev.as_ref().and_then(|p| self.coarseness(p, s));
+        if prev.is_none() {
+            self.first_t = s.t;
+        }
+        let mut cur =
+            self.spare.take().unwrap_or_else(|| Point { t: 0.0, cfg: Config::zeros(s.q.len()), clear: vec![0.0; self.pairs.len()] });
+        (cur.t, cur.cfg.base, cur.cfg.phi) = (s.t, s.base, s.phi);
+        cur.cfg.q.copy_from_slice(&s.q);
+        self.sample_pairs(&mut cur, s)?;
+        self.sample_obstacles(&cur, s)?;
+        if let (Some(prev), true) = (&prev, self.settings.continuous) {
+            match coarse {
+                Some(reason) => self.coarse.push(CoarseSpan { start: prev.t, end: cur.t, reason }),
+                None => self.between_all(prev, &cur),
+            }
+        }
+        self.samples += 1;
+        self.prev = Some(cur);
+        self.spare = prev;
+        Ok(())
+    }
+
+    /// Why the interval from `prev` to `s` is not searched between its samples, if it is
+    /// not; counts the angle jumps read as wraps.
+    fn coarseness(&mut self, prev: &Point, s: &Sample) -> Option<String> {
+        let median = self.median_step.expect("set before any sample is processed");
+        let step = s.t - prev.t;
+        let mut reason = (step > self.settings.max_step_ratio * median)
+            .then(|| format!("a step of {step:.6} s, more than {} × the median step {median:.6} s", self.settings.max_step_ratio));
+        let angles = std::iter::once(("base_angle".to_string(), s.phi - prev.cfg.phi))
+            .chain(s.q.iter().zip(&prev.cfg.q).enumerate().map(|(j, (a, b))| (format!("q{}", j + 1), a - b)));
+        for (column, d) in angles {
+            if d.abs() > std::f64::consts::PI {
+                self.note_wrap(column.clone(), prev.t, d);
+            }
+            if reason.is_none() && wrap(d).abs() > MAX_TURN {
+                reason = Some(format!("{column} turns {:.3} rad, more than π/2", wrap(d)));
+            }
+        }
+        reason
+    }
+
+    fn note_wrap(&mut self, column: String, t: Real, jump: Real) {
+        match self.wraps.iter_mut().find(|w| w.column == column) {
+            Some(w) => w.count += 1,
+            None => self.wraps.push(AngleWrap { column, count: 1, first_at: t, first_jump: jump }),
+        }
+    }
+
+    /// The clearance of every pair at the sample, their minima and sampled intervals.
+    fn sample_pairs(&mut self, cur: &mut Point, s: &Sample) -> Result<(), AuditError> {
+        let geometry = |what: String| AuditError::from(TrajectoryError::NonFiniteGeometry { line: s.line, what });
+        self.au.set(&cur.cfg, s.t);
+        if let Some(j) = self.au.kin.points.iter().position(|p| !(p.x.is_finite() && p.y.is_finite())) {
+            return Err(geometry(format!("joint point {}", j + 1)));
+        }
+        for (i, p) in self.pairs.iter().enumerate() {
+            let c = self.au.clearance(*p);
+            if !c.is_finite() {
+                return Err(geometry(format!("the clearance {}", self.audits[i].label)));
+            }
+            cur.clear[i] = c;
+            let a = &mut self.audits[i];
+            if c < a.min_clearance {
+                (a.min_clearance, a.min_at) = (c, s.t);
+            }
+            self.sampled[i].push(s.t, c);
+        }
+        Ok(())
+    }
+
+    /// The barrier check per obstacle and the check of the file's derived columns.
+    fn sample_obstacles(&mut self, cur: &Point, s: &Sample) -> Result<(), AuditError> {
+        let n_body = self.model.robot.n + 1;
+        for (o, obs) in self.model.obstacles.iter().enumerate().take(self.obstacles.len()) {
+            let c = cur.clear[o * n_body..(o + 1) * n_body].iter().copied().fold(Real::INFINITY, Real::min);
+            let pa = pseudo_distance::along_arm(&self.au.kin, obs, s.t);
+            let pj = pseudo_distance::at_joints(&self.au.kin, obs, s.t);
+            if !(pa.is_finite() && pj.is_finite()) {
+                let what = format!("the pseudo-distance to {}", obs.name);
+                return Err(TrajectoryError::NonFiniteGeometry { line: s.line, what }.into());
+            }
+            let st = &mut self.obstacles[o];
+            st.barrier.push(s.t, pa);
+            st.joints.push(s.t, pj);
+            st.exact.push(s.t, c);
+            st.false_alarms.push(s.t, pa.max(-c));
+            st.misses.push(s.t, if pa >= 0.0 { c } else { c.max(-pa) });
+            if self.record_series {
+                st.clearance_series.push(c);
+                st.pseudo_arm_series.push(pa);
+            }
+            let cols = &s.obstacles[o];
+            for (j, (file, ours)) in [(cols.pseudo, pj), (cols.pseudo_arm, pa), (cols.clearance, c)].into_iter().enumerate() {
+                if let Some(v) = file {
+                    self.checks.obstacle(o, j).add((v - ours).abs(), s.line, s.t);
+                }
+            }
+        }
+        if self.part != Part::SelfPairs {
+            if let Some(tip) = s.tip {
+                self.checks.tip().add((tip - self.au.kin.tip()).norm(), s.line, s.t);
+            }
+            if let Some(r) = s.reference {
+                self.checks.reference().add((r - self.model.controller.reference.position(s.t)).norm(), s.line, s.t);
+            }
+        }
+        Ok(())
+    }
+
+    /// The search between `prev` and `cur` of every pair not in contact at both.
+    fn between_all(&mut self, prev: &Point, cur: &Point) {
+        for (k, d) in self.body_displacement.iter_mut().enumerate() {
+            *d = self.au.displacement(&prev.cfg, &cur.cfg, k);
+        }
+        for i in 0..self.pairs.len() {
+            let (c0, c1) = (prev.clear[i], cur.clear[i]);
+            if c0 < 0.0 && c1 < 0.0 {
+                continue; // the sampled contact spans the interval
+            }
+            let d = self.au.pair_displacement(&self.body_displacement, self.pairs[i], cur.t - prev.t);
+            self.au.stats.intervals += 1;
+            self.au.span = (prev.t, cur.t);
+            if c0 > 0.0 && c1 > 0.0 && c0 + c1 > d {
+                self.au.stats.certified_at_once += 1;
+                continue;
+            }
+            self.between(prev, cur, i, d);
+        }
+    }
+
+    /// The cast hint, the search and what it found, for pair i over one interval.
+    fn between(&mut self, prev: &Point, cur: &Point, i: usize, d: Real) {
+        let pair = self.pairs[i];
+        let (c0, c1) = (prev.clear[i], cur.clear[i]);
+        let hit = if c0 > 0.0 && c1 > 0.0 { self.au.confirmed_cast(&prev.cfg, &cur.cfg, pair) } else { None };
+        let found = self.au.search(&prev.cfg, &cur.cfg, (c0, c1), d, pair, hit.map(|(s, c, _)| (s, c)));
+        let at = |s: Real| prev.t + s * (cur.t - prev.t);
+        let out = &mut self.audits[i];
+        if found.least.0 < out.min_clearance {
+            (out.min_clearance, out.min_at) = (found.least.0, at(found.least.1));
+        }
+        if !found.unresolved.is_empty() {
+            self.au.stats.unresolved += 1;
+        }
+        out.unresolved.extend(found.unresolved.iter().map(|r| (at(r.sa), at(r.sb), r.least)));
+        for run in &found.contacts {
+            self.found[i].push(Interval { start: at(run.sa), end: at(run.sb) });
+            if (run.sa == 0.0 && c0 < 0.0) || (run.sb == 1.0 && c1 < 0.0) {
+                continue; // joined to the contact at a sample
+            }
+            let (s_min, c_min) = self.au.deepest(&prev.cfg, &cur.cfg, run, pair);
+            self.au.stats.contacts_found += 1;
+            let out = &mut self.audits[i];
+            if c_min < out.min_clearance {
+                (out.min_clearance, out.min_at) = (c_min, at(s_min));
+            }
+            out.between_samples.push(BetweenSampleContact {
+                sample_before: prev.t,
+                sample_after: cur.t,
+                start: at(run.sa),
+                end: at(run.sb),
+                min_clearance: c_min,
+                min_at: at(s_min),
+                cast_time_of_impact: hit.map(|h| prev.t + h.2),
+            });
+        }
+    }
+
+    /// The report of every sample pushed.
+    pub fn finish(mut self) -> Result<AuditReport, AuditError> {
+        if self.median_step.is_none() {
+            self.flush_warmup()?;
+        }
+        let Some(last) = &self.prev else { return Err(TrajectoryError::Empty.into()) };
+        let span = (self.first_t, last.t);
+        let g = self.settings.merge_gap;
+        let mut audits: Vec<PairAudit> = self
+            .audits
+            .into_iter()
+            .zip(self.sampled)
+            .zip(self.found)
+            .map(|((mut pa, sampled), found)| {
+                pa.contacts = union(&sampled.finish(), &found, g);
+                pa
+            })
+            .collect();
+        let n_body = self.model.robot.n + 1;
+        let self_collision = audits.split_off(self.obstacles.len() * n_body);
+        let obstacles = self
+            .obstacles
+            .into_iter()
+            .zip(audits.chunks(n_body))
+            .zip(&self.model.obstacles)
+            .map(|((st, bodies), obs)| obstacle_audit(st, bodies, &obs.name, g))
+            .collect();
+        let mut report = AuditReport {
+            samples: self.samples,
+            span,
+            any_contact: false,
+            certified_clear: false,
+            obstacles,
+            self_contacts: Vec::new(),
+            min_self_clearance: None,
+            self_collision,
+            coarse: self.coarse,
+            wraps: self.wraps,
+            column_checks: self.checks.finish(),
+            continuous: self.au.stats,
+            settings: self.settings,
+        };
+        report.conclude();
+        Ok(report)
+    }
+}
+
+/// One obstacle's audit from its bodies' and its barrier streams.
+fn obstacle_audit(st: ObstacleStream, bodies: &[PairAudit], name: &str, g: Real) -> ObstacleAudit {
+    let contacts = bodies.iter().fold(Vec::new(), |acc, b| union(&acc, &b.contacts, g));
+    let closest = bodies.iter().enumerate().min_by(|a, b| a.1.min_clearance.total_cmp(&b.1.min_clearance)).expect("n ≥ 1");
+    ObstacleAudit {
+        name: name.to_string(),
+        contacts,
+        min_clearance: closest.1.min_clearance,
+        min_at: closest.1.min_at,
+        closest_body: closest.0,
+        barrier: BarrierCheck {
+            barrier: st.barrier.finish(),
+            barrier_at_joints: st.joints.finish(),
+            exact: st.exact.finish(),
+            false_alarms: st.false_alarms.finish(),
+            misses: st.misses.finish(),
+        },
+        bodies: bodies.to_vec(),
+        clearance_series: st.clearance_series,
+        pseudo_arm_series: st.pseudo_arm_series,
+    }
+}
+
+impl AuditReport {
+    /// The self-collision summary and the two verdicts, from the pairs.
+    pub(crate) fn conclude(&mut self) {
+        let g = self.settings.merge_gap;
+        self.self_contacts = self.self_collision.iter().fold(Vec::new(), |acc, b| union(&acc, &b.contacts, g));
+        self.min_self_clearance = self
+            .self_collision
+            .iter()
+            .min_by(|a, b| a.min_clearance.total_cmp(&b.min_clearance))
+            .map(|p| (p.min_clearance, p.label.clone(), p.min_at));
+        self.any_contact = !self.self_contacts.is_empty() || self.obstacles.iter().any(|o| !o.contacts.is_empty());
+        self.certified_clear = !self.any_contact && self.settings.continuous && !self.has_unresolved();
+    }
+
+    /// This report of the obstacle pairs joined with `other`'s of the self pairs.
+    pub(crate) fn with_self_pairs(mut self, other: AuditReport) -> Self {
+        self.self_collision = other.self_collision;
+        self.continuous.add(&other.continuous);
+        self.conclude();
+        self
+    }
+}
