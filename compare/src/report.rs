@@ -1,6 +1,8 @@
-//! `report.html`: one self-contained page (no external file, script or font) with, per
-//! stage, the verdict, the criteria table with pass/fail, a summary table of every run,
-//! the collision audit of each run and the plots as inline SVG.
+//! `report.html`: one self-contained page (no external file, script or font) that reads
+//! as a validation report: each stage's verdict (agreement and exact contacts) and its
+//! tip-path figure first, then the other plots and the animation as inline SVG, then the
+//! evidence folded in `<details>` (opened where it holds a failure): the departures from
+//! the reference, every pair's criteria, momentum conservation, the runs and the audit.
 //!
 //! The page is rendered by minijinja from `templates/report.html.j2`, which escapes every
 //! value as HTML; only the SVGs (escaped as XML when drawn) are marked safe. The tables are
@@ -171,11 +173,18 @@ struct StageView {
     /// The largest departure from the reference: model and tip difference.
     departure: String,
     failing: String,
+    /// The contact lines of this stage (see [`contact_lines`]).
+    contacts: Vec<String>,
+    /// Every model conserves momentum.
+    conserves: bool,
     schedule: String,
     departures: Table,
     pairs: Vec<PairView>,
     conservation: Vec<CriterionView>,
     tables: Vec<Table>,
+    /// The tip-path figure, shown under the verdict.
+    lead: Vec<FigureView>,
+    /// The other figures and the animation.
     figures: Vec<FigureView>,
 }
 
@@ -184,14 +193,11 @@ struct PairView {
     label: String,
     agree: bool,
     judged_until: String,
-    tracking_lost: String,
     tracking_lost_by: String,
     cut_short: bool,
-    parted_at: String,
     /// Empty when the tips never part.
     parted_at_time: String,
     max_tip_difference: String,
-    failing: String,
     tolerances: String,
     criteria: Vec<CriterionView>,
 }
@@ -210,6 +216,8 @@ struct CriterionView {
 #[derive(Serialize)]
 struct Table {
     title: String,
+    /// Shown unfolded (it holds a failure).
+    open: bool,
     numeric: bool,
     columns: Vec<String>,
     rows: Vec<TableRow>,
@@ -262,7 +270,7 @@ fn runs_table(runs: &[RunRef]) -> Table {
         rows.push(row(format!("{name}: clearance < 0"), runs, cell(|o| describe(&o.clearance))));
         rows.push(row(format!("{name}: least clearance"), runs, cell(|o| format!("{:.4} m", o.min_clearance))));
     }
-    Table { title: "Runs".into(), numeric: true, columns: runs.iter().map(|r| r.label.to_string()).collect(), rows }
+    Table { title: "Runs".into(), open: false, numeric: true, columns: runs.iter().map(|r| r.label.to_string()).collect(), rows }
 }
 
 fn audit_table(runs: &[RunRef], obstacles: &[Obstacle]) -> Table {
@@ -309,7 +317,8 @@ fn audit_table(runs: &[RunRef], obstacles: &[Obstacle]) -> Table {
             c.intervals, c.certified_at_once, c.casts, c.cast_hits, c.cast_hits_confirmed, c.contacts_found, c.unresolved
         )
     }));
-    Table { title: "Exact collision audit".into(), numeric: false, columns: runs.iter().map(|r| r.label.to_string()).collect(), rows }
+    let open = runs.iter().any(|r| r.audit.any_contact);
+    Table { title: "Exact collision audit".into(), open, numeric: false, columns: runs.iter().map(|r| r.label.to_string()).collect(), rows }
 }
 
 fn criterion_view(k: &Criterion) -> CriterionView {
@@ -333,13 +342,10 @@ fn pair_view(c: &StageComparison) -> PairView {
         label: c.label(),
         agree: c.agree,
         judged_until: format!("{:.2} s", c.judged_until),
-        tracking_lost: c.tracking_lost_at.map_or("no".into(), |t| format!("{t:.2} s ({})", c.tracking_lost_by.as_deref().unwrap_or(""))),
         tracking_lost_by: c.tracking_lost_by.clone().unwrap_or_default(),
         cut_short: c.cut_short,
-        parted_at: opt_t(c.parted_at),
         parted_at_time: c.parted_at.map_or(String::new(), |t| format!("{t:.2} s")),
         max_tip_difference: format!("{:.3e} m", c.max_tip_difference_full_run),
-        failing: c.failing().join("; "),
         tolerances: tolerance_sentence(c),
         criteria: c.criteria.iter().map(criterion_view).collect(),
     }
@@ -369,6 +375,7 @@ fn departures_table(r: &StageResult) -> Table {
         .collect();
     Table {
         title: format!("Departure from the reference ({})", r.reference().id),
+        open: !r.agree(),
         numeric: false,
         columns: cols.map(String::from).to_vec(),
         rows,
@@ -377,10 +384,9 @@ fn departures_table(r: &StageResult) -> Table {
 
 fn stage_view(index: usize, r: &StageResult, figs: &[Plot], anim: &str, obstacles: &[Obstacle]) -> StageView {
     let runs = runs(r);
-    let mut figures: Vec<FigureView> = figs
-        .iter()
-        .map(|p| FigureView { svg: Value::from_safe_string(strip_xml_decl(&p.svg).to_string()), caption: p.title.clone() })
-        .collect();
+    let view = |p: &Plot| FigureView { svg: Value::from_safe_string(strip_xml_decl(&p.svg).to_string()), caption: p.title.clone() };
+    let (lead, rest): (Vec<&Plot>, Vec<&Plot>) = figs.iter().partition(|p| p.name == "tip_path");
+    let mut figures: Vec<FigureView> = rest.into_iter().map(view).collect();
     figures.push(FigureView {
         svg: Value::from_safe_string(strip_xml_decl(anim).to_string()),
         caption: format!("Stage {}: animation of every arm (loops).", r.stage),
@@ -393,11 +399,14 @@ fn stage_view(index: usize, r: &StageResult, figs: &[Plot], anim: &str, obstacle
         reference: r.reference().id.clone(),
         departure: worst.map_or("—".into(), |c| format!("{}: {:.3e} m", c.models[1], c.max_tip_difference_full_run)),
         failing: r.failing().join("; "),
+        contacts: contact_lines(std::slice::from_ref(r)),
+        conserves: r.runs.iter().all(|m| m.conserves()),
         schedule: schedule_text(&r.schedule),
         departures: departures_table(r),
         pairs: r.pairs.iter().map(pair_view).collect(),
         conservation: r.runs.iter().flat_map(|m| m.conservation.iter().map(criterion_view)).collect(),
         tables: vec![runs_table(&runs), audit_table(&runs, obstacles)],
+        lead: lead.into_iter().map(view).collect(),
         figures,
     }
 }
