@@ -207,7 +207,8 @@ fn report(dir: &Path, case: &str, limits: &space_robot::Limits) -> Result<i32, F
     }
     let out = dir.join("reports").join(&c.id);
     let files = compare::write_outputs(&out, &s, &results).map_err(|e| Failure::Runtime(e.into()))?;
-    say!("wrote {} files; open {}", files.len(), out.join("report.html").display());
+    let page = compare::sweep::refresh_page(&sweep, dir).map_err(sweep_failure)?;
+    say!("wrote {} files; open {} (linked from {})", files.len(), out.join("report.html").display(), page.display());
     Ok(compare::exit_code(&results))
 }
 

@@ -108,6 +108,8 @@ pub(crate) enum Mark {
     Dashed,
     /// A filled box, half transparent.
     Box(RGBColor),
+    /// A filled box, opaque (a map's marker).
+    Solid(RGBColor),
     /// A black ring (active joints).
     Ring,
     /// A black dot.
@@ -138,6 +140,7 @@ pub(crate) fn draw_legend_beside<DB: DrawingBackend>(
                 }
             }
             Mark::Box(c) => strip.draw(&Rectangle::new([(6, y - 5), (28, y + 5)], c.mix(0.5).filled())).s()?,
+            Mark::Solid(c) => strip.draw(&Rectangle::new([(12, y - 5), (22, y + 5)], c.filled())).s()?,
             Mark::Ring => strip.draw(&Circle::new((17, y), 6, BLACK.stroke_width(2))).s()?,
             Mark::Dot => strip.draw(&Circle::new((17, y), 3, BLACK.filled())).s()?,
         }

@@ -191,11 +191,21 @@ pub fn write_summaries(sweep: &Sweep, dir: &Path, records: &[CaseRecord]) -> Res
     set.add(&dir.join("summary.parquet"), super::parquet::to_parquet(&table)?)?;
     set.add(&dir.join("timings.csv"), timings_csv(records).into_bytes())?;
     let pictures = super::html::pictures(sweep, records)?;
-    set.add(&dir.join("sweep.html"), super::html::page(sweep, records, &table, &pictures)?.into_bytes())?;
+    set.add(&dir.join("sweep.html"), super::html::page(sweep, records, &pictures, dir)?.into_bytes())?;
     for p in &pictures {
         set.add(&dir.join("pictures").join(format!("{}.png", p.name)), p.png.clone())?;
     }
     Ok(set.commit()?)
+}
+
+/// Rewrites `DIR/sweep.html` from the folder's records, so that it links the case reports
+/// now in `DIR/reports` (the other summaries do not depend on them).
+pub fn refresh_page(sweep: &Sweep, dir: &Path) -> Result<PathBuf, SweepError> {
+    let records = gather(sweep, dir)?;
+    let pictures = super::html::pictures(sweep, &records)?;
+    let path = dir.join("sweep.html");
+    space_robot::write_file(&path, super::html::page(sweep, &records, &pictures, dir)?.as_bytes())?;
+    Ok(path)
 }
 
 /// Joins shard folders of one sweep into `out`: every record copied (the first folder that

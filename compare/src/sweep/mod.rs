@@ -15,6 +15,7 @@ mod campaign;
 mod cases;
 mod file;
 mod html;
+mod maps;
 mod parquet;
 mod record;
 mod resolve;
@@ -22,7 +23,7 @@ mod run;
 mod summary;
 mod vary;
 
-pub use campaign::{CampaignReport, Shard, merge, read_manifest, record_path, run_campaign, write_summaries};
+pub use campaign::{CampaignReport, Shard, merge, read_manifest, record_path, refresh_page, run_campaign, write_summaries};
 pub use cases::{Case, SplitMix64, as_number, case, case_count, fnv1a, format_value};
 pub use file::{EXAMPLE, Grid, MAX_CASES, ModelKnobs, Normal, Range, Spread, SweepError, SweepFile, ToleranceSettings, Vary, load_base};
 pub use html::{Picture, page, pictures};

@@ -135,6 +135,16 @@ impl Sweep {
         Manifest { fingerprint: format!("{:016x}", fnv1a(text.as_bytes())), cases: self.case_count(), file, base }
     }
 
+    /// The base scenario's value of a scenario key, when it is a number (None for a
+    /// settings key or a value that is not a number).
+    pub fn base_number(&self, key: &str) -> Option<f64> {
+        if key.starts_with(SETTINGS_PREFIX) {
+            return None;
+        }
+        let scenario = toml::Value::try_from(&self.base).ok()?;
+        super::vary::get_key(&scenario, key).and_then(super::cases::as_number)
+    }
+
     /// Number of cases.
     pub fn case_count(&self) -> usize {
         case_count(&self.file, &self.spreads)

@@ -95,7 +95,8 @@ pub fn check_key(root: &Value, path: &str, insert: bool) -> Result<(), String> {
     }
 }
 
-fn get_key<'a>(root: &'a Value, path: &str) -> Option<&'a Value> {
+/// The value `path` names in `root`, if any.
+pub(super) fn get_key<'a>(root: &'a Value, path: &str) -> Option<&'a Value> {
     let mut cur = root;
     for step in steps(path).ok()? {
         cur = match (step, cur) {
