@@ -102,8 +102,12 @@ fn every_map_keeps_its_legend_beside_the_data_and_rings_the_paper() {
         let sq = squares(svg);
         assert_eq!(sq.len(), 9, "{what}: one square per case");
         let right = sq.iter().map(|r| attr(r, "x") + attr(r, "width")).fold(0.0, f64::max);
-        let legend = text_x(svg, "the paper&apos;s position");
-        assert!(legend > right, "{what}: the legend (x = {legend}) overlaps the data (right edge {right})");
+        // Legend texts (and the scale's) start right of every square; the axes' are centred.
+        let legend: Vec<f64> =
+            elements(svg, "text").into_iter().filter(|t| t.contains("text-anchor=\"start\"")).map(|t| attr(t, "x")).collect();
+        assert!(legend.len() >= 3, "{what}: no legend");
+        assert!(legend.iter().all(|&x| x > right), "{what}: a legend text (x = {legend:?}) lies over the data (right edge {right})");
+        text_x(svg, "the paper&apos;s position");
         // The ring is centred on the square of the paper's case.
         let paper = sq[records.iter().position(|r| (xy(r).0 - 0.9).abs() < 1e-9 && (xy(r).1 - 0.72).abs() < 1e-9).unwrap()];
         let centre = (attr(paper, "x") + attr(paper, "width") / 2.0, attr(paper, "y") + attr(paper, "height") / 2.0);
