@@ -168,7 +168,7 @@ impl ScenarioArgs {
     fn load(&self) -> Result<Scenario, Failure> {
         match &self.scenario {
             Some(p) => load(p),
-            None => Ok(Scenario::paper()),
+            None => builtin(Scenario::paper()),
         }
     }
 }
@@ -399,6 +399,13 @@ fn scenario_links(n: usize) -> Result<i32, Failure> {
     Ok(0)
 }
 
+/// A built-in scenario, checked against this invocation's limits like a file (a lowered
+/// `--limit` refuses it as it would refuse the same file).
+fn builtin(s: Scenario) -> Result<Scenario, Failure> {
+    s.validate_with(&limits()).map_err(|e| bad(anyhow::Error::new(e).context("the built-in scenario")))?;
+    Ok(s)
+}
+
 /// Loads a scenario file within this invocation's limits.
 fn load(path: &Path) -> Result<Scenario, Failure> {
     Scenario::from_file_with(path, &limits()).map_err(bad)
@@ -474,7 +481,7 @@ pub fn with_plans(s: &Scenario, plans: &[space_robot::planner::Plan]) -> Scenari
 fn plan(scenario: Option<&Path>, stage: Option<&str>, json: Option<&Path>, planner: PlannerModel) -> Result<i32, Failure> {
     let s = match scenario {
         Some(p) => load(p)?,
-        None => Scenario::paper_auto(),
+        None => builtin(Scenario::paper_auto())?,
     };
     if let Some(name) = stage {
         let st = s.stage(name).map_err(bad)?;
@@ -676,7 +683,7 @@ fn compare(a: &CompareArgs) -> Result<i32, Failure> {
     tolerances.interval_end = a.interval_tol.unwrap_or(tolerances.interval_end);
     let models = models_of(a, method, step)?;
     let ids: Vec<String> = models.iter().map(|m| m.id()).collect();
-    let opts = compare::CompareOptions { models, tolerances, ..Default::default() };
+    let opts = compare::CompareOptions { models, tolerances, limits: limits(), ..Default::default() };
     let multi = indicatif::MultiProgress::new();
     let first = stages.as_ref().map_or(s.stages[0].name.clone(), |v| v[0].clone());
     let bars: Vec<(&str, ProgressBar)> =
@@ -695,7 +702,7 @@ fn compare(a: &CompareArgs) -> Result<i32, Failure> {
     }
     let mut extra = Vec::new();
     if let Some(d) = a.convergence {
-        let study = compare::convergence::run(&s, &first, d).map_err(compare_failure)?;
+        let study = compare::convergence::run(&s, &first, d, &limits()).map_err(compare_failure)?;
         if crate::outputs::human() {
             print!("{}", study.to_markdown());
         }
@@ -762,7 +769,7 @@ fn convergence(scenario: &ScenarioArgs, stage: &str, out: &Path, duration: f64) 
         return Err(bad(anyhow::anyhow!("--stage = {stage}: plan it first (xcheck plan) and paste the schedule into the scenario")));
     }
     space_robot::check_target(&out.join("convergence.md")).map_err(write_failure)?;
-    let study = compare::convergence::run(&s, stage, duration).map_err(compare_failure)?;
+    let study = compare::convergence::run(&s, stage, duration, &limits()).map_err(compare_failure)?;
     if crate::outputs::human() {
         print!("{}", study.to_markdown());
     }

@@ -4,7 +4,7 @@ use crate::outputs::say;
 use std::path::{Path, PathBuf};
 
 use clap::{Args, Subcommand};
-use compare::sweep::{CampaignReport, Shard, Status, Sweep, SweepError};
+use compare::sweep::{CampaignReport, RunOptions, Shard, Status, Sweep, SweepError};
 use indicatif::{ProgressBar, ProgressStyle};
 
 use crate::cli::Failure;
@@ -13,9 +13,11 @@ use crate::cli::Failure;
 pub const SWEEP_EXIT_CODES: &str = "Exit codes:
   0  the campaign ran: every case and stage ran, the models agree, no contact
   1  the campaign ran with a negative finding in some row: disagreement, contact, no plan,
-     an invalid case or a failed run (each is a row with its message)
-  2  bad input: the sweep file, its base scenario, a flag, a folder of another sweep
-  3  runtime failure of the campaign itself: writing failed, a merge is missing cases";
+     an invalid case (each is a row with its message)
+  2  bad input: the sweep file, its base scenario, a flag, a folder of another sweep or of
+     another build
+  3  runtime failure: a case's run failed (diverged, a step budget; its row says which, the
+     summaries are written), writing failed, a merge is missing cases";
 
 /// Run a validation campaign: every case of a sweep file, judged and audited.
 #[derive(Args)]
@@ -34,6 +36,10 @@ pub struct SweepArgs {
     /// `xcheck sweep merge`.
     #[arg(long, value_name = "K/N")]
     shard: Option<String>,
+    /// Rerunning into a folder: run again the cases that were invalid or whose run failed
+    /// (e.g. after raising a --limit), not only the missing ones.
+    #[arg(long)]
+    retry_failed: bool,
     /// Worker threads (default: one per core).
     #[arg(long)]
     threads: Option<usize>,
@@ -87,21 +93,26 @@ pub fn sweep(a: &SweepArgs, limits: space_robot::Limits) -> Result<i32, Failure>
             let (Some(file), Some(out)) = (&a.file, &a.out) else {
                 return Err(Failure::BadInput(anyhow::anyhow!("xcheck sweep FILE --out DIR: both are needed")));
             };
-            run(file, out, a.shard.as_deref(), a.threads, &limits)
+            run(a, file, out, &limits)
         }
     }
 }
 
-fn run(file: &Path, out: &Path, shard: Option<&str>, threads: Option<usize>, limits: &space_robot::Limits) -> Result<i32, Failure> {
-    let sweep = Sweep::from_file(file, limits).map_err(sweep_failure)?;
-    let shard = shard.map(Shard::parse).transpose().map_err(sweep_failure)?.unwrap_or(Shard::ALL);
-    if let Some(n) = threads
+/// A progress bar on stderr, hidden under `--quiet`.
+fn bar(len: u64) -> ProgressBar {
+    if crate::outputs::quiet() { ProgressBar::hidden() } else { ProgressBar::new(len) }
+}
+
+fn run(a: &SweepArgs, file: &Path, out: &Path, limits: &space_robot::Limits) -> Result<i32, Failure> {
+    let sweep = Sweep::from_file(file, limits).map_err(sweep_failure)?.with_build(crate::outputs::build_info());
+    let shard = a.shard.as_deref().map(Shard::parse).transpose().map_err(sweep_failure)?.unwrap_or(Shard::ALL);
+    if let Some(n) = a.threads
         && !(1..=1024).contains(&n)
     {
         return Err(Failure::BadInput(anyhow::anyhow!("--threads = {n}: must lie in 1..=1024")));
     }
-    let pool = rayon::ThreadPoolBuilder::new().num_threads(threads.unwrap_or(0)).build()?;
-    let pb = ProgressBar::new(0);
+    let pool = rayon::ThreadPoolBuilder::new().num_threads(a.threads.unwrap_or(0)).build()?;
+    let pb = bar(0);
     pb.set_style(
         ProgressStyle::with_template("{prefix:>10} [{bar:40}] {pos}/{len} cases, {per_sec}, eta {eta} ({elapsed})")
             .expect("valid template")
@@ -109,7 +120,7 @@ fn run(file: &Path, out: &Path, shard: Option<&str>, threads: Option<usize>, lim
     );
     pb.set_prefix("sweep");
     let report = pool.install(|| {
-        compare::sweep::run_campaign(&sweep, out, shard, &|done, todo| {
+        compare::sweep::run_campaign(&sweep, out, RunOptions { shard, retry_failed: a.retry_failed }, &|done, todo| {
             pb.set_length(todo as u64);
             pb.set_position(done as u64);
         })
@@ -117,10 +128,11 @@ fn run(file: &Path, out: &Path, shard: Option<&str>, threads: Option<usize>, lim
     pb.finish_and_clear();
     let report = report.map_err(sweep_failure)?;
     say!(
-        "{}: {} cases in this shard ({} run now, {} already done), {} of {} recorded in {}",
+        "{}: {} cases in this shard ({} run now, {} of them again; {} already done), {} of {} recorded in {}",
         sweep.file.name,
         report.in_shard,
         report.ran,
+        report.retried,
         report.skipped,
         report.records.len(),
         report.total,
@@ -143,22 +155,32 @@ fn finish(report: &CampaignReport, out: &Path) -> Result<i32, Failure> {
         count(&|s| s.status == Status::Invalid),
         count(&|s| s.status == Status::Failed),
     );
+    let again = report.records.iter().filter(|r| r.stages.iter().any(|s| s.retryable())).count();
+    if again > 0 {
+        say!("  {again} cases invalid or failed: once their cause is fixed (e.g. a raised --limit), rerun with --retry-failed");
+    }
     say!("  open {}", out.join("sweep.html").display());
-    Ok(if report.negative() { 1 } else { 0 })
+    match report.failed() {
+        0 => Ok(if report.negative() { 1 } else { 0 }),
+        n => Err(Failure::Runtime(anyhow::anyhow!(
+            "{n} of {} rows failed at run time (status failed in summary.csv, with the message)",
+            rows.len()
+        ))),
+    }
 }
 
 fn merge(dirs: &[PathBuf], out: &Path, limits: &space_robot::Limits) -> Result<i32, Failure> {
-    let report = compare::sweep::merge(dirs, out, limits).map_err(sweep_failure)?;
+    let report = compare::sweep::merge(dirs, out, limits, &crate::outputs::build_info()).map_err(sweep_failure)?;
     say!("merged {} folders: {} of {} cases into {}", dirs.len(), report.records.len(), report.total, out.display());
     let missing = report.total - report.records.len();
-    let code = finish(&report, out)?;
+    let code = finish(&report, out);
     if missing > 0 {
         return Err(Failure::Runtime(anyhow::anyhow!(
             "{missing} of {} cases are in none of the folders: a shard did not finish",
             report.total
         )));
     }
-    Ok(code)
+    code
 }
 
 fn report(dir: &Path, case: &str, limits: &space_robot::Limits) -> Result<i32, Failure> {
@@ -166,7 +188,7 @@ fn report(dir: &Path, case: &str, limits: &space_robot::Limits) -> Result<i32, F
     let manifest = compare::sweep::read_manifest(dir)
         .map_err(sweep_failure)?
         .ok_or_else(|| bad(format!("{}: has no sweep.json: not a campaign folder", dir.display())))?;
-    let sweep = Sweep::from_manifest(&manifest, limits).map_err(sweep_failure)?;
+    let sweep = Sweep::from_manifest(&manifest, limits, &crate::outputs::build_info()).map_err(sweep_failure)?;
     let n = sweep.case_count();
     let index = match case.parse::<usize>() {
         Ok(i) => i,
@@ -193,11 +215,12 @@ fn report(dir: &Path, case: &str, limits: &space_robot::Limits) -> Result<i32, F
         }
     }
     let opts = compare::CompareOptions {
-        models: compare::sweep::case_models(&sweep.models, &knobs),
+        models: compare::sweep::case_models(&sweep.models, &knobs, limits),
         tolerances: sweep.file.tolerances.tolerances(),
+        limits: *limits,
         ..Default::default()
     };
-    let pb = ProgressBar::new_spinner();
+    let pb = if crate::outputs::quiet() { ProgressBar::hidden() } else { ProgressBar::new_spinner() };
     pb.set_message(format!("case {}", c.id));
     let results = compare::compare_all(&s, Some(&sweep.stages), &opts, &|_, _, _| pb.tick());
     pb.finish_and_clear();
@@ -222,7 +245,7 @@ fn process_cpu() -> f64 {
 /// `--profile N`: the per-case cost, part by part, in CPU seconds of one thread.
 fn profile(file: &Path, n: usize, limits: &space_robot::Limits) -> Result<i32, Failure> {
     use compare::{Judged, compare_pair, conservation};
-    let sweep = Sweep::from_file(file, limits).map_err(sweep_failure)?;
+    let sweep = Sweep::from_file(file, limits).map_err(sweep_failure)?.with_build(crate::outputs::build_info());
     let n = n.min(sweep.case_count());
     if n == 0 {
         return Err(Failure::BadInput(anyhow::anyhow!("--profile = 0: profile at least one case")));
@@ -235,7 +258,7 @@ fn profile(file: &Path, n: usize, limits: &space_robot::Limits) -> Result<i32, F
     };
     let wall = std::time::Instant::now();
     let start = process_cpu();
-    let pb = ProgressBar::new(n as u64);
+    let pb = bar(n as u64);
     for i in 0..n {
         pb.set_position(i as u64);
         let c = sweep.case(i);
@@ -253,7 +276,7 @@ fn profile(file: &Path, n: usize, limits: &space_robot::Limits) -> Result<i32, F
             let model = space_robot::Model::new(&s);
             let names: Vec<String> = model.obstacles.iter().map(|o| o.name.clone()).collect();
             let mut runs = Vec::new();
-            for sim in compare::sweep::case_models(&sweep.models, &knobs) {
+            for sim in compare::sweep::case_models(&sweep.models, &knobs, limits) {
                 let t = process_cpu();
                 let out = sim.run(&s, &params, &space_robot::run::NoProgress);
                 add(&format!("run {}", sim.id()), process_cpu() - t);
@@ -293,15 +316,15 @@ fn profile(file: &Path, n: usize, limits: &space_robot::Limits) -> Result<i32, F
     let total = process_cpu() - start;
     let check = parts.iter().find(|p| p.0.starts_with("(check")).map_or(0.0, |p| p.1);
     let per_case = (total - check) / n as f64;
-    println!("{}: {n} cases, parts one after the other, CPU seconds per case", sweep.file.name);
+    say!("{}: {n} cases, parts one after the other, CPU seconds per case", sweep.file.name);
     for (name, t) in &parts {
         if !name.starts_with("(check") {
-            println!("  {:<42} {:8.4} s  {:5.1} %", name, t / n as f64, 100.0 * t / (total - check));
+            say!("  {:<42} {:8.4} s  {:5.1} %", name, t / n as f64, 100.0 * t / (total - check));
         }
     }
-    println!("  {:<42} {:8.4} s", "total (the parts one after the other)", per_case);
-    println!("  {:<42} {:8.4} s", "run_case (the models in parallel threads)", check / n as f64);
-    println!(
+    say!("  {:<42} {:8.4} s", "total (the parts one after the other)", per_case);
+    say!("  {:<42} {:8.4} s", "run_case (the models in parallel threads)", check / n as f64);
+    say!(
         "  => {:.0} cases per minute on 2 idle cores ({:.0} on one); wall {:.1} s here",
         120.0 / per_case,
         60.0 / per_case,

@@ -6,7 +6,7 @@
 //!
 //! ```no_run
 //! let s = space_robot::Scenario::paper();
-//! let study = compare::convergence::run(&s, "III", 2.0).unwrap();
+//! let study = compare::convergence::run(&s, "III", 2.0, &Default::default()).unwrap();
 //! assert!((study.pad_order - 1.0).abs() < 0.1);
 //! ```
 
@@ -59,9 +59,9 @@ fn model_error(e: space_robot::run::SimulationError, model: &str, stage: &str) -
     CompareError::Simulation { model: model.into(), stage: stage.into(), source: e }
 }
 
-/// Runs the study on the first `duration` s of `stage`.
-pub fn run(s: &Scenario, stage: &str, duration: Real) -> Result<Study, CompareError> {
-    let s = first_seconds(s, stage, duration, &Limits::default())?;
+/// Runs the study on the first `duration` s of `stage`, validated within `limits`.
+pub fn run(s: &Scenario, stage: &str, duration: Real, limits: &Limits) -> Result<Study, CompareError> {
+    let s = first_seconds(s, stage, duration, limits)?;
     let st = s.stages[0].clone();
     let rigid =
         simulate(&rigid_model::RigidModel::new(&s), &st, Method::default(), &NoProgress).map_err(|e| model_error(e, "rigid", stage))?;

@@ -4,11 +4,11 @@
 use std::sync::Arc;
 
 use rayon::prelude::*;
-use space_robot::Scenario;
 use space_robot::control::Schedule;
 use space_robot::run::Progress;
 use space_robot::simulator::Simulator;
 use space_robot::summary::RunSummary;
+use space_robot::{Limits, Scenario};
 
 use crate::audit::{AuditSettings, audit_model};
 use crate::criteria::{Judged, Tolerances, compare_pair, conservation};
@@ -25,12 +25,19 @@ pub struct CompareOptions {
     pub tolerances: Tolerances,
     /// The collision audit's settings.
     pub audit: AuditSettings,
+    /// The budgets the scenario is validated within (`--limit`).
+    pub limits: Limits,
 }
 
 impl Default for CompareOptions {
     /// Every built-in model at its defaults, model.md §7's tolerances, the full audit.
     fn default() -> Self {
-        Self { models: all_builtin(&ModelSettings::default()), tolerances: Tolerances::default(), audit: AuditSettings::default() }
+        Self {
+            models: all_builtin(&ModelSettings::default()),
+            tolerances: Tolerances::default(),
+            audit: AuditSettings::default(),
+            limits: Limits::default(),
+        }
     }
 }
 
@@ -49,7 +56,7 @@ pub fn compare_stage(
     opts: &CompareOptions,
     progress: &(dyn Fn(&str, f64) + Sync),
 ) -> Result<StageResult, CompareError> {
-    scenario.validate()?;
+    scenario.validate_with(&opts.limits)?;
     if opts.models.len() < 2 {
         return Err(CompareError::Mismatch { what: "--models".into(), reason: "a comparison needs at least two models".into() });
     }

@@ -1,7 +1,8 @@
 //! The JSON documents xcheck writes, each with its [`Provenance`]: `report.json`
 //! ([`Report`]), the audit ([`AuditDocument`]), the plans ([`PlansDocument`]), the bench
 //! studies ([`StudyDocument`], [`ConvergenceDocument`], [`ScaleDocument`]) and a run's summary
-//! ([`SimulateDocument`]); [`schemas`] gives the JSON Schema of each.
+//! ([`SimulateDocument`]), and a campaign's `sweep.json`, `cases/<id>.json` and
+//! `summary.json` ([`crate::sweep`]); [`schemas`] gives the JSON Schema of each.
 
 use schemars::JsonSchema;
 use serde::Serialize;
@@ -195,7 +196,8 @@ pub fn to_json<T: Serialize>(doc: &T) -> String {
 }
 
 /// The JSON Schema of every document, by file stem: `report`, `audit`, `plans`,
-/// `bench-study`, `convergence`, `scale`, `simulate`.
+/// `bench-study`, `convergence`, `scale`, `simulate`, `sweep`, `sweep-case`,
+/// `sweep-summary`.
 ///
 /// ```
 /// let names: Vec<&str> = compare::json::schemas().iter().map(|(n, _)| *n).collect();
@@ -210,6 +212,9 @@ pub fn schemas() -> Vec<(&'static str, schemars::Schema)> {
         ("convergence", schemars::schema_for!(ConvergenceDocument<'static>)),
         ("scale", schemars::schema_for!(ScaleDocument<'static>)),
         ("simulate", schemars::schema_for!(SimulateDocument<'static>)),
+        ("sweep", schemars::schema_for!(crate::sweep::Manifest)),
+        ("sweep-case", schemars::schema_for!(crate::sweep::CaseRecord)),
+        ("sweep-summary", schemars::schema_for!(crate::sweep::SummaryDocument<'static>)),
     ]
 }
 

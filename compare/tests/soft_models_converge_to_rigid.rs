@@ -6,7 +6,7 @@ use space_robot::Scenario;
 #[test]
 fn the_bond_graph_and_rapier_converge_to_the_rigid_model_at_first_order() {
     // Stage III's first 2 s: the start transient and steady tracking.
-    let study = compare::convergence::run(&Scenario::paper(), "III", 2.0).unwrap();
+    let study = compare::convergence::run(&Scenario::paper(), "III", 2.0, &Default::default()).unwrap();
     let e: Vec<f64> = study.pads.iter().map(|p| p.tip_difference).collect();
     // Measured 1.30e-4, 1.30e-5, 1.30e-6 m for K = 5e4, 5e5, 5e6 N/m: order 1.00 in K (the
     // pads deflect by F/K). With the pad damping fixed or ∝ √K instead of ∝ K the steady part

@@ -33,6 +33,17 @@ pub fn run(sweep: &Sweep, dir: &Path, shard: Shard, threads: usize) -> CampaignR
     pool.install(|| run_campaign(sweep, dir, shard, &|_, _| {})).expect("the campaign runs")
 }
 
+/// What must not depend on how a campaign was run: the bytes of `dir/name`, for
+/// `summary.json` without its provenance (the command line and the time of the run).
+pub fn summary_bytes(dir: &Path, name: &str) -> Vec<u8> {
+    if name != "summary.json" {
+        return bytes(dir, name);
+    }
+    let mut v: serde_json::Value = serde_json::from_slice(&bytes(dir, name)).expect("summary.json is JSON");
+    assert!(v.as_object_mut().and_then(|o| o.remove("provenance")).is_some(), "summary.json has no provenance");
+    serde_json::to_vec(&v).unwrap()
+}
+
 /// The bytes of `dir/name`.
 pub fn bytes(dir: &Path, name: &str) -> Vec<u8> {
     std::fs::read(dir.join(name)).unwrap_or_else(|e| panic!("{}/{name}: {e}", dir.display()))

@@ -1,10 +1,12 @@
 //! Guards the campaign's central promise: the same sweep gives byte-identical summaries
-//! whatever the thread count and however it is sharded and merged.
+//! whatever the thread count and however it is sharded and merged (`summary.json` but for
+//! its provenance: the command line and the time).
 
 mod sweep_common;
 use sweep_common::*;
 
 use compare::sweep::{Shard, merge};
+use space_robot::provenance::BuildInfo;
 
 #[test]
 fn thread_counts_and_shard_layouts_give_the_same_summary() {
@@ -18,7 +20,7 @@ fn thread_counts_and_shard_layouts_give_the_same_summary() {
     assert!(r1.records.iter().all(|r| r.stages[0].agree.is_some()), "{:?}", r1.records[0].stages[0].message);
     run(&s, &two, Shard::ALL, 2);
     for f in ["summary.csv", "summary.json", "summary.parquet"] {
-        assert_eq!(bytes(&one, f), bytes(&two, f), "{f}: 1 thread vs 2");
+        assert_eq!(summary_bytes(&one, f), summary_bytes(&two, f), "{f}: 1 thread vs 2");
     }
     // Three shards, one of them run on two threads, merged in a shuffled order.
     let shards: Vec<_> = (0..3).map(|k| tmp.path().join(format!("shard{k}"))).collect();
@@ -29,15 +31,15 @@ fn thread_counts_and_shard_layouts_give_the_same_summary() {
     }
     let merged = tmp.path().join("merged");
     let order = vec![shards[2].clone(), shards[0].clone(), shards[1].clone()];
-    let m = merge(&order, &merged, &Default::default()).unwrap();
+    let m = merge(&order, &merged, &Default::default(), &BuildInfo::library()).unwrap();
     assert_eq!(m.records.len(), 6);
     for f in ["summary.csv", "summary.json", "summary.parquet"] {
-        assert_eq!(bytes(&one, f), bytes(&merged, f), "{f}: merged shards vs a single run");
+        assert_eq!(summary_bytes(&one, f), summary_bytes(&merged, f), "{f}: merged shards vs a single run");
     }
     // Two shards of four: the merge has fewer cases, and says so.
     let a = tmp.path().join("a");
     run(&s, &a, Shard { index: 1, count: 4 }, 1);
-    let partial = merge(&[a], &tmp.path().join("partial"), &Default::default()).unwrap();
+    let partial = merge(&[a], &tmp.path().join("partial"), &Default::default(), &BuildInfo::library()).unwrap();
     assert_eq!((partial.records.len(), partial.total), (2, 6));
 }
 
@@ -52,6 +54,6 @@ fn a_folder_of_another_sweep_is_refused() {
     let o = tmp.path().join("o");
     let oe = tmp.path().join("oe");
     run(&other, &o, Shard { index: 0, count: 6 }, 1);
-    let e = compare::sweep::merge(&[tmp.path().to_path_buf(), o], &oe, &Default::default()).unwrap_err();
+    let e = compare::sweep::merge(&[tmp.path().to_path_buf(), o], &oe, &Default::default(), &BuildInfo::library()).unwrap_err();
     assert!(e.to_string().contains("another sweep"), "{e}");
 }

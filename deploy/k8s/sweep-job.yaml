@@ -29,7 +29,8 @@ spec:
               xcheck sweep /sweeps/campaign.toml --out /data/shard-$JOB_COMPLETION_INDEX \
                 --shard $JOB_COMPLETION_INDEX/$SHARDS --threads 2
               code=$?
-              # 1 is a finding in some case (written in the summary), not a failed shard.
+              # 1 is a finding in some case (written in the summary), not a failed shard;
+              # 2 (bad input) and 3 (a case's run failed, or the campaign did) fail it.
               [ $code -le 1 ] && exit 0 || exit $code
           volumeMounts:
             - { name: data, mountPath: /data }

@@ -11,5 +11,6 @@ set +e
 "$xcheck" sweep merge "$root"/shard-* --out "$root/merged"
 code=$?
 set -e
+# 1 is a finding, a finished merge; 2 and 3 (a failed case, missing cases) fail it.
 if [ "$code" -le 1 ]; then exit 0; fi
 exit "$code"

@@ -17,6 +17,7 @@ set +e
 "$xcheck" sweep "$sweep" --out "$root/shard-$k" --shard "$k/$n" --threads "${SLURM_CPUS_PER_TASK:-1}"
 code=$?
 set -e
-# 1 is a finding in some case (disagreement, contact, …), not a failed task.
+# 1 is a finding in some case (disagreement, contact, …), not a failed task; 2 (bad input)
+# and 3 (a case's run failed, or the campaign did) fail it.
 if [ "$code" -le 1 ]; then exit 0; fi
 exit "$code"

@@ -15,14 +15,14 @@
 //! ```
 
 use schemars::JsonSchema;
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 use sha2::{Digest, Sha256};
 
 use crate::Scenario;
 
 /// What the build knows about itself. The `xcheck` binary fills it from its build script;
 /// library users without one get [`BuildInfo::library`].
-#[derive(Debug, Clone, PartialEq, Eq, Serialize, JsonSchema)]
+#[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize, JsonSchema)]
 pub struct BuildInfo {
     /// The xcheck version, e.g. `0.1.0`.
     pub version: String,
@@ -35,7 +35,7 @@ pub struct BuildInfo {
 }
 
 /// The versions of the physics and ODE crates in the build; `None` when unknown.
-#[derive(Debug, Clone, PartialEq, Eq, Default, Serialize, JsonSchema)]
+#[derive(Debug, Clone, PartialEq, Eq, Default, Serialize, Deserialize, JsonSchema)]
 pub struct DependencyVersions {
     /// rapier2d-f64.
     pub rapier2d_f64: Option<String>,
@@ -50,10 +50,16 @@ impl BuildInfo {
     pub fn library() -> Self {
         Self { version: env!("CARGO_PKG_VERSION").into(), commit: None, dirty: None, dependencies: DependencyVersions::default() }
     }
+
+    /// The build as a reader names it: `xcheck 0.1.0, commit 1a2b3c` (or `no commit`): the
+    /// version and commit, which tell two builds apart.
+    pub fn label(&self) -> String {
+        format!("xcheck {}, {}", self.version, self.commit.as_deref().map_or("no commit".into(), |c| format!("commit {c}")))
+    }
 }
 
 /// The provenance of one output.
-#[derive(Debug, Clone, PartialEq, Serialize, JsonSchema)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
 pub struct Provenance {
     /// Always `xcheck`.
     pub tool: String,

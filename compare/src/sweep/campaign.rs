@@ -1,17 +1,20 @@
 //! A campaign folder: `sweep.json` (the manifest), `cases/<id>.json` (one record per case,
 //! each written atomically), and the summaries rebuilt from the records in case order.
 //! Running into a folder that already holds records of the same sweep skips those cases
-//! (resume); `--shard K/N` runs the cases with index ≡ K (mod N); [`merge`] joins shard
-//! folders.
+//! (resume; [`RunOptions::retry_failed`] runs its invalid and failed cases again);
+//! `--shard K/N` runs the cases with index ≡ K (mod N); [`merge`] joins shard folders. A
+//! folder belongs to one build: its manifest and every record name it, and a run or merge by
+//! another build is refused.
 
 use std::path::{Path, PathBuf};
 
 use rayon::prelude::*;
+use space_robot::provenance::BuildInfo;
 use space_robot::{Limits, OutputSet};
 
 use super::file::SweepError;
 use super::record::CaseRecord;
-use super::resolve::{Manifest, Sweep};
+use super::resolve::{Manifest, Sweep, same_build};
 use super::run::run_case;
 use super::summary::{Table, timings_csv};
 
@@ -55,6 +58,23 @@ impl Shard {
     }
 }
 
+/// How [`run_campaign`] runs: which shard, and whether to run the invalid and failed cases
+/// of a resumed folder again (after raising a `--limit`, say). A [`Shard`] alone is these
+/// options without retrying.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct RunOptions {
+    /// The cases to run.
+    pub shard: Shard,
+    /// Run again the cases whose record has an invalid or failed stage.
+    pub retry_failed: bool,
+}
+
+impl From<Shard> for RunOptions {
+    fn from(shard: Shard) -> Self {
+        Self { shard, retry_failed: false }
+    }
+}
+
 /// What a run or a merge did.
 #[derive(Debug, Clone)]
 pub struct CampaignReport {
@@ -64,6 +84,8 @@ pub struct CampaignReport {
     pub skipped: usize,
     /// Of them, run now.
     pub ran: usize,
+    /// Of those, run again (`retry_failed`): their old records were invalid or failed.
+    pub retried: usize,
     /// Every record in the folder, in case order.
     pub records: Vec<CaseRecord>,
     /// Cases of the whole sweep.
@@ -76,6 +98,12 @@ impl CampaignReport {
     /// Whether any stage of any record is a negative finding.
     pub fn negative(&self) -> bool {
         self.records.iter().any(|r| r.stages.iter().any(|s| s.negative()))
+    }
+
+    /// Number of stage rows whose run failed (diverged, a step budget, …): the campaign's
+    /// runtime failures.
+    pub fn failed(&self) -> usize {
+        self.records.iter().flat_map(|r| &r.stages).filter(|s| s.status == super::record::Status::Failed).count()
     }
 }
 
@@ -106,15 +134,18 @@ fn prepare(sweep: &Sweep, dir: &Path) -> Result<(), SweepError> {
     let m = sweep.manifest();
     match read_manifest(dir)? {
         Some(old) if old.fingerprint != m.fingerprint => {
+            let path = dir.join("sweep.json").display().to_string();
+            same_build(&path, &old.provenance.build, &sweep.build)?;
             Err(folder_err(dir, format!("holds another sweep ({} with fingerprint {}); use a new folder", old.file.name, old.fingerprint)))
         }
         Some(_) => Ok(()),
-        None => Ok(space_robot::write_file(&dir.join("sweep.json"), serde_json::to_string_pretty(&m).expect("serialises").as_bytes())?),
+        None => Ok(space_robot::write_file(&dir.join("sweep.json"), crate::json::to_json(&m).as_bytes())?),
     }
 }
 
-/// The record of `id` in `dir`, if there is a readable one.
-fn read_record(dir: &Path, id: &str) -> Result<Option<CaseRecord>, SweepError> {
+/// The record of `id` in `dir`, if there is a readable one; one of another build than
+/// `build` is refused ([`SweepError::OtherBuild`]).
+fn read_record(dir: &Path, id: &str, build: &BuildInfo) -> Result<Option<CaseRecord>, SweepError> {
     use std::io::Read;
     let path = record_path(dir, id);
     let Ok(f) = std::fs::File::open(&path) else { return Ok(None) };
@@ -124,30 +155,42 @@ fn read_record(dir: &Path, id: &str) -> Result<Option<CaseRecord>, SweepError> {
     if r.id != id {
         return Err(folder_err(&path, format!("holds case {}, not {id}", r.id)));
     }
+    same_build(&path.display().to_string(), &r.provenance.build, build)?;
     Ok(Some(r))
 }
 
-/// Runs the cases of `shard` not yet done in `dir`, in parallel on the current rayon pool;
-/// `done(finished, to_run)` is called after each. Then rebuilds the summaries.
-pub fn run_campaign(sweep: &Sweep, dir: &Path, shard: Shard, done: &(dyn Fn(usize, usize) + Sync)) -> Result<CampaignReport, SweepError> {
+/// Runs the cases of the shard not yet done in `dir` (with `retry_failed`, also those that
+/// were invalid or failed), in parallel on the current rayon pool; `done(finished, to_run)`
+/// is called after each. Then rebuilds the summaries.
+pub fn run_campaign(
+    sweep: &Sweep,
+    dir: &Path,
+    options: impl Into<RunOptions>,
+    done: &(dyn Fn(usize, usize) + Sync),
+) -> Result<CampaignReport, SweepError> {
+    let RunOptions { shard, retry_failed } = options.into();
     check_summary_targets(dir)?;
     prepare(sweep, dir)?;
     let total = sweep.case_count();
     let mine: Vec<usize> = (0..total).filter(|&i| shard.has(i)).collect();
-    let mut todo = Vec::new();
+    let (mut todo, mut retried) = (Vec::new(), 0);
     for &i in &mine {
         let c = sweep.case(i);
-        // A damaged record (not written by us) is run again.
-        if !matches!(read_record(dir, &c.id), Ok(Some(_))) {
-            todo.push(c);
+        match read_record(dir, &c.id, &sweep.build) {
+            Ok(Some(r)) if retry_failed && r.stages.iter().any(|s| s.retryable()) => retried += 1,
+            Ok(Some(_)) => continue,
+            Err(e @ SweepError::OtherBuild { .. }) => return Err(e),
+            // A missing or damaged record (not written by us) is run again.
+            Ok(None) | Err(_) => {}
         }
+        todo.push(c);
     }
     let finished = std::sync::atomic::AtomicUsize::new(0);
     let written: Vec<Result<(), SweepError>> = todo
         .par_iter()
         .map(|c| {
             let rec = run_case(sweep, c);
-            let json = serde_json::to_string_pretty(&rec).expect("a record serialises");
+            let json = crate::json::to_json(&rec);
             let r = space_robot::write_file(&record_path(dir, &c.id), json.as_bytes()).map_err(SweepError::from);
             done(finished.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1, todo.len());
             r
@@ -156,14 +199,14 @@ pub fn run_campaign(sweep: &Sweep, dir: &Path, shard: Shard, done: &(dyn Fn(usiz
     written.into_iter().collect::<Result<(), _>>()?;
     let records = gather(sweep, dir)?;
     let files = write_summaries(sweep, dir, &records)?;
-    Ok(CampaignReport { in_shard: mine.len(), skipped: mine.len() - todo.len(), ran: todo.len(), records, total, files })
+    Ok(CampaignReport { in_shard: mine.len(), skipped: mine.len() - todo.len(), ran: todo.len(), retried, records, total, files })
 }
 
 /// Every record in `dir`, in case order.
 fn gather(sweep: &Sweep, dir: &Path) -> Result<Vec<CaseRecord>, SweepError> {
     let mut out = Vec::new();
     for i in 0..sweep.case_count() {
-        if let Some(r) = read_record(dir, &sweep.case(i).id)? {
+        if let Some(r) = read_record(dir, &sweep.case(i).id, &sweep.build)? {
             out.push(r);
         }
     }
@@ -187,7 +230,7 @@ pub fn write_summaries(sweep: &Sweep, dir: &Path, records: &[CaseRecord]) -> Res
     let table = Table::of(records);
     let mut set = OutputSet::new();
     set.add(&dir.join("summary.csv"), table.to_csv().into_bytes())?;
-    set.add(&dir.join("summary.json"), table.to_json().into_bytes())?;
+    set.add(&dir.join("summary.json"), table.to_json(&sweep.provenance()).into_bytes())?;
     set.add(&dir.join("summary.parquet"), super::parquet::to_parquet(&table)?)?;
     set.add(&dir.join("timings.csv"), timings_csv(records).into_bytes())?;
     let pictures = super::html::pictures(sweep, records)?;
@@ -198,14 +241,15 @@ pub fn write_summaries(sweep: &Sweep, dir: &Path, records: &[CaseRecord]) -> Res
     Ok(set.commit()?)
 }
 
-/// Joins shard folders of one sweep into `out`: every record copied (the first folder that
-/// has a case wins), the summaries rebuilt. Returns the report; cases no folder has are
-/// counted as missing (`total - records.len()`).
-pub fn merge(dirs: &[PathBuf], out: &Path, limits: &Limits) -> Result<CampaignReport, SweepError> {
+/// Joins shard folders of one sweep run by `build` into `out`: every record copied (the
+/// first folder that has a case wins), the summaries rebuilt. Returns the report; cases no
+/// folder has are counted as missing (`total - records.len()`).
+pub fn merge(dirs: &[PathBuf], out: &Path, limits: &Limits, build: &BuildInfo) -> Result<CampaignReport, SweepError> {
     check_summary_targets(out)?;
     let mut manifest: Option<(PathBuf, Manifest)> = None;
     for d in dirs {
         let m = read_manifest(d)?.ok_or_else(|| folder_err(d, "has no sweep.json: not a campaign folder"))?;
+        same_build(&d.join("sweep.json").display().to_string(), &m.provenance.build, build)?;
         match &manifest {
             Some((first, m0)) if m0.fingerprint != m.fingerprint => {
                 return Err(folder_err(
@@ -218,16 +262,16 @@ pub fn merge(dirs: &[PathBuf], out: &Path, limits: &Limits) -> Result<CampaignRe
         }
     }
     let (_, m) = manifest.ok_or_else(|| SweepError::invalid("merge", "no folders", "name at least one shard folder"))?;
-    let sweep = Sweep::from_manifest(&m, limits)?;
+    let sweep = Sweep::from_manifest(&m, limits, build)?;
     prepare(&sweep, out)?;
     let mut records = Vec::new();
     let mut set = OutputSet::new();
     for i in 0..sweep.case_count() {
         let id = sweep.case(i).id;
         for d in dirs {
-            if let Some(r) = read_record(d, &id)? {
+            if let Some(r) = read_record(d, &id, build)? {
                 if d.as_path() != out {
-                    set.add(&record_path(out, &id), serde_json::to_string_pretty(&r).expect("serialises").into_bytes())?;
+                    set.add(&record_path(out, &id), crate::json::to_json(&r).into_bytes())?;
                 }
                 records.push(r);
                 break;
@@ -236,5 +280,5 @@ pub fn merge(dirs: &[PathBuf], out: &Path, limits: &Limits) -> Result<CampaignRe
     }
     set.commit()?;
     let files = write_summaries(&sweep, out, &records)?;
-    Ok(CampaignReport { in_shard: sweep.case_count(), skipped: 0, ran: 0, total: sweep.case_count(), records, files })
+    Ok(CampaignReport { in_shard: sweep.case_count(), skipped: 0, ran: 0, retried: 0, total: sweep.case_count(), records, files })
 }

@@ -124,9 +124,8 @@ pub fn case(file: &SweepFile, spreads: &[Spread], index: usize) -> Case {
                 }
                 Spread::Normal(n) => {
                     let mut rng = SplitMix64::for_draw(file.seed, j as u64, index as u64);
-                    // Box–Muller; 1 − u keeps the logarithm finite.
                     let (u1, u2) = (1.0 - rng.next_f64(), rng.next_f64());
-                    toml::Value::Float(n.mean + n.sd * (-2.0 * u1.ln()).sqrt() * (std::f64::consts::TAU * u2).cos())
+                    toml::Value::Float(n.mean + n.sd * box_muller(u1, u2))
                 }
                 Spread::Lhs(r) => {
                     let stratum = lhs_permutation(file.seed, j, samples)[s];
@@ -140,6 +139,13 @@ pub fn case(file: &SweepFile, spreads: &[Spread], index: usize) -> Case {
     let text: String = values.iter().map(|(k, v)| format!("{k}={};", format_value(v))).collect();
     let id = format!("{index:06}-{:08x}", fnv1a(text.as_bytes()) as u32);
     Case { index, id, values }
+}
+
+/// A standard normal draw from two uniform ones (Box–Muller; u1 in (0, 1] keeps the
+/// logarithm finite). `libm`'s logarithm and cosine, not the platform's, so that a case's
+/// values, and its id, are the same on every platform.
+pub fn box_muller(u1: f64, u2: f64) -> f64 {
+    libm::sqrt(-2.0 * libm::log(u1)) * libm::cos(std::f64::consts::TAU * u2)
 }
 
 /// The stratum of each sample of key `j` (a seeded Fisher–Yates shuffle of 0..samples).

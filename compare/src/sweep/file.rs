@@ -4,6 +4,7 @@
 
 use std::path::Path;
 
+use schemars::JsonSchema;
 use serde::{Deserialize, Serialize};
 use space_robot::{Limits, Scenario};
 
@@ -58,6 +59,17 @@ pub enum SweepError {
         /// What is wrong.
         reason: String,
     },
+    /// A folder or a row written by another build than the one running: rows of two builds
+    /// never mix in one campaign.
+    #[error("{path}: written by {held}, but this is {running}; rows of two builds never mix: use that build, or a new folder")]
+    OtherBuild {
+        /// The manifest or record.
+        path: String,
+        /// The build that wrote it.
+        held: String,
+        /// The build running now.
+        running: String,
+    },
     /// Writing an output failed.
     #[error(transparent)]
     Output(#[from] space_robot::OutputError),
@@ -88,7 +100,7 @@ impl SweepError {
 }
 
 /// A sweep file as written (see [`EXAMPLE`]).
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct SweepFile {
     /// Free text naming the campaign.
@@ -126,7 +138,7 @@ fn one_u64() -> u64 {
 }
 
 /// Tolerances of the criteria (model.md §7), each `None` for the default.
-#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct ToleranceSettings {
     /// Tip-position tolerance, m; default: the looser model's (1e-3).
@@ -149,7 +161,7 @@ impl ToleranceSettings {
 }
 
 /// Model settings a campaign may fix or vary (`settings.rapier.dt`, `settings.ode.rtol`, …).
-#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct ModelKnobs {
     /// Rapier's settings.
@@ -161,7 +173,7 @@ pub struct ModelKnobs {
 }
 
 /// Rapier's settings.
-#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct RapierKnobs {
     /// Time step, s; default: derived from each stage's stability limit.
@@ -171,7 +183,7 @@ pub struct RapierKnobs {
 }
 
 /// BDF tolerances of the rigid and bond-graph models.
-#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct OdeKnobs {
     /// Relative tolerance; default 1e-8.
@@ -182,7 +194,7 @@ pub struct OdeKnobs {
 
 /// One varied key and how its values are chosen: exactly one of `values`, `grid`,
 /// `uniform`, `normal`, `lhs`.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct Vary {
     /// Dotted path in the scenario (`tip_pid.kp`, `links.mass[2]`,
@@ -190,6 +202,7 @@ pub struct Vary {
     /// settings (`settings.rapier.dt`).
     pub key: String,
     /// Each of these values in turn (numbers, or any TOML value, e.g. `[0.9, 0.72]`).
+    #[schemars(with = "Option<Vec<serde_json::Value>>")]
     pub values: Option<Vec<toml::Value>>,
     /// Evenly spaced values.
     pub grid: Option<Grid>,
@@ -202,7 +215,7 @@ pub struct Vary {
 }
 
 /// `steps` values from `from` to `to`, both included.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct Grid {
     /// First value.
@@ -214,7 +227,7 @@ pub struct Grid {
 }
 
 /// A half-open interval.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct Range {
     /// Lower end.
@@ -224,7 +237,7 @@ pub struct Range {
 }
 
 /// A normal distribution.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct Normal {
     /// Mean.

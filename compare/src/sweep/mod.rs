@@ -22,13 +22,13 @@ mod run;
 mod summary;
 mod vary;
 
-pub use campaign::{CampaignReport, Shard, merge, read_manifest, record_path, run_campaign, write_summaries};
+pub use campaign::{CampaignReport, RunOptions, Shard, merge, read_manifest, record_path, run_campaign, write_summaries};
 pub use cases::{Case, SplitMix64, as_number, case, case_count, fnv1a, format_value};
 pub use file::{EXAMPLE, Grid, MAX_CASES, ModelKnobs, Normal, Range, Spread, SweepError, SweepFile, ToleranceSettings, Vary, load_base};
 pub use html::{Picture, page, pictures};
 pub use parquet::to_parquet;
 pub use record::{CaseRecord, ModelRecord, PairRecord, StageRecord, Status, VariedValue, Verdict};
-pub use resolve::{Manifest, SETTINGS_KEYS, SETTINGS_PREFIX, Sweep};
+pub use resolve::{Manifest, SETTINGS_KEYS, SETTINGS_PREFIX, Sweep, same_build};
 pub use run::{case_models, chain, plan_stage, run_case, stage_record};
-pub use summary::{Cell, Kind, Table, number, timings_csv};
-pub use vary::{check_key, set_key};
+pub use summary::{Cell, Kind, SummaryDocument, Table, number, timings_csv};
+pub use vary::{canonical_key, check_key, set_key};

@@ -3,10 +3,14 @@
 //! shards, resumes) cannot change it.
 
 use serde::{Deserialize, Serialize};
+use space_robot::provenance::Provenance;
 
 /// A case's record.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 pub struct CaseRecord {
+    /// The run that wrote it: the build, the sweep's base scenario (the case is it with
+    /// `values` set), the command line, the time.
+    pub provenance: Provenance,
     /// Position in the sweep, from 0.
     pub index: usize,
     /// The case id (the record's file name).
@@ -18,7 +22,7 @@ pub struct CaseRecord {
 }
 
 /// One varied key's value in a case.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 pub struct VariedValue {
     /// The dotted key.
     pub key: String,
@@ -29,7 +33,7 @@ pub struct VariedValue {
 }
 
 /// How a case's stage ended.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(rename_all = "lowercase")]
 pub enum Status {
     /// Every model ran; judged and audited.
@@ -55,7 +59,7 @@ impl Status {
 }
 
 /// One stage of one case.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 pub struct StageRecord {
     /// The stage's name.
     pub stage: String,
@@ -80,7 +84,7 @@ pub struct StageRecord {
 }
 
 /// One criterion's verdict.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 pub struct Verdict {
     /// `a vs b` for a pair's criterion, the model's id for its conservation.
     pub of: String,
@@ -93,7 +97,7 @@ pub struct Verdict {
 }
 
 /// One model's numbers in one stage of one case.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 pub struct ModelRecord {
     /// The model's id.
     pub id: String,
@@ -116,7 +120,7 @@ pub struct ModelRecord {
 }
 
 /// One pair's numbers.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 pub struct PairRecord {
     /// `a vs b`.
     pub of: String,
@@ -139,12 +143,17 @@ fn one_line(message: &str) -> String {
 }
 
 impl StageRecord {
-    /// A stage that did not run.
+    /// A stage that did not run. A message that advises raising a `--limit` says how to run
+    /// the case again once raised.
     pub fn not_run(stage: &str, status: Status, message: String) -> Self {
+        let mut message = one_line(&message);
+        if matches!(status, Status::Invalid | Status::Failed) && message.contains("--limit") {
+            message.push_str("; then run the sweep again with --retry-failed");
+        }
         Self {
             stage: stage.into(),
             status,
-            message: one_line(&message),
+            message,
             agree: None,
             contact: None,
             planned: None,
@@ -158,5 +167,11 @@ impl StageRecord {
     /// Whether this stage is a negative finding: not run, no plan, disagreement or contact.
     pub fn negative(&self) -> bool {
         self.status != Status::Ok || self.agree != Some(true) || self.contact != Some(false)
+    }
+
+    /// Whether `--retry-failed` runs it again: its scenario was invalid (e.g. over a
+    /// `--limit`) or a run failed. No plan is a finding, not retried.
+    pub fn retryable(&self) -> bool {
+        matches!(self.status, Status::Invalid | Status::Failed)
     }
 }

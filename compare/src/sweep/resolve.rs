@@ -1,15 +1,16 @@
 //! A sweep ready to run: the file validated against its base scenario, every varied key
-//! checked to name a value before any case runs, and the manifest that ties a campaign
-//! folder to it.
+//! checked to name a value before any case runs (and written in its one spelling), and the
+//! manifest that ties a campaign folder to it and to the build that runs it.
 
 use std::path::Path;
 
 use serde::{Deserialize, Serialize};
+use space_robot::provenance::{BuildInfo, Provenance};
 use space_robot::{Limits, Scenario};
 
 use super::cases::{Case, case, case_count, fnv1a};
 use super::file::{ModelKnobs, Spread, SweepError, SweepFile, load_base};
-use super::vary::{check_key, set_key};
+use super::vary::{canonical_key, check_key, set_key};
 use crate::models::BUILTIN;
 
 /// Prefix of the varied keys that set model settings rather than scenario values.
@@ -45,13 +46,19 @@ pub struct Sweep {
     pub models: Vec<String>,
     /// The budgets every case's scenario is validated within.
     pub limits: Limits,
+    /// The build that runs it (part of the fingerprint: rows of two builds never mix).
+    pub build: BuildInfo,
 }
 
 /// `DIR/sweep.json`: the sweep a campaign folder holds, with its base scenario inlined, so
 /// that the folder alone can be resumed, merged and reported on.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 pub struct Manifest {
-    /// FNV-1a of the file and the base scenario: folders of one sweep share it.
+    /// The run that made the folder: its build (which every row must share), the base
+    /// scenario, the command line, the time.
+    pub provenance: Provenance,
+    /// FNV-1a of the file, the base scenario and the build's version and commit: folders of
+    /// one sweep run by one build share it.
     pub fingerprint: String,
     /// Number of cases of the whole sweep.
     pub cases: usize,
@@ -100,23 +107,24 @@ impl Sweep {
         if models.len() < 2 {
             return Err(SweepError::invalid("models", models.join(", "), "a comparison needs at least two models"));
         }
-        let scenario = toml::Value::try_from(&base).expect("a scenario serialises");
-        let settings = toml::Value::try_from(file.settings).expect("settings serialise");
-        for (i, v) in file.vary.iter().enumerate() {
-            let checked = match v.key.strip_prefix(SETTINGS_PREFIX) {
-                Some(rest) => setting_value(rest, &toml::Value::Boolean(false)).and_then(|_| check_key(&settings, rest, true)),
-                None => check_key(&scenario, &v.key, false),
-            };
-            checked.map_err(|reason| SweepError::invalid(format!("vary[{i}].key"), &v.key, reason))?;
-        }
+        let mut file = file;
+        canonical_keys(&mut file, &base)?;
         check_knobs(&file.settings).map_err(|(k, v, r)| SweepError::invalid(format!("settings.{k}"), v, r))?;
-        Ok(Self { file, spreads, base, stages, models, limits: *limits })
+        Ok(Self { file, spreads, base, stages, models, limits: *limits, build: BuildInfo::library() })
     }
 
-    /// The sweep of a campaign folder's manifest.
-    pub fn from_manifest(m: &Manifest, limits: &Limits) -> Result<Self, SweepError> {
+    /// This sweep run by `build` (the binary's; [`Sweep::new`] gives the library's).
+    pub fn with_build(mut self, build: BuildInfo) -> Self {
+        self.build = build;
+        self
+    }
+
+    /// The sweep of a campaign folder's manifest, to be run (resumed, merged, reported) by
+    /// `build`: a folder made by another build is refused.
+    pub fn from_manifest(m: &Manifest, limits: &Limits, build: &BuildInfo) -> Result<Self, SweepError> {
         let base = Scenario::from_toml_str_with(&m.base, limits)?;
-        let s = Self::new(m.file.clone(), base, limits)?;
+        let s = Self::new(m.file.clone(), base, limits)?.with_build(m.provenance.build.clone());
+        same_build("sweep.json", &s.build, build)?;
         if s.manifest().fingerprint != m.fingerprint {
             return Err(SweepError::Folder {
                 path: "sweep.json".into(),
@@ -131,8 +139,15 @@ impl Sweep {
         let mut file = self.file.clone();
         file.base = "inline".into();
         let base = self.base.to_toml_string();
-        let text = serde_json::to_string(&(&file, &base)).expect("a sweep serialises");
-        Manifest { fingerprint: format!("{:016x}", fnv1a(text.as_bytes())), cases: self.case_count(), file, base }
+        let text = serde_json::to_string(&(&file, &base, &self.build.version, &self.build.commit)).expect("a sweep serialises");
+        let fingerprint = format!("{:016x}", fnv1a(text.as_bytes()));
+        Manifest { provenance: self.provenance(), fingerprint, cases: self.case_count(), file, base }
+    }
+
+    /// The provenance of this sweep's outputs now: its build, its base scenario, this
+    /// process's command line.
+    pub fn provenance(&self) -> Provenance {
+        Provenance::new(&self.build, &self.base, std::env::args().collect())
     }
 
     /// Number of cases.
@@ -166,6 +181,50 @@ impl Sweep {
         check_knobs(&knobs).map_err(|(k, v, r)| format!("settings.{k} = {v}: {r}"))?;
         Ok((s, knobs))
     }
+}
+
+/// Refuses what `path` (a folder's manifest, a row) holds when `held`, the build that wrote
+/// it, is not `running` (version and commit).
+pub fn same_build(path: &str, held: &BuildInfo, running: &BuildInfo) -> Result<(), SweepError> {
+    if (&held.version, &held.commit) == (&running.version, &running.commit) {
+        return Ok(());
+    }
+    Err(SweepError::OtherBuild { path: path.into(), held: held.label(), running: running.label() })
+}
+
+/// Checks that every varied key names a value of `base` or of the settings, and replaces it
+/// by its one spelling ([`canonical_key`]), so that two spellings of one value, or a key
+/// inside another (`links.mass` and `links.mass[1]`), are refused naming both.
+fn canonical_keys(file: &mut SweepFile, base: &Scenario) -> Result<(), SweepError> {
+    let scenario = toml::Value::try_from(base).expect("a scenario serialises");
+    let settings = toml::Value::try_from(file.settings).expect("settings serialise");
+    let inside = |outer: &str, inner: &str| inner.strip_prefix(outer).is_some_and(|r| r.starts_with(['.', '[']));
+    let mut canonical: Vec<String> = Vec::new();
+    for (i, v) in file.vary.iter().enumerate() {
+        let at = format!("vary[{i}].key");
+        let key = match v.key.strip_prefix(SETTINGS_PREFIX) {
+            Some(rest) => setting_value(rest, &toml::Value::Boolean(false))
+                .and_then(|_| check_key(&settings, rest, true))
+                .and_then(|_| canonical_key(&settings, rest))
+                .map(|k| format!("{SETTINGS_PREFIX}{k}")),
+            None => check_key(&scenario, &v.key, false).and_then(|_| canonical_key(&scenario, &v.key)),
+        }
+        .map_err(|reason| SweepError::invalid(&at, &v.key, reason))?;
+        if let Some(j) = canonical.iter().position(|k| *k == key || inside(k, &key) || inside(&key, k)) {
+            let (prev, canon) = (&file.vary[j].key, &canonical[j]);
+            let reason = if *canon == key {
+                format!("names the same value as vary[{j}].key = {prev} (both are {key}); vary each value once")
+            } else {
+                format!("overlaps vary[{j}].key = {prev} ({key} and {canon} set one value twice); vary each value once")
+            };
+            return Err(SweepError::invalid(&at, &v.key, reason));
+        }
+        canonical.push(key);
+    }
+    for (v, key) in file.vary.iter_mut().zip(canonical) {
+        v.key = key;
+    }
+    Ok(())
 }
 
 /// Model settings that cannot work: (key, value, reason).

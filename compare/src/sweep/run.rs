@@ -4,9 +4,9 @@
 
 use std::sync::Arc;
 
-use space_robot::Scenario;
 use space_robot::integrate::{Method, Tolerances as OdeTolerances};
 use space_robot::simulator::Simulator;
+use space_robot::{Limits, Scenario};
 
 use super::cases::{Case, as_number, format_value};
 use super::file::ModelKnobs;
@@ -16,14 +16,15 @@ use crate::harness::{CompareOptions, compare_stage};
 use crate::models::{ModelSettings, builtin};
 use crate::result::StageResult;
 
-/// The models of a case, the reference first, with its settings.
-pub fn case_models(names: &[String], knobs: &ModelKnobs) -> Vec<Arc<dyn Simulator>> {
+/// The models of a case, the reference first, with its settings; Rapier's fixed steps
+/// within `limits`.
+pub fn case_models(names: &[String], knobs: &ModelKnobs, limits: &Limits) -> Vec<Arc<dyn Simulator>> {
     let tol = OdeTolerances { rtol: knobs.ode.rtol.unwrap_or(1e-8), atol: knobs.ode.atol.unwrap_or(1e-10) };
     let method = Method::Bdf(tol);
     let settings = ModelSettings {
         rigid: rigid_model::RigidSimulator { method, ..Default::default() },
         bondgraph: bondgraph_model::BondGraphSimulator { method },
-        rapier: rapier_model::RapierSimulator { dt: knobs.rapier.dt, substeps: knobs.rapier.substeps, max_steps: None },
+        rapier: rapier_model::RapierSimulator { dt: knobs.rapier.dt, substeps: knobs.rapier.substeps, max_steps: Some(limits.max_steps) },
     };
     names.iter().filter_map(|n| builtin(n, &settings)).collect()
 }
@@ -72,14 +73,15 @@ pub fn run_case(sweep: &Sweep, case: &Case) -> CaseRecord {
         Err(message) => sweep.stages.iter().map(|st| StageRecord::not_run(st, Status::Invalid, message.clone())).collect(),
         Ok((scenario, knobs)) => {
             let opts = CompareOptions {
-                models: case_models(&sweep.models, &knobs),
+                models: case_models(&sweep.models, &knobs, &sweep.limits),
                 tolerances: sweep.file.tolerances.tolerances(),
+                limits: sweep.limits,
                 ..Default::default()
             };
             sweep.stages.iter().map(|st| run_stage(&scenario, st, &opts)).collect()
         }
     };
-    CaseRecord { index: case.index, id: case.id.clone(), values, stages }
+    CaseRecord { provenance: sweep.provenance(), index: case.index, id: case.id.clone(), values, stages }
 }
 
 fn run_stage(scenario: &Scenario, stage: &str, opts: &CompareOptions) -> StageRecord {

@@ -4,11 +4,12 @@
 //! Wall times are not in it (they differ from run to run): `timings.csv` has them.
 
 use serde::Serialize;
+use space_robot::provenance::Provenance;
 
 use super::record::CaseRecord;
 
 /// One cell.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, schemars::JsonSchema)]
 #[serde(untagged)]
 pub enum Cell {
     /// A whole number.
@@ -35,7 +36,7 @@ pub enum Kind {
 }
 
 /// The summary table.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, schemars::JsonSchema)]
 pub struct Table {
     /// Column names.
     pub columns: Vec<String>,
@@ -199,10 +200,21 @@ impl Table {
         s
     }
 
-    /// `summary.json`: `{ "columns": [...], "rows": [[...], ...] }` (null for missing).
-    pub fn to_json(&self) -> String {
-        serde_json::to_string_pretty(self).expect("the table serialises")
+    /// `summary.json`: `{ "provenance": {...}, "columns": [...], "rows": [[...], ...] }`
+    /// (null for missing).
+    pub fn to_json(&self, provenance: &Provenance) -> String {
+        crate::json::to_json(&SummaryDocument { provenance, table: self })
     }
+}
+
+/// `summary.json`: the table and where it came from.
+#[derive(Debug, Clone, Serialize, schemars::JsonSchema)]
+pub struct SummaryDocument<'a> {
+    /// The run that wrote it (the sweep's build and base scenario).
+    pub provenance: &'a Provenance,
+    /// The table.
+    #[serde(flatten)]
+    pub table: &'a Table,
 }
 
 fn push_line<'a>(s: &mut String, fields: impl Iterator<Item = &'a str>) {

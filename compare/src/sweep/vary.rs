@@ -95,6 +95,56 @@ pub fn check_key(root: &Value, path: &str, insert: bool) -> Result<(), String> {
     }
 }
 
+/// The one spelling of `path` in `root` (which [`check_key`] has accepted): indices without
+/// spaces, signs or leading zeros, and an entry of a list of tables by its `name` when that
+/// name is unique there and a plain segment, else by its index. So `obstacles[0].center[ 0 ]`
+/// and `obstacles.hexagon.center[0]` are one key, `obstacles.hexagon.center[0]`.
+///
+/// ```
+/// use compare::sweep::canonical_key;
+/// let v: toml::Value = toml::from_str("o = [{ name = 'a', x = [1, 2] }]").unwrap();
+/// assert_eq!(canonical_key(&v, "o[0].x[ +01 ]").unwrap(), "o.a.x[1]");
+/// ```
+pub fn canonical_key(root: &Value, path: &str) -> Result<String, String> {
+    let mut out = String::new();
+    let mut cur = Some(root);
+    for step in steps(path)? {
+        let entry = match (&step, cur) {
+            (Step::Key(name), Some(Value::Array(a))) => a.iter().position(|e| e.get("name").and_then(Value::as_str) == Some(*name)),
+            (Step::Index(i), Some(Value::Array(_))) => Some(*i),
+            _ => None,
+        };
+        if let (Some(i), Some(Value::Array(a))) = (entry, cur) {
+            match unique_name(a, i) {
+                Some(name) => out.push_str(&format!(".{name}")),
+                None => out.push_str(&format!("[{i}]")),
+            }
+            cur = a.get(i);
+            continue;
+        }
+        cur = match step {
+            Step::Key(name) => {
+                out.push_str(&format!(".{name}"));
+                cur.and_then(|v| v.get(name))
+            }
+            Step::Index(i) => {
+                out.push_str(&format!("[{i}]"));
+                cur.and_then(|v| v.get(i))
+            }
+        };
+    }
+    Ok(out.strip_prefix('.').unwrap_or(&out).to_string())
+}
+
+/// The `name` of entry `i` of a list of tables, when no other entry has it and it reads back
+/// as one segment.
+fn unique_name(list: &[Value], i: usize) -> Option<&str> {
+    let name = list.get(i)?.get("name")?.as_str()?;
+    let plain = !name.is_empty() && !name.contains(['.', '[', ']']) && name.trim() == name;
+    let unique = list.iter().filter(|e| e.get("name").and_then(Value::as_str) == Some(name)).count() == 1;
+    (plain && unique).then_some(name)
+}
+
 fn get_key<'a>(root: &'a Value, path: &str) -> Option<&'a Value> {
     let mut cur = root;
     for step in steps(path).ok()? {
