@@ -132,10 +132,12 @@ fn prepare(sweep: &Sweep, dir: &Path) -> Result<(), SweepError> {
         return Err(folder_err(dir, "exists and is not a folder"));
     }
     let m = sweep.manifest();
-    match read_manifest(dir)? {
+    let old = read_manifest(dir)?;
+    if let Some(old) = &old {
+        same_build(&dir.join("sweep.json").display().to_string(), &old.provenance.build, &sweep.build)?;
+    }
+    match old {
         Some(old) if old.fingerprint != m.fingerprint => {
-            let path = dir.join("sweep.json").display().to_string();
-            same_build(&path, &old.provenance.build, &sweep.build)?;
             Err(folder_err(dir, format!("holds another sweep ({} with fingerprint {}); use a new folder", old.file.name, old.fingerprint)))
         }
         Some(_) => Ok(()),
