@@ -16,7 +16,8 @@ use crate::outputs::say;
 #[command(name = "xcheck", version, about, after_help = EXIT_CODES)]
 struct Cli {
     /// Raise a work budget, KEY=VALUE: samples (rows per stage, default 200000), links
-    /// (128), vertices (per obstacle polygon, 1000), steps (fixed steps per run, 5e7).
+    /// (128), vertices (per obstacle polygon, 1000), steps (fixed steps per run, 5e7), rhs
+    /// (right-hand-side evaluations of an adaptive run per simulated second, 2e6).
     #[arg(long = "limit", global = true, value_name = "KEY=VALUE")]
     limits: Vec<String>,
     /// No progress and no human-readable summary on stdout (errors still go to stderr).
@@ -203,12 +204,13 @@ struct SolverArgs {
     #[arg(long, value_enum, default_value_t = IntegratorKind::Bdf)]
     integrator: IntegratorKind,
     /// Step, s: RK4's fixed step (default 5e-6) or Rapier's time step (default 1e-3).
+    /// Refused when nothing run takes it (an adaptive integrator without Rapier).
     #[arg(long)]
     dt: Option<f64>,
-    /// Relative tolerance of the adaptive integrators.
+    /// Relative tolerance of the adaptive integrators, in [1e-13, 1e-2].
     #[arg(long, default_value_t = 1e-8)]
     rtol: f64,
-    /// Absolute tolerance of the adaptive integrators.
+    /// Absolute tolerance of the adaptive integrators (m, rad, kg m/s), in [1e-15, 1e-3].
     #[arg(long, default_value_t = 1e-10)]
     atol: f64,
     /// Rapier solver substeps per step.
@@ -342,6 +344,7 @@ pub fn run() -> i32 {
         }
     }
     LIMITS.set(limits).ok();
+    space_robot::integrate::set_rhs_budget(limits.max_rhs_per_second);
     crate::outputs::set_quiet(cli.quiet);
     let result = match cli.command {
         Command::Scenario { auto, moving, links: Some(n) } if !auto && !moving => scenario_links(n),
@@ -560,12 +563,13 @@ fn bar_in(multi: Option<&indicatif::MultiProgress>, duration: f64, label: &str) 
 /// The bond-graph method and Rapier step of the command line for a stage of `s`: Rapier's
 /// default step comes from the scenario ([`rapier_model::StepSettings::for_stage`]); a given
 /// step beyond the explicit stability limit is warned about. Fixed-step work beyond the
-/// `steps` budget is refused.
+/// `steps` budget, tolerances out of their bounds and a `--dt` that nothing run takes
+/// (`rapier`: whether Rapier runs) are refused.
 fn methods(
     solver: &SolverArgs,
     s: &Scenario,
     stage: Option<&str>,
-    warn_rapier: bool,
+    rapier: bool,
 ) -> Result<(bondgraph_model::Method, rapier_model::StepSettings), Failure> {
     let tol = bondgraph_model::Tolerances { rtol: solver.rtol, atol: solver.atol };
     let method = match solver.integrator {
@@ -574,6 +578,16 @@ fn methods(
         IntegratorKind::Tsit45 => bondgraph_model::Method::Tsit45(tol),
         IntegratorKind::Rk4 => bondgraph_model::Method::Rk4 { dt: solver.dt.unwrap_or(5e-6) },
     };
+    method.check(s.sample_interval).map_err(bad)?;
+    if let Some(dt) = solver.dt
+        && !rapier
+        && solver.integrator != IntegratorKind::Rk4
+    {
+        return Err(bad(anyhow::anyhow!(
+            "--dt = {dt}: --integrator {} chooses its own steps and nothing else run takes one; set its accuracy with --rtol and --atol, or use --integrator rk4 (a fixed step) or the rapier model",
+            method.label().split(' ').next().unwrap_or("")
+        )));
+    }
     let max_steps = limits().max_steps;
     if let bondgraph_model::Method::Rk4 { dt } = method
         && dt > 0.0
@@ -595,7 +609,7 @@ fn methods(
     {
         return Err(bad(anyhow::anyhow!("--dt = {dt:e}: must be a finite number > 0")));
     }
-    if let Some(dt) = if solver.integrator == IntegratorKind::Rk4 { None } else { solver.dt.filter(|_| warn_rapier) } {
+    if let Some(dt) = if solver.integrator == IntegratorKind::Rk4 { None } else { solver.dt.filter(|_| rapier) } {
         let limit = rapier_model::stability_limit(&model, &pairs);
         if dt > limit {
             eprintln!(
@@ -631,8 +645,8 @@ fn compare_failure(e: compare::CompareError) -> Failure {
         compare::CompareError::Output(o) | compare::CompareError::Trajectory(space_robot::TrajectoryError::Output(o)) => {
             if o.is_bad_input() { bad(e) } else { Failure::Runtime(e.into()) }
         }
-        compare::CompareError::Simulation { source: space_robot::run::SimulationError::Diverged { .. }, .. }
-        | compare::CompareError::Plot { .. } => Failure::Runtime(e.into()),
+        compare::CompareError::Simulation { source, .. } if source.is_runtime() => Failure::Runtime(e.into()),
+        compare::CompareError::Plot { .. } => Failure::Runtime(e.into()),
         _ => bad(e),
     }
 }
@@ -650,12 +664,11 @@ fn compare(a: &CompareArgs) -> Result<i32, Failure> {
     if let Some(names) = &stages {
         s.stage(&names[0]).map_err(bad)?;
     }
-    if let Some(d) = a.convergence
-        && !(d > 0.0 && d <= s.duration)
-    {
-        return Err(bad(anyhow::anyhow!("--convergence = {d}: must be > 0 and at most the scenario's duration {} s", s.duration)));
+    if let Some(d) = a.convergence {
+        space_robot::check_duration("--convergence", d, s.sample_interval, s.duration, &limits()).map_err(bad)?;
     }
-    let (method, step) = methods(&a.solver, &s, stages.as_ref().map(|v| v[0].as_str()), true)?;
+    let runs_rapier = a.models.as_ref().is_none_or(|m| m.iter().any(|id| id == "rapier"));
+    let (method, step) = methods(&a.solver, &s, stages.as_ref().map(|v| v[0].as_str()), runs_rapier)?;
     // The provenance holds the scenario as given; the planned schedules are in the report.
     let prov = crate::outputs::provenance(&s);
     let plans = plan_stages(&s, stages.as_ref().map(|v| v[0].as_str()), PlannerModel::default())?;
@@ -927,7 +940,7 @@ fn run_model(model: ModelKind, s: &Scenario, stage: &str, solver: &SolverArgs, p
         ModelKind::Rigid => space_robot::integrate::simulate(&rigid_model::RigidModel::new(s), st, method, &progress),
     };
     out.map_err(|e| match e {
-        space_robot::run::SimulationError::BadSetting { .. } => bad(e),
+        e if !e.is_runtime() => bad(e),
         e => Failure::Runtime(anyhow::Error::new(e).context(format!("{model:?} model, stage {stage}"))),
     })
 }

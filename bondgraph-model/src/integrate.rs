@@ -4,7 +4,9 @@
 
 use space_robot::control::JointModes;
 pub use space_robot::integrate::{InitialCondition, Method, Tolerances, sci, simulate, simulate_span};
-use space_robot::integrate::{LowRankNewton, NEWTON_SYSTEM_FROM_LINKS, NewtonSystem, OdeModel};
+use space_robot::integrate::{
+    LowRankNewton, NEWTON_SYSTEM_FROM_LINKS, NewtonSystem, OdeModel, TimeScale, controller_time_scales, pad_time_scales,
+};
 use space_robot::math::{Real, Vec2};
 use space_robot::model::{Model, SampleState};
 use space_robot::run::{MAX_EXTENT, MAX_RATE, SimulationError, check_value};
@@ -98,5 +100,12 @@ impl OdeModel for BondGraphModel {
     /// controller as a rank-4 update (`newton.rs`).
     fn newton_system(&self) -> Option<Box<dyn NewtonSystem>> {
         (self.layout.n >= NEWTON_SYSTEM_FROM_LINKS).then(|| Box::new(LowRankNewton::new(self.clone())) as Box<dyn NewtonSystem>)
+    }
+
+    /// The controller's and the pads'.
+    fn time_scales(&self) -> Vec<TimeScale> {
+        let mut v = controller_time_scales(&self.model);
+        v.extend(pad_time_scales(&self.model));
+        v
     }
 }

@@ -59,9 +59,10 @@ fn model_error(e: space_robot::run::SimulationError, model: &str, stage: &str) -
     CompareError::Simulation { model: model.into(), stage: stage.into(), source: e }
 }
 
-/// Runs the study on the first `duration` s of `stage`.
+/// Runs the study on the first `duration` s of `stage` (the value of `--convergence`, and
+/// blamed on it: a whole number of sample intervals within the scenario's duration).
 pub fn run(s: &Scenario, stage: &str, duration: Real) -> Result<Study, CompareError> {
-    let s = first_seconds(s, stage, duration, &Limits::default())?;
+    let s = first_seconds(s, stage, "--convergence", duration, &Limits::default())?;
     let st = s.stages[0].clone();
     let rigid =
         simulate(&rigid_model::RigidModel::new(&s), &st, Method::default(), &NoProgress).map_err(|e| model_error(e, "rigid", stage))?;

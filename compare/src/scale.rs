@@ -137,19 +137,17 @@ impl ScalePlan {
         if !(d > 0.0 && d <= paper.duration) {
             return Err(ScenarioError::invalid("--duration", d, format!("must be > 0 and at most the scenario's {} s", paper.duration)));
         }
-        first_seconds(&paper, &self.stage, d, &self.limits)
+        first_seconds(&paper, &self.stage, "--duration", d, &self.limits)
     }
 
     /// Checks every setting and builds every size's scenario, before anything runs. Each
     /// error names the flag of `xcheck bench --scale` and the value.
     fn sizes(&self) -> Result<Vec<Size>, ScenarioError> {
-        for (key, v) in [("--rtol", self.tolerances.rtol), ("--atol", self.tolerances.atol)] {
-            if !(v > 0.0 && v.is_finite()) {
-                return Err(ScenarioError::invalid(key, v, "must be a finite number > 0"));
+        use space_robot::scenario::{ATOL_RANGE, RTOL_RANGE};
+        for (key, v, (lo, hi)) in [("--rtol", self.tolerances.rtol, RTOL_RANGE), ("--atol", self.tolerances.atol, ATOL_RANGE)] {
+            if !(v >= lo && v <= hi) {
+                return Err(ScenarioError::invalid(key, v, format!("must lie in [{lo:e}, {hi:e}] (model.md §9)")));
             }
-        }
-        if self.tolerances.rtol >= 1.0 {
-            return Err(ScenarioError::invalid("--rtol", self.tolerances.rtol, "must lie in (0, 1)"));
         }
         if !(1..=100).contains(&self.repeats) {
             return Err(ScenarioError::invalid("--repeats", self.repeats, "must lie in 1..=100 (the least time is kept)"));
@@ -178,7 +176,7 @@ impl ScalePlan {
         };
         let mut sizes = Vec::new();
         for (&n, cut) in self.links.iter().zip(&cuts) {
-            let scenario = first_seconds(cut, &self.stage, base.duration, &self.limits)?;
+            let scenario = first_seconds(cut, &self.stage, "--duration", base.duration, &self.limits)?;
             let models: Vec<(String, String)> = self
                 .models
                 .iter()

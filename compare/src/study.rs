@@ -29,8 +29,10 @@ pub(crate) fn log_log_slope(points: &[(Real, Real)]) -> Real {
 }
 
 /// `s` with the one stage `stage`, cut to its first `duration` s (the stage's switches from
-/// then on dropped), validated within `limits`.
-pub(crate) fn first_seconds(s: &Scenario, stage: &str, duration: Real, limits: &Limits) -> Result<Scenario, ScenarioError> {
+/// then on dropped), validated within `limits`; a `duration` that cannot be cut is blamed
+/// on `flag`, the option that gave it.
+pub(crate) fn first_seconds(s: &Scenario, stage: &str, flag: &str, duration: Real, limits: &Limits) -> Result<Scenario, ScenarioError> {
+    space_robot::check_duration(flag, duration, s.sample_interval, s.duration, limits)?;
     let mut s = s.clone();
     let mut st = s.stage(stage)?.clone();
     if let StageSchedule::Given(v) = &mut st.schedule {
@@ -64,7 +66,7 @@ mod tests {
 
     #[test]
     fn a_cut_scenario_keeps_the_switches_before_its_end() {
-        let s = first_seconds(&Scenario::paper(), "III", 10.0, &Limits::default()).unwrap();
+        let s = first_seconds(&Scenario::paper(), "III", "--convergence", 10.0, &Limits::default()).unwrap();
         assert_eq!((s.duration, s.stages.len()), (10.0, 1));
         assert_eq!(s.stages[0].switches().unwrap().len(), 2, "III switches at 0 and 9 s, then at 17.5 s");
     }

@@ -41,6 +41,42 @@ pub enum ScenarioError {
     },
 }
 
+/// Longest value an error line shows, characters.
+pub const MAX_VALUE_CHARS: usize = 80;
+
+/// `text` (a value as written) cut to its first [`MAX_VALUE_CHARS`] characters, with how
+/// many elements a list has (or how long the text is) when it is cut.
+///
+/// ```
+/// let long = format!("{:?}", vec![1.0; 100_000]);
+/// let s = space_robot::error::short_value(&long);
+/// assert!(s.len() < 120 && s.ends_with("… (100000 elements)"), "{s}");
+/// assert_eq!(space_robot::error::short_value("[1.0, 2.0]"), "[1.0, 2.0]");
+/// ```
+pub fn short_value(text: &str) -> String {
+    if text.chars().count() <= MAX_VALUE_CHARS {
+        return text.to_string();
+    }
+    let head: String = text.chars().take(MAX_VALUE_CHARS).collect();
+    let (mut depth, mut quoted, mut escaped, mut commas) = (0i32, false, false, 0usize);
+    for c in text.chars() {
+        match c {
+            _ if escaped => escaped = false,
+            '\\' if quoted => escaped = true,
+            '"' => quoted = !quoted,
+            '[' | '(' | '{' if !quoted => depth += 1,
+            ']' | ')' | '}' if !quoted => depth -= 1,
+            ',' if !quoted && depth == 1 => commas += 1,
+            _ => {}
+        }
+    }
+    if text.starts_with('[') {
+        format!("{head}… ({} elements)", commas + 1)
+    } else {
+        format!("{head}… ({} characters)", text.chars().count())
+    }
+}
+
 fn key_prefix(key: &str) -> String {
     if key.is_empty() { String::new() } else { format!("{key}: ") }
 }
@@ -50,9 +86,9 @@ fn location_prefix(location: &Option<(usize, usize)>) -> String {
 }
 
 impl ScenarioError {
-    /// Shorthand for [`ScenarioError::Invalid`].
+    /// Shorthand for [`ScenarioError::Invalid`]; a long value is cut ([`short_value`]).
     pub fn invalid(key: impl Into<String>, value: impl std::fmt::Debug, reason: impl Into<String>) -> Self {
-        Self::Invalid { key: key.into(), value: format!("{value:?}"), reason: reason.into() }
+        Self::Invalid { key: key.into(), value: short_value(&format!("{value:?}")), reason: reason.into() }
     }
 
     /// The same error, said of a file.

@@ -36,3 +36,4 @@ pub use error::{ScenarioError, TrajectoryError};
 pub use model::Model;
 pub use output::{OutputError, OutputSet, TEMP_PREFIX, check_target, exit_removing_temps, write_file, write_file_parts};
 pub use scenario::{Limits, Scenario};
+pub use validate::check_duration;

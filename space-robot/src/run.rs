@@ -36,15 +36,36 @@ pub struct RunOutput {
 /// Why a run stopped early.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum SimulationError {
-    /// The state became non-finite or the step size collapsed.
-    #[error("diverged at t = {t:.6} s in {variable}: {reason}")]
+    /// The state became non-finite or the solver failed (its step size collapsed, its
+    /// Newton iterations failed).
+    #[error("diverged at t = {t:.6} s in {variable}: {reason}{}", cause_text(.cause))]
     Diverged {
         /// Time of the last good state, s.
         t: f64,
-        /// The state variable that went bad (or grew fastest).
+        /// The state variable that went bad, or `the integrator`.
         variable: String,
         /// What happened.
         reason: String,
+        /// The physical cause the run is blamed on (the scenario's fastest time scale, by
+        /// key and value, and what to try), when the model knows it.
+        cause: Option<String>,
+    },
+    /// An adaptive run used up its budget of right-hand-side evaluations (`--limit rhs`).
+    #[error(
+        "stopped at t = {t:.6} s: {method} took {evaluations} right-hand-side evaluations, over the budget of {per_second} per simulated second (--limit rhs={per_second}, with one second's allowance){}",
+        cause_text(.cause)
+    )]
+    OverBudget {
+        /// Time reached, s.
+        t: f64,
+        /// The method's label.
+        method: String,
+        /// Evaluations so far.
+        evaluations: u64,
+        /// The budget per simulated second.
+        per_second: u64,
+        /// As in [`SimulationError::Diverged`].
+        cause: Option<String>,
     },
     /// A setting that cannot work, e.g. a step that does not divide the sample interval.
     #[error("{key} = {value}: {reason}")]
@@ -58,7 +79,25 @@ pub enum SimulationError {
     },
 }
 
+fn cause_text(cause: &Option<String>) -> String {
+    cause.as_ref().map_or(String::new(), |c| format!("; {c}"))
+}
+
 impl SimulationError {
+    /// The same error with its physical cause, for a run that diverged or went over budget.
+    pub fn with_cause(mut self, text: String) -> Self {
+        match &mut self {
+            Self::Diverged { cause, .. } | Self::OverBudget { cause, .. } => *cause = Some(text),
+            Self::BadSetting { .. } => {}
+        }
+        self
+    }
+
+    /// A run that diverged or went over its budget (exit 3), not a bad setting (exit 2).
+    pub fn is_runtime(&self) -> bool {
+        !matches!(self, Self::BadSetting { .. })
+    }
+
     /// A stage with `schedule = "auto"` handed to a model before it was planned.
     pub fn unplanned(stage: &str) -> Self {
         Self::BadSetting {
@@ -82,7 +121,7 @@ pub fn check_value(t: f64, variable: impl FnOnce() -> String, value: f64, bound:
     }
     let reason =
         if value.is_finite() { format!("reached {value:e}, beyond the blow-up bound {bound:e}") } else { format!("became {value}") };
-    Err(SimulationError::Diverged { t, variable: variable(), reason })
+    Err(SimulationError::Diverged { t, variable: variable(), reason, cause: None })
 }
 
 /// Reports progress of a long run: called with the simulated time reached, s.

@@ -69,38 +69,41 @@ fn name(key: &str, v: &str) -> Result {
     Ok(())
 }
 
-/// Checks every value of `s` against physical sense and `limits`.
-pub fn validate(s: &Scenario, limits: &Limits) -> Result {
-    name("name", &s.name)?;
-    in_range("sample_interval", s.sample_interval, MIN_SAMPLE_INTERVAL, MAX_SAMPLE_INTERVAL, "s")?;
-    positive("duration", s.duration, MAX_TIME, "s")?;
-    let ratio = s.duration / s.sample_interval;
+/// Checks a simulated time `d` (s) given as `key` (the scenario's `duration`, or a study's
+/// flag such as `--convergence`): finite, in (0, `max`], a whole number of at least
+/// [`MIN_SAMPLE_INTERVALS`] sample intervals, within the `samples` budget.
+pub fn check_duration(key: &str, d: Real, sample_interval: Real, max: Real, limits: &Limits) -> Result {
+    positive(key, d, max, "s")?;
+    let ratio = d / sample_interval;
     if (ratio - ratio.round()).abs() > 1e-9 * ratio.max(1.0) {
-        return Err(ScenarioError::invalid(
-            "duration",
-            s.duration,
-            format!("must be a whole number of sample_interval ({})", s.sample_interval),
-        ));
+        return Err(ScenarioError::invalid(key, d, format!("must be a whole number of sample_interval ({sample_interval} s)")));
     }
     if ratio.round() < MIN_SAMPLE_INTERVALS as Real {
         return Err(ScenarioError::invalid(
-            "duration",
-            s.duration,
-            format!("must span at least {MIN_SAMPLE_INTERVALS} sample intervals of {} s", s.sample_interval),
+            key,
+            d,
+            format!("must span at least {MIN_SAMPLE_INTERVALS} sample intervals of {sample_interval} s"),
         ));
     }
     if ratio.round() + 1.0 > limits.max_samples as Real {
         return Err(ScenarioError::invalid(
-            "duration",
-            s.duration,
+            key,
+            d,
             format!(
-                "gives {:.0} samples of {} s, over the limit of {} (raise it with --limit samples=N)",
+                "gives {:.0} samples of {sample_interval} s, over the limit of {} (raise it with --limit samples=N)",
                 ratio.round() + 1.0,
-                s.sample_interval,
                 limits.max_samples
             ),
         ));
     }
+    Ok(())
+}
+
+/// Checks every value of `s` against physical sense and `limits`.
+pub fn validate(s: &Scenario, limits: &Limits) -> Result {
+    name("name", &s.name)?;
+    in_range("sample_interval", s.sample_interval, MIN_SAMPLE_INTERVAL, MAX_SAMPLE_INTERVAL, "s")?;
+    check_duration("duration", s.duration, s.sample_interval, MAX_TIME, limits)?;
 
     let b = &s.base;
     in_range("base.mass", b.mass, MASS_RANGE.0, MASS_RANGE.1, "kg")?;

@@ -1,6 +1,7 @@
 //! diffsol's Tsit45, BDF and ESDIRK34, stopped at every switch and sampled by interpolation.
 
 use std::cell::{Cell, RefCell};
+use std::sync::atomic::{AtomicU64, Ordering};
 
 use diffsol::{
     FaerMat, FaerSparseMat, FaerVec, NalgebraLU, NalgebraMat, NalgebraVec, NonLinearOp, OdeBuilder, OdeEquations, OdeSolverMethod,
@@ -116,7 +117,10 @@ macro_rules! run_with {
                 t,
                 variable: "the integrator".into(),
                 reason: e.to_string(),
+                cause: None,
             };
+            let own = || if marker.is_some() { structured_newton::with_system(|s| s.rhs_evals()).unwrap_or(0) } else { 0 };
+            let work = Work { evaluations: &|| rhs_count.get() + own(), t0: ic.t, method };
             let mut problem = OdeBuilder::<M>::new()
                 .t0(ic.t)
                 .h0(1e-6)
@@ -128,16 +132,15 @@ macro_rules! run_with {
                 .map_err(|e| solver_error(0.0, e))?;
             problem.ode_options.max_number_timesteps = 100_000_000;
             let stats = match method {
-                Method::Bdf(_) => drive(&problem, problem.bdf::<LS>().map_err(|e| solver_error(ic.t, e))?, m, segs, &modes, rec, IMPLICIT)?,
+                Method::Bdf(_) => drive(&problem, problem.bdf::<LS>().map_err(|e| solver_error(ic.t, e))?, m, segs, &modes, rec, &work)?,
                 Method::Esdirk34(_) => {
-                    drive(&problem, problem.esdirk34::<LS>().map_err(|e| solver_error(ic.t, e))?, m, segs, &modes, rec, IMPLICIT)?
+                    drive(&problem, problem.esdirk34::<LS>().map_err(|e| solver_error(ic.t, e))?, m, segs, &modes, rec, &work)?
                 }
-                Method::Tsit45(_) => drive(&problem, problem.tsit45().map_err(|e| solver_error(ic.t, e))?, m, segs, &modes, rec, EXPLICIT)?,
+                Method::Tsit45(_) => drive(&problem, problem.tsit45().map_err(|e| solver_error(ic.t, e))?, m, segs, &modes, rec, &work)?,
                 Method::Rk4 { .. } => unreachable!("RK4 is not a diffsol method"),
             };
             let (mut stats, t_end, x_end) = stats;
-            let own = if marker.is_some() { structured_newton::with_system(|s| s.rhs_evals()).unwrap_or(0) } else { 0 };
-            stats.rhs_evals = rhs_count.get() + own;
+            stats.rhs_evals = (work.evaluations)();
             stats.jacobian_evals = problem.eqn.rhs().statistics().number_of_matrix_evals as u64;
             Ok((stats, InitialCondition { t: t_end, x: x_end, modes: modes.into_inner() }))
         }
@@ -148,10 +151,35 @@ run_with!(run_dense, NalgebraMat<Real>, NalgebraLU<Real>);
 run_with!(run_faer_dense, FaerMat<Real>, super::partial_pivot_lu::PartialPivotLu);
 run_with!(run_structured, FaerSparseMat<Real>, structured_newton::StructuredNewtonLu);
 
-/// Step budgets: the stiff methods' (a run needing more is pathological), and the explicit
-/// method's, which stability bounds to 6–12 million steps on the paper's stage.
-const IMPLICIT: u64 = crate::scenario::MAX_ADAPTIVE_STEPS;
-const EXPLICIT: u64 = 50 * crate::scenario::MAX_ADAPTIVE_STEPS;
+/// Right-hand-side evaluations per simulated second an adaptive run may take
+/// ([`crate::scenario::Limits::max_rhs_per_second`], `--limit rhs`): one budget for the
+/// process, set by the command line.
+static RHS_BUDGET: AtomicU64 = AtomicU64::new(crate::scenario::DEFAULT_RHS_PER_SECOND);
+
+/// Sets the budget of right-hand-side evaluations per simulated second of every adaptive
+/// run from now on (`--limit rhs=N`).
+pub fn set_rhs_budget(per_second: u64) {
+    RHS_BUDGET.store(per_second, Ordering::Relaxed);
+}
+
+/// What a run has spent: its evaluations so far, from its start `t0`.
+struct Work<'w> {
+    evaluations: &'w dyn Fn() -> u64,
+    t0: Real,
+    method: Method,
+}
+
+impl Work<'_> {
+    /// Fails once the evaluations exceed the budget × (t − t0 + 1 s).
+    fn check(&self, t: Real) -> Result<(), SimulationError> {
+        let per_second = RHS_BUDGET.load(Ordering::Relaxed);
+        let evaluations = (self.evaluations)();
+        if (evaluations as Real) <= per_second as Real * (t - self.t0 + 1.0) {
+            return Ok(());
+        }
+        Err(SimulationError::OverBudget { t, method: self.method.label(), evaluations, per_second, cause: None })
+    }
+}
 
 fn drive<'a, Eqn, S, Mo>(
     problem: &'a OdeSolverProblem<Eqn>,
@@ -160,7 +188,7 @@ fn drive<'a, Eqn, S, Mo>(
     segs: &[Segment],
     modes: &RefCell<JointModes>,
     rec: &mut Recorder<Mo>,
-    max_steps: u64,
+    work: &Work,
 ) -> Result<(RunStats, Real, Vec<Real>), SimulationError>
 where
     Eqn: OdeEquations<T = Real> + 'a,
@@ -169,7 +197,6 @@ where
     Mo: OdeModel + ?Sized,
 {
     let mut buf = solver.state().y.clone();
-    let mut steps: u64 = 0;
     for &(t_end, switch, last) in segs {
         if let Some(pair) = switch {
             let q = m.joint_angles(slice(solver.state().y));
@@ -181,24 +208,16 @@ where
         while let Some(s) = rec.due(solver.state().t, true) {
             rec.record(s, slice(solver.state().y), &modes.borrow())?;
         }
-        solver.set_stop_time(t_end).map_err(|e| diverged(m, &solver, e))?;
+        solver.set_stop_time(t_end).map_err(|e| diverged(&solver, e, switch))?;
+        let mut first = true;
         loop {
-            let reason = solver.step().map_err(|e| diverged(m, &solver, e))?;
+            let reason = solver.step().map_err(|e| diverged(&solver, e, switch.filter(|_| first)))?;
+            first = false;
             let t = solver.state().t;
-            steps += 1;
-            if steps > max_steps {
-                return Err(SimulationError::Diverged {
-                    t,
-                    variable: "the integrator".into(),
-                    reason: format!(
-                        "took more than {:.0e} steps: the scenario is too stiff for its tolerances (gains, stiffnesses or masses far from the paper's)",
-                        max_steps as f64
-                    ),
-                });
-            }
+            work.check(t)?;
             m.check_state(t, slice(solver.state().y))?;
             while let Some(s) = rec.due(t, last || t < t_end - TIME_EPS).filter(|&s| s < t_end - TIME_EPS || last) {
-                solver.interpolate_inplace(s.min(t), &mut buf).map_err(|e| diverged(m, &solver, e))?;
+                solver.interpolate_inplace(s.min(t), &mut buf).map_err(|e| diverged(&solver, e, None))?;
                 rec.record(s, slice(&buf), &modes.borrow())?;
             }
             if reason == OdeSolverStopReason::TstopReached {
@@ -211,24 +230,18 @@ where
     Ok((stats, solver.state().t, slice(solver.state().y).to_vec()))
 }
 
-/// A solver failure as a divergence at the solver's last good time.
-fn diverged<'a, Eqn, S, Mo>(m: &Mo, solver: &S, e: diffsol::error::DiffsolError) -> SimulationError
+/// A solver failure as a divergence of the integrator at its last good time; `switch`: the
+/// pair switched to just before, when it failed on the first step after a switch. (Which
+/// state entry is to blame cannot be told from a failed Newton iteration: the cause is
+/// named by the model's time scales, [`SimulationError::with_cause`].)
+fn diverged<'a, Eqn, S>(solver: &S, e: diffsol::error::DiffsolError, switch: Option<[usize; 2]>) -> SimulationError
 where
     Eqn: OdeEquations<T = Real> + 'a,
-    Eqn::V: HostSlice,
     S: OdeSolverMethod<'a, Eqn>,
-    Mo: OdeModel + ?Sized,
 {
-    let st = solver.state();
-    let (y, dy) = (slice(st.y), slice(st.dy));
-    // The entry whose rate is largest relative to its size is the likeliest culprit.
-    let worst = (0..y.len())
-        .max_by(|&a, &b| {
-            let r = |i: usize| if dy[i].is_finite() { dy[i].abs() / (1.0 + y[i].abs()) } else { Real::INFINITY };
-            r(a).total_cmp(&r(b))
-        })
-        .unwrap_or(0);
-    SimulationError::Diverged { t: st.t, variable: m.state_name(worst), reason: e.to_string() }
+    let at = switch
+        .map_or(String::new(), |[a, b]| format!(" (on the first step after the switch to pair {a}-{b}, which locks every other joint)"));
+    SimulationError::Diverged { t: solver.state().t, variable: "the integrator".into(), reason: format!("{e}{at}"), cause: None }
 }
 
 /// A diffsol vector's entries.

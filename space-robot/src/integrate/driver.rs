@@ -6,6 +6,7 @@ use std::time::Instant;
 use super::method::Method;
 use super::ode_model::{InitialCondition, OdeModel};
 use super::recorder::{Recorder, TIME_EPS, rows_alongside, segments};
+use super::stiffness::fastest;
 use super::{diffsol_run, rk4};
 use crate::control::{JointModes, Schedule};
 use crate::math::Real;
@@ -52,12 +53,22 @@ pub fn simulate_span<M: OdeModel + ?Sized>(
         rec.hand_over();
         run.map(|r| (r, rec.busy, start.elapsed().as_secs_f64()))
     });
-    let ((mut stats, end), recording, integrated) = run?;
+    let ((mut stats, end), recording, integrated) = run.map_err(|e| blame(m, method, e))?;
     stats.wall_time = start.elapsed().as_secs_f64();
     // Recording, and waiting for the rows once the integration is over.
     stats.output_time = recording + (stats.wall_time - integrated);
     let trajectory = Trajectory { rows, extra_columns: m.extra_columns() };
     Ok((RunOutput { trajectory, stats, method: method.label() }, end))
+}
+
+/// A run that diverged or went over budget, blamed on the model's fastest time scale: the
+/// key and value to change, and what else to try.
+fn blame<M: OdeModel + ?Sized>(m: &M, method: Method, e: SimulationError) -> SimulationError {
+    let Some(ts) = fastest(m.time_scales()).filter(|_| e.is_runtime()) else { return e };
+    let explicit = matches!(method, Method::Tsit45(_) | Method::Rk4 { .. });
+    let stiff = if explicit { ", or a stiff integrator (--integrator bdf)" } else { "" };
+    let budget = if matches!(e, SimulationError::OverBudget { .. }) { ", or raise the budget with --limit rhs=N" } else { "" };
+    e.with_cause(format!("the scenario's fastest time scale is {ts}: try a smaller {}{stiff}{budget}", ts.key))
 }
 
 /// Runs `m` with every joint locked at its initial angle for `t_end` s and returns each

@@ -2,6 +2,7 @@
 
 use crate::math::Real;
 use crate::run::SimulationError;
+use crate::scenario::{ATOL_RANGE, RTOL_RANGE};
 
 /// Integration method and its parameters.
 ///
@@ -58,24 +59,23 @@ impl Method {
         }
     }
 
-    /// Refuses settings that cannot work with rows every `sample_interval` s.
-    pub(crate) fn check(&self, sample_interval: Real) -> Result<(), SimulationError> {
+    /// Refuses settings that cannot work with rows every `sample_interval` s, or tolerances
+    /// outside [`RTOL_RANGE`] and [`ATOL_RANGE`] (why: there).
+    pub fn check(&self, sample_interval: Real) -> Result<(), SimulationError> {
         let bad = |key: &str, v: Real, reason: &str| SimulationError::BadSetting {
             key: key.into(),
-            value: if v.abs() >= 1e6 { sci(v) } else { v.to_string() },
+            value: if v.abs() >= 1e6 || (v != 0.0 && v.abs() < 1e-4) { sci(v) } else { v.to_string() },
             reason: reason.into(),
         };
         match *self {
             Method::Rk4 { dt } if !(dt > 0.0 && dt.is_finite()) => Err(bad("--dt", dt, "must be > 0")),
             Method::Rk4 { dt } if dt > sample_interval => Err(bad("--dt", dt, "must not exceed sample_interval")),
             Method::Tsit45(t) | Method::Bdf(t) | Method::Esdirk34(t) => {
-                if !(t.rtol > 0.0 && t.rtol < 1.0) {
-                    Err(bad("--rtol", t.rtol, "must lie in (0, 1)"))
-                } else if !(t.atol > 0.0 && t.atol.is_finite()) {
-                    Err(bad("--atol", t.atol, "must be > 0"))
-                } else {
-                    Ok(())
-                }
+                let range = |key: &str, v: Real, (lo, hi): (Real, Real), why: &str| {
+                    if v >= lo && v <= hi { Ok(()) } else { Err(bad(key, v, &format!("must lie in [{}, {}] ({why})", sci(lo), sci(hi)))) }
+                };
+                range("--rtol", t.rtol, RTOL_RANGE, "tighter promises more than f64 steps deliver; looser cannot meet model.md §7")?;
+                range("--atol", t.atol, ATOL_RANGE, "tighter promises more than f64 delivers; looser exceeds model.md §7 per step")
             }
             Method::Rk4 { .. } => Ok(()),
         }

@@ -15,7 +15,10 @@
 //! Samples between steps of the adaptive methods come from each method's own interpolant.
 //! At a switch the controller's locks change discontinuously: the solver stops exactly there
 //! and restarts from the same state (BDF at order 1). After every step the model checks its
-//! state ([`OdeModel::check_state`]) and a blow-up names the entry.
+//! state ([`OdeModel::check_state`]) and a blow-up names the entry. An adaptive run stops
+//! when it exceeds its budget of right-hand-side evaluations per simulated second
+//! ([`set_rhs_budget`], `--limit rhs`); a run that diverges or goes over budget is blamed
+//! on the scenario's fastest time scale ([`OdeModel::time_scales`], `stiffness.rs`), by key.
 
 mod diffsol_run;
 mod driver;
@@ -27,11 +30,13 @@ mod ode_model;
 mod partial_pivot_lu;
 mod recorder;
 mod rk4;
+mod stiffness;
 mod structured_newton;
 
-pub use diffsol_run::NEWTON_SYSTEM_FROM_LINKS;
+pub use diffsol_run::{NEWTON_SYSTEM_FROM_LINKS, set_rhs_budget};
 pub use driver::{locked_joint_deflection, simulate, simulate_span};
 pub use low_rank_newton::{LowRankNewton, MAX_SIGNALS, SplitJacobian};
 pub use method::{Method, Tolerances, sci};
 pub use ode_model::{InitialCondition, OdeModel};
+pub use stiffness::{TimeScale, controller_time_scales, fastest, pad_time_scales};
 pub use structured_newton::NewtonSystem;

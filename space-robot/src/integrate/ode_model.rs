@@ -6,6 +6,7 @@ use crate::model::Model;
 use crate::run::SimulationError;
 use crate::trajectory::Row;
 
+use super::stiffness::{TimeScale, controller_time_scales};
 use super::structured_newton::NewtonSystem;
 
 /// A model written as dx/dt = f(t, x; modes), integrable by [`crate::integrate::simulate`].
@@ -46,6 +47,12 @@ pub trait OdeModel: Sync {
     /// [`super::NEWTON_SYSTEM_FROM_LINKS`] links on.
     fn newton_system(&self) -> Option<Box<dyn NewtonSystem>> {
         None
+    }
+    /// The model's physical time scales by scenario key, for the message of a run that
+    /// diverges or goes over budget; default the controller's (locks, joint damping, tip
+    /// PID).
+    fn time_scales(&self) -> Vec<TimeScale> {
+        controller_time_scales(self.model())
     }
 }
 

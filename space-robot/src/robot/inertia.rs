@@ -60,7 +60,11 @@ pub fn mass_matrix(robot: &Robot, kin: &Kinematics) -> DMatrix<Real> {
 /// The tip PID's velocity gain K_D acts on this mass; an explicit step is stable only for
 /// dt < 2 m_eff / K_D.
 pub fn tip_effective_mass(robot: &Robot, kin: &Kinematics, pair: [usize; 2]) -> Real {
-    let m = mass_matrix(robot, kin);
+    tip_effective_mass_in(&mass_matrix(robot, kin), kin, pair)
+}
+
+/// [`tip_effective_mass`] with the joint-space inertia `m` at `kin` already built.
+pub fn tip_effective_mass_in(m: &DMatrix<Real>, kin: &Kinematics, pair: [usize; 2]) -> Real {
     let idx = [0, 1, 2, joint_index(pair[0]), joint_index(pair[1])];
     let mr = DMatrix::from_fn(5, 5, |a, b| m[(idx[a], idx[b])]);
     let tip = kin.tip();

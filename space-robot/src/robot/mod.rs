@@ -8,6 +8,6 @@ mod kinematics;
 mod momentum;
 
 pub use geometry::Robot;
-pub use inertia::{joint_index, mass_matrix, tip_effective_mass};
+pub use inertia::{joint_index, mass_matrix, tip_effective_mass, tip_effective_mass_in};
 pub use kinematics::{Kinematics, TwoJointArm};
 pub use momentum::{BodyMotion, SystemMomentum};

@@ -3,7 +3,8 @@
 //!
 //! Two kinds:
 //!
-//! * [`Limits`]: work budgets (samples, links, polygon vertices, steps). A real study may
+//! * [`Limits`]: work budgets (samples, links, polygon vertices, steps, right-hand-side
+//!   evaluations of the adaptive integrators). A real study may
 //!   need more, so each can be raised on the command line with `--limit KEY=VALUE`; the
 //!   refusal message names the key.
 //! * Magnitude bounds (constants): positions, sizes, angles, masses, gains. They are
@@ -34,17 +35,31 @@ pub struct Limits {
     /// Fixed steps of one run (Rapier: steps × substeps; RK4: steps); default 5e7, about
     /// 6 min of Rapier at 7.5 µs a step (RK4 on the paper stage needs 1.2e7). Key `steps`.
     pub max_steps: u64,
+    /// Right-hand-side evaluations of one adaptive run (Tsit45, BDF, ESDIRK34) per simulated
+    /// second, Newton iterations and Jacobians included; default 2e6. Derived from the paper:
+    /// Tsit45, held by stability to about 9e4 steps per simulated second, needs 5.6e5 (BDF
+    /// 1e3); four times that is allowed. A run stops as soon as its evaluations exceed
+    /// `rhs × (t − t₀ + 1 s)` (the second's allowance is for a start-up transient), so one
+    /// adaptive run does at most `rhs × (duration + 1 s)` evaluations. Pads of 1e12 N/m need
+    /// 8e6 (Tsit45) to 1e7 (BDF) a second and stop within 0.3 s of simulated time. Key `rhs`.
+    pub max_rhs_per_second: u64,
 }
 
 impl Default for Limits {
     fn default() -> Self {
-        Self { max_samples: 200_000, max_links: 128, max_polygon_vertices: 1_000, max_steps: 50_000_000 }
+        Self {
+            max_samples: 200_000,
+            max_links: 128,
+            max_polygon_vertices: 1_000,
+            max_steps: 50_000_000,
+            max_rhs_per_second: DEFAULT_RHS_PER_SECOND,
+        }
     }
 }
 
 impl Limits {
     /// Raises (or lowers) one budget from `KEY=VALUE` (`samples`, `links`, `vertices`,
-    /// `steps`).
+    /// `steps`, `rhs`).
     pub fn set(&mut self, spec: &str) -> Result<(), ScenarioError> {
         let bad = |reason: &str| ScenarioError::invalid("--limit", spec, reason);
         let (key, value) = spec.split_once('=').ok_or_else(|| bad("expected KEY=VALUE, e.g. samples=500000"))?;
@@ -58,18 +73,28 @@ impl Limits {
             "links" => self.max_links = small(v)?,
             "vertices" => self.max_polygon_vertices = small(v)?,
             "steps" => self.max_steps = v,
-            _ => return Err(bad("KEY must be one of samples, links, vertices, steps")),
+            "rhs" => self.max_rhs_per_second = v,
+            _ => return Err(bad("KEY must be one of samples, links, vertices, steps, rhs")),
         }
         Ok(())
     }
 }
 
-/// Most steps of one stiff adaptive run (BDF, ESDIRK34; Tsit45, bound by stability to
-/// millions of steps, gets 50 times as many). The paper's stage takes 760 BDF
-/// steps at rtol 1e-8 and 3 652 at 1e-10; a run needing 1e6 is far outside what the
-/// models are for (pads of 1e12 N/m take 3.8e6 steps per simulated second) and stops with
-/// that reason instead of running for hours.
-pub const MAX_ADAPTIVE_STEPS: u64 = 1_000_000;
+/// Bounds of the adaptive integrators' relative tolerance `--rtol`. Below 1e-13 (about
+/// 450 ε) the tolerance promises more than f64 steps deliver: every step rounds at ε
+/// relative to the state, and a run takes 1e3–1e5 steps, so the accumulated rounding alone
+/// exceeds it (the work-precision study's tightest reference is 1e-12). Above 1e-2 the
+/// step-size control leaves the asymptotic regime its error estimates assume, and no result
+/// can be held to model.md §7's 1e-3 m on a 3 m arm.
+pub const RTOL_RANGE: (Real, Real) = (1e-13, 1e-2);
+/// Bounds of the absolute tolerance `--atol` (state units: m, rad, kg m/s, kg m²/s). Below
+/// 1e-15 it promises more than f64 delivers for entries of the order of 1 (each step rounds
+/// them at 2.2e-16 of their size); from about 1e-30 the first step underflows ("step size
+/// is too small at time = 0"). The work-precision study's tightest is 1e-14. Above 1e-3 an
+/// entry may be wrong by more than the §7 tolerances (1 mm, 1 mrad) per step.
+pub const ATOL_RANGE: (Real, Real) = (1e-15, 1e-3);
+/// The default of [`Limits::max_rhs_per_second`].
+pub const DEFAULT_RHS_PER_SECOND: u64 = 2_000_000;
 /// Largest scenario file read, bytes (the paper's is 2 kB).
 pub const MAX_FILE_BYTES: u64 = 1 << 20;
 /// Largest |coordinate| of any position (base, obstacle centre, path point), m. At 1 km an
