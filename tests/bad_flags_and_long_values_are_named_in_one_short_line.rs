@@ -23,11 +23,11 @@ fn scratch(name: &str, text: &str) -> String {
 
 /// A two-second paper scenario with stage I only: refused runs never get far, and a run that
 /// is not refused stays short.
-fn short() -> String {
+fn short(name: &str) -> String {
     let head = &PAPER_TOML[..PAPER_TOML.find("[[stages]]").unwrap()];
     let text =
         head.replace("duration = 60.0", "duration = 2.0") + "[[stages]]\nname = \"I\"\nschedule = [{ time = 0.0, active = [1, 4] }]\n";
-    scratch("short", &text)
+    scratch(name, &text)
 }
 
 /// Exit 2, one line, naming every one of `needles` and none of `absent`.
@@ -51,10 +51,11 @@ fn a_hundred_thousand_masses_give_a_short_line_that_counts_them() {
 
 #[test]
 fn a_study_length_blames_its_flag_not_duration() {
-    let s = short();
+    let s = short("study");
     for d in ["0", "0.013", "-1", "NaN", "3.0"] {
         let out = std::env::temp_dir().join(format!("xcheck-flags-{}-bench", std::process::id()));
-        let case = xcheck(&["bench", "--scenario", &s, "--stage", "I", "--convergence", d, "--out", out.to_str().unwrap()]);
+        let flag = format!("--convergence={d}");
+        let case = xcheck(&["bench", "--scenario", &s, "--stage", "I", &flag, "--out", out.to_str().unwrap()]);
         refused(case, &[&format!("--convergence = {d}")], &["duration ="]);
     }
     let out = std::env::temp_dir().join(format!("xcheck-flags-{}-compare", std::process::id()));
@@ -76,7 +77,7 @@ fn a_study_length_blames_its_flag_not_duration() {
 
 #[test]
 fn a_step_given_to_an_adaptive_integrator_alone_is_refused() {
-    let s = short();
+    let s = short("dt");
     for integrator in ["esdirk34", "bdf", "tsit45"] {
         for model in ["rigid", "bondgraph"] {
             let case = xcheck(&["simulate", "--model", model, "--scenario", &s, "--integrator", integrator, "--dt", "1e-4", "--out", "-"]);
@@ -90,7 +91,7 @@ fn a_step_given_to_an_adaptive_integrator_alone_is_refused() {
 
 #[test]
 fn tolerances_beyond_their_bounds_are_refused_up_front() {
-    let s = short();
+    let s = short("tolerances");
     for (flag, value, shown) in [
         ("--atol", "1e-300", "1e-300"),
         ("--atol", "1e-16", "1e-16"),

@@ -34,9 +34,15 @@ fn scenario(name: &str, duration: f64, edits: &[(&str, &str)]) -> std::path::Pat
 
 /// Simulates `model` with `integrator` on `file`: exit code and stderr, within the guard.
 fn simulate(file: &std::path::Path, model: &str, integrator: &str) -> (Option<i32>, String) {
+    simulate_with(file, model, integrator, &[])
+}
+
+/// [`simulate`] with more arguments before the command, e.g. `--limit`.
+fn simulate_with(file: &std::path::Path, model: &str, integrator: &str, global: &[&str]) -> (Option<i32>, String) {
     let out = file.with_extension("csv");
     let start = Instant::now();
     let o = Command::new(env!("CARGO_BIN_EXE_xcheck"))
+        .args(global)
         .args(["--quiet", "simulate", "--model", model, "--integrator", integrator, "--stage", "sw"])
         .arg("--scenario")
         .arg(file)
@@ -77,8 +83,10 @@ fn tsit45_on_heavily_damped_pads_stops_at_once_naming_the_damping() {
 #[test]
 fn bdf_on_stiff_pads_stops_at_its_budget_naming_the_pads() {
     // BDF follows the undamped 1e6 rad/s pad oscillation: 1e7 evaluations a simulated second.
+    // (A lowered budget keeps the test short; the default stops it at about 0.26 s.)
     let file = scenario("bdf-pads", 1.0, &[("stiffness = 5.0e4", "stiffness = 1.0e12")]);
-    stops_naming(simulate(&file, "bondgraph", "bdf"), &["--limit rhs", "pads.stiffness = 1e12"]);
+    let case = simulate_with(&file, "bondgraph", "bdf", &["--limit", "rhs=500000"]);
+    stops_naming(case, &["--limit rhs=500000", "pads.stiffness = 1e12"]);
 }
 
 #[test]
