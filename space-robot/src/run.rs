@@ -48,7 +48,7 @@ pub enum SimulationError {
         reason: String,
         /// The physical cause the run is blamed on (the scenario's fastest time scale, by
         /// key and value, and what to try), when the model knows it.
-        cause: Option<String>,
+        cause: Option<Box<str>>,
     },
     /// An adaptive run used up its budget of right-hand-side evaluations (`--limit rhs`).
     #[error(
@@ -65,7 +65,7 @@ pub enum SimulationError {
         /// The budget per simulated second.
         per_second: u64,
         /// As in [`SimulationError::Diverged`].
-        cause: Option<String>,
+        cause: Option<Box<str>>,
     },
     /// A setting that cannot work, e.g. a step that does not divide the sample interval.
     #[error("{key} = {value}: {reason}")]
@@ -79,7 +79,7 @@ pub enum SimulationError {
     },
 }
 
-fn cause_text(cause: &Option<String>) -> String {
+fn cause_text(cause: &Option<Box<str>>) -> String {
     cause.as_ref().map_or(String::new(), |c| format!("; {c}"))
 }
 
@@ -87,7 +87,7 @@ impl SimulationError {
     /// The same error with its physical cause, for a run that diverged or went over budget.
     pub fn with_cause(mut self, text: String) -> Self {
         match &mut self {
-            Self::Diverged { cause, .. } | Self::OverBudget { cause, .. } => *cause = Some(text),
+            Self::Diverged { cause, .. } | Self::OverBudget { cause, .. } => *cause = Some(text.into()),
             Self::BadSetting { .. } => {}
         }
         self
