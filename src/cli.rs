@@ -5,6 +5,7 @@ use std::path::{Path, PathBuf};
 use anyhow::{Context, Result};
 use clap::{Args, Parser, Subcommand, ValueEnum};
 use indicatif::{ProgressBar, ProgressStyle};
+use space_robot::PathRole::{Folder, Input, Output};
 use space_robot::Scenario;
 use space_robot::run::RunOutput;
 use space_robot::summary::RunSummary;
@@ -482,6 +483,7 @@ fn plan(scenario: Option<&Path>, stage: Option<&str>, json: Option<&Path>, plann
             return Err(bad(anyhow::anyhow!("--stage = {name}: that stage has a given schedule, not schedule = \"auto\"")));
         }
     }
+    claim_paths(&[(Input, "--scenario", scenario), (Output, "--json", json)])?;
     if let Some(path) = json {
         claim_json_target(path)?;
     }
@@ -639,10 +641,8 @@ fn compare_failure(e: compare::CompareError) -> Failure {
 
 fn compare(a: &CompareArgs) -> Result<i32, Failure> {
     let s = a.scenario.load()?;
-    if a.out.exists() && !a.out.is_dir() {
-        return Err(bad(anyhow::anyhow!("--out = {}: exists and is not a folder", a.out.display())));
-    }
-    space_robot::check_target(&a.out.join("report.json")).map_err(write_failure)?;
+    claim_paths(&[(Input, "--scenario", a.scenario.scenario.as_deref()), (Folder, "--out", Some(&a.out)), (Output, "--json", a.json.as_deref())])?;
+    compare::check_comparison_folder(&a.out).map_err(compare_failure)?;
     if let Some(path) = &a.json {
         claim_json_target(path)?;
     }
@@ -701,7 +701,7 @@ fn compare(a: &CompareArgs) -> Result<i32, Failure> {
         }
         extra.push(study.figure().map_err(compare_failure)?);
     }
-    let mut set = space_robot::OutputSet::new();
+    let mut set = compare::comparison_set(&a.out).map_err(compare_failure)?;
     compare::stage_outputs_with(&mut set, &a.out, &s, &results, &prov, &extra).map_err(compare_failure)?;
     if !plans.is_empty() {
         // How each automatic schedule was chosen: decisions and every candidate's scores.
@@ -761,6 +761,7 @@ fn convergence(scenario: &ScenarioArgs, stage: &str, out: &Path, duration: f64) 
     if s.stage(stage).map_err(bad)?.is_auto() {
         return Err(bad(anyhow::anyhow!("--stage = {stage}: plan it first (xcheck plan) and paste the schedule into the scenario")));
     }
+    claim_paths(&[(Input, "--scenario", scenario.scenario.as_deref()), (Folder, "--out", Some(out))])?;
     space_robot::check_target(&out.join("convergence.md")).map_err(write_failure)?;
     let study = compare::convergence::run(&s, stage, duration).map_err(compare_failure)?;
     if crate::outputs::human() {
@@ -782,6 +783,7 @@ fn bench(scenario: &ScenarioArgs, stage: &str, out: &Path, repeats: usize, quick
         return Err(bad(anyhow::anyhow!("--repeats = {repeats}: must lie in 1..=100 (the wall time is their median)")));
     }
     plan.repeats = repeats;
+    claim_paths(&[(Input, "--scenario", scenario.scenario.as_deref()), (Folder, "--out", Some(out))])?;
     space_robot::check_target(&out.join("study.csv")).map_err(write_failure)?;
     let study = with_count_bar(plan.settings.len() + 1, "study", |p| run_study(&s, &plan, p))?;
     study_outputs(&study.to_markdown(), study.write(out, &crate::outputs::provenance(&s)), out)
@@ -859,6 +861,12 @@ fn audit(a: &AuditArgs) -> Result<i32, Failure> {
     use space_robot::trajectory::{ReadOptions, SampleReader};
     let io_failure = |e: &dyn std::fmt::Display| Err(Failure::Runtime(anyhow::anyhow!("{e}")));
     let s = a.scenario.load()?;
+    claim_paths(&[
+        (Input, "the trajectory", Some(&a.trajectory)),
+        (Input, "--scenario", a.scenario.scenario.as_deref()),
+        (Input, "--columns", a.columns.as_deref()),
+        (Output, "--json", a.json.as_deref()),
+    ])?;
     if let Some(path) = &a.json {
         claim_json_target(path)?;
     }
@@ -932,12 +940,6 @@ fn run_model(model: ModelKind, s: &Scenario, stage: &str, solver: &SolverArgs, p
     })
 }
 
-/// Whether two output paths name one file: equal as written, or (when both exist) the same
-/// file on disk.
-fn same_file(a: &Path, b: &Path) -> bool {
-    a == b || matches!((std::fs::canonicalize(a), std::fs::canonicalize(b)), (Ok(x), Ok(y)) if x == y)
-}
-
 fn simulate(a: &SimulateArgs) -> Result<i32, Failure> {
     let s = a.scenario.load()?;
     let prov = crate::outputs::provenance(&s);
@@ -945,23 +947,17 @@ fn simulate(a: &SimulateArgs) -> Result<i32, Failure> {
     let s =
         if s.stage(&stage).map_err(bad)?.is_auto() { with_plans(&s, &plan_stages(&s, Some(&stage), PlannerModel::default())?) } else { s };
     let label = format!("{} {stage}", format!("{:?}", a.model).to_lowercase());
-    let path = a.out.clone().unwrap_or_else(|| PathBuf::from(format!("out/{stage}-{}.csv", format!("{:?}", a.model).to_lowercase())));
+    let model = format!("{:?}", a.model).to_lowercase();
+    let path = a.out.clone().unwrap_or_else(|| {
+        PathBuf::from("out").join(format!("{}-{}.csv", space_robot::file_name_part(&stage), space_robot::file_name_part(&model)))
+    });
     if let Some(json) = &a.json
         && is_stdout(json)
         && is_stdout(&path)
     {
         return Err(bad(anyhow::anyhow!("--out - and --json -: only one of them can go to standard output")));
     }
-    if let Some(json) = &a.json
-        && !is_stdout(json)
-        && same_file(json, &path)
-    {
-        return Err(bad(anyhow::anyhow!(
-            "--out {} and --json {}: the same file; the JSON would replace the trajectory",
-            path.display(),
-            json.display()
-        )));
-    }
+    claim_paths(&[(Input, "--scenario", a.scenario.scenario.as_deref()), (Output, "--out", Some(&path)), (Output, "--json", a.json.as_deref())])?;
     space_robot::check_target(&path).map_err(write_failure)?;
     if is_stdout(&path) {
         crate::outputs::take_stdout();
@@ -982,7 +978,6 @@ fn simulate(a: &SimulateArgs) -> Result<i32, Failure> {
         println!("wrote {}", path.display());
     }
     if let Some(json) = &a.json {
-        let model = format!("{:?}", a.model).to_lowercase();
         write_json(json, &compare::json::SimulateDocument::of(&prov, &model, &stage, &out, &summary))?;
     }
     Ok(0)
@@ -991,6 +986,14 @@ fn simulate(a: &SimulateArgs) -> Result<i32, Failure> {
 /// `-`: the output goes to standard output, which then carries nothing else of ours.
 fn is_stdout(path: &Path) -> bool {
     path.as_os_str() == "-"
+}
+
+/// Refuses, before anything runs, an output that is an input or another output, or any path
+/// inside an output folder, by file identity ([`space_robot::check_paths`]). Every command
+/// passes every path it reads and writes.
+fn claim_paths(paths: &[(space_robot::PathRole, &str, Option<&Path>)]) -> Result<(), Failure> {
+    let given: Vec<(space_robot::PathRole, &str, &Path)> = paths.iter().filter_map(|&(r, l, p)| Some((r, l, p?))).collect();
+    space_robot::check_paths(&given).map_err(write_failure)
 }
 
 /// Checks a `--json` target up front; `-` takes standard output from the human text.

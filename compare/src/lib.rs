@@ -34,4 +34,4 @@ pub use error::CompareError;
 pub use harness::{CompareOptions, compare_all, compare_stage};
 pub use models::{BUILTIN, ModelSettings, all_builtin, builtin};
 pub use result::{ModelRun, StageResult, exit_code};
-pub use write::{stage_outputs, stage_outputs_with, write_outputs};
+pub use write::{check_comparison_folder, comparison_set, is_comparison_output, stage_outputs, stage_outputs_with, write_outputs};

@@ -34,5 +34,8 @@ mod validate;
 
 pub use error::{ScenarioError, TrajectoryError};
 pub use model::Model;
-pub use output::{OutputError, OutputSet, TEMP_PREFIX, check_target, exit_removing_temps, write_file, write_file_parts};
+pub use output::{
+    OutputError, OutputSet, Owned, PathRole, TEMP_PREFIX, check_folder, check_paths, check_target, exit_removing_temps, file_name_part,
+    write_file, write_file_parts,
+};
 pub use scenario::{Limits, Scenario};

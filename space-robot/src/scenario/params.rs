@@ -306,8 +306,8 @@ impl StageParams {
         }
     }
 
-    /// The stage's output folder name: its name with every character other than a letter,
-    /// a digit, `-` and `_` replaced by `_`. Validation refuses two stages with one folder.
+    /// The stage's name as part of a file or folder name ([`crate::file_name_part`]).
+    /// Validation refuses two stages with one folder.
     ///
     /// ```
     /// let mut s = space_robot::Scenario::paper().stages[0].clone();
@@ -315,7 +315,7 @@ impl StageParams {
     /// assert_eq!(s.folder_name(), "x_y_z");
     /// ```
     pub fn folder_name(&self) -> String {
-        self.name.chars().map(|c| if c.is_alphanumeric() || c == '-' || c == '_' { c } else { '_' }).collect()
+        crate::file_name_part(&self.name)
     }
 
     /// The switches of a stage with a given schedule.

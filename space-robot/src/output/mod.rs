@@ -2,14 +2,21 @@
 //!
 //! * A regular file or a new path is written to a unique temporary file in the same folder,
 //!   then renamed over it, so a reader sees the old file or the whole new one, never a mix.
+//!   The temporary file's name is short (at most 56 bytes), so any final name the file
+//!   system takes can be written.
 //! * A symbolic link is followed: its target is written (the temporary file beside the
 //!   target) and the link stays a link.
 //! * A FIFO, a character device (`/dev/null`, a terminal) or `-` (standard output) is
 //!   streamed into, never replaced.
 //! * A directory, a socket or a block device is refused: [`OutputError::NotAFile`].
+//! * A folder a command owns ([`OutputSet::replacing_folder`]) is replaced as a whole: its
+//!   files are written into a new folder beside it, which is swapped in at the commit.
 //!
-//! Every live temporary file (and every folder created for one) is recorded in a
+//! Every live temporary file and folder (and every folder created for one) is recorded in a
 //! process-wide registry; [`exit_removing_temps`] removes them, for a signal handler.
+//!
+//! Which paths of one command name one file is [`check_paths`]'s (by device and inode);
+//! how a stage's or a model's name becomes a file name is [`file_name_part`]'s.
 //!
 //! ```
 //! let dir = tempfile::tempdir().unwrap();
@@ -17,6 +24,10 @@
 //! space_robot::write_file(&path, b"t\n0\n").unwrap();
 //! assert_eq!(std::fs::read(&path).unwrap(), b"t\n0\n");
 //! ```
+
+mod folder;
+mod identity;
+mod name;
 
 use std::fs::{self, OpenOptions, Permissions};
 use std::io::{self, Write};
@@ -26,7 +37,12 @@ use std::sync::{Mutex, MutexGuard, PoisonError};
 
 use tempfile::NamedTempFile;
 
-/// Every temporary file's name starts with this (then the final name and a random part).
+pub use folder::{Owned, check_folder};
+pub use identity::{PathRole, check_paths};
+pub use name::file_name_part;
+
+/// Every temporary file's and folder's name starts with this (then at most 40 bytes of the
+/// final name, a dot and a random part).
 pub const TEMP_PREFIX: &str = ".partial-";
 
 /// Why an output could not be written.
@@ -40,6 +56,35 @@ pub enum OutputError {
         path: String,
         /// What it is, e.g. `a directory`.
         kind: &'static str,
+    },
+    /// An output folder is something else: a file, a FIFO, the current folder. Bad input.
+    #[error("{path}: is {kind}, not a folder of outputs: refusing to write there")]
+    NotAFolder {
+        /// The path as given.
+        path: String,
+        /// What it is, e.g. `a regular file`.
+        kind: &'static str,
+    },
+    /// A folder replaced as a whole holds something its command does not write, which the
+    /// replacement would remove. Bad input.
+    #[error("{folder}: holds {path}, {what} this command does not write; refusing to replace the folder (it is replaced as a whole): move that away or choose another folder")]
+    Foreign {
+        /// The folder as given.
+        folder: String,
+        /// What it holds.
+        path: String,
+        /// What that is, e.g. `a symbolic link`.
+        what: &'static str,
+    },
+    /// Two paths of one command name one file (or one lies in an output folder). Bad input.
+    #[error("{second} and {first}: {reason}")]
+    Clash {
+        /// The earlier path, with the flag that named it.
+        first: String,
+        /// The later path, with its flag.
+        second: String,
+        /// Why that is refused.
+        reason: &'static str,
     },
     /// The path cannot be written: its folder cannot be created, access is denied, a loop of
     /// symbolic links. Bad input.
@@ -92,20 +137,23 @@ pub fn write_file_parts(path: &Path, parts: Vec<Vec<u8>>) -> Result<(), OutputEr
 /// any symbolic links). For refusing a bad `--out` before a long run.
 pub fn check_target(path: &Path) -> Result<(), OutputError> {
     match resolve(path)? {
-        Target::Replace { path: target, .. } => {
-            let mut dir = target.parent();
-            while let Some(d) = dir.filter(|d| !d.as_os_str().is_empty()) {
-                match fs::metadata(d) {
-                    Ok(m) if m.is_dir() => return Ok(()),
-                    Ok(_) => return Err(OutputError::Unusable { path: d.display().to_string(), message: "not a directory".into() }),
-                    Err(e) if e.kind() == io::ErrorKind::NotFound => dir = d.parent(),
-                    Err(e) => return Err(unusable(d, &e)),
-                }
-            }
-            Ok(())
-        }
+        Target::Replace { path: target, .. } => check_parents(&target),
         Target::Stdout | Target::Stream(_) => Ok(()),
     }
+}
+
+/// Checks that every existing ancestor of `path` up to the first one that exists is a folder.
+fn check_parents(path: &Path) -> Result<(), OutputError> {
+    let mut dir = path.parent();
+    while let Some(d) = dir.filter(|d| !d.as_os_str().is_empty()) {
+        match fs::metadata(d) {
+            Ok(m) if m.is_dir() => return Ok(()),
+            Ok(_) => return Err(OutputError::Unusable { path: d.display().to_string(), message: "not a directory".into() }),
+            Err(e) if e.kind() == io::ErrorKind::NotFound => dir = d.parent(),
+            Err(e) => return Err(unusable(d, &e)),
+        }
+    }
+    Ok(())
 }
 
 /// Several outputs written all or nothing: [`OutputSet::add`] stages each (a temporary file
@@ -126,6 +174,8 @@ pub fn check_target(path: &Path) -> Result<(), OutputError> {
 pub struct OutputSet {
     staged: Vec<Staged>,
     created_dirs: Vec<PathBuf>,
+    /// The folder replaced as a whole, if any ([`OutputSet::replacing_folder`]).
+    folder: Option<folder::WholeFolder>,
 }
 
 enum Staged {
@@ -150,6 +200,14 @@ impl OutputSet {
 
     /// Stages the concatenation of `parts` for `path`, as [`OutputSet::add`] does.
     pub fn add_parts(&mut self, path: &Path, parts: Vec<Vec<u8>>) -> Result<(), OutputError> {
+        if let Some(new) = self.folder.as_ref().map(|f| f.staged_path(path)).transpose()?.flatten() {
+            // A file of the replaced folder: written into the new folder, shown as given.
+            self.create_parents(&new)?;
+            let mut temp = LiveTemp::beside(&new, None)?;
+            temp.write(&parts).map_err(|e| io_error(path, &e))?;
+            self.staged.push(Staged::Temp { shown: path.into(), target: new, temp });
+            return Ok(());
+        }
         let staged = match resolve(path)? {
             Target::Stdout => Staged::Stream { shown: path.into(), target: None, parts },
             Target::Stream(target) => Staged::Stream { shown: path.into(), target: Some(target), parts },
@@ -164,8 +222,9 @@ impl OutputSet {
         Ok(())
     }
 
-    /// Streams every stream target, then renames every temporary file into place; returns
-    /// the paths as given. An error while streaming touches no final file name.
+    /// Streams every stream target, then renames every temporary file into place, then swaps
+    /// the replaced folder in; returns the paths as given. An error while streaming touches
+    /// no final file name.
     pub fn commit(mut self) -> Result<Vec<PathBuf>, OutputError> {
         let mut written = Vec::with_capacity(self.staged.len());
         for s in &self.staged {
@@ -181,6 +240,9 @@ impl OutputSet {
                     written.push(shown);
                 }
             }
+        }
+        if let Some(f) = self.folder.take() {
+            f.swap()?;
         }
         let mut live = registry();
         live.dirs.retain(|d| !self.created_dirs.contains(d));
@@ -218,6 +280,7 @@ impl OutputSet {
 impl Drop for OutputSet {
     fn drop(&mut self) {
         self.staged.clear(); // removes the temporary files
+        drop(self.folder.take()); // removes the new folder
         let mut live = registry();
         for d in self.created_dirs.iter().rev() {
             let _ = fs::remove_dir(d); // only if empty
@@ -242,6 +305,42 @@ fn resolve(path: &Path) -> Result<Target, OutputError> {
     if path.as_os_str() == "-" {
         return Ok(Target::Stdout);
     }
+    let (p, meta) = follow_links(path)?;
+    let Some(meta) = meta else { return Ok(Target::Replace { path: p, mode: None }) };
+    let ft = meta.file_type();
+    if ft.is_file() {
+        return Ok(Target::Replace { path: p, mode: Some(meta.permissions().mode() & 0o7777) });
+    }
+    if ft.is_fifo() || ft.is_char_device() {
+        return Ok(Target::Stream(p));
+    }
+    Err(OutputError::NotAFile { path: path.display().to_string(), kind: kind_of(ft) })
+}
+
+/// What a file type is, in words (`a directory`, `a FIFO`, …).
+fn kind_of(ft: fs::FileType) -> &'static str {
+    if ft.is_dir() {
+        "a directory"
+    } else if ft.is_file() {
+        "a regular file"
+    } else if ft.is_symlink() {
+        "a symbolic link"
+    } else if ft.is_fifo() {
+        "a FIFO"
+    } else if ft.is_char_device() {
+        "a character device"
+    } else if ft.is_block_device() {
+        "a block device"
+    } else if ft.is_socket() {
+        "a socket"
+    } else {
+        "not a regular file"
+    }
+}
+
+/// Follows the symbolic links that `path` itself is (not those of its folders, which the
+/// system follows): where they end and what is there (`None`: nothing yet).
+fn follow_links(path: &Path) -> Result<(PathBuf, Option<fs::Metadata>), OutputError> {
     if path.as_os_str().is_empty() {
         return Err(OutputError::Unusable { path: String::new(), message: "empty path".into() });
     }
@@ -249,33 +348,27 @@ fn resolve(path: &Path) -> Result<Target, OutputError> {
     for _ in 0..40 {
         let meta = match fs::symlink_metadata(&p) {
             Ok(m) => m,
-            Err(e) if e.kind() == io::ErrorKind::NotFound => return Ok(Target::Replace { path: p, mode: None }),
+            Err(e) if e.kind() == io::ErrorKind::NotFound => return Ok((p, None)),
             Err(e) => return Err(unusable(&p, &e)),
         };
-        let ft = meta.file_type();
-        if ft.is_symlink() {
-            let to = fs::read_link(&p).map_err(|e| unusable(&p, &e))?;
-            p = p.parent().map_or_else(|| to.clone(), |d| d.join(&to));
-            continue;
+        if !meta.file_type().is_symlink() {
+            return Ok((p, Some(meta)));
         }
-        if ft.is_file() {
-            return Ok(Target::Replace { path: p, mode: Some(meta.permissions().mode() & 0o7777) });
-        }
-        if ft.is_fifo() || ft.is_char_device() {
-            return Ok(Target::Stream(p));
-        }
-        let kind = if ft.is_dir() {
-            "a directory"
-        } else if ft.is_block_device() {
-            "a block device"
-        } else if ft.is_socket() {
-            "a socket"
-        } else {
-            "not a regular file"
-        };
-        return Err(OutputError::NotAFile { path: path.display().to_string(), kind });
+        let to = fs::read_link(&p).map_err(|e| unusable(&p, &e))?;
+        p = p.parent().map_or_else(|| to.clone(), |d| d.join(&to));
     }
     Err(OutputError::Unusable { path: path.display().to_string(), message: "too many levels of symbolic links".into() })
+}
+
+/// A short name for a temporary file or folder beside `target`: the prefix, at most 40
+/// bytes of the final name (on a character boundary) and a dot; the random part follows.
+fn temp_prefix(target: &Path) -> String {
+    let name = target.file_name().map_or_else(|| "out".into(), |n| n.to_string_lossy().into_owned());
+    let mut end = name.len().min(40);
+    while !name.is_char_boundary(end) {
+        end -= 1;
+    }
+    format!("{TEMP_PREFIX}{}.", &name[..end])
 }
 
 /// Writes `bytes` into an existing FIFO or character device, or standard output (`None`).
@@ -299,8 +392,7 @@ impl LiveTemp {
     /// Creates a temporary file in `target`'s folder, with `mode` (else 0666 less the umask).
     fn beside(target: &Path, mode: Option<u32>) -> Result<Self, OutputError> {
         let dir = target.parent().filter(|d| !d.as_os_str().is_empty()).unwrap_or(Path::new("."));
-        let name = target.file_name().map_or_else(|| "out".into(), |n| n.to_string_lossy().into_owned());
-        let prefix = format!("{TEMP_PREFIX}{name}.");
+        let prefix = temp_prefix(target);
         // Held from creation to registration, so a signal sees every temporary file.
         let mut live = registry();
         let file = tempfile::Builder::new()
@@ -348,26 +440,32 @@ impl Drop for LiveTemp {
     }
 }
 
-/// Live temporary files and the folders created for them.
+/// Live temporary files, temporary folders (removed with what they hold) and the folders
+/// created for them (removed only if empty).
 #[derive(Default)]
 struct Live {
     files: Vec<PathBuf>,
+    trees: Vec<PathBuf>,
     dirs: Vec<PathBuf>,
 }
 
-static LIVE: Mutex<Live> = Mutex::new(Live { files: Vec::new(), dirs: Vec::new() });
+static LIVE: Mutex<Live> = Mutex::new(Live { files: Vec::new(), trees: Vec::new(), dirs: Vec::new() });
 
 fn registry() -> MutexGuard<'static, Live> {
     LIVE.lock().unwrap_or_else(PoisonError::into_inner)
 }
 
-/// Removes every live temporary file (and every folder created for one, if empty) and exits
+/// Removes every live temporary file and folder (and every folder created for one, if
+/// empty) and exits
 /// the process with `code`. Holds the registry to the end, so no other thread can create or
 /// rename a temporary file meanwhile. Meant for a signal-handling thread (not a handler).
 pub fn exit_removing_temps(code: i32) -> ! {
     let live = registry();
     for f in &live.files {
         let _ = fs::remove_file(f);
+    }
+    for t in &live.trees {
+        let _ = fs::remove_dir_all(t);
     }
     for d in live.dirs.iter().rev() {
         let _ = fs::remove_dir(d);
@@ -396,143 +494,6 @@ fn io_error(path: &Path, e: &io::Error) -> OutputError {
     OutputError::Io { path: path.display().to_string(), message: e.to_string() }
 }
 
+
 #[cfg(test)]
-mod tests {
-    use super::*;
-
-    fn temps_in(dir: &Path) -> Vec<String> {
-        fs::read_dir(dir)
-            .unwrap()
-            .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
-            .filter(|n| n.starts_with(TEMP_PREFIX))
-            .collect()
-    }
-
-    #[test]
-    fn a_regular_file_is_replaced_whole_keeping_its_mode() {
-        let dir = tempfile::tempdir().unwrap();
-        let p = dir.path().join("a.csv");
-        fs::write(&p, "old contents, longer than the new").unwrap();
-        fs::set_permissions(&p, Permissions::from_mode(0o640)).unwrap();
-        write_file(&p, b"new").unwrap();
-        assert_eq!(fs::read(&p).unwrap(), b"new");
-        assert_eq!(fs::metadata(&p).unwrap().permissions().mode() & 0o777, 0o640);
-        assert!(temps_in(dir.path()).is_empty());
-    }
-
-    #[test]
-    fn missing_folders_are_created_and_removed_again_on_error() {
-        let dir = tempfile::tempdir().unwrap();
-        let mut set = OutputSet::new();
-        set.add(&dir.path().join("x/y/a.txt"), b"a".to_vec()).unwrap();
-        assert!(dir.path().join("x/y").is_dir());
-        let e = set.add(&dir.path().join("x"), b"b".to_vec()).unwrap_err();
-        assert!(matches!(e, OutputError::NotAFile { kind: "a directory", .. }), "{e}");
-        drop(set);
-        assert_eq!(fs::read_dir(dir.path()).unwrap().count(), 0, "the set left something");
-    }
-
-    #[test]
-    fn a_file_as_folder_is_bad_input_and_check_target_agrees() {
-        let dir = tempfile::tempdir().unwrap();
-        let f = dir.path().join("file");
-        fs::write(&f, "x").unwrap();
-        let p = f.join("a.csv");
-        let e = write_file(&p, b"a").unwrap_err();
-        assert!(e.is_bad_input(), "{e}");
-        assert!(check_target(&p).is_err());
-        assert!(check_target(&dir.path().join("new/deeper/a.csv")).is_ok());
-        assert!(!dir.path().join("new").exists(), "check_target created something");
-        assert!(check_target(dir.path()).unwrap_err().to_string().contains("is a directory"));
-        assert_eq!(fs::read(&f).unwrap(), b"x");
-    }
-
-    #[test]
-    fn a_symlink_loop_is_refused() {
-        let dir = tempfile::tempdir().unwrap();
-        let a = dir.path().join("a");
-        std::os::unix::fs::symlink("b", &a).unwrap();
-        std::os::unix::fs::symlink("a", dir.path().join("b")).unwrap();
-        let e = write_file(&a, b"x").unwrap_err();
-        assert!(e.to_string().contains("symbolic links"), "{e}");
-    }
-
-    #[test]
-    fn a_dangling_symlink_gets_its_target_created() {
-        let dir = tempfile::tempdir().unwrap();
-        let link = dir.path().join("link.csv");
-        std::os::unix::fs::symlink("sub/target.csv", &link).unwrap();
-        write_file(&link, b"data").unwrap();
-        assert!(fs::symlink_metadata(&link).unwrap().file_type().is_symlink());
-        assert_eq!(fs::read(dir.path().join("sub/target.csv")).unwrap(), b"data");
-    }
-
-    #[test]
-    fn a_committed_set_leaves_no_record() {
-        let dir = tempfile::tempdir().unwrap();
-        let mut set = OutputSet::new();
-        set.add(&dir.path().join("n/a.txt"), b"a".to_vec()).unwrap();
-        set.add(&dir.path().join("n/b.txt"), b"b".to_vec()).unwrap();
-        let written = set.commit().unwrap();
-        assert_eq!(written, [dir.path().join("n/a.txt"), dir.path().join("n/b.txt")]);
-        let live = registry();
-        assert!(!live.dirs.iter().any(|d| d.starts_with(dir.path())));
-        assert!(!live.files.iter().any(|f| f.starts_with(dir.path())));
-    }
-
-    proptest::proptest! {
-        // Each case syncs up to five files; 64 cases keep this near a second.
-        #![proptest_config(proptest::prelude::ProptestConfig::with_cases(64))]
-        /// Whatever the bytes and however many files, a committed set holds exactly them and
-        /// no temporary file; an uncommitted one leaves the folder as it was.
-        #[test]
-        fn a_set_writes_exactly_its_bytes(files in proptest::collection::vec(proptest::collection::vec(proptest::num::u8::ANY, 0..2000), 1..6), commit: bool) {
-            let dir = tempfile::tempdir().unwrap();
-            let mut set = OutputSet::new();
-            for (i, bytes) in files.iter().enumerate() {
-                set.add(&dir.path().join(format!("d{}/f{i}.bin", i % 2)), bytes.clone()).unwrap();
-            }
-            if commit {
-                set.commit().unwrap();
-                for (i, bytes) in files.iter().enumerate() {
-                    proptest::prop_assert_eq!(&fs::read(dir.path().join(format!("d{}/f{i}.bin", i % 2))).unwrap(), bytes);
-                }
-                for d in ["d0", "d1"].iter().map(|d| dir.path().join(d)).filter(|d| d.exists()) {
-                    proptest::prop_assert!(temps_in(&d).is_empty());
-                }
-            } else {
-                drop(set);
-                proptest::prop_assert_eq!(fs::read_dir(dir.path()).unwrap().count(), 0);
-            }
-        }
-    }
-
-    /// Threads writing different contents to one path: every write succeeds and every read
-    /// sees one whole content. A fixed temporary name (the old writer) fails this at once: a
-    /// writer's rename finds its temporary file already renamed away by another.
-    #[test]
-    fn concurrent_writers_never_mix() {
-        let dir = tempfile::tempdir().unwrap();
-        let p = dir.path().join("shared.csv");
-        let contents: Vec<Vec<u8>> = (0..4u8).map(|k| vec![b'a' + k; 64 * 1024 + usize::from(k) * 1000]).collect();
-        write_file(&p, contents[0].as_slice()).unwrap();
-        std::thread::scope(|s| {
-            for c in &contents {
-                let p = &p;
-                s.spawn(move || {
-                    for _ in 0..50 {
-                        write_file(p, c.as_slice()).unwrap();
-                    }
-                });
-            }
-            s.spawn(|| {
-                for _ in 0..200 {
-                    let got = fs::read(&p).unwrap();
-                    assert!(contents.contains(&got), "a mixed file of {} bytes", got.len());
-                }
-            });
-        });
-        assert!(contents.contains(&fs::read(&p).unwrap()));
-        assert!(temps_in(dir.path()).is_empty());
-    }
-}
+mod tests;
