@@ -272,7 +272,9 @@ struct CompareArgs {
     stage: String,
     #[command(flatten)]
     solver: SolverArgs,
-    /// Output directory.
+    /// Output directory, replaced as a whole: the new run's files go into a new folder
+    /// beside it, swapped in at the end. An existing one may hold only a comparison's
+    /// outputs (report.*, plans.json, stage folders of CSV, SVG and PNG files).
     #[arg(long, default_value = "out/compare")]
     out: PathBuf,
     /// The models to run, comma-separated (default: every built-in model).
@@ -402,7 +404,7 @@ fn scenario_links(n: usize) -> Result<i32, Failure> {
 
 /// Loads a scenario file within this invocation's limits.
 fn load(path: &Path) -> Result<Scenario, Failure> {
-    Scenario::from_file_with(path, &limits()).map_err(bad)
+    Scenario::from_file_with(path, &limits()).map_err(|e| if e.is_out_of_memory() { Failure::Runtime(e.into()) } else { bad(e) })
 }
 
 /// Plans every automatic stage of `s` (or only `only`), printing progress and the result.
@@ -628,12 +630,15 @@ fn stage_pairs(s: &Scenario, stage: Option<&str>) -> Vec<[usize; 2]> {
 }
 
 /// Maps a comparison error to an exit class: bad input (2) or a runtime failure (3).
-fn compare_failure(e: compare::CompareError) -> Failure {
+pub(crate) fn compare_failure(e: compare::CompareError) -> Failure {
     match &e {
         compare::CompareError::Output(o) | compare::CompareError::Trajectory(space_robot::TrajectoryError::Output(o)) => {
             if o.is_bad_input() { bad(e) } else { Failure::Runtime(e.into()) }
         }
-        compare::CompareError::Simulation { source: space_robot::run::SimulationError::Diverged { .. }, .. }
+        compare::CompareError::Simulation {
+            source: space_robot::run::SimulationError::Diverged { .. } | space_robot::run::SimulationError::OutOfMemory(_),
+            ..
+        }
         | compare::CompareError::Plot { .. } => Failure::Runtime(e.into()),
         _ => bad(e),
     }
@@ -641,7 +646,11 @@ fn compare_failure(e: compare::CompareError) -> Failure {
 
 fn compare(a: &CompareArgs) -> Result<i32, Failure> {
     let s = a.scenario.load()?;
-    claim_paths(&[(Input, "--scenario", a.scenario.scenario.as_deref()), (Folder, "--out", Some(&a.out)), (Output, "--json", a.json.as_deref())])?;
+    claim_paths(&[
+        (Input, "--scenario", a.scenario.scenario.as_deref()),
+        (Folder, "--out", Some(&a.out)),
+        (Output, "--json", a.json.as_deref()),
+    ])?;
     compare::check_comparison_folder(&a.out).map_err(compare_failure)?;
     if let Some(path) = &a.json {
         claim_json_target(path)?;
@@ -957,7 +966,11 @@ fn simulate(a: &SimulateArgs) -> Result<i32, Failure> {
     {
         return Err(bad(anyhow::anyhow!("--out - and --json -: only one of them can go to standard output")));
     }
-    claim_paths(&[(Input, "--scenario", a.scenario.scenario.as_deref()), (Output, "--out", Some(&path)), (Output, "--json", a.json.as_deref())])?;
+    claim_paths(&[
+        (Input, "--scenario", a.scenario.scenario.as_deref()),
+        (Output, "--out", Some(&path)),
+        (Output, "--json", a.json.as_deref()),
+    ])?;
     space_robot::check_target(&path).map_err(write_failure)?;
     if is_stdout(&path) {
         crate::outputs::take_stdout();

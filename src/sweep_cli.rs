@@ -58,7 +58,8 @@ enum SweepCommand {
         #[arg(long)]
         out: PathBuf,
     },
-    /// Write the full compare report (plots, animation) of one case: DIR/reports/ID/.
+    /// Write the full compare report (plots, animation) of one case: DIR/reports/ID/, replaced
+    /// as a whole.
     Report {
         /// The campaign folder.
         dir: PathBuf,
@@ -206,7 +207,7 @@ fn report(dir: &Path, case: &str, limits: &space_robot::Limits) -> Result<i32, F
         print!("{}", compare::report::text_summary(&results));
     }
     let out = dir.join("reports").join(&c.id);
-    let files = compare::write_outputs(&out, &s, &results).map_err(|e| Failure::Runtime(e.into()))?;
+    let files = compare::write_outputs(&out, &s, &results).map_err(crate::cli::compare_failure)?;
     say!("wrote {} files; open {}", files.len(), out.join("report.html").display());
     Ok(compare::exit_code(&results))
 }

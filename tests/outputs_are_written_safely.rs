@@ -1,6 +1,7 @@
 //! Guards how `xcheck` writes its outputs: a symlink is followed, a FIFO, a device or `-` is
 //! streamed into and never replaced, a directory is refused before the run, an error or a
-//! signal leaves no temporary file, and two runs on one path never leave a mixed file.
+//! signal leaves no temporary file or folder, and two runs on one path never leave a mixed
+//! file.
 
 use std::os::unix::fs::FileTypeExt;
 use std::path::{Path, PathBuf};
@@ -177,41 +178,51 @@ fn a_failing_compare_leaves_no_temp_and_no_output() {
     let dir = tempfile::tempdir().unwrap();
     let scenario = short_scenario(dir.path());
     let out = dir.path().join("cmp");
-    // report.html is staged last, after every CSV, plot and report.json.
+    // A folder where report.html goes: the folder, replaced as a whole, is refused up front.
     std::fs::create_dir_all(out.join("report.html")).unwrap();
     let o = xcheck(&["compare", "--scenario", scenario.to_str().unwrap(), "--stage", "I", "--out", out.to_str().unwrap()]);
     assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
-    assert!(stderr(&o).contains("report.html") && stderr(&o).contains("is a directory"), "{}", stderr(&o));
+    assert!(stderr(&o).contains("report.html") && stderr(&o).contains("a directory"), "{}", stderr(&o));
     assert!(temps_below(&out).is_empty(), "{:?}", temps_below(&out));
     let left: Vec<_> = std::fs::read_dir(&out).unwrap().map(|e| e.unwrap().file_name()).collect();
     assert_eq!(left, ["report.html"], "outputs or folders were left");
 }
 
-/// Runs `compare` into a folder whose report.json is a FIFO nobody reads: every other file
-/// is staged as a temporary file and the run waits. Then `signal` must remove them all.
+/// Files staged in a temporary folder (a new comparison folder) directly in `dir`.
+fn staged_in(dir: &Path) -> usize {
+    let staging = std::fs::read_dir(dir).unwrap().map(|e| e.unwrap().path());
+    let mut n = 0;
+    for p in staging.filter(|p| p.is_dir() && p.file_name().unwrap().to_string_lossy().starts_with(space_robot::TEMP_PREFIX)) {
+        let mut stack = vec![p];
+        while let Some(d) = stack.pop() {
+            for e in std::fs::read_dir(&d).into_iter().flatten().flatten() {
+                if e.path().is_dir() { stack.push(e.path()) } else { n += 1 }
+            }
+        }
+    }
+    n
+}
+
+/// Runs `compare` into a new folder and sends `signal` once five of its files are staged
+/// (in the new folder beside it); then every temporary file and folder must be gone.
 fn interrupted_compare(signal: i32) -> (Option<i32>, Vec<PathBuf>, Vec<std::ffi::OsString>) {
     let dir = tempfile::tempdir().unwrap();
     let scenario = short_scenario(dir.path());
     let out = dir.path().join("cmp");
-    std::fs::create_dir(&out).unwrap();
-    mkfifo(&out.join("report.json"));
     let mut child = spawn(&["compare", "--scenario", scenario.to_str().unwrap(), "--stage", "I", "--out", out.to_str().unwrap()]);
     let start = Instant::now();
-    // Stage I: two CSVs, four SVG and four PNG plots, the animation; then report.html.
-    while temps_below(&out).len() < 12 {
+    // Stage I: three CSVs, four SVG and four PNG plots, the animation; then the reports.
+    while staged_in(dir.path()) < 5 {
         assert!(child.try_wait().unwrap().is_none(), "compare ended before staging its outputs");
         assert!(start.elapsed() < Duration::from_secs(300), "compare staged nothing in 300 s");
-        std::thread::sleep(Duration::from_millis(50));
+        std::thread::sleep(Duration::from_millis(2));
     }
-    // The writer now waits on the FIFO with every temporary file in place.
-    std::thread::sleep(Duration::from_millis(200));
-    assert!(child.try_wait().unwrap().is_none());
     // SAFETY: sending a signal to our own child process.
     assert_eq!(unsafe { libc::kill(child.id() as libc::pid_t, signal) }, 0);
     let status = child.wait().unwrap();
-    let mut left: Vec<_> = std::fs::read_dir(&out).unwrap().map(|e| e.unwrap().file_name()).collect();
+    let mut left: Vec<_> = std::fs::read_dir(dir.path()).unwrap().map(|e| e.unwrap().file_name()).collect();
     left.sort();
-    (status.code(), temps_below(&out), left)
+    (status.code(), temps_below(dir.path()), left)
 }
 
 #[test]
@@ -219,7 +230,7 @@ fn sigint_removes_every_temp_file_and_exits_130() {
     let (code, temps, left) = interrupted_compare(libc::SIGINT);
     assert_eq!(code, Some(130));
     assert!(temps.is_empty(), "{temps:?}");
-    assert_eq!(left, ["report.json"], "outputs or folders were left");
+    assert_eq!(left, ["short.toml"], "outputs or folders were left");
 }
 
 #[test]
@@ -227,7 +238,7 @@ fn sigterm_removes_every_temp_file_and_exits_143() {
     let (code, temps, left) = interrupted_compare(libc::SIGTERM);
     assert_eq!(code, Some(143));
     assert!(temps.is_empty(), "{temps:?}");
-    assert_eq!(left, ["report.json"], "outputs or folders were left");
+    assert_eq!(left, ["short.toml"], "outputs or folders were left");
 }
 
 #[test]

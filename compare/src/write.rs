@@ -36,7 +36,8 @@ pub fn check_comparison_folder(dir: &Path) -> Result<(), CompareError> {
 }
 
 /// What a comparison folder holds (`rel` relative to it): `report.json`, `report.html` and
-/// `plans.json`; stage folders; in them CSV, SVG and PNG files.
+/// `plans.json`; stage folders (named as [`space_robot::file_name_part`] names them); in
+/// them CSV, SVG and PNG files.
 ///
 /// ```
 /// use std::path::Path;
@@ -49,7 +50,8 @@ pub fn is_comparison_output(rel: &Path, is_dir: bool) -> bool {
     let ext = rel.extension().and_then(|e| e.to_str());
     match (depth, is_dir) {
         (1, false) => rel.to_str().is_some_and(|n| matches!(n, "report.json" | "report.html" | "plans.json")),
-        (1, true) => true,
+        // A stage folder's name is a stage name made a file name part (no dot).
+        (1, true) => rel.to_str().is_some_and(|n| space_robot::file_name_part(n) == n),
         (2, false) => matches!(ext, Some("csv" | "svg" | "png")),
         _ => false,
     }

@@ -152,7 +152,8 @@ pub fn simulate(
     apply_modes(&mut world, m, &modes);
     let mut kin = Kinematics::new(m.robot.n);
     let mut z = Vec2::zeros();
-    let mut samples: Vec<(Real, MultibodyState, JointModes)> = Vec::with_capacity(sc.n_samples());
+    let mut samples: Vec<(Real, MultibodyState, JointModes)> = space_robot::run::samples_buffer(sc.n_samples())?;
+    let mut rows = space_robot::run::samples_buffer(sc.n_samples())?;
     let mut stats = RunStats::default();
     let start = Instant::now();
 
@@ -208,13 +209,10 @@ pub fn simulate(
         }
     }
     let t0 = Instant::now();
-    let rows = samples
-        .par_chunks(256)
-        .flat_map_iter(|chunk| {
-            let mut kin = Kinematics::new(m.robot.n);
-            chunk.iter().map(move |(t, s, modes)| sample_row(m, *t, s, modes, &mut kin)).collect::<Vec<_>>()
-        })
-        .collect();
+    rows.par_extend(samples.par_chunks(256).flat_map_iter(|chunk| {
+        let mut kin = Kinematics::new(m.robot.n);
+        chunk.iter().map(move |(t, s, modes)| sample_row(m, *t, s, modes, &mut kin)).collect::<Vec<_>>()
+    }));
     let output_time = t0.elapsed().as_secs_f64();
     stats.wall_time = start.elapsed().as_secs_f64();
     stats.output_time = output_time;

@@ -31,6 +31,10 @@ pub enum ScenarioError {
         /// Why it is refused.
         reason: String,
     },
+    /// A size the file allows (under a raised `--limit`) that the system cannot allocate: a
+    /// runtime failure, not bad input ([`ScenarioError::is_out_of_memory`]).
+    #[error(transparent)]
+    OutOfMemory(#[from] crate::memory::OutOfMemory),
     /// Any of the above, in a named file.
     #[error("{path}: {inner}")]
     InFile {
@@ -53,6 +57,15 @@ impl ScenarioError {
     /// Shorthand for [`ScenarioError::Invalid`].
     pub fn invalid(key: impl Into<String>, value: impl std::fmt::Debug, reason: impl Into<String>) -> Self {
         Self::Invalid { key: key.into(), value: format!("{value:?}"), reason: reason.into() }
+    }
+
+    /// Whether the system refused memory (exit 3) rather than the input being wrong.
+    pub fn is_out_of_memory(&self) -> bool {
+        match self {
+            Self::OutOfMemory(_) => true,
+            Self::InFile { inner, .. } => inner.is_out_of_memory(),
+            _ => false,
+        }
     }
 
     /// The same error, said of a file.

@@ -18,6 +18,7 @@ pub mod integrate;
 pub mod intervals;
 mod load;
 pub mod math;
+pub mod memory;
 pub mod model;
 pub mod obstacles;
 mod output;

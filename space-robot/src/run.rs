@@ -56,6 +56,15 @@ pub enum SimulationError {
         /// Why it is refused.
         reason: String,
     },
+    /// The run's sample buffers cannot be allocated (a raised `--limit samples`). A runtime
+    /// failure.
+    #[error(transparent)]
+    OutOfMemory(#[from] crate::memory::OutOfMemory),
+}
+
+/// The [`crate::memory::OutOfMemory`] of a run's buffers of `count` samples.
+pub fn samples_buffer<T>(count: usize) -> Result<Vec<T>, SimulationError> {
+    Ok(crate::memory::vec_with_capacity(count, || format!("the run's {count} samples (duration / sample_interval + 1)"))?)
 }
 
 impl SimulationError {

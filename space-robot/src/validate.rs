@@ -3,7 +3,7 @@
 
 use crate::error::ScenarioError;
 use crate::math::{Real, Vec2, cross};
-use crate::obstacles::Obstacle;
+use crate::obstacles::{Obstacle, ShapeError};
 use crate::robot::Kinematics;
 use crate::robot::Robot;
 use crate::scenario::*;
@@ -259,7 +259,10 @@ fn validate_obstacles(s: &Scenario, limits: &Limits) -> Result {
         }
         // The exact shape is built here once, by the same code every model and the audit
         // use, so that a shape parry refuses is refused up front.
-        let built = Obstacle::from_params(o).map_err(|reason| ScenarioError::invalid(key("polygon"), &o.name, reason))?;
+        let built = Obstacle::from_params(o).map_err(|e| match e {
+            ShapeError::Memory(m) => ScenarioError::OutOfMemory(m),
+            ShapeError::Refused(reason) => ScenarioError::invalid(key("polygon"), &o.name, reason),
+        })?;
         validate_motion(s, o, &built, &key)?;
     }
     Ok(())

@@ -40,10 +40,15 @@ pub fn simulate_span<M: OdeModel + ?Sized>(
     let dt = m.model().scenario.sample_interval;
     method.check(dt)?;
     let k0 = (ic.t / dt - TIME_EPS).ceil().max(0.0) as u64;
-    let times: Vec<Real> = (k0..).map(|k| k as Real * dt).take_while(|&s| s <= t_end + TIME_EPS).collect();
+    // Every buffer sized by the samples is reserved whole first: one the system cannot give
+    // is an error here, not an abort later.
+    let most = (((t_end + TIME_EPS) / dt).floor().max(0.0) as u64 + 2).saturating_sub(k0);
+    let mut times: Vec<Real> = crate::run::samples_buffer(usize::try_from(most).unwrap_or(usize::MAX))?;
+    times.extend((k0..).map(|k| k as Real * dt).take_while(|&s| s <= t_end + TIME_EPS));
+    let rows = crate::run::samples_buffer(times.len())?;
     let segs = segments(schedule, ic.t, t_end);
     let start = Instant::now();
-    let (run, rows) = rows_alongside(m, times.len(), |sink| {
+    let (run, rows) = rows_alongside(m, rows, times.len(), |sink| {
         let mut rec = Recorder::new(m, times, progress, sink);
         let run = match method {
             Method::Rk4 { dt } => rk4::run(m, ic, &segs, dt, &mut rec),

@@ -102,12 +102,12 @@ impl<'a, M: OdeModel + ?Sized> Recorder<'a, M> {
 
 /// Runs `run` (an integration feeding a [`Recorder`] through the sink it is given) while
 /// the rows of its samples are built on the other cores, and returns its result with every
-/// row in time order once all are built. Inside a parallel caller (a sweep, the planner,
+/// row in time order once all are built (in `out`, reserved by the caller). Inside a parallel caller (a sweep, the planner,
 /// `compare`) its own tasks keep every core busy, and for a short span (under 1 024 samples,
 /// e.g. the planner's look-aheads) handing the run to the thread pool and waking it costs
 /// more than it saves (a sixth of the planner's CPU went to scheduling): there the rows are
 /// built by the running task itself as the samples are handed over.
-pub(super) fn rows_alongside<M, R, F>(m: &M, samples: usize, run: F) -> (R, Vec<Row>)
+pub(super) fn rows_alongside<M, R, F>(m: &M, mut out: Vec<Row>, samples: usize, run: F) -> (R, Vec<Row>)
 where
     M: OdeModel + ?Sized,
     R: Send,
@@ -129,14 +129,15 @@ where
         }
     }
     let built = Mutex::new(Vec::new());
-    let out = if rayon::current_thread_index().is_some() || samples < 4 * ROWS_PER_TASK {
+    let result = if rayon::current_thread_index().is_some() || samples < 4 * ROWS_PER_TASK {
         run(&Sink { scope: None, m, built: &built })
     } else {
         rayon::scope(|scope| run(&Sink { scope: Some(scope), m, built: &built }))
     };
     let mut parts = built.into_inner().unwrap_or_else(|e| e.into_inner());
     parts.sort_unstable_by_key(|(first, _)| *first);
-    (out, parts.into_iter().flat_map(|(_, rows)| rows).collect())
+    out.extend(parts.into_iter().flat_map(|(_, rows)| rows));
+    (result, out)
 }
 
 /// Built rows, each batch under the index of its first sample.

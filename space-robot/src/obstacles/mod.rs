@@ -7,4 +7,4 @@ mod obstacle;
 pub mod pseudo_distance;
 
 pub use clearance::{Shapes, signed_distance};
-pub use obstacle::{Motion, Obstacle, Path, regular_polygon};
+pub use obstacle::{Motion, Obstacle, Path, ShapeError, regular_polygon, try_regular_polygon};

@@ -6,6 +6,7 @@ use parry2d_f64::shape::ConvexPolygon;
 
 use crate::glam_adapter::{pose, to_glam};
 use crate::math::{Real, Vec2, rotate, unit};
+use crate::memory::OutOfMemory;
 use crate::scenario::{MotionParams, ObstacleParams, Scenario};
 
 /// The path of an obstacle's centre.
@@ -142,14 +143,17 @@ pub struct Obstacle {
 
 impl Obstacle {
     /// The obstacle of one scenario entry, or why its shape cannot be built.
-    pub fn from_params(p: &ObstacleParams) -> Result<Self, String> {
+    pub fn from_params(p: &ObstacleParams) -> Result<Self, ShapeError> {
         let vertices = match (&p.polygon, &p.vertices) {
-            (Some(poly), _) => regular_polygon(poly.sides, poly.side, poly.rotation.to_radians()),
+            (Some(poly), _) => try_regular_polygon(poly.sides, poly.side, poly.rotation.to_radians())
+                .map_err(|e| OutOfMemory { what: format!("obstacle {:?}: polygon.sides = {}", p.name, poly.sides), ..e })?,
             (None, Some(v)) => v.iter().map(|v| Vec2::new(v[0], v[1])).collect(),
-            (None, None) => return Err("has neither polygon nor vertices".into()),
+            (None, None) => return Err(ShapeError::Refused("has neither polygon nor vertices")),
         };
-        let shape = ConvexPolygon::from_convex_polyline_unmodified(vertices.iter().map(|&v| to_glam(v)).collect())
-            .ok_or("the vertices do not form a convex polygon that the collision library accepts")?;
+        let mut glam_vertices = crate::memory::vec_with_capacity(vertices.len(), || format!("obstacle {:?}: its shape", p.name))?;
+        glam_vertices.extend(vertices.iter().map(|&v| to_glam(v)));
+        let shape = ConvexPolygon::from_convex_polyline_unmodified(glam_vertices)
+            .ok_or(ShapeError::Refused("the vertices do not form a convex polygon that the collision library accepts"))?;
         Ok(Self {
             name: p.name.clone(),
             center: Vec2::new(p.center[0], p.center[1]),
@@ -200,7 +204,25 @@ impl Obstacle {
 /// assert!((hex[0] - nalgebra::Vector2::new(0.2, 0.0)).norm() < 1e-15);
 /// ```
 pub fn regular_polygon(sides: usize, side: Real, rotation: Real) -> Vec<Vec2> {
+    try_regular_polygon(sides, side, rotation).expect("memory for the polygon's vertices")
+}
+
+/// [`regular_polygon`], failing instead of aborting when its vertices cannot be allocated.
+pub fn try_regular_polygon(sides: usize, side: Real, rotation: Real) -> Result<Vec<Vec2>, OutOfMemory> {
     let n = sides as Real;
     let circumradius = side / (2.0 * (std::f64::consts::PI / n).sin());
-    (0..sides).map(|k| circumradius * unit(rotation + 2.0 * std::f64::consts::PI * k as Real / n)).collect()
+    let mut v = crate::memory::vec_with_capacity(sides, || format!("a polygon of {sides} sides"))?;
+    v.extend((0..sides).map(|k| circumradius * unit(rotation + 2.0 * std::f64::consts::PI * k as Real / n)));
+    Ok(v)
+}
+
+/// Why an obstacle's shape cannot be built.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum ShapeError {
+    /// The shape is not one the collision library takes. Bad input.
+    #[error("{0}")]
+    Refused(&'static str),
+    /// Its vertices cannot be allocated. A runtime failure.
+    #[error(transparent)]
+    Memory(#[from] OutOfMemory),
 }

@@ -67,7 +67,9 @@ pub enum OutputError {
     },
     /// A folder replaced as a whole holds something its command does not write, which the
     /// replacement would remove. Bad input.
-    #[error("{folder}: holds {path}, {what} this command does not write; refusing to replace the folder (it is replaced as a whole): move that away or choose another folder")]
+    #[error(
+        "{folder}: holds {path}, {what} this command does not write; refusing to replace the folder (it is replaced as a whole): move that away or choose another folder"
+    )]
     Foreign {
         /// The folder as given.
         folder: String,
@@ -493,7 +495,6 @@ fn unusable(path: &Path, e: &io::Error) -> OutputError {
 fn io_error(path: &Path, e: &io::Error) -> OutputError {
     OutputError::Io { path: path.display().to_string(), message: e.to_string() }
 }
-
 
 #[cfg(test)]
 mod tests;
