@@ -11,7 +11,7 @@ pub struct OutOfMemory {
     /// What it was for, with the key and value that sized it.
     pub what: String,
     /// Bytes asked for.
-    pub bytes: u128,
+    pub bytes: u64,
 }
 
 /// An empty vector with room for `count` elements, or the [`OutOfMemory`] of `what()`.
@@ -24,6 +24,6 @@ pub struct OutOfMemory {
 /// ```
 pub fn vec_with_capacity<T>(count: usize, what: impl FnOnce() -> String) -> Result<Vec<T>, OutOfMemory> {
     let mut v = Vec::new();
-    v.try_reserve_exact(count).map_err(|_| OutOfMemory { what: what(), bytes: count as u128 * size_of::<T>() as u128 })?;
+    v.try_reserve_exact(count).map_err(|_| OutOfMemory { what: what(), bytes: (count as u64).saturating_mul(size_of::<T>() as u64) })?;
     Ok(v)
 }

@@ -167,8 +167,8 @@ impl WholeFolder {
         if let Err(e) = fs::rename(&self.new.0, &self.target) {
             let restored = old.as_ref().is_none_or(|o| fs::rename(&o.0, &self.target).is_ok());
             drop(live);
-            if !restored {
-                old.map(TempTree::keep); // the old outputs stay, under the temporary name
+            if let Some(o) = old.filter(|_| !restored) {
+                o.keep(); // the old outputs stay, under the temporary name
             }
             return Err(failed(e));
         }
