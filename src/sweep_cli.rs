@@ -64,7 +64,8 @@ enum SweepCommand {
         #[arg(long)]
         out: PathBuf,
     },
-    /// Write the full compare report (plots, animation) of one case: DIR/reports/ID/.
+    /// Write the full compare report (plots, animation) of one case: DIR/reports/ID/, replaced
+    /// as a whole.
     Report {
         /// The campaign folder.
         dir: PathBuf,
@@ -229,7 +230,7 @@ fn report(dir: &Path, case: &str, limits: &space_robot::Limits) -> Result<i32, F
         print!("{}", compare::report::text_summary(&results));
     }
     let out = dir.join("reports").join(&c.id);
-    let files = compare::write_outputs(&out, &s, &results).map_err(|e| Failure::Runtime(e.into()))?;
+    let files = compare::write_outputs(&out, &s, &results).map_err(crate::cli::compare_failure)?;
     let page = compare::sweep::refresh_page(&sweep, dir).map_err(sweep_failure)?;
     say!("wrote {} files; open {} (linked from {})", files.len(), out.join("report.html").display(), page.display());
     Ok(compare::exit_code(&results))

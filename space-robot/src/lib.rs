@@ -18,6 +18,7 @@ pub mod integrate;
 pub mod intervals;
 mod load;
 pub mod math;
+pub mod memory;
 pub mod model;
 pub mod obstacles;
 mod output;
@@ -34,6 +35,9 @@ mod validate;
 
 pub use error::{ScenarioError, TrajectoryError};
 pub use model::Model;
-pub use output::{OutputError, OutputSet, TEMP_PREFIX, check_target, exit_removing_temps, write_file, write_file_parts};
+pub use output::{
+    OutputError, OutputSet, Owned, PathRole, TEMP_PREFIX, check_folder, check_paths, check_target, exit_removing_temps, file_name_part,
+    write_file, write_file_parts,
+};
 pub use scenario::{Limits, Scenario};
 pub use validate::check_duration;
