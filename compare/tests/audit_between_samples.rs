@@ -7,7 +7,7 @@ use space_robot::math::Vec2;
 use space_robot::scenario::Scenario;
 use space_robot::trajectory::{Row, Trajectory};
 
-mod common;
+use crate::common;
 use common as exact;
 
 fn swing(model: &Model, from_deg: f64, to_deg: f64) -> Trajectory {

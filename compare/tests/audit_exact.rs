@@ -3,7 +3,7 @@
 //! square and the obstacle polygons, on a small synthetic trajectory that sweeps the arm
 //! across the hexagon.
 
-mod common;
+use crate::common;
 
 use common::{body_polygons, row, signed_distance};
 use compare::audit::{AuditSettings, audit_model};

@@ -7,7 +7,7 @@ use space_robot::math::Vec2;
 use space_robot::scenario::Scenario;
 use space_robot::trajectory::Trajectory;
 
-mod common;
+use crate::common;
 use common as exact;
 
 fn hold(model: &Model, q_deg: &[f64]) -> Trajectory {

@@ -1,7 +1,7 @@
 //! Guards the campaign's central promise: the same sweep gives byte-identical summaries
 //! whatever the thread count and however it is sharded and merged.
 
-mod sweep_common;
+use crate::sweep_common;
 use sweep_common::*;
 
 use compare::sweep::{Shard, merge};

@@ -1,7 +1,7 @@
 //! Guards summary.parquet: read back with the parquet crate's own reader, every column and
 //! value equals the summary table's (what pandas and polars would load).
 
-mod sweep_common;
+use crate::sweep_common;
 use sweep_common::*;
 
 use compare::sweep::{Cell, Shard, Table};

@@ -1,7 +1,7 @@
 //! Guards "one failing case never stops the others": an invalid case and a diverging case
 //! are rows with their messages, beside cases that ran.
 
-mod sweep_common;
+use crate::sweep_common;
 use sweep_common::*;
 
 use compare::sweep::{Shard, Status};

@@ -1,7 +1,7 @@
 //! Guards resuming: a rerun into the same folder runs only the missing cases, leaves the
 //! finished records untouched, and gives the summary of a fresh single run.
 
-mod sweep_common;
+use crate::sweep_common;
 use sweep_common::*;
 
 use compare::sweep::{Shard, record_path};

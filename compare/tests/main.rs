@@ -1,0 +1,27 @@
+//! The integration tests of `compare`, gathered into one test binary: one module per claim
+//! group, each in its own file beside this one. A new test file is a new `mod` line here
+//! (`autotests = false` in Cargo.toml). One binary links the dependencies once instead of
+//! once per file, which is most of the test build's time.
+
+// Helpers shared by several test files (reached as `crate::NAME`).
+mod common;
+mod sweep_common;
+
+mod a_fourth_model_registers_through_the_seam;
+mod audit_between_samples;
+mod audit_exact;
+mod audit_hostile_input;
+mod audit_reads_other_tools;
+mod audit_self_collision;
+mod audit_streaming;
+mod criteria_failures;
+mod harness_short_run;
+mod report_escapes_user_strings;
+mod report_plots_never_mislead;
+mod soft_models_converge_to_rigid;
+mod sweep_file_errors_name_key_and_value;
+mod sweep_is_deterministic_across_threads_and_shards;
+mod sweep_parquet_reads_back;
+mod sweep_records_invalid_and_diverging_cases;
+mod sweep_resume_skips_done_cases;
+mod work_precision_study;
