@@ -2,7 +2,7 @@
 //! whatever the thread count and however it is sharded and merged (`summary.json` but for
 //! its provenance: the command line and the time).
 
-mod sweep_common;
+use crate::sweep_common;
 use sweep_common::*;
 
 use compare::sweep::{Shard, merge};

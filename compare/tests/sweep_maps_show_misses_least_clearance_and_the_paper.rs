@@ -2,7 +2,7 @@
 //! the barrier's misses; a least-clearance map on a colour scale with its zero contour;
 //! the paper's position ringed. Checked on the SVG's structure, not its pixels.
 
-mod sweep_common;
+use crate::sweep_common;
 use sweep_common::*;
 
 use compare::sweep::{CaseRecord, Picture, Shard, pictures};

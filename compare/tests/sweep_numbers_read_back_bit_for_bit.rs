@@ -3,7 +3,7 @@
 //! equals one of its case record's exactly. JSON's default number parser can be one unit in
 //! the last place off; the summary is rebuilt from records read back, so it would drift.
 
-mod sweep_common;
+use crate::sweep_common;
 use sweep_common::*;
 
 use compare::sweep::{CaseRecord, Shard, record_path};

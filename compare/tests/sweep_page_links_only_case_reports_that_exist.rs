@@ -1,7 +1,7 @@
 //! `sweep.html` links a case's report only where `reports/<id>/report.html` exists (a link
 //! to nothing is a broken page); writing a report and refreshing the page adds its link.
 
-mod sweep_common;
+use crate::sweep_common;
 use sweep_common::*;
 
 use compare::sweep::{Shard, refresh_page};

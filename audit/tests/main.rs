@@ -1,0 +1,15 @@
+//! The integration tests of `audit`, gathered into one test binary: one module per claim
+//! group, each in its own file beside this one. A new test file is a new `mod` line here
+//! (`autotests = false` in Cargo.toml).
+
+// Helpers shared by several test files (reached as `crate::common`).
+mod common;
+
+mod an_obstacle_faster_than_the_samples_is_seen;
+mod audit_between_samples;
+mod audit_exact;
+mod audit_hostile_input;
+mod audit_reads_other_tools;
+mod audit_self_collision;
+mod audit_streaming;
+mod the_audit_misses_nothing_brute_force_finds;
