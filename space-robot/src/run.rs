@@ -97,7 +97,7 @@ impl SimulationError {
     pub fn with_cause(mut self, text: String) -> Self {
         match &mut self {
             Self::Diverged { cause, .. } | Self::OverBudget { cause, .. } => *cause = Some(text.into()),
-            Self::BadSetting { .. } => {}
+            Self::BadSetting { .. } | Self::OutOfMemory(_) => {}
         }
         self
     }
