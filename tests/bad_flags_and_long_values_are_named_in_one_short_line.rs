@@ -84,7 +84,7 @@ fn a_step_given_to_an_adaptive_integrator_alone_is_refused() {
             refused(case, &["--dt = 0.0001", &format!("--integrator {integrator} chooses its own steps")], &[]);
         }
     }
-    let out = std::env::temp_dir().join(format!("xcheck-flags-{}-dt", std::process::id()));
+    let out = std::env::temp_dir().join(format!("xcheck-flags-{}-dt-out", std::process::id()));
     let case = xcheck(&["compare", "--scenario", &s, "--models", "rigid,bondgraph", "--dt", "1e-4", "--out", out.to_str().unwrap()]);
     refused(case, &["--dt = 0.0001"], &[]);
 }

@@ -55,7 +55,12 @@ fn audit_run<M: OdeModel + ?Sized>(m: &M, plan: &Plan, method: Method, settings:
     // Our own run's geometry is finite unless the run diverged: say so as a divergence.
     let report = audit_model(m.model(), &trajectory, settings).map_err(|e| {
         let t = trajectory.rows.last().map_or(0.0, |r| r.t);
-        PlanError::Simulation(SimulationError::Diverged { t, variable: "the planned run's geometry".into(), reason: e.to_string(), cause: None })
+        PlanError::Simulation(SimulationError::Diverged {
+            t,
+            variable: "the planned run's geometry".into(),
+            reason: e.to_string(),
+            cause: None,
+        })
     })?;
     Ok(Audited { report, trajectory })
 }

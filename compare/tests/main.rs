@@ -4,7 +4,6 @@
 //! once per file, which is most of the test build's time.
 
 // Helpers shared by several test files (reached as `crate::NAME`).
-mod sweep_common;
 mod a_fourth_model_registers_through_the_seam;
 mod criteria_failures;
 mod harness_short_run;
@@ -12,6 +11,7 @@ mod report_escapes_user_strings;
 mod report_leads_with_each_stages_verdict_and_tip_path;
 mod report_plots_never_mislead;
 mod soft_models_converge_to_rigid;
+mod sweep_common;
 mod sweep_file_errors_name_key_and_value;
 mod sweep_is_deterministic_across_threads_and_shards;
 mod sweep_maps_show_misses_least_clearance_and_the_paper;
