@@ -1058,7 +1058,7 @@ pub fn print_summary(label: &str, out: &RunOutput, sum: &RunSummary) {
     }
     for o in &sum.obstacles {
         println!(
-            "  {}: pseudo<0 {}; along arm {}; exact clearance<0 {}; least clearance {:.4} m",
+            "  {}: pseudo<0 {}; along arm {}; exact clearance<0 {}; least clearance {:.4} m (at the samples; `xcheck audit` checks between them)",
             o.name,
             space_robot::intervals::describe(&o.pseudo),
             space_robot::intervals::describe(&o.pseudo_arm),

@@ -5,9 +5,8 @@
 use audit::{AuditReport, AuditSettings, audit_model};
 use space_robot::Model;
 use space_robot::math::Vec2;
-use space_robot::robot::Kinematics;
 use space_robot::scenario::{MotionParams, Scenario};
-use space_robot::trajectory::{Row, Trajectory};
+use space_robot::trajectory::Trajectory;
 
 /// `xcheck scenario --moving` with the debris on a 0.1 m orbit of period 1 ms through the arm.
 fn orbit_scenario() -> Scenario {
@@ -22,25 +21,7 @@ fn orbit_scenario() -> Scenario {
 
 /// The initial pose held at every time of `times`.
 fn still(model: &Model, times: &[f64]) -> Trajectory {
-    let mut kin = Kinematics::new(model.robot.n);
-    let q = model.robot.initial_q.clone();
-    kin.update(&model.robot, Vec2::zeros(), 0.0, &q);
-    let rows = times
-        .iter()
-        .map(|&t| Row {
-            t,
-            base: Vec2::zeros(),
-            phi: 0.0,
-            q: q.clone(),
-            tip: kin.tip(),
-            reference: kin.tip(),
-            obstacles: model.obstacle_columns(&kin, t),
-            active: [1, 4],
-            momentum: None,
-            angular_momentum: None,
-            extra: Vec::new(),
-        })
-        .collect();
+    let rows = times.iter().map(|&t| crate::common::row(model, t, Vec2::zeros(), 0.0, &model.robot.initial_q)).collect();
     Trajectory { rows, ..Default::default() }
 }
 

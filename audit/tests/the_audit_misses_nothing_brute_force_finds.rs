@@ -12,7 +12,7 @@ use space_robot::Model;
 use space_robot::math::Vec2;
 use space_robot::robot::Kinematics;
 use space_robot::scenario::{MotionParams, ObstacleParams, Scenario};
-use space_robot::trajectory::{Row, Trajectory};
+use space_robot::trajectory::Trajectory;
 
 /// Grid spacing of the brute force, as the largest point displacement between grid points, m.
 const GRID_STEP: f64 = 1e-3;
@@ -70,28 +70,9 @@ fn scenario(kind: &Kind, at: Vec2, offset: f64) -> Scenario {
 
 /// A slow arm motion from the initial pose, sampled at the given times.
 fn trajectory(model: &Model, times: &[f64], turn: &[f64]) -> Trajectory {
-    let mut kin = Kinematics::new(model.robot.n);
     let t_end = *times.last().unwrap();
-    let rows = times
-        .iter()
-        .map(|&t| {
-            let q: Vec<f64> = model.robot.initial_q.iter().zip(turn).map(|(q, d)| q + d * t / t_end).collect();
-            kin.update(&model.robot, Vec2::zeros(), 0.0, &q);
-            Row {
-                t,
-                base: Vec2::zeros(),
-                phi: 0.0,
-                q,
-                tip: kin.tip(),
-                reference: kin.tip(),
-                obstacles: model.obstacle_columns(&kin, t),
-                active: [1, 4],
-                momentum: None,
-                angular_momentum: None,
-                extra: Vec::new(),
-            }
-        })
-        .collect();
+    let q = |t: f64| -> Vec<f64> { model.robot.initial_q.iter().zip(turn).map(|(q, d)| q + d * t / t_end).collect() };
+    let rows = times.iter().map(|&t| crate::common::row(model, t, Vec2::zeros(), 0.0, &q(t))).collect();
     Trajectory { rows, ..Default::default() }
 }
 
