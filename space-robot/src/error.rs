@@ -201,33 +201,6 @@ pub enum TrajectoryError {
         /// The previous row's, s.
         previous: Real,
     },
-    /// A step in time much longer than the typical one: samples are missing.
-    #[error("line {line}, column `t`: a gap of {step} s after {previous} s, more than {ratio} × the median step {median} s")]
-    Gap {
-        /// 1-based line in the file.
-        line: u64,
-        /// The previous sample's time, s.
-        previous: Real,
-        /// The step, s.
-        step: Real,
-        /// The median step, s.
-        median: Real,
-        /// The largest ratio accepted.
-        ratio: Real,
-    },
-    /// An angle turns so far between two samples that the motion between them cannot be
-    /// interpolated (and its direction is ambiguous).
-    #[error(
-        "line {line}, column `{column}`: turns by {turn:.3} rad since the previous sample, more than π/2: the samples are too coarse to audit between them"
-    )]
-    TooCoarse {
-        /// 1-based line in the file.
-        line: u64,
-        /// The angle's column, in our naming (`base_angle`, `q1` …).
-        column: String,
-        /// The turn, wrapped to (−π, π], rad.
-        turn: Real,
-    },
     /// Geometry computed from the row is not finite (an f64 overflow in the kinematics or
     /// the distance).
     #[error("line {line}: {what} is not finite")]
