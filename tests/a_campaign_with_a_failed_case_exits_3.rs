@@ -5,10 +5,7 @@
 use std::path::Path;
 use std::process::Command;
 
-fn xcheck(args: &[&str]) -> (i32, String, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_xcheck")).args(args).output().unwrap();
-    (out.status.code().unwrap_or(-1), String::from_utf8_lossy(&out.stdout).into(), String::from_utf8_lossy(&out.stderr).into())
-}
+use crate::run_xcheck::codes_and_text as xcheck;
 
 #[test]
 fn a_diverged_case_makes_the_campaign_exit_3() {

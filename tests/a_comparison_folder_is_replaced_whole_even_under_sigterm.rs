@@ -7,12 +7,10 @@
 use std::collections::BTreeMap;
 use std::os::unix::fs::MetadataExt;
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output, Stdio};
+use std::process::{Command, Stdio};
 use std::time::{Duration, Instant};
 
-fn xcheck(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_xcheck")).args(args).stdin(Stdio::null()).output().expect("xcheck runs")
-}
+use crate::run_xcheck::output_without_stdin as xcheck;
 
 /// The paper scenario cut to 1 s, one stage I, the hexagon's centre at x = `hexagon_x`.
 fn scenario(dir: &Path, hexagon_x: &str) -> PathBuf {

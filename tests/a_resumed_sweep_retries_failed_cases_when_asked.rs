@@ -2,12 +2,7 @@
 //! says how to run it again; rerunning with the limit raised skips it (it is done), and
 //! `--retry-failed` runs it again, leaving the cases that ran untouched.
 
-use std::process::Command;
-
-fn xcheck(args: &[&str]) -> (i32, String, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_xcheck")).args(args).output().unwrap();
-    (out.status.code().unwrap_or(-1), String::from_utf8_lossy(&out.stdout).into(), String::from_utf8_lossy(&out.stderr).into())
-}
+use crate::run_xcheck::codes_and_text as xcheck;
 
 fn rows(dir: &std::path::Path) -> Vec<String> {
     std::fs::read_to_string(dir.join("summary.csv")).unwrap().lines().skip(1).map(String::from).collect()

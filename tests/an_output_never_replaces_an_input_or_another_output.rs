@@ -4,11 +4,9 @@
 //! exit 2 and one line naming both paths, and nothing is written.
 
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output, Stdio};
+use std::process::Output;
 
-fn xcheck(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_xcheck")).args(args).stdin(Stdio::null()).output().expect("xcheck runs")
-}
+use crate::run_xcheck::output_without_stdin as xcheck;
 
 fn stderr(o: &Output) -> String {
     String::from_utf8_lossy(&o.stderr).into_owned()

@@ -5,11 +5,9 @@
 //! naming the flag and the value) before anything runs.
 
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+use std::process::Output;
 
-fn xcheck(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_xcheck")).args(args).output().expect("xcheck runs")
-}
+use crate::run_xcheck::output as xcheck;
 
 fn scratch(name: &str) -> PathBuf {
     let d = std::env::temp_dir().join(format!("xcheck-scale-{}-{name}", std::process::id()));

@@ -1,11 +1,7 @@
 //! Guards the command line's contract: the scenario round-trips, bad input exits 2 with one
 //! line naming the problem, and `simulate` writes the CSV columns of model.md §10.
 
-use std::process::Command;
-
-fn xcheck(args: &[&str]) -> std::process::Output {
-    Command::new(env!("CARGO_BIN_EXE_xcheck")).args(args).output().expect("xcheck runs")
-}
+use crate::run_xcheck::output as xcheck;
 
 fn scratch(name: &str) -> std::path::PathBuf {
     let d = std::env::temp_dir().join(format!("xcheck-cli-{}-{name}", std::process::id()));

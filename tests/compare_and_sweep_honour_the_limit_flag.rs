@@ -3,12 +3,8 @@
 //! one refuses the built-in scenario as it would refuse the same file.
 
 use std::path::Path;
-use std::process::Command;
 
-fn xcheck(args: &[&str]) -> (i32, String, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_xcheck")).args(args).output().unwrap();
-    (out.status.code().unwrap_or(-1), String::from_utf8_lossy(&out.stdout).into(), String::from_utf8_lossy(&out.stderr).into())
-}
+use crate::run_xcheck::codes_and_text as xcheck;
 
 /// 1 s of the paper's stage I with the hexagon made a 1200-gon of about its size: over the
 /// default limit of 1000 vertices.

@@ -2,11 +2,7 @@
 //! own run certifies it, and a contact found between samples reaches every printed line,
 //! `report.json` and the exit code.
 
-use std::process::Command;
-
-fn xcheck(args: &[&str]) -> std::process::Output {
-    Command::new(env!("CARGO_BIN_EXE_xcheck")).args(args).output().expect("xcheck runs")
-}
+use crate::run_xcheck::output as xcheck;
 
 fn scratch(name: &str) -> std::path::PathBuf {
     let d = std::env::temp_dir().join(format!("xcheck-fast-{}-{name}", std::process::id()));

@@ -11,9 +11,7 @@ use std::process::{Command, Output};
 
 use serde_json::Value;
 
-fn xcheck(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_xcheck")).args(args).output().expect("xcheck runs")
-}
+use crate::run_xcheck::output as xcheck;
 
 fn scratch(name: &str) -> PathBuf {
     let d = std::env::temp_dir().join(format!("xcheck-schemas-{}-{name}", std::process::id()));

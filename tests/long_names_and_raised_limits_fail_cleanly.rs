@@ -8,9 +8,7 @@ use std::os::unix::process::CommandExt;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output, Stdio};
 
-fn xcheck(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_xcheck")).args(args).stdin(Stdio::null()).output().expect("xcheck runs")
-}
+use crate::run_xcheck::output_without_stdin as xcheck;
 
 /// `xcheck` with at most 4 GiB of address space.
 fn xcheck_capped(args: &[&str]) -> Output {

@@ -2,6 +2,10 @@
 //! group, each in its own file beside this one. A new test file is a new `mod` line here
 //! (`autotests = false` in Cargo.toml). One binary links the dependencies once instead of
 //! once per file, which is most of the test build's time.
+
+// The binary run with arguments, shared by the CLI tests (`crate::run_xcheck`).
+mod run_xcheck;
+
 mod a_campaign_with_a_failed_case_exits_3;
 mod a_comparison_folder_is_replaced_whole_even_under_sigterm;
 mod a_resumed_sweep_retries_failed_cases_when_asked;

@@ -8,9 +8,7 @@ use std::path::{Path, PathBuf};
 use std::process::{Child, Command, Output, Stdio};
 use std::time::{Duration, Instant};
 
-fn xcheck(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_xcheck")).args(args).stdin(Stdio::null()).output().expect("xcheck runs")
-}
+use crate::run_xcheck::output_without_stdin as xcheck;
 
 fn spawn(args: &[&str]) -> Child {
     Command::new(env!("CARGO_BIN_EXE_xcheck"))

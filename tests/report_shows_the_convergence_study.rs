@@ -3,11 +3,8 @@
 //! measures for the same stage and span, and a bad span is refused up front.
 
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
 
-fn xcheck(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_xcheck")).args(args).output().expect("xcheck runs")
-}
+use crate::run_xcheck::output as xcheck;
 
 fn scratch(name: &str) -> PathBuf {
     let d = std::env::temp_dir().join(format!("xcheck-conv-{}-{name}", std::process::id()));

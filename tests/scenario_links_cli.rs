@@ -1,11 +1,7 @@
 //! Guards `xcheck scenario --links N`, the scaling study's scenarios: a valid file for
 //! multiples of 6, exit 2 with one line naming the flag otherwise, the limit honoured.
 
-use std::process::Command;
-
-fn xcheck(args: &[&str]) -> std::process::Output {
-    Command::new(env!("CARGO_BIN_EXE_xcheck")).args(args).output().expect("xcheck runs")
-}
+use crate::run_xcheck::output as xcheck;
 
 #[test]
 fn links_scenarios_check_and_bad_counts_exit_2() {

@@ -3,12 +3,8 @@
 //! both; an accepted key is recorded in its one spelling, the one that was simulated.
 
 use std::path::Path;
-use std::process::Command;
 
-fn xcheck(args: &[&str]) -> (i32, String, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_xcheck")).args(args).output().unwrap();
-    (out.status.code().unwrap_or(-1), String::from_utf8_lossy(&out.stdout).into(), String::from_utf8_lossy(&out.stderr).into())
-}
+use crate::run_xcheck::codes_and_text as xcheck;
 
 /// A scratch folder holding `base.toml`: the paper's stage I for 1 s.
 fn folder_with_short_base() -> tempfile::TempDir {

@@ -8,10 +8,7 @@ use std::process::Command;
 
 use serde_json::Value;
 
-fn xcheck(args: &[&str]) -> (i32, String, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_xcheck")).args(args).output().unwrap();
-    (out.status.code().unwrap_or(-1), String::from_utf8_lossy(&out.stdout).into(), String::from_utf8_lossy(&out.stderr).into())
-}
+use crate::run_xcheck::codes_and_text as xcheck;
 
 /// `path` parsed and validated against docs/schemas/<name>.schema.json.
 fn validated(name: &str, path: &Path) -> Value {
