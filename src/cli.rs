@@ -330,9 +330,13 @@ fn write_failure(e: space_robot::OutputError) -> Failure {
     if e.is_bad_input() { bad(e) } else { Failure::Runtime(e.into()) }
 }
 
-/// Runs the command line; returns the exit code.
-pub fn run() -> i32 {
-    let cli = match Cli::try_parse() {
+/// Runs the command line on `args` (the program's name first); returns the exit code.
+pub fn run<I, T>(args: I) -> i32
+where
+    I: IntoIterator<Item = T>,
+    T: Into<std::ffi::OsString> + Clone,
+{
+    let cli = match Cli::try_parse_from(args) {
         Ok(c) => c,
         Err(e) => {
             let code = if e.use_stderr() { 2 } else { 0 };

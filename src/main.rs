@@ -4,10 +4,6 @@
 //! disagree, 2 bad input, 3 writing an output failed, 130 / 143 interrupted by SIGINT / SIGTERM
 //! (with every temporary output file removed).
 
-mod cli;
-mod outputs;
-mod sweep_cli;
-
 use signal_hook::consts::{SIGINT, SIGTERM};
 
 fn main() {
@@ -18,7 +14,7 @@ fn main() {
         libc::signal(libc::SIGPIPE, libc::SIG_DFL);
     }
     remove_temps_on_signals();
-    std::process::exit(cli::run());
+    std::process::exit(xcheck::run(std::env::args_os()));
 }
 
 /// On SIGINT or SIGTERM, a thread removes every live temporary output file and exits with
