@@ -3,8 +3,8 @@
 //! row and the between-sample certificate).
 
 use bondgraph_model::{BondGraphModel, Method, simulate};
-use compare::audit::{AuditSettings, audit_reader};
 use criterion::{Criterion, criterion_group, criterion_main};
+use judge::audit::{AuditSettings, audit_reader};
 use space_robot::run::NoProgress;
 use space_robot::trajectory::{ReadOptions, SampleReader};
 use space_robot::{Model, Scenario};

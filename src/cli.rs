@@ -196,7 +196,7 @@ struct ScaleArgs {
     #[arg(long, default_value = "5e-9", requires = "scale")]
     atol: f64,
     /// Run Rapier only up to N links (one run at 96 links takes minutes).
-    #[arg(long, value_name = "N", default_value_t = compare::scale::RAPIER_MAX_LINKS, requires = "scale")]
+    #[arg(long, value_name = "N", default_value_t = studies::scale::RAPIER_MAX_LINKS, requires = "scale")]
     rapier_max_links: usize,
 }
 
@@ -442,8 +442,8 @@ fn plan_every_stage(s: &Scenario, only: Option<&str>, planner: PlannerModel) -> 
         let progress = |t: f64| pb.set_position((t * 100.0).round() as u64);
         let method = space_robot::integrate::Method::default();
         let p = match (&rigid, &bond_graph) {
-            (Some(m), _) => compare::plan::plan_certified(m, &st.name, strategy, method, &Default::default(), &progress),
-            (_, Some(m)) => compare::plan::plan_certified(m, &st.name, strategy, method, &Default::default(), &progress),
+            (Some(m), _) => judge::plan::plan_certified(m, &st.name, strategy, method, &Default::default(), &progress),
+            (_, Some(m)) => judge::plan::plan_certified(m, &st.name, strategy, method, &Default::default(), &progress),
             (None, None) => unreachable!("one planner model is built"),
         };
         pb.finish_and_clear();
@@ -479,7 +479,7 @@ fn plan_every_stage(s: &Scenario, only: Option<&str>, planner: PlannerModel) -> 
 
 /// The scenario with every automatic stage replaced by its plan.
 pub fn with_plans(s: &Scenario, plans: &[space_robot::planner::Plan]) -> Scenario {
-    compare::plan::splice_all(s, plans)
+    judge::plan::splice_all(s, plans)
 }
 
 fn plan(scenario: Option<&Path>, stage: Option<&str>, json: Option<&Path>, planner: PlannerModel) -> Result<i32, Failure> {
@@ -505,7 +505,7 @@ fn plan(scenario: Option<&Path>, stage: Option<&str>, json: Option<&Path>, plann
     // their contacts (found_by = least-bad), and the exit code says so.
     if let Some(path) = json.filter(|_| !plans.is_empty()) {
         let prov = crate::outputs::provenance(&s);
-        write_json(path, &compare::json::PlansDocument { provenance: &prov, plans: &plans })?;
+        write_json(path, &report::json::Document::new(&prov, report::json::Plans { plans: &plans }))?;
     }
     failure.map_or(Ok(0), Err)
 }
@@ -649,13 +649,17 @@ fn stage_pairs(s: &Scenario, stage: Option<&str>) -> Vec<[usize; 2]> {
 }
 
 /// Maps a comparison error to an exit class: bad input (2) or a runtime failure (3).
-pub(crate) fn compare_failure(e: compare::CompareError) -> Failure {
+pub(crate) fn compare_failure(e: judge::CompareError) -> Failure {
     match &e {
-        compare::CompareError::Output(o) | compare::CompareError::Trajectory(space_robot::TrajectoryError::Output(o)) => {
-            if o.is_bad_input() { bad(e) } else { Failure::Runtime(e.into()) }
+        judge::CompareError::Output(o) | judge::CompareError::Trajectory(space_robot::TrajectoryError::Output(o)) => {
+            if o.is_bad_input() {
+                bad(e)
+            } else {
+                Failure::Runtime(e.into())
+            }
         }
-        compare::CompareError::Simulation { source, .. } if source.is_runtime() => Failure::Runtime(e.into()),
-        compare::CompareError::Plot { .. } => Failure::Runtime(e.into()),
+        judge::CompareError::Simulation { source, .. } if source.is_runtime() => Failure::Runtime(e.into()),
+        judge::CompareError::Plot { .. } => Failure::Runtime(e.into()),
         _ => bad(e),
     }
 }
@@ -667,7 +671,7 @@ fn compare(a: &CompareArgs) -> Result<i32, Failure> {
         (Folder, "--out", Some(&a.out)),
         (Output, "--json", a.json.as_deref()),
     ])?;
-    compare::check_comparison_folder(&a.out).map_err(compare_failure)?;
+    report::check_comparison_folder(&a.out).map_err(compare_failure)?;
     if let Some(path) = &a.json {
         claim_json_target(path)?;
     }
@@ -687,7 +691,7 @@ fn compare(a: &CompareArgs) -> Result<i32, Failure> {
     if a.solver.integrator == IntegratorKind::Rk4 && a.solver.dt.is_some() {
         eprintln!("note: --dt sets RK4's step; Rapier keeps its default {} s", step.dt);
     }
-    let mut tolerances = compare::Tolerances::default();
+    let mut tolerances = judge::Tolerances::default();
     for (key, value) in [("--tip-tol", a.tip_tol), ("--joint-tol", a.joint_tol), ("--interval-tol", a.interval_tol)] {
         if let Some(v) = value
             && !(v > 0.0 && v.is_finite())
@@ -700,7 +704,7 @@ fn compare(a: &CompareArgs) -> Result<i32, Failure> {
     tolerances.interval_end = a.interval_tol.unwrap_or(tolerances.interval_end);
     let models = models_of(a, method, step)?;
     let ids: Vec<String> = models.iter().map(|m| m.id()).collect();
-    let opts = compare::CompareOptions { models, tolerances, limits: limits(), ..Default::default() };
+    let opts = judge::CompareOptions { models, tolerances, limits: limits(), ..Default::default() };
     let multi = indicatif::MultiProgress::new();
     let first = stages.as_ref().map_or(s.stages[0].name.clone(), |v| v[0].clone());
     let bars: Vec<(&str, ProgressBar)> =
@@ -711,33 +715,33 @@ fn compare(a: &CompareArgs) -> Result<i32, Failure> {
             pb.set_position((t * 100.0).round() as u64);
         }
     };
-    let results = compare::compare_all(&s, stages.as_deref(), &opts, &progress);
+    let results = judge::compare_all(&s, stages.as_deref(), &opts, &progress);
     bars.iter().for_each(|(_, pb)| pb.finish_and_clear());
     let results = results.map_err(compare_failure)?;
     if crate::outputs::human() {
-        print!("{}", compare::report::text_summary(&results));
+        print!("{}", report::page::text_summary(&results));
     }
     let mut extra = Vec::new();
     if let Some(d) = a.convergence {
-        let study = compare::convergence::run(&s, &first, d, &limits()).map_err(compare_failure)?;
+        let study = studies::convergence::run(&s, &first, d, &limits()).map_err(compare_failure)?;
         if crate::outputs::human() {
             print!("{}", study.to_markdown());
         }
         extra.push(study.figure().map_err(compare_failure)?);
     }
-    let mut set = compare::comparison_set(&a.out).map_err(compare_failure)?;
-    compare::stage_outputs_with(&mut set, &a.out, &s, &results, &prov, &extra).map_err(compare_failure)?;
+    let mut set = report::comparison_set(&a.out).map_err(compare_failure)?;
+    report::stage_outputs_with(&mut set, &a.out, &s, &results, &prov, &extra).map_err(compare_failure)?;
     if !plans.is_empty() {
         // How each automatic schedule was chosen: decisions and every candidate's scores.
-        let doc = compare::json::PlansDocument { provenance: &prov, plans: &plans };
-        set.add(&a.out.join("plans.json"), compare::json::to_json(&doc).into_bytes()).map_err(write_failure)?;
+        let doc = report::json::Document::new(&prov, report::json::Plans { plans: &plans });
+        set.add(&a.out.join("plans.json"), report::json::to_json(&doc).into_bytes()).map_err(write_failure)?;
     }
     let files = set.commit().map_err(write_failure)?;
     say!("wrote {} files; open {}", files.len(), a.out.join("report.html").display());
     if let Some(path) = &a.json {
-        write_json(path, &compare::json::report(&s, &results, &prov))?;
+        write_json(path, &report::json::report(&s, &results, &prov))?;
     }
-    Ok(compare::exit_code(&results))
+    Ok(judge::exit_code(&results))
 }
 
 /// The models of `--models`, the reference (`--reference`) first, with the command line's
@@ -747,7 +751,7 @@ fn models_of(
     method: bondgraph_model::Method,
     step: rapier_model::StepSettings,
 ) -> Result<Vec<std::sync::Arc<dyn space_robot::simulator::Simulator>>, Failure> {
-    let settings = compare::ModelSettings {
+    let settings = judge::ModelSettings {
         rigid: rigid_model::RigidSimulator { method, ..Default::default() },
         bondgraph: bondgraph_model::BondGraphSimulator { method },
         rapier: rapier_model::RapierSimulator {
@@ -756,7 +760,7 @@ fn models_of(
             max_steps: Some(step.max_steps),
         },
     };
-    let mut ids: Vec<String> = a.models.clone().unwrap_or_else(|| compare::BUILTIN.iter().map(|s| s.to_string()).collect());
+    let mut ids: Vec<String> = a.models.clone().unwrap_or_else(|| judge::BUILTIN.iter().map(|s| s.to_string()).collect());
     if let Some(r) = &a.reference {
         if !ids.contains(r) {
             return Err(bad(anyhow::anyhow!("--reference = {r}: not among the models run ({})", ids.join(", "))));
@@ -770,8 +774,8 @@ fn models_of(
         if !seen.insert(id.clone()) {
             return Err(bad(anyhow::anyhow!("--models: {id} is named twice")));
         }
-        let m = compare::builtin(id, &settings)
-            .ok_or_else(|| bad(anyhow::anyhow!("--models: unknown model {id:?}; the models are {}", compare::BUILTIN.join(", "))))?;
+        let m = judge::builtin(id, &settings)
+            .ok_or_else(|| bad(anyhow::anyhow!("--models: unknown model {id:?}; the models are {}", judge::BUILTIN.join(", "))))?;
         out.push(m);
     }
     if out.len() < 2 {
@@ -787,7 +791,7 @@ fn convergence(scenario: &ScenarioArgs, stage: &str, out: &Path, duration: f64) 
     }
     claim_paths(&[(Input, "--scenario", scenario.scenario.as_deref()), (Folder, "--out", Some(out))])?;
     space_robot::check_target(&out.join("convergence.md")).map_err(write_failure)?;
-    let study = compare::convergence::run(&s, stage, duration, &limits()).map_err(compare_failure)?;
+    let study = studies::convergence::run(&s, stage, duration, &limits()).map_err(compare_failure)?;
     if crate::outputs::human() {
         print!("{}", study.to_markdown());
     }
@@ -797,7 +801,7 @@ fn convergence(scenario: &ScenarioArgs, stage: &str, out: &Path, duration: f64) 
 }
 
 fn bench(scenario: &ScenarioArgs, stage: &str, out: &Path, repeats: usize, quick: bool) -> Result<i32, Failure> {
-    use compare::work_precision::{StudyPlan, run_study};
+    use studies::work_precision::{StudyPlan, run_study};
     let s = scenario.load()?;
     if s.stage(stage).map_err(bad)?.is_auto() {
         return Err(bad(anyhow::anyhow!("--stage = {stage}: plan it first (xcheck plan) and paste the schedule into the scenario")));
@@ -817,7 +821,7 @@ fn bench(scenario: &ScenarioArgs, stage: &str, out: &Path, repeats: usize, quick
 fn with_count_bar<S>(
     len: usize,
     prefix: &str,
-    run: impl FnOnce(&dyn Fn(usize, &str)) -> Result<S, compare::CompareError>,
+    run: impl FnOnce(&dyn Fn(usize, &str)) -> Result<S, judge::CompareError>,
 ) -> Result<S, Failure> {
     let pb = count_bar(len, prefix);
     let study = run(&|i, label| {
@@ -829,7 +833,7 @@ fn with_count_bar<S>(
 }
 
 /// Prints a study's markdown (unless quiet) and says where its files went.
-fn study_outputs(markdown: &str, written: Result<Vec<PathBuf>, compare::CompareError>, out: &Path) -> Result<i32, Failure> {
+fn study_outputs(markdown: &str, written: Result<Vec<PathBuf>, judge::CompareError>, out: &Path) -> Result<i32, Failure> {
     if crate::outputs::human() {
         print!("{markdown}");
     }
@@ -856,10 +860,10 @@ fn count_bar(len: usize, prefix: &str) -> ProgressBar {
     pb
 }
 
-/// `xcheck bench --scale`: the flags into a [`compare::scale::ScalePlan`], checked before
+/// `xcheck bench --scale`: the flags into a [`studies::scale::ScalePlan`], checked before
 /// anything runs; progress per run; the outputs.
 fn scale(a: &ScaleArgs, stage: &str, out: &Path, repeats: usize) -> Result<i32, Failure> {
-    use compare::scale::{ScalePlan, run};
+    use studies::scale::{ScalePlan, run};
     let defaults = ScalePlan::default();
     let plan = ScalePlan {
         links: a.links.clone().unwrap_or(defaults.links),
@@ -881,7 +885,7 @@ fn scale(a: &ScaleArgs, stage: &str, out: &Path, repeats: usize) -> Result<i32, 
 
 /// `xcheck audit`: streams the trajectory through the audit.
 fn audit(a: &AuditArgs) -> Result<i32, Failure> {
-    use compare::audit::{AuditSettings, audit_reader};
+    use judge::audit::{AuditSettings, audit_reader};
     use space_robot::trajectory::{ReadOptions, SampleReader};
     let io_failure = |e: &dyn std::fmt::Display| Err(Failure::Runtime(anyhow::anyhow!("{e}")));
     let s = a.scenario.load()?;
@@ -910,7 +914,7 @@ fn audit(a: &AuditArgs) -> Result<i32, Failure> {
     let settings = AuditSettings::default();
     let result = if a.trajectory.as_os_str() == "-" {
         SampleReader::with_source(std::io::stdin().lock(), "standard input", n, n_obs, &opts)
-            .map_err(compare::audit::AuditError::from)
+            .map_err(judge::audit::AuditError::from)
             .and_then(|r| audit_reader(&model, r, &settings))
     } else {
         let name = a.trajectory.display().to_string();
@@ -919,7 +923,7 @@ fn audit(a: &AuditArgs) -> Result<i32, Failure> {
         }
         match std::fs::File::open(&a.trajectory) {
             Ok(f) => SampleReader::with_source(f, &name, n, n_obs, &opts)
-                .map_err(compare::audit::AuditError::from)
+                .map_err(judge::audit::AuditError::from)
                 .and_then(|r| audit_reader(&model, r, &settings)),
             Err(e) => return Err(bad(anyhow::anyhow!("{name}: {e}"))),
         }
@@ -934,7 +938,7 @@ fn audit(a: &AuditArgs) -> Result<i32, Failure> {
     }
     if let Some(path) = &a.json {
         let prov = crate::outputs::provenance(&s);
-        write_json(path, &compare::json::AuditDocument { provenance: &prov, audit: &report })?;
+        write_json(path, &report::json::Document::new(&prov, &report))?;
     }
     Ok(report.exit_code())
 }
@@ -1006,7 +1010,7 @@ fn simulate(a: &SimulateArgs) -> Result<i32, Failure> {
         println!("wrote {}", path.display());
     }
     if let Some(json) = &a.json {
-        write_json(json, &compare::json::SimulateDocument::of(&prov, &model, &stage, &out, &summary))?;
+        write_json(json, &report::json::SimulateDocument::of(&prov, &model, &stage, &out, &summary))?;
     }
     Ok(0)
 }
@@ -1035,7 +1039,7 @@ fn claim_json_target(path: &Path) -> Result<(), Failure> {
 
 /// Writes a JSON document to `path` (`-`: standard output) and says so on a file.
 fn write_json<T: serde::Serialize>(path: &Path, doc: &T) -> Result<(), Failure> {
-    space_robot::write_file(path, compare::json::to_json(doc).as_bytes()).map_err(write_failure)?;
+    space_robot::write_file(path, report::json::to_json(doc).as_bytes()).map_err(write_failure)?;
     if !is_stdout(path) {
         say!("wrote {}", path.display());
     }

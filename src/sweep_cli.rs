@@ -1,10 +1,10 @@
-//! `xcheck sweep`: validation campaigns (compare::sweep) on the command line.
+//! `xcheck sweep`: validation campaigns (judge::sweep) on the command line.
 
 use crate::outputs::say;
 use std::path::{Path, PathBuf};
 
+use campaign::{CampaignReport, RunOptions, Shard, Status, Sweep, SweepError};
 use clap::{Args, Subcommand};
-use compare::sweep::{CampaignReport, RunOptions, Shard, Status, Sweep, SweepError};
 use indicatif::{ProgressBar, ProgressStyle};
 
 use crate::cli::Failure;
@@ -81,7 +81,7 @@ fn sweep_failure(e: SweepError) -> Failure {
 /// Runs `xcheck sweep`.
 pub fn sweep(a: &SweepArgs, limits: space_robot::Limits) -> Result<i32, Failure> {
     if a.example {
-        print!("{}", compare::sweep::EXAMPLE);
+        print!("{}", campaign::EXAMPLE);
         return Ok(0);
     }
     match &a.command {
@@ -121,7 +121,7 @@ fn run(a: &SweepArgs, file: &Path, out: &Path, limits: &space_robot::Limits) -> 
     );
     pb.set_prefix("sweep");
     let report = pool.install(|| {
-        compare::sweep::run_campaign(&sweep, out, RunOptions { shard, retry_failed: a.retry_failed }, &|done, todo| {
+        campaign::run_campaign(&sweep, out, RunOptions { shard, retry_failed: a.retry_failed }, &|done, todo| {
             pb.set_length(todo as u64);
             pb.set_position(done as u64);
         })
@@ -144,8 +144,8 @@ fn run(a: &SweepArgs, file: &Path, out: &Path, limits: &space_robot::Limits) -> 
 
 /// Prints the counts and returns the exit code.
 fn finish(report: &CampaignReport, out: &Path) -> Result<i32, Failure> {
-    let rows: Vec<&compare::sweep::StageRecord> = report.records.iter().flat_map(|r| &r.stages).collect();
-    let count = |f: &dyn Fn(&compare::sweep::StageRecord) -> bool| rows.iter().filter(|s| f(s)).count();
+    let rows: Vec<&campaign::StageRecord> = report.records.iter().flat_map(|r| &r.stages).collect();
+    let count = |f: &dyn Fn(&campaign::StageRecord) -> bool| rows.iter().filter(|s| f(s)).count();
     say!(
         "  rows {}: agree {}, disagree {}, contact {}, no plan {}, invalid {}, failed {}",
         rows.len(),
@@ -171,7 +171,7 @@ fn finish(report: &CampaignReport, out: &Path) -> Result<i32, Failure> {
 }
 
 fn merge(dirs: &[PathBuf], out: &Path, limits: &space_robot::Limits) -> Result<i32, Failure> {
-    let report = compare::sweep::merge(dirs, out, limits, &crate::outputs::build_info()).map_err(sweep_failure)?;
+    let report = campaign::merge(dirs, out, limits, &crate::outputs::build_info()).map_err(sweep_failure)?;
     say!("merged {} folders: {} of {} cases into {}", dirs.len(), report.records.len(), report.total, out.display());
     let missing = report.total - report.records.len();
     let code = finish(&report, out);
@@ -186,7 +186,7 @@ fn merge(dirs: &[PathBuf], out: &Path, limits: &space_robot::Limits) -> Result<i
 
 fn report(dir: &Path, case: &str, limits: &space_robot::Limits) -> Result<i32, Failure> {
     let bad = |m: String| Failure::BadInput(anyhow::anyhow!(m));
-    let manifest = compare::sweep::read_manifest(dir)
+    let manifest = campaign::read_manifest(dir)
         .map_err(sweep_failure)?
         .ok_or_else(|| bad(format!("{}: has no sweep.json: not a campaign folder", dir.display())))?;
     let sweep = Sweep::from_manifest(&manifest, limits, &crate::outputs::build_info()).map_err(sweep_failure)?;
@@ -209,31 +209,31 @@ fn report(dir: &Path, case: &str, limits: &space_robot::Limits) -> Result<i32, F
     let (scenario, knobs) = sweep.scenario_of(&c).map_err(|m| bad(format!("case {}: {m}", c.id)))?;
     let mut s = scenario;
     for st in &sweep.stages {
-        match compare::sweep::plan_stage(&s, st) {
+        match campaign::plan_stage(&s, st) {
             Ok(Some(planned)) => s = planned,
             Ok(None) => {}
             Err((_, m)) => return Err(Failure::Negative(anyhow::anyhow!("case {}, stage {st}: {m}", c.id))),
         }
     }
-    let opts = compare::CompareOptions {
-        models: compare::sweep::case_models(&sweep.models, &knobs, limits),
+    let opts = judge::CompareOptions {
+        models: campaign::case_models(&sweep.models, &knobs, limits),
         tolerances: sweep.file.tolerances.tolerances(),
         limits: *limits,
         ..Default::default()
     };
     let pb = if crate::outputs::quiet() { ProgressBar::hidden() } else { ProgressBar::new_spinner() };
     pb.set_message(format!("case {}", c.id));
-    let results = compare::compare_all(&s, Some(&sweep.stages), &opts, &|_, _, _| pb.tick());
+    let results = judge::compare_all(&s, Some(&sweep.stages), &opts, &|_, _, _| pb.tick());
     pb.finish_and_clear();
     let results = results.map_err(|e| Failure::Runtime(e.into()))?;
     if crate::outputs::human() {
-        print!("{}", compare::report::text_summary(&results));
+        print!("{}", report::page::text_summary(&results));
     }
     let out = dir.join("reports").join(&c.id);
-    let files = compare::write_outputs(&out, &s, &results).map_err(crate::cli::compare_failure)?;
-    let page = compare::sweep::refresh_page(&sweep, dir).map_err(sweep_failure)?;
+    let files = report::write_outputs(&out, &s, &results).map_err(crate::cli::compare_failure)?;
+    let page = campaign::refresh_page(&sweep, dir).map_err(sweep_failure)?;
     say!("wrote {} files; open {} (linked from {})", files.len(), out.join("report.html").display(), page.display());
-    Ok(compare::exit_code(&results))
+    Ok(judge::exit_code(&results))
 }
 
 /// CPU time of the process (every thread), s.
@@ -246,7 +246,7 @@ fn process_cpu() -> f64 {
 
 /// `--profile N`: the per-case cost, part by part, in CPU seconds of one thread.
 fn profile(file: &Path, n: usize, limits: &space_robot::Limits) -> Result<i32, Failure> {
-    use compare::{Judged, compare_pair, conservation};
+    use judge::{Judged, compare_pair, conservation};
     let sweep = Sweep::from_file(file, limits).map_err(sweep_failure)?.with_build(crate::outputs::build_info());
     let n = n.min(sweep.case_count());
     if n == 0 {
@@ -269,7 +269,7 @@ fn profile(file: &Path, n: usize, limits: &space_robot::Limits) -> Result<i32, F
         add("build and validate the case", process_cpu() - t);
         for st in &sweep.stages {
             let t = process_cpu();
-            let s = match compare::sweep::plan_stage(&scenario, st) {
+            let s = match campaign::plan_stage(&scenario, st) {
                 Ok(p) => p.unwrap_or_else(|| scenario.clone()),
                 Err(_) => continue,
             };
@@ -278,14 +278,14 @@ fn profile(file: &Path, n: usize, limits: &space_robot::Limits) -> Result<i32, F
             let model = space_robot::Model::new(&s);
             let names: Vec<String> = model.obstacles.iter().map(|o| o.name.clone()).collect();
             let mut runs = Vec::new();
-            for sim in compare::sweep::case_models(&sweep.models, &knobs, limits) {
+            for sim in campaign::case_models(&sweep.models, &knobs, limits) {
                 let t = process_cpu();
                 let out = sim.run(&s, &params, &space_robot::run::NoProgress);
                 add(&format!("run {}", sim.id()), process_cpu() - t);
                 let Ok(out) = out else { continue };
                 let t = process_cpu();
                 let audit =
-                    compare::audit::audit_model(&model, &out.trajectory, &Default::default()).map_err(|e| Failure::Runtime(e.into()))?;
+                    judge::audit::audit_model(&model, &out.trajectory, &Default::default()).map_err(|e| Failure::Runtime(e.into()))?;
                 add("audit (exact shapes, between samples)", process_cpu() - t);
                 runs.push((sim.id(), sim.tolerances(), out, audit));
             }
@@ -304,7 +304,7 @@ fn profile(file: &Path, n: usize, limits: &space_robot::Limits) -> Result<i32, F
             std::hint::black_box(verdicts);
         }
         let t = process_cpu();
-        let rec = compare::sweep::run_case(&sweep, &c);
+        let rec = campaign::run_case(&sweep, &c);
         let cost_of_everything = process_cpu() - t;
         let t = process_cpu();
         let json = serde_json::to_string_pretty(&rec)?;

@@ -129,7 +129,7 @@ fn exercise(s: &Scenario) -> Vec<String> {
                     Ok(csv) => assert!(!csv.contains("NaN") && !csv.contains("inf"), "{name}: a non-finite value was written"),
                     Err(e) => said.push(format!("{name}: refused to write: {e}")),
                 }
-                match compare::audit::audit_model(&m, &out.trajectory, &Default::default()) {
+                match judge::audit::audit_model(&m, &out.trajectory, &Default::default()) {
                     Ok(a) => said.push(format!("{name}: ran, {} contact", if a.any_contact { "a" } else { "no" })),
                     Err(e) => said.push(format!("{name}: audit refused: {e}")),
                 }

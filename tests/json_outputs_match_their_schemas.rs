@@ -76,7 +76,7 @@ fn short(dir: &Path, seconds: &str, auto: bool) -> PathBuf {
 #[test]
 fn committed_schemas_are_the_derived_ones() {
     let dir = schema_dir();
-    let files = compare::json::schema_files();
+    let files = xcheck::schema_files();
     if std::env::var_os("XCHECK_WRITE_SCHEMAS").is_some() {
         std::fs::create_dir_all(&dir).unwrap();
         for (name, text) in &files {

@@ -3,8 +3,8 @@
 //! search finds a schedule where the greedy look-ahead gives up, and where none exists the
 //! least-bad schedule and its contact are reported.
 
-use compare::StageResult;
-use compare::{CompareOptions, compare_all};
+use judge::StageResult;
+use judge::{CompareOptions, compare_all};
 use rigid_model::RigidModel;
 use space_robot::Scenario;
 use space_robot::integrate::Method;
@@ -97,8 +97,8 @@ fn a_square_crossing_the_fixed_pair_arm_is_a_contact_in_every_model_at_the_right
     assert_eq!(r.runs.len(), 3, "rigid, bond graph and Rapier");
     // The models agree on the motion, but a contact is a negative finding all the same.
     assert!(r.agree());
-    assert_eq!(compare::exit_code(std::slice::from_ref(r)), 1, "a contact must give exit 1");
-    let page = compare::report::html(
+    assert_eq!(judge::exit_code(std::slice::from_ref(r)), 1, "a contact must give exit 1");
+    let page = report::page::html(
         &s,
         std::slice::from_ref(r),
         &[(Vec::new(), String::new())],

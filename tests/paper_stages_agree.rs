@@ -4,8 +4,8 @@
 
 use bondgraph_model::planner::plan;
 use bondgraph_model::{BondGraphModel, Method};
-use compare::StageResult;
-use compare::{CompareOptions, compare_all};
+use judge::StageResult;
+use judge::{CompareOptions, compare_all};
 use space_robot::Scenario;
 use space_robot::run::NoProgress;
 

@@ -4,7 +4,7 @@
 //! the paper's arm and on a 24-link one (whose bond graph takes the sparse path and whose
 //! rigid model takes faer's dense LU).
 
-use compare::{ModelSettings, all_builtin};
+use judge::{ModelSettings, all_builtin};
 use space_robot::Scenario;
 use space_robot::run::NoProgress;
 

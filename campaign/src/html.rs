@@ -1,0 +1,277 @@
+//! `sweep.html` and its pictures: outcome maps over the first two numeric varied keys
+//! (agree or not, contact or clear, how the case ended), the distribution of the largest
+//! tip difference of every pair of models, and the worst cases with links to their reports.
+
+use std::path::Path;
+
+use serde::Serialize;
+
+use crate::file::SweepError;
+pub use crate::maps::Picture;
+use crate::maps::{BLUE, Fill, GREEN, GREY, HIST_SIZE, HistData, MAP_SIZE, MapData, ORANGE, PURPLE, RED, draw_hist, draw_map, render};
+use crate::record::{CaseRecord, StageRecord, Status};
+use crate::resolve::Sweep;
+use crate::summary::number;
+
+/// An outcome map: its name, the category of a stage, the legend.
+type MapKind = (&'static str, fn(&StageRecord) -> usize, Vec<(&'static str, plotters::style::RGBColor)>);
+
+fn agreement(s: &StageRecord) -> usize {
+    match (s.status, s.agree) {
+        (Status::Ok, Some(true)) => 0,
+        (Status::Ok, _) => 1,
+        _ => 2,
+    }
+}
+fn contact(s: &StageRecord) -> usize {
+    match (s.status, s.contact) {
+        (Status::Ok, Some(true)) => 0,
+        (Status::Ok, _) => 1,
+        _ => 2,
+    }
+}
+/// The reference model's barrier (the paper's pseudo-distance of the joints and the tip)
+/// against its exact audit: 0 a contact the barrier saw (some pseudo-distance below 0), 1 a
+/// contact it missed (every pseudo-distance ≥ 0), 2 a false alarm (below 0, no contact),
+/// 3 clear, 4 not run.
+fn barrier(s: &StageRecord) -> usize {
+    let below = |m: &crate::record::ModelRecord| m.least_pseudo_distance.iter().any(|(_, p)| p.is_some_and(|p| p < 0.0));
+    match (s.status, s.models.first()) {
+        (Status::Ok, Some(m)) if m.contact && below(m) => 0,
+        (Status::Ok, Some(m)) if m.contact => 1,
+        (Status::Ok, Some(m)) if below(m) => 2,
+        (Status::Ok, Some(_)) => 3,
+        _ => 4,
+    }
+}
+/// The least exact clearance of any model to any obstacle, m (None: not run, no obstacle).
+fn least_clearance(s: &StageRecord) -> Option<f64> {
+    let all = s.models.iter().flat_map(|m| m.least_clearance.iter().filter_map(|(_, c)| *c));
+    if s.status == Status::Ok { all.reduce(f64::min) } else { None }
+}
+fn ended(s: &StageRecord) -> usize {
+    match s.status {
+        Status::Ok => 0,
+        Status::Unplanned => 1,
+        Status::Failed => 2,
+        Status::Invalid => 3,
+    }
+}
+
+/// Every picture of the campaign.
+pub fn pictures(sweep: &Sweep, records: &[CaseRecord]) -> Result<Vec<Picture>, SweepError> {
+    let mut out = Vec::new();
+    let numeric = numeric_keys(sweep, records);
+    for stage in &sweep.stages {
+        let rows: Vec<(&CaseRecord, &StageRecord)> =
+            records.iter().filter_map(|r| Some((r, r.stages.iter().find(|s| &s.stage == stage)?))).collect();
+        if let Some(&jx) = numeric.first() {
+            out.extend(maps(sweep, stage, &rows, jx, numeric.get(1).copied())?);
+        }
+        let mut series: Vec<(String, Vec<f64>)> = Vec::new();
+        for (_, s) in &rows {
+            for p in &s.pairs {
+                if let Some(d) = p.max_tip_difference.filter(|d| *d > 0.0) {
+                    match series.iter_mut().find(|x| x.0 == p.of) {
+                        Some(x) => x.1.push(d.log10()),
+                        None => series.push((p.of.clone(), vec![d.log10()])),
+                    }
+                }
+            }
+        }
+        let data = HistData { label: "log10 of the largest tip difference over the run (m)".into(), series };
+        let title = format!("Stage {stage}: tip differences between models");
+        out.push(render(
+            format!("differences-{}", folder(stage)),
+            format!("Stage {stage}: distribution over the cases of the largest tip difference of each pair of models"),
+            HIST_SIZE,
+            &|root| draw_hist(root, &data, &title),
+            &|root| draw_hist(root, &data, &title),
+        )?);
+    }
+    Ok(out)
+}
+
+/// The indices of the varied keys whose every value is a number.
+fn numeric_keys(sweep: &Sweep, records: &[CaseRecord]) -> Vec<usize> {
+    (0..sweep.file.vary.len()).filter(|&j| records.iter().all(|r| r.values[j].number.is_some())).collect()
+}
+
+/// The maps of one stage over key `jx` and key `jy` (or the case index): the four outcome
+/// maps and the least clearance.
+fn maps(
+    sweep: &Sweep,
+    stage: &str,
+    rows: &[(&CaseRecord, &StageRecord)],
+    jx: usize,
+    jy: Option<usize>,
+) -> Result<Vec<Picture>, SweepError> {
+    let key = |j: usize| sweep.file.vary[j].key.clone();
+    let keys = [key(jx), jy.map_or("case".into(), key)];
+    let at = |r: &CaseRecord, j: usize| r.values[j].number.unwrap_or(0.0);
+    let points: Vec<(f64, f64)> = rows.iter().map(|(r, _)| (at(r, jx), jy.map_or(r.index as f64, |j| at(r, j)))).collect();
+    let label = if sweep.base.name == "paper" { "the paper's position" } else { "the base scenario's position" };
+    let base = match (sweep.base_number(&keys[0]), jy.and_then(|_| sweep.base_number(&keys[1]))) {
+        (Some(x), Some(y)) => Some(((x, y), label.to_string())),
+        _ => None,
+    };
+    let kinds: [MapKind; 4] = [
+        ("agreement", agreement, vec![("agree", GREEN), ("disagree", RED), ("not run", GREY)]),
+        ("contact", contact, vec![("contact", RED), ("clear", BLUE), ("not run", GREY)]),
+        (
+            "barrier",
+            barrier,
+            vec![
+                ("contact, barrier < 0 too", RED),
+                ("contact missed: barrier ≥ 0", PURPLE),
+                ("false alarm: barrier < 0, clear", ORANGE),
+                ("clear", BLUE),
+                ("not run", GREY),
+            ],
+        ),
+        ("outcome", ended, vec![("ran", GREEN), ("no plan", ORANGE), ("failed", RED), ("invalid", GREY)]),
+    ];
+    let mut fills: Vec<(&str, Fill)> = kinds
+        .into_iter()
+        .map(|(what, f, legend)| (what, Fill::Categories { of: rows.iter().map(|(_, s)| f(s)).collect(), legend }))
+        .collect();
+    fills.push(("clearance", Fill::Clearance(rows.iter().map(|(_, s)| least_clearance(s)).collect())));
+    let mut out = Vec::new();
+    for (what, fill) in fills {
+        let caption = match what {
+            "clearance" => format!(
+                "Stage {stage}: least clearance of any model to any obstacle over {} and {} (the summary's least clearance; below 0: a contact); \
+                 the black line is zero, interpolated between neighbouring cases of a full grid",
+                keys[0], keys[1]
+            ),
+            _ => format!("Stage {stage}: {what} over {} and {}", keys[0], keys[1]),
+        };
+        let data = MapData { keys: keys.clone(), points: points.clone(), fill, base: base.clone() };
+        let title = format!("Stage {stage}: {}", if what == "clearance" { "least clearance" } else { what });
+        out.push(render(format!("map-{}-{what}", folder(stage)), caption, MAP_SIZE, &|root| draw_map(root, &data, &title), &|root| {
+            draw_map(root, &data, &title)
+        })?);
+    }
+    Ok(out)
+}
+
+fn folder(stage: &str) -> String {
+    stage.chars().map(|c| if c.is_alphanumeric() || c == '-' || c == '_' { c } else { '_' }).collect()
+}
+
+#[derive(Serialize)]
+struct Worst {
+    id: String,
+    /// Its report exists: the id links to it.
+    report: bool,
+    stage: String,
+    values: String,
+    status: &'static str,
+    diff: String,
+    failing: String,
+    message: String,
+}
+
+#[derive(Serialize)]
+struct Counts {
+    stage: String,
+    rows: usize,
+    ok: usize,
+    agree: usize,
+    disagree: usize,
+    contact: usize,
+    unplanned: usize,
+    invalid: usize,
+    failed: usize,
+}
+
+/// Most worst cases listed.
+const WORST: usize = 25;
+
+/// The page (its pictures inline).
+/// A case's id is a link where its report exists in `dir` (`xcheck sweep report` writes it).
+pub fn page(sweep: &Sweep, records: &[CaseRecord], pictures: &[Picture], dir: &Path) -> Result<String, SweepError> {
+    let mut worst: Vec<(f64, Worst)> = Vec::new();
+    for r in records {
+        for s in &r.stages {
+            let diff = s.pairs.iter().filter_map(|p| p.max_tip_difference).fold(f64::NEG_INFINITY, f64::max);
+            let key = if s.status != Status::Ok { f64::INFINITY } else { diff };
+            worst.push((
+                key,
+                Worst {
+                    id: r.id.clone(),
+                    report: dir.join("reports").join(&r.id).join("report.html").is_file(),
+                    stage: s.stage.clone(),
+                    values: r.values.iter().map(|v| format!("{} = {}", v.key, v.value)).collect::<Vec<_>>().join(", "),
+                    status: s.status.as_str(),
+                    diff: if diff.is_finite() { number(diff) } else { String::new() },
+                    failing: s.criteria.iter().filter(|c| !c.pass).map(|c| format!("{}: {}", c.of, c.name)).collect::<Vec<_>>().join("; "),
+                    message: s.message.clone(),
+                },
+            ));
+        }
+    }
+    // Worst first; ties in case order (the sort is stable).
+    worst.sort_by(|a, b| b.0.total_cmp(&a.0));
+    worst.truncate(WORST);
+    let counts: Vec<Counts> = sweep
+        .stages
+        .iter()
+        .map(|st| {
+            let rows: Vec<&StageRecord> = records.iter().filter_map(|r| r.stages.iter().find(|s| &s.stage == st)).collect();
+            let ok: Vec<&&StageRecord> = rows.iter().filter(|s| s.status == Status::Ok).collect();
+            Counts {
+                stage: st.clone(),
+                rows: rows.len(),
+                ok: ok.len(),
+                agree: ok.iter().filter(|s| s.agree == Some(true)).count(),
+                disagree: ok.iter().filter(|s| s.agree == Some(false)).count(),
+                contact: ok.iter().filter(|s| s.contact == Some(true)).count(),
+                unplanned: rows.iter().filter(|s| s.status == Status::Unplanned).count(),
+                invalid: rows.iter().filter(|s| s.status == Status::Invalid).count(),
+                failed: rows.iter().filter(|s| s.status == Status::Failed).count(),
+            }
+        })
+        .collect();
+    #[derive(Serialize)]
+    struct Fig<'a> {
+        svg: &'a str,
+        title: &'a str,
+    }
+    let figs = |maps: bool| -> Vec<Fig> {
+        pictures.iter().filter(|p| p.name.starts_with("map-") == maps).map(|p| Fig { svg: &p.svg, title: &p.title }).collect()
+    };
+    let numeric: Vec<&str> = numeric_keys(sweep, records).into_iter().take(2).map(|j| sweep.file.vary[j].key.as_str()).collect();
+    #[derive(Serialize)]
+    struct Page<'a> {
+        name: &'a str,
+        records: usize,
+        total: usize,
+        models: String,
+        stages: String,
+        keys: String,
+        counts: Vec<Counts>,
+        maps: Vec<Fig<'a>>,
+        map_keys: String,
+        histograms: Vec<Fig<'a>>,
+        worst: Vec<Worst>,
+    }
+    let ctx = minijinja::Value::from(minijinja::value::Serde(Page {
+        name: &sweep.file.name,
+        records: records.len(),
+        total: sweep.case_count(),
+        models: sweep.models.join(", "),
+        stages: sweep.stages.join(", "),
+        keys: sweep.file.vary.iter().map(|v| v.key.as_str()).collect::<Vec<_>>().join(", "),
+        counts,
+        maps: figs(true),
+        map_keys: numeric.join(" and "),
+        histograms: figs(false),
+        worst: worst.into_iter().map(|w| w.1).collect(),
+    }));
+    let mut env = minijinja::Environment::new();
+    env.add_template("sweep.html.j2", include_str!("../templates/sweep.html.j2")).expect("the sweep template parses");
+    env.get_template("sweep.html.j2")
+        .and_then(|t| t.render(ctx))
+        .map_err(|e| SweepError::Plot { name: "sweep.html".into(), message: e.to_string() })
+}

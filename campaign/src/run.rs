@@ -1,0 +1,165 @@
+//! Running one case: its scenario built and validated, every automatic stage planned, every
+//! stage compared, judged and audited through [`compare_stage`] (no plots). Whatever goes
+//! wrong is the case's row, never the campaign's end.
+
+use std::sync::Arc;
+
+use space_robot::integrate::{Method, Tolerances as OdeTolerances};
+use space_robot::simulator::Simulator;
+use space_robot::{Limits, Scenario};
+
+use crate::cases::{Case, as_number, format_value};
+use crate::file::ModelKnobs;
+use crate::record::{CaseRecord, ModelRecord, PairRecord, StageRecord, Status, VariedValue, Verdict, finite};
+use crate::resolve::Sweep;
+use judge::StageResult;
+use judge::{CompareOptions, compare_stage};
+use judge::{ModelSettings, builtin};
+
+/// The models of a case, the reference first, with its settings; Rapier's fixed steps
+/// within `limits`.
+pub fn case_models(names: &[String], knobs: &ModelKnobs, limits: &Limits) -> Vec<Arc<dyn Simulator>> {
+    let tol = OdeTolerances { rtol: knobs.ode.rtol.unwrap_or(1e-8), atol: knobs.ode.atol.unwrap_or(1e-10) };
+    let method = Method::Bdf(tol);
+    let settings = ModelSettings {
+        rigid: rigid_model::RigidSimulator { method, ..Default::default() },
+        bondgraph: bondgraph_model::BondGraphSimulator { method },
+        rapier: rapier_model::RapierSimulator { dt: knobs.rapier.dt, substeps: knobs.rapier.substeps, max_steps: Some(limits.max_steps) },
+    };
+    names.iter().filter_map(|n| builtin(n, &settings)).collect()
+}
+
+/// The message of an error and of every error under it.
+pub fn chain(e: &dyn std::error::Error) -> String {
+    let mut s = e.to_string();
+    let mut cur = e.source();
+    while let Some(c) = cur {
+        s.push_str(": ");
+        s.push_str(&c.to_string());
+        cur = c.source();
+    }
+    s
+}
+
+/// Plans stage `name` of `s` if it is automatic (with the rigid model, as `xcheck compare`
+/// does): `Ok(None)` for a given schedule, `Err((status, message))` when there is no plan.
+pub fn plan_stage(s: &Scenario, name: &str) -> Result<Option<Scenario>, (Status, String)> {
+    let st = s.stage(name).map_err(|e| (Status::Invalid, e.to_string()))?;
+    let Some(strategy) = st.strategy() else { return Ok(None) };
+    let model = rigid_model::RigidModel::new(s);
+    let audit = judge::audit::AuditSettings::default();
+    match judge::plan::plan_certified(&model, name, strategy, Method::default(), &audit, &space_robot::run::NoProgress) {
+        Ok(p) => Ok(Some(judge::plan::splice(s, &p))),
+        Err(e @ space_robot::planner::PlanError::Simulation(_)) => Err((Status::Failed, format!("planning: {}", chain(&e)))),
+        Err(e) => Err((Status::Unplanned, format!("no clear plan: {}", chain(&e)))),
+    }
+}
+
+/// Runs every stage of `case`.
+pub fn run_case(sweep: &Sweep, case: &Case) -> CaseRecord {
+    let values = case
+        .values
+        .iter()
+        .map(|(key, v)| VariedValue { key: key.clone(), value: format_value(v), number: as_number(v).and_then(finite) })
+        .collect();
+    let stages = match sweep.scenario_of(case) {
+        Err(message) => sweep.stages.iter().map(|st| StageRecord::not_run(st, Status::Invalid, message.clone())).collect(),
+        Ok((scenario, knobs)) => {
+            let opts = CompareOptions {
+                models: case_models(&sweep.models, &knobs, &sweep.limits),
+                tolerances: sweep.file.tolerances.tolerances(),
+                limits: sweep.limits,
+                ..Default::default()
+            };
+            sweep.stages.iter().map(|st| run_stage(&scenario, st, &opts)).collect()
+        }
+    };
+    CaseRecord { provenance: sweep.provenance(), index: case.index, id: case.id.clone(), values, stages }
+}
+
+fn run_stage(scenario: &Scenario, stage: &str, opts: &CompareOptions) -> StageRecord {
+    let planned = match plan_stage(scenario, stage) {
+        Err((status, message)) => {
+            let mut r = StageRecord::not_run(stage, status, message);
+            r.planned = Some(false).filter(|_| status == Status::Unplanned);
+            return r;
+        }
+        Ok(p) => p,
+    };
+    let auto = planned.is_some();
+    let s = planned.as_ref().unwrap_or(scenario);
+    match compare_stage(s, stage, opts, &|_, _| {}) {
+        Err(e) => {
+            let status = match &e {
+                judge::CompareError::Scenario(_) => Status::Invalid,
+                _ => Status::Failed,
+            };
+            let mut r = StageRecord::not_run(stage, status, chain(&e));
+            r.planned = auto.then_some(true);
+            r
+        }
+        Ok(result) => {
+            let mut r = stage_record(&result);
+            r.planned = auto.then_some(true);
+            r
+        }
+    }
+}
+
+/// The record of a stage that ran.
+pub fn stage_record(r: &StageResult) -> StageRecord {
+    let mut criteria = Vec::new();
+    for p in &r.pairs {
+        criteria.extend(p.criteria.iter().map(|c| Verdict {
+            of: p.label(),
+            name: c.name.clone(),
+            pass: c.pass,
+            value: c.value.and_then(finite),
+        }));
+    }
+    for m in &r.runs {
+        criteria.extend(m.conservation.iter().map(|c| Verdict {
+            of: m.id.clone(),
+            name: c.name.clone(),
+            pass: c.pass,
+            value: c.value.and_then(finite),
+        }));
+    }
+    let models = r
+        .runs
+        .iter()
+        .map(|m| ModelRecord {
+            id: m.id.clone(),
+            contact: m.audit.any_contact,
+            least_clearance: m.summary.obstacles.iter().map(|o| (o.name.clone(), finite(o.min_clearance))).collect(),
+            least_pseudo_distance: m.summary.obstacles.iter().map(|o| (o.name.clone(), finite(o.min_pseudo))).collect(),
+            tracking_max: finite(m.summary.tracking_max),
+            linear_momentum_drift: m.summary.max_linear_momentum.and_then(finite),
+            angular_momentum_drift: m.summary.max_angular_momentum.and_then(finite),
+            wall_time: m.output.stats.wall_time,
+        })
+        .collect();
+    let pairs = r
+        .pairs
+        .iter()
+        .map(|p| PairRecord {
+            of: p.label(),
+            agree: p.agree,
+            max_tip_difference: finite(p.max_tip_difference_full_run),
+            parted_at: p.parted_at,
+        })
+        .collect();
+    let schedule = r.schedule.iter().map(|(t, [a, b])| format!("{t}:{a}-{b}")).collect::<Vec<_>>().join(" ");
+    StageRecord {
+        stage: r.stage.clone(),
+        status: Status::Ok,
+        message: String::new(),
+        agree: Some(r.agree()),
+        contact: Some(r.runs.iter().any(|m| m.audit.any_contact)),
+        planned: None,
+        schedule,
+        criteria,
+        models,
+        pairs,
+    }
+}

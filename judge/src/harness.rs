@@ -1,0 +1,133 @@
+//! Runs every model on a stage in parallel, compares every pair, judges each model's
+//! conservation and audits each run's collisions with the exact shapes.
+
+use std::sync::Arc;
+
+use rayon::prelude::*;
+use space_robot::control::Schedule;
+use space_robot::run::Progress;
+use space_robot::simulator::Simulator;
+use space_robot::summary::RunSummary;
+use space_robot::{Limits, Scenario};
+
+use crate::audit::{AuditReport, AuditSettings, audit_model};
+use crate::criteria::{Judged, Tolerances, compare_pair, conservation};
+use crate::error::CompareError;
+use crate::registry::{ModelSettings, all_builtin};
+use crate::result::{ModelRun, StageResult};
+
+/// Everything that can be set for a comparison.
+#[derive(Clone)]
+pub struct CompareOptions {
+    /// The models to run; the first is the reference every other is judged against.
+    pub models: Vec<Arc<dyn Simulator>>,
+    /// The criteria's shared tolerances.
+    pub tolerances: Tolerances,
+    /// The collision audit's settings.
+    pub audit: AuditSettings,
+    /// The budgets the scenario is validated within (`--limit`).
+    pub limits: Limits,
+}
+
+impl Default for CompareOptions {
+    /// Every built-in model at its defaults, model.md §7's tolerances, the full audit.
+    fn default() -> Self {
+        Self {
+            models: all_builtin(&ModelSettings::default()),
+            tolerances: Tolerances::default(),
+            audit: AuditSettings::default(),
+            limits: Limits::default(),
+        }
+    }
+}
+
+impl CompareOptions {
+    /// These options with `models` (the first the reference).
+    pub fn with_models(models: Vec<Arc<dyn Simulator>>) -> Self {
+        Self { models, ..Self::default() }
+    }
+}
+
+/// Runs stage `stage` of `scenario` on every model of `opts` in parallel, compares every
+/// pair and audits every run. `progress` receives (model id, simulated time).
+pub fn compare_stage(
+    scenario: &Scenario,
+    stage: &str,
+    opts: &CompareOptions,
+    progress: &(dyn Fn(&str, f64) + Sync),
+) -> Result<StageResult, CompareError> {
+    scenario.validate_with(&opts.limits)?;
+    if opts.models.len() < 2 {
+        return Err(CompareError::Mismatch { what: "--models".into(), reason: "a comparison needs at least two models".into() });
+    }
+    let params = scenario.stage(stage)?.clone();
+    let schedule = Schedule::from_stage(&params).ok_or_else(|| CompareError::Mismatch {
+        what: format!("stage {stage}"),
+        reason: "has schedule = \"auto\": plan it first".into(),
+    })?;
+    let model = space_robot::Model::new(scenario);
+    let names: Vec<String> = model.obstacles.iter().map(|o| o.name.clone()).collect();
+    let runs: Vec<Result<ModelRun, CompareError>> = opts
+        .models
+        .par_iter()
+        .map(|sim| {
+            let id = sim.id();
+            let p = |t: f64| progress(&id, t);
+            let output = sim.run(scenario, &params, &p as &dyn Progress).map_err(|source| CompareError::Simulation {
+                model: id.clone(),
+                stage: stage.to_string(),
+                source,
+            })?;
+            let audit = audit_model(&model, &output.trajectory, &opts.audit)?;
+            let tolerances = sim.tolerances();
+            let conservation = conservation(&Judged { id: &id, trajectory: &output.trajectory, tolerances }, &opts.tolerances);
+            Ok(ModelRun {
+                summary: audited_summary(RunSummary::of(&output.trajectory, &names), &audit),
+                method: output.method.clone(),
+                id,
+                output,
+                audit,
+                tolerances,
+                conservation,
+            })
+        })
+        .collect();
+    let runs: Vec<ModelRun> = runs.into_iter().collect::<Result<_, _>>()?;
+    let judged: Vec<Judged> =
+        runs.iter().map(|r| Judged { id: &r.id, trajectory: &r.output.trajectory, tolerances: r.tolerances }).collect();
+    let mut pairs = Vec::new();
+    for i in 0..judged.len() {
+        for j in i + 1..judged.len() {
+            pairs.push(compare_pair(stage, &judged[i], &judged[j], &names, &opts.tolerances));
+        }
+    }
+    Ok(StageResult { stage: stage.to_string(), schedule: schedule.switches, runs, pairs })
+}
+
+/// The run's summary with its exact-clearance facts taken from the audit, so that every
+/// line and record says what the audit found between samples too.
+fn audited_summary(mut summary: RunSummary, audit: &AuditReport) -> RunSummary {
+    for (o, a) in summary.obstacles.iter_mut().zip(&audit.obstacles) {
+        o.clearance.clone_from(&a.contacts);
+        o.min_clearance = a.min_clearance;
+    }
+    summary
+}
+
+/// Runs several stages one after the other (`None`: every stage of the scenario).
+/// `progress` receives (stage name, model id, simulated time).
+pub fn compare_all(
+    scenario: &Scenario,
+    stages: Option<&[String]>,
+    opts: &CompareOptions,
+    progress: &(dyn Fn(&str, &str, f64) + Sync),
+) -> Result<Vec<StageResult>, CompareError> {
+    let names: Vec<String> = match stages {
+        Some(s) => s.to_vec(),
+        None => scenario.stages.iter().map(|s| s.name.clone()).collect(),
+    };
+    for n in &names {
+        scenario.stage(n)?;
+    }
+    names.iter().map(|name| compare_stage(scenario, name, opts, &|model: &str, t: f64| progress(name, model, t))).collect()
+}

@@ -1,0 +1,28 @@
+//! The judge (model.md §7–§8): the model registry ([`BUILTIN`], [`builtin`]), the harness
+//! that runs every registered model on a stage ([`compare_stage`]), the criteria that judge
+//! every pair against the reference ([`compare_pair`], [`conservation`]), the results
+//! ([`StageResult`], [`exit_code`]), and the one place where an automatic stage is planned
+//! and its plan spliced into the scenario ([`plan`]). Every run is audited with the exact
+//! shapes ([`audit`]). Writing the results is the `report` crate's.
+//!
+//! Certified here: the verdict's arithmetic (criteria against their tolerances, the exit
+//! code from the results). Not certified: that a model is right — only that models agree.
+
+mod criteria;
+mod error;
+mod harness;
+mod registry;
+mod result;
+
+pub mod plan;
+
+/// The exact collision audit (its own crate, re-exported).
+pub use ::audit;
+pub use ::audit::{AuditReport, AuditSettings, audit};
+pub use criteria::{
+    Criterion, Judge, Judged, MIN_JUDGED_SAMPLES, StageComparison, Tolerances, compare_pair, conservation, interval_shift, tracking_lost_at,
+};
+pub use error::CompareError;
+pub use harness::{CompareOptions, compare_all, compare_stage};
+pub use registry::{BUILTIN, ModelSettings, all_builtin, builtin};
+pub use result::{ModelRun, StageResult, exit_code};
