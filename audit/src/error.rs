@@ -29,10 +29,12 @@ pub enum AuditError {
     Stopped,
 }
 
-impl AuditError {
-    /// Whether the fault is the input's (exit 2) rather than the machine's (exit 3: an
-    /// I/O error while reading).
-    pub fn is_bad_input(&self) -> bool {
-        !matches!(self, AuditError::Trajectory(TrajectoryError::Io { .. }) | AuditError::Stopped)
+impl space_robot::Classify for AuditError {
+    /// The input's fault, but an I/O error while reading and auditors that stopped.
+    fn class(&self) -> space_robot::ExitClass {
+        match self {
+            AuditError::Trajectory(TrajectoryError::Io { .. }) | AuditError::Stopped => space_robot::ExitClass::Runtime,
+            _ => space_robot::ExitClass::BadInput,
+        }
     }
 }

@@ -1,6 +1,7 @@
 //! The bond graph as a [`Simulator`] for the harness.
 
 use space_robot::Scenario;
+use space_robot::planner::{OdePlanner, Planner};
 use space_robot::run::{Progress, RunOutput, SimulationError};
 use space_robot::scenario::StageParams;
 use space_robot::simulator::{AgreementTolerances, Simulator};
@@ -29,5 +30,8 @@ impl Simulator for BondGraphSimulator {
     }
     fn run(&self, scenario: &Scenario, stage: &StageParams, progress: &dyn Progress) -> Result<RunOutput, SimulationError> {
         simulate(&BondGraphModel::new(scenario), stage, self.method, progress)
+    }
+    fn planner(&self, scenario: &Scenario) -> Option<Box<dyn Planner>> {
+        Some(Box::new(OdePlanner { model: BondGraphModel::new(scenario), method: self.method }))
     }
 }

@@ -10,7 +10,8 @@ use std::path::{Path, PathBuf};
 
 use rayon::prelude::*;
 use space_robot::provenance::BuildInfo;
-use space_robot::{Limits, OutputSet};
+use judge::Setup;
+use space_robot::OutputSet;
 
 use crate::file::SweepError;
 use crate::record::CaseRecord;
@@ -256,7 +257,7 @@ pub fn refresh_page(sweep: &Sweep, dir: &Path) -> Result<PathBuf, SweepError> {
 /// Joins shard folders of one sweep run by `build` into `out`: every record copied (the
 /// first folder that has a case wins), the summaries rebuilt. Returns the report; cases no
 /// folder has are counted as missing (`total - records.len()`).
-pub fn merge(dirs: &[PathBuf], out: &Path, limits: &Limits, build: &BuildInfo) -> Result<CampaignReport, SweepError> {
+pub fn merge(dirs: &[PathBuf], out: &Path, setup: &Setup, build: &BuildInfo) -> Result<CampaignReport, SweepError> {
     check_summary_targets(out)?;
     let mut manifest: Option<(PathBuf, Manifest)> = None;
     for d in dirs {
@@ -274,7 +275,7 @@ pub fn merge(dirs: &[PathBuf], out: &Path, limits: &Limits, build: &BuildInfo) -
         }
     }
     let (_, m) = manifest.ok_or_else(|| SweepError::invalid("merge", "no folders", "name at least one shard folder"))?;
-    let sweep = Sweep::from_manifest(&m, limits, build)?;
+    let sweep = Sweep::from_manifest(&m, setup, build)?;
     prepare(&sweep, out)?;
     let mut records = Vec::new();
     let mut set = OutputSet::new();

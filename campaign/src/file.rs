@@ -89,12 +89,15 @@ impl SweepError {
         Self::Invalid { key: key.into(), value: value.to_string(), reason: reason.into() }
     }
 
-    /// Whether the error is the user's input (exit 2) rather than a runtime failure (3).
-    pub fn is_bad_input(&self) -> bool {
+}
+
+impl space_robot::Classify for SweepError {
+    /// The input's, but writing failing midway and a picture that cannot be drawn.
+    fn class(&self) -> space_robot::ExitClass {
         match self {
-            Self::Output(o) => o.is_bad_input(),
-            Self::Plot { .. } => false,
-            _ => true,
+            Self::Output(o) => o.class(),
+            Self::Plot { .. } => space_robot::ExitClass::Runtime,
+            _ => space_robot::ExitClass::BadInput,
         }
     }
 }

@@ -11,7 +11,7 @@ use space_robot::{Limits, Scenario};
 use crate::cases::{Case, case, case_count, fnv1a};
 use crate::file::{ModelKnobs, Spread, SweepError, SweepFile, load_base};
 use crate::vary::{canonical_key, check_key, set_key};
-use judge::BUILTIN;
+use judge::{Registry, Setup};
 
 /// Prefix of the varied keys that set model settings rather than scenario values.
 pub const SETTINGS_PREFIX: &str = "settings.";
@@ -46,6 +46,8 @@ pub struct Sweep {
     pub models: Vec<String>,
     /// The budgets every case's scenario is validated within.
     pub limits: Limits,
+    /// The models it may run.
+    pub registry: Registry,
     /// The build that runs it (part of the fingerprint: rows of two builds never mix).
     pub build: BuildInfo,
 }
@@ -71,17 +73,18 @@ pub struct Manifest {
 impl Sweep {
     /// Reads and validates a sweep file; a scenario file named by `base` is read relative
     /// to it.
-    pub fn from_file(path: &Path, limits: &Limits) -> Result<Self, SweepError> {
+    pub fn from_file(path: &Path, setup: &Setup) -> Result<Self, SweepError> {
         let text =
             space_robot::scenario::read_small_text(path).map_err(|message| SweepError::Io { path: path.display().to_string(), message })?;
         let file = SweepFile::from_toml_str(&text)?;
         let dir = path.parent().unwrap_or(Path::new("."));
-        let base = load_base(&file.base, dir, limits)?;
-        Self::new(file, base, limits)
+        let base = load_base(&file.base, dir, &setup.limits)?;
+        Self::new(file, base, setup)
     }
 
     /// Validates `file` against `base`.
-    pub fn new(file: SweepFile, base: Scenario, limits: &Limits) -> Result<Self, SweepError> {
+    pub fn new(file: SweepFile, base: Scenario, setup: &Setup) -> Result<Self, SweepError> {
+        let (limits, registry) = (&setup.limits, &setup.registry);
         let spreads = file.validate()?;
         base.validate_with(limits)?;
         let stages = if file.stages.is_empty() { base.stages.iter().map(|s| s.name.clone()).collect() } else { file.stages.clone() };
@@ -91,14 +94,10 @@ impl Sweep {
                 return Err(SweepError::invalid(format!("stages[{i}]"), st, "is named twice"));
             }
         }
-        let models = if file.models.is_empty() { BUILTIN.iter().map(|s| s.to_string()).collect() } else { file.models.clone() };
+        let models = if file.models.is_empty() { registry.ids().iter().map(|s| s.to_string()).collect() } else { file.models.clone() };
         for (i, m) in models.iter().enumerate() {
-            if !BUILTIN.contains(&m.as_str()) {
-                return Err(SweepError::invalid(
-                    format!("models[{i}]"),
-                    format!("{m:?}"),
-                    format!("unknown model; the models are {}", BUILTIN.join(", ")),
-                ));
+            if !registry.contains(m) {
+                return Err(SweepError::invalid(format!("models[{i}]"), format!("{m:?}"), format!("unknown model; the models are {}", registry.ids().join(", "))));
             }
             if models[..i].contains(m) {
                 return Err(SweepError::invalid(format!("models[{i}]"), m, "is named twice"));
@@ -110,7 +109,7 @@ impl Sweep {
         let mut file = file;
         canonical_keys(&mut file, &base)?;
         check_knobs(&file.settings).map_err(|(k, v, r)| SweepError::invalid(format!("settings.{k}"), v, r))?;
-        Ok(Self { file, spreads, base, stages, models, limits: *limits, build: BuildInfo::library() })
+        Ok(Self { file, spreads, base, stages, models, limits: *limits, registry: registry.clone(), build: BuildInfo::library() })
     }
 
     /// This sweep run by `build` (the binary's; [`Sweep::new`] gives the library's).
@@ -121,9 +120,9 @@ impl Sweep {
 
     /// The sweep of a campaign folder's manifest, to be run (resumed, merged, reported) by
     /// `build`: a folder made by another build is refused.
-    pub fn from_manifest(m: &Manifest, limits: &Limits, build: &BuildInfo) -> Result<Self, SweepError> {
-        let base = Scenario::from_toml_str_with(&m.base, limits)?;
-        let s = Self::new(m.file.clone(), base, limits)?.with_build(m.provenance.build.clone());
+    pub fn from_manifest(m: &Manifest, setup: &Setup, build: &BuildInfo) -> Result<Self, SweepError> {
+        let base = Scenario::from_toml_str_with(&m.base, &setup.limits)?;
+        let s = Self::new(m.file.clone(), base, setup)?.with_build(m.provenance.build.clone());
         same_build("sweep.json", &s.build, build)?;
         if s.manifest().fingerprint != m.fingerprint {
             return Err(SweepError::Folder {

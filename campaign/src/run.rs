@@ -14,19 +14,20 @@ use crate::record::{CaseRecord, ModelRecord, PairRecord, StageRecord, Status, Va
 use crate::resolve::Sweep;
 use judge::StageResult;
 use judge::{CompareOptions, compare_stage};
-use judge::{ModelSettings, builtin};
+use judge::{ModelSettings, Registry};
 
 /// The models of a case, the reference first, with its settings; Rapier's fixed steps
 /// within `limits`.
-pub fn case_models(names: &[String], knobs: &ModelKnobs, limits: &Limits) -> Vec<Arc<dyn Simulator>> {
-    let tol = OdeTolerances { rtol: knobs.ode.rtol.unwrap_or(1e-8), atol: knobs.ode.atol.unwrap_or(1e-10) };
-    let method = Method::Bdf(tol);
+pub fn case_models(registry: &Registry, names: &[String], knobs: &ModelKnobs, limits: &Limits) -> Vec<Arc<dyn Simulator>> {
+    let defaults = OdeTolerances::default();
+    let tol = OdeTolerances { rtol: knobs.ode.rtol.unwrap_or(defaults.rtol), atol: knobs.ode.atol.unwrap_or(defaults.atol) };
     let settings = ModelSettings {
-        rigid: rigid_model::RigidSimulator { method, ..Default::default() },
-        bondgraph: bondgraph_model::BondGraphSimulator { method },
-        rapier: rapier_model::RapierSimulator { dt: knobs.rapier.dt, substeps: knobs.rapier.substeps, max_steps: Some(limits.max_steps) },
+        method: Method::Bdf(tol),
+        step: knobs.rapier.dt,
+        substeps: knobs.rapier.substeps,
+        max_steps: Some(limits.max_steps),
     };
-    names.iter().filter_map(|n| builtin(n, &settings)).collect()
+    names.iter().filter_map(|n| registry.build(n, &settings)).collect()
 }
 
 /// The message of an error and of every error under it.
@@ -41,14 +42,15 @@ pub fn chain(e: &dyn std::error::Error) -> String {
     s
 }
 
-/// Plans stage `name` of `s` if it is automatic (with the rigid model, as `xcheck compare`
-/// does): `Ok(None)` for a given schedule, `Err((status, message))` when there is no plan.
-pub fn plan_stage(s: &Scenario, name: &str) -> Result<Option<Scenario>, (Status, String)> {
+/// Plans stage `name` of `s` if it is automatic, with the registry's planner (the
+/// default planner's, as `xcheck compare` does): `Ok(None)` for a given schedule,
+/// `Err((status, message))` when there is no plan.
+pub fn plan_stage(s: &Scenario, name: &str, registry: &Registry) -> Result<Option<Scenario>, (Status, String)> {
     let st = s.stage(name).map_err(|e| (Status::Invalid, e.to_string()))?;
     let Some(strategy) = st.strategy() else { return Ok(None) };
-    let model = rigid_model::RigidModel::new(s);
+    let planner = registry.planner(None, s).map_err(|e| (Status::Invalid, format!("stage {name} is automatic: {e}")))?;
     let audit = judge::audit::AuditSettings::default();
-    match judge::plan::plan_certified(&model, name, strategy, Method::default(), &audit, &space_robot::run::NoProgress) {
+    match judge::plan::plan_certified(&*planner, name, strategy, &audit, &space_robot::run::NoProgress) {
         Ok(p) => Ok(Some(judge::plan::splice(s, &p))),
         Err(e @ space_robot::planner::PlanError::Simulation(_)) => Err((Status::Failed, format!("planning: {}", chain(&e)))),
         Err(e) => Err((Status::Unplanned, format!("no clear plan: {}", chain(&e)))),
@@ -66,19 +68,19 @@ pub fn run_case(sweep: &Sweep, case: &Case) -> CaseRecord {
         Err(message) => sweep.stages.iter().map(|st| StageRecord::not_run(st, Status::Invalid, message.clone())).collect(),
         Ok((scenario, knobs)) => {
             let opts = CompareOptions {
-                models: case_models(&sweep.models, &knobs, &sweep.limits),
+                models: case_models(&sweep.registry, &sweep.models, &knobs, &sweep.limits),
                 tolerances: sweep.file.tolerances.tolerances(),
                 limits: sweep.limits,
                 ..Default::default()
             };
-            sweep.stages.iter().map(|st| run_stage(&scenario, st, &opts)).collect()
+            sweep.stages.iter().map(|st| run_stage(&scenario, st, &opts, &sweep.registry)).collect()
         }
     };
     CaseRecord { provenance: sweep.provenance(), index: case.index, id: case.id.clone(), values, stages }
 }
 
-fn run_stage(scenario: &Scenario, stage: &str, opts: &CompareOptions) -> StageRecord {
-    let planned = match plan_stage(scenario, stage) {
+fn run_stage(scenario: &Scenario, stage: &str, opts: &CompareOptions, registry: &Registry) -> StageRecord {
+    let planned = match plan_stage(scenario, stage, registry) {
         Err((status, message)) => {
             let mut r = StageRecord::not_run(stage, status, message);
             r.planned = Some(false).filter(|_| status == Status::Unplanned);

@@ -1,7 +1,7 @@
 //! The one error type of the crate: what went wrong while comparing, auditing or writing.
 
 use space_robot::run::SimulationError;
-use space_robot::{OutputError, ScenarioError, TrajectoryError};
+use space_robot::{Classify, OutputError, ScenarioError, TrajectoryError};
 
 /// Why a comparison, an audit or writing its outputs failed.
 #[derive(Debug, thiserror::Error)]
@@ -45,4 +45,21 @@ pub enum CompareError {
         /// The drawing backend's message.
         message: String,
     },
+}
+
+impl space_robot::Classify for CompareError {
+    /// Each cause's own class; a plot that cannot be drawn is the machine's, a trajectory
+    /// that does not fit the scenario the input's.
+    fn class(&self) -> space_robot::ExitClass {
+        use space_robot::ExitClass::{BadInput, Runtime};
+        match self {
+            Self::Scenario(e) => e.class(),
+            Self::Trajectory(e) => e.class(),
+            Self::Simulation { source, .. } => source.class(),
+            Self::Audit(e) => e.class(),
+            Self::Output(e) => e.class(),
+            Self::Plot { .. } => Runtime,
+            Self::Mismatch { .. } => BadInput,
+        }
+    }
 }

@@ -13,7 +13,7 @@ use space_robot::{Limits, Scenario};
 use crate::audit::{AuditReport, AuditSettings, audit_model};
 use crate::criteria::{Judged, Tolerances, compare_pair, conservation};
 use crate::error::CompareError;
-use crate::registry::{ModelSettings, all_builtin};
+use crate::registry::{ModelSettings, Registry};
 use crate::result::{ModelRun, StageResult};
 
 /// Everything that can be set for a comparison.
@@ -33,7 +33,7 @@ impl Default for CompareOptions {
     /// Every built-in model at its defaults, model.md §7's tolerances, the full audit.
     fn default() -> Self {
         Self {
-            models: all_builtin(&ModelSettings::default()),
+            models: Registry::builtin().all(&ModelSettings::default()),
             tolerances: Tolerances::default(),
             audit: AuditSettings::default(),
             limits: Limits::default(),

@@ -1,4 +1,4 @@
-//! The judge (model.md §7–§8): the model registry ([`BUILTIN`], [`builtin`]), the harness
+//! The judge (model.md §7–§8): the model registry ([`Registry`]), the harness
 //! that runs every registered model on a stage ([`compare_stage`]), the criteria that judge
 //! every pair against the reference ([`compare_pair`], [`conservation`]), the results
 //! ([`StageResult`], [`exit_code`]), and the one place where an automatic stage is planned
@@ -24,5 +24,5 @@ pub use criteria::{
 };
 pub use error::CompareError;
 pub use harness::{CompareOptions, compare_all, compare_stage};
-pub use registry::{BUILTIN, ModelSettings, all_builtin, builtin};
+pub use registry::{Build, Entry, ModelSettings, Registry, Setup};
 pub use result::{ModelRun, StageResult, exit_code};

@@ -6,28 +6,26 @@
 //! plan" (exit 1).
 
 use space_robot::Scenario;
-use space_robot::integrate::{Method, OdeModel};
 use space_robot::math::Real;
-use space_robot::planner::{Plan, PlanContact, PlanError, run_plan};
+use space_robot::planner::{Plan, PlanContact, PlanError, Planner};
 use space_robot::run::{Progress, SimulationError};
 use space_robot::scenario::StrategyParams;
 use space_robot::trajectory::Trajectory;
 
 use crate::audit::{AuditReport, AuditSettings, audit_model};
 
-/// Plans stage `name` with look-aheads of `m`, then audits the plan's run over the whole
-/// stage; a least-bad schedule's contacts are the audit's too.
-pub fn plan_certified<M: OdeModel + Sync + ?Sized>(
-    m: &M,
+/// Plans stage `name` with `planner`'s look-aheads, then audits the plan's run over the
+/// whole stage; a least-bad schedule's contacts are the audit's too.
+pub fn plan_certified(
+    planner: &dyn Planner,
     name: &str,
     strategy: &StrategyParams,
-    method: Method,
     audit: &AuditSettings,
     progress: &dyn Progress,
 ) -> Result<Plan, PlanError> {
-    match space_robot::planner::plan(m, name, strategy, method, progress) {
+    match planner.plan(name, strategy, progress) {
         Ok(mut plan) => {
-            let a = audit_run(m, &plan, method, audit)?;
+            let a = audit_run(planner, &plan, audit)?;
             if a.report.certified_clear {
                 return Ok(plan);
             }
@@ -36,7 +34,7 @@ pub fn plan_certified<M: OdeModel + Sync + ?Sized>(
             Err(PlanError::NotCertified { plan: Box::new(plan), unresolved })
         }
         Err(PlanError::NoAdmissiblePair { t, obstacle, best_pair, best_clearance, best_tracking, mut least_bad }) => {
-            let a = audit_run(m, &least_bad, method, audit)?;
+            let a = audit_run(planner, &least_bad, audit)?;
             least_bad.contacts = contacts(&a.report, &a.trajectory);
             Err(PlanError::NoAdmissiblePair { t, obstacle, best_pair, best_clearance, best_tracking, least_bad })
         }
@@ -50,10 +48,10 @@ struct Audited {
     trajectory: Trajectory,
 }
 
-fn audit_run<M: OdeModel + ?Sized>(m: &M, plan: &Plan, method: Method, settings: &AuditSettings) -> Result<Audited, PlanError> {
-    let trajectory = run_plan(m, plan, method)?;
+fn audit_run(planner: &dyn Planner, plan: &Plan, settings: &AuditSettings) -> Result<Audited, PlanError> {
+    let trajectory = planner.run_plan(plan)?;
     // Our own run's geometry is finite unless the run diverged: say so as a divergence.
-    let report = audit_model(m.model(), &trajectory, settings).map_err(|e| {
+    let report = audit_model(planner.model(), &trajectory, settings).map_err(|e| {
         let t = trajectory.rows.last().map_or(0.0, |r| r.t);
         PlanError::Simulation(SimulationError::Diverged {
             t,

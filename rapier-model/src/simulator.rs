@@ -1,6 +1,5 @@
 //! The Rapier model as a [`Simulator`] for the harness.
 
-use space_robot::control::{Schedule, sorted};
 use space_robot::run::{Progress, RunOutput, SimulationError};
 use space_robot::scenario::StageParams;
 use space_robot::simulator::{AgreementTolerances, Simulator};
@@ -22,14 +21,7 @@ pub struct RapierSimulator {
 impl RapierSimulator {
     /// The step settings for `stage` of `m`.
     pub fn settings(&self, m: &Model, stage: &StageParams) -> StepSettings {
-        let pairs: Vec<[usize; 2]> = match Schedule::from_stage(stage) {
-            Some(s) => s.switches.iter().map(|e| e.1).collect(),
-            None => {
-                let n = m.robot.n;
-                (1..=n).flat_map(|a| (a + 1..=n).map(move |b| sorted([a, b]))).collect()
-            }
-        };
-        let mut s = StepSettings::for_stage(m, &pairs);
+        let mut s = StepSettings::for_stage(m, &stage.pairs(m.robot.n));
         if let Some(dt) = self.dt {
             s.dt = dt;
         }

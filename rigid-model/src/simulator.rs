@@ -2,6 +2,7 @@
 
 use space_robot::Scenario;
 use space_robot::integrate::{Method, simulate};
+use space_robot::planner::{OdePlanner, Planner};
 use space_robot::run::{Progress, RunOutput, SimulationError};
 use space_robot::scenario::StageParams;
 use space_robot::simulator::{AgreementTolerances, Simulator};
@@ -38,5 +39,8 @@ impl Simulator for RigidSimulator {
     }
     fn run(&self, scenario: &Scenario, stage: &StageParams, progress: &dyn Progress) -> Result<RunOutput, SimulationError> {
         simulate(&RigidModel::new(scenario), stage, self.method, progress)
+    }
+    fn planner(&self, scenario: &Scenario) -> Option<Box<dyn Planner>> {
+        Some(Box::new(OdePlanner { model: RigidModel::new(scenario), method: self.method }))
     }
 }

@@ -12,6 +12,7 @@
 
 pub mod control;
 pub mod error;
+mod exit_class;
 pub mod float_text;
 pub mod glam_adapter;
 pub mod integrate;
@@ -34,6 +35,7 @@ pub mod trajectory;
 mod validate;
 
 pub use error::{ScenarioError, TrajectoryError};
+pub use exit_class::{Classify, ExitClass};
 pub use model::Model;
 pub use output::{
     OutputError, OutputSet, Owned, PathRole, TEMP_PREFIX, check_folder, check_paths, check_target, exit_removing_temps, file_name_part,
@@ -41,3 +43,14 @@ pub use output::{
 };
 pub use scenario::{Limits, Scenario};
 pub use validate::check_duration;
+
+/// What writing a model needs, in one import: `use space_robot::prelude::*;`.
+pub mod prelude {
+    pub use crate::integrate::{Method, OdeModel};
+    pub use crate::math::{Real, Vec2};
+    pub use crate::planner::{OdePlanner, Planner};
+    pub use crate::run::{NoProgress, Progress, RunOutput, SimulationError};
+    pub use crate::scenario::StageParams;
+    pub use crate::simulator::{AgreementTolerances, Simulator};
+    pub use crate::{Classify, ExitClass, Limits, Model, Scenario};
+}

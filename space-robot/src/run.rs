@@ -102,11 +102,6 @@ impl SimulationError {
         self
     }
 
-    /// A run that diverged or went over its budget (exit 3), not a bad setting (exit 2).
-    pub fn is_runtime(&self) -> bool {
-        !matches!(self, Self::BadSetting { .. })
-    }
-
     /// A stage with `schedule = "auto"` handed to a model before it was planned.
     pub fn unplanned(stage: &str) -> Self {
         Self::BadSetting {

@@ -1,11 +1,10 @@
 //! The seam through which the harness runs any model: a model is a [`Simulator`], holding
 //! its own settings, that runs one stage of a scenario. Adding a model to `xcheck compare` is
-//! one file implementing this trait and one line in the compare crate's registry.
+//! one file implementing this trait and one registration in the judge's registry; a model that
+//! can plan says so with [`Simulator::planner`].
 //!
 //! ```
-//! use space_robot::simulator::{AgreementTolerances, Simulator};
-//! use space_robot::run::{Progress, RunOutput, SimulationError};
-//! use space_robot::{Scenario, scenario::StageParams};
+//! use space_robot::prelude::*;
 //!
 //! /// A model that always refuses (a real one simulates).
 //! struct Refuses;
@@ -23,6 +22,7 @@
 use crate::Scenario;
 use crate::math::Real;
 use crate::run::{Progress, RunOutput, SimulationError};
+use crate::planner::Planner;
 use crate::scenario::StageParams;
 
 /// How closely a model is expected to follow any other model, and how well it conserves
@@ -69,4 +69,9 @@ pub trait Simulator: Send + Sync {
     /// Runs `stage` of `scenario` from the initial state to the scenario's duration.
     /// `progress` receives the simulated time reached.
     fn run(&self, scenario: &Scenario, stage: &StageParams, progress: &dyn Progress) -> Result<RunOutput, SimulationError>;
+    /// Its look-ahead runs for planning automatic stages of `scenario`, when it can plan
+    /// (an ODE model of the shared driver); `None` (the default) when it cannot.
+    fn planner(&self, _scenario: &Scenario) -> Option<Box<dyn Planner>> {
+        None
+    }
 }

@@ -32,11 +32,9 @@ use std::path::{Path, PathBuf};
 use std::sync::Arc;
 use std::time::Instant;
 
-use bondgraph_model::{BondGraphSimulator, Method, Tolerances};
+use bondgraph_model::{Method, Tolerances};
 use plotters::coord::Shift;
 use plotters::prelude::*;
-use rapier_model::RapierSimulator;
-use rigid_model::RigidSimulator;
 use serde::Serialize;
 use space_robot::math::Real;
 use space_robot::run::NoProgress;
@@ -46,7 +44,7 @@ use space_robot::{Limits, Scenario, ScenarioError};
 
 use crate::study::{first_seconds, log_log_slope, max_tip_distance};
 use judge::CompareError;
-use judge::{BUILTIN, ModelSettings, builtin};
+use judge::{ModelSettings, Registry};
 use report::axes::LogAxis;
 use report::figure::{Ctx, DrawResult, Figure, JoinedPath, JoinedStroke, Mark, draw_legend_beside, render};
 use report::palette::RUN_COLORS;
@@ -62,12 +60,12 @@ pub const LARGE_FROM: usize = 24;
 pub const TIMED: &str = "wall-clock time in process (std::time::Instant) of one model's whole simulate call (building the model, integrating, sampling every output row) plus writing its CSV text in memory; no process start-up, scenario parsing or file writing";
 
 /// What to measure. [`Default`] is the study of BENCHMARKS.md.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone)]
 pub struct ScalePlan {
     /// Link counts n, each a positive multiple of 6 within `limits.max_links`, each once;
     /// default [`DEFAULT_LINKS`] (6, 12, 24, 48, 96).
     pub links: Vec<usize>,
-    /// Ids of the models timed, from [`BUILTIN`], each once; default all of them.
+    /// Ids of the models timed, from `registry`, each once; default all of them.
     pub models: Vec<String>,
     /// The stage run; default `III` (every switch of the paper).
     pub stage: String,
@@ -89,13 +87,15 @@ pub struct ScalePlan {
     /// The budgets the n-link scenarios are validated within (`links`), and Rapier's most
     /// steps; default [`Limits::default`].
     pub limits: Limits,
+    /// The models it may time; default [`Registry::builtin`].
+    pub registry: Registry,
 }
 
 impl Default for ScalePlan {
     fn default() -> Self {
         Self {
             links: DEFAULT_LINKS.to_vec(),
-            models: BUILTIN.iter().map(|s| s.to_string()).collect(),
+            models: Registry::builtin().ids().iter().map(|s| s.to_string()).collect(),
             stage: "III".into(),
             duration: None,
             tolerances: Tolerances { rtol: 5e-7, atol: 5e-9 },
@@ -103,6 +103,7 @@ impl Default for ScalePlan {
             repeats: 3,
             rapier_max_links: RAPIER_MAX_LINKS,
             limits: Limits::default(),
+            registry: Registry::builtin(),
         }
     }
 }
@@ -113,7 +114,7 @@ struct Size {
     scenario: Scenario,
     /// (model, the model its error is measured against), in plan order.
     models: Vec<(String, String)>,
-    /// The models of the tight runs, in [`BUILTIN`] order.
+    /// The models of the tight runs, in registry order.
     references: Vec<String>,
 }
 
@@ -121,11 +122,7 @@ impl ScalePlan {
     /// The model settings of the timed runs (`tight`: of the reference runs).
     fn settings(&self, tight: bool) -> ModelSettings {
         let method = Method::Bdf(if tight { self.reference } else { self.tolerances });
-        ModelSettings {
-            rigid: RigidSimulator { method, ..Default::default() },
-            bondgraph: BondGraphSimulator { method },
-            rapier: RapierSimulator { max_steps: Some(self.limits.max_steps), ..Default::default() },
-        }
+        ModelSettings { method, max_steps: Some(self.limits.max_steps), ..Default::default() }
     }
 
     /// The base scenario: the paper's, cut to [`ScalePlan::duration`] and to the one stage.
@@ -166,15 +163,15 @@ impl ScalePlan {
         if let Some(m) = self.models.iter().enumerate().find(|(i, m)| self.models[..*i].contains(m)).map(|x| x.1) {
             return Err(ScenarioError::invalid("--models", m, "named twice"));
         }
-        if let Some(m) = self.models.iter().find(|m| !BUILTIN.contains(&m.as_str())) {
-            return Err(ScenarioError::invalid("--models", m, format!("unknown model; the models are {}", BUILTIN.join(", "))));
+        if let Some(m) = self.models.iter().find(|m| !self.registry.contains(m)) {
+            return Err(ScenarioError::invalid("--models", m, format!("unknown model; the models are {}", self.registry.ids().join(", "))));
         }
         let cuts = self.links.iter().map(|&n| Scenario::paper_links_with(n, &self.limits)).collect::<Result<Vec<_>, _>>()?;
         let base = self.base_scenario()?;
         let (timed, tight) = (self.settings(false), self.settings(true));
         let against = |id: &str| {
-            let own = |s: &ModelSettings| builtin(id, s).map(|m| m.method());
-            if own(&timed) != own(&tight) { id.to_string() } else { BUILTIN[0].to_string() }
+            let own = |s: &ModelSettings| self.registry.build(id, s).map(|m| m.method());
+            if own(&timed) != own(&tight) { id.to_string() } else { self.registry.ids()[0].to_string() }
         };
         let mut sizes = Vec::new();
         for (&n, cut) in self.links.iter().zip(&cuts) {
@@ -186,7 +183,7 @@ impl ScalePlan {
                 .map(|m| (m.clone(), against(m)))
                 .collect();
             let used: BTreeSet<&str> = models.iter().map(|m| m.1.as_str()).collect();
-            let references = BUILTIN.iter().filter(|id| used.contains(**id)).map(|s| s.to_string()).collect();
+            let references = self.registry.ids().into_iter().filter(|id| used.contains(id)).map(|s| s.to_string()).collect();
             sizes.push(Size { links: n, scenario, models, references });
         }
         if sizes.iter().all(|s| s.models.is_empty()) {
@@ -297,7 +294,7 @@ fn timed_run(sim: &Arc<dyn Simulator>, size: &Size, stage: &str) -> Result<(spac
 pub fn run(plan: &ScalePlan, progress: &dyn Fn(usize, &str)) -> Result<Study, CompareError> {
     let sizes = plan.sizes()?;
     let (timed, tight) = (plan.settings(false), plan.settings(true));
-    let model = |id: &str, s: &ModelSettings| builtin(id, s).expect("the plan's models are checked");
+    let model = |id: &str, s: &ModelSettings| plan.registry.build(id, s).expect("the plan's models are checked");
     let mut done = 0;
     let mut points = Vec::new();
     for size in &sizes {
@@ -465,13 +462,13 @@ struct ScalePlot<'a> {
 }
 
 impl ScalePlot<'_> {
-    /// Each model's (n, time per simulated s) and colour (its place in [`BUILTIN`]).
+    /// Each model's (n, time per simulated s) and colour (its place among the fits).
     fn lines(&self) -> Vec<Line<'_>> {
         self.study
             .fits
             .iter()
-            .map(|f| {
-                let i = BUILTIN.iter().position(|b| *b == f.model).unwrap_or(BUILTIN.len());
+            .enumerate()
+            .map(|(i, f)| {
                 let pts: Vec<(Real, Real)> = self
                     .study
                     .points

@@ -69,7 +69,7 @@ pub fn simulate_span<M: OdeModel + ?Sized>(
 /// A run that diverged or went over budget, blamed on the model's fastest time scale: the
 /// key and value to change, and what else to try.
 fn blame<M: OdeModel + ?Sized>(m: &M, method: Method, e: SimulationError) -> SimulationError {
-    let Some(ts) = fastest(m.time_scales()).filter(|_| e.is_runtime()) else { return e };
+    let Some(ts) = fastest(m.time_scales()).filter(|_| crate::Classify::class(&e) == crate::ExitClass::Runtime) else { return e };
     let explicit = matches!(method, Method::Tsit45(_) | Method::Rk4 { .. });
     let stiff = if explicit { ", or a stiff integrator (--integrator bdf)" } else { "" };
     let budget = if matches!(e, SimulationError::OverBudget { .. }) { ", or raise the budget with --limit rhs=N" } else { "" };

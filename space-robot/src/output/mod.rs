@@ -108,13 +108,6 @@ pub enum OutputError {
     },
 }
 
-impl OutputError {
-    /// Whether the path itself is unusable (bad input), rather than the writing failing.
-    pub fn is_bad_input(&self) -> bool {
-        !matches!(self, Self::Io { .. })
-    }
-}
-
 /// Writes `bytes` to `path` (see the module documentation for what each kind of path gets).
 ///
 /// ```

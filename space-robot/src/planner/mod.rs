@@ -25,17 +25,19 @@
 //! The result is an ordinary schedule, the same whatever the number of threads.
 //! Candidates are judged by simulation and exact clearance at the samples. A plan is not
 //! yet certified: between samples, and against fast motion that the samples alias, only the
-//! exact audit can tell; the judge (`compare::plan`) runs every plan through it and calls it
+//! exact audit can tell; the judge (`judge::plan`) runs every plan through it and calls it
 //! clear only when the audit certifies it ([`PlanError::NotCertified`] otherwise).
 
 mod greedy;
 mod lookahead;
 mod outcome;
+mod planner;
 mod search;
 
 use std::time::Instant;
 
 pub use outcome::{Candidate, Decision, FoundBy, Plan, PlanContact, PlanError};
+pub use planner::{OdePlanner, Planner};
 pub use search::SearchParams;
 
 use crate::control::{JointModes, Schedule, sorted};

@@ -325,6 +325,24 @@ impl StageParams {
             StageSchedule::Auto(_) => None,
         }
     }
+
+    /// Every joint pair the stage can drive, each as (lower, higher), sorted and once: its
+    /// schedule's pairs, or every pair of the `n` joints for an automatic stage.
+    ///
+    /// ```
+    /// let s = space_robot::Scenario::paper();
+    /// assert_eq!(s.stage("III").unwrap().pairs(6), vec![[1, 4], [1, 6], [4, 6]]);
+    /// assert_eq!(space_robot::Scenario::paper_auto().stage("auto").unwrap().pairs(6).len(), 15);
+    /// ```
+    pub fn pairs(&self, n: usize) -> Vec<[usize; 2]> {
+        let mut pairs: Vec<[usize; 2]> = match self.switches() {
+            Some(sw) => sw.iter().map(|e| crate::control::sorted(e.active)).collect(),
+            None => (1..=n).flat_map(|a| (a + 1..=n).map(move |b| [a, b])).collect(),
+        };
+        pairs.sort();
+        pairs.dedup();
+        pairs
+    }
 }
 
 /// The stage as written in a file.
