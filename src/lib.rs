@@ -1,11 +1,20 @@
 //! The `xcheck` command line as a library: [`run`] takes the arguments and returns the exit
-//! code, so the binary and the Python package's `xcheck.main` run the same code.
+//! code, so the binary and the Python package's `xcheck.main` run the same code;
+//! [`run_with`] runs it with another model registry (a fourth model, in every command).
+//!
+//! One module per command (`commands/`); what they share: the flags ([`cli`]), the context
+//! passed down instead of globals (`context`), the exit classes (`exit`), the paths
+//! (`paths`), the progress bars (`progress`).
 
 mod cli;
-mod outputs;
-mod sweep_cli;
+mod commands;
+mod context;
+mod exit;
+mod paths;
+mod progress;
 
-pub use cli::run;
+pub use cli::{run, run_with};
+pub use context::build_info;
 
 /// Every JSON document's schema as pretty text, by file name (`report.schema.json`, …):
 /// the report's, the studies' and the campaign's (docs/schemas holds them).

@@ -1,7 +1,9 @@
-//! `xcheck`: cross-check a bond-graph and a Rapier model of the reconfigurable space robot.
+//! `xcheck`: cross-check models of the reconfigurable free-floating space robot (the
+//! registry's: rigid, bond graph, Rapier) and any outside simulator's run.
 //!
-//! Exit codes: 0 success (and, for `compare`, agreement), 1 a simulation failed or the models
-//! disagree, 2 bad input, 3 writing an output failed, 130 / 143 interrupted by SIGINT / SIGTERM
+//! Exit codes (src/exit.rs): 0 success, 1 a negative finding (the models disagree, a
+//! contact, no plan), 2 bad input, 3 a runtime failure (a run diverged, an output could
+//! not be written), 130 / 143 interrupted by SIGINT / SIGTERM
 //! (with every temporary output file removed).
 
 use signal_hook::consts::{SIGINT, SIGTERM};

@@ -11,10 +11,17 @@ use std::process::Command;
 /// Every package `cargo tree` lists over `edges`, with the feature sets it is built with
 /// (a package built for the host and for the target may have two).
 fn features(edges: &str) -> BTreeMap<String, BTreeSet<String>> {
+    features_of(&["--workspace"], edges)
+}
+
+/// [`features`] of the packages `selection` selects (`--workspace`, `-p NAME`).
+fn features_of(selection: &[&str], edges: &str) -> BTreeMap<String, BTreeSet<String>> {
     let cargo = std::env::var_os("CARGO").unwrap_or_else(|| "cargo".into());
     let out = Command::new(cargo)
         .current_dir(env!("CARGO_MANIFEST_DIR"))
-        .args(["tree", "--workspace", "--locked", "--offline", "--prefix", "none", "-e", edges])
+        .arg("tree")
+        .args(selection)
+        .args(["--locked", "--offline", "--prefix", "none", "-e", edges])
         .args(["--format", "{p}|{f}"])
         .output()
         .expect("cargo runs");
@@ -41,5 +48,23 @@ fn the_test_build_and_the_binary_build_share_every_dependency() {
             (with_dev != set).then(|| format!("{package}: {set:?} without dev-dependencies, {with_dev:?} with"))
         })
         .collect();
+    assert!(differ.is_empty(), "turn these features on in the root Cargo.toml:\n{}", differ.join("\n"));
+}
+
+/// `cargo build --bin xcheck` builds the root package alone and `maturin develop` the Python
+/// package alone: every dependency they share must have the features it has in the other
+/// (and so in `cargo test --workspace`), or each of the three builds compiles it again.
+#[test]
+fn the_binary_and_the_python_package_share_every_dependency() {
+    let binary = features_of(&["-p", "xcheck"], "normal,build");
+    let python = features_of(&["-p", "xcheck-python"], "normal,build");
+    let differ: Vec<String> = binary
+        .iter()
+        .filter_map(|(package, set)| {
+            let theirs = python.get(package)?;
+            (theirs != set).then(|| format!("{package}: {set:?} in the binary, {theirs:?} in the Python package"))
+        })
+        .collect();
+    assert!(binary.len() > 100, "{} packages", binary.len());
     assert!(differ.is_empty(), "turn these features on in the root Cargo.toml:\n{}", differ.join("\n"));
 }

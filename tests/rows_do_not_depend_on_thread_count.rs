@@ -4,7 +4,7 @@
 //! the paper's arm and on a 24-link one (whose bond graph takes the sparse path and whose
 //! rigid model takes faer's dense LU).
 
-use judge::{ModelSettings, all_builtin};
+use judge::{ModelSettings, Registry};
 use space_robot::Scenario;
 use space_robot::run::NoProgress;
 
@@ -13,7 +13,7 @@ fn csvs_on(threads: usize, s: &Scenario) -> Vec<(String, String)> {
     let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap();
     let stage = s.stage("I").unwrap();
     pool.install(|| {
-        all_builtin(&ModelSettings::default())
+        Registry::builtin().all(&ModelSettings::default())
             .iter()
             .map(|m| (m.id(), m.run(s, stage, &NoProgress).unwrap().trajectory.to_csv().unwrap()))
             .collect()

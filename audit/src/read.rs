@@ -40,6 +40,25 @@ pub fn audit_reader<R: std::io::Read>(
     mut reader: SampleReader<R>,
     settings: &AuditSettings,
 ) -> Result<AuditReport, AuditError> {
+    audit_samples(model, &mut reader, settings)
+}
+
+/// Where [`audit_samples`] takes its samples from, one at a time: a CSV ([`SampleReader`]),
+/// or arrays in memory (the Python package's `xcheck.audit`).
+pub trait SampleSource {
+    /// The next sample, `None` after the last.
+    fn next_sample(&mut self) -> Result<Option<&Sample>, TrajectoryError>;
+}
+
+impl<R: std::io::Read> SampleSource for SampleReader<R> {
+    fn next_sample(&mut self) -> Result<Option<&Sample>, TrajectoryError> {
+        SampleReader::next_sample(self)
+    }
+}
+
+/// [`audit_reader`] of any [`SampleSource`]: this thread takes the samples while two more
+/// audit the obstacle pairs and the self pairs, in bounded memory (no plot series).
+pub fn audit_samples(model: &Model, reader: &mut dyn SampleSource, settings: &AuditSettings) -> Result<AuditReport, AuditError> {
     let (tx_o, rx_o) = std::sync::mpsc::sync_channel::<Batch>(4);
     let (tx_s, rx_s) = std::sync::mpsc::sync_channel::<Batch>(4);
     // Set when the reader fails: the auditors then stop without finishing, so a truncated
@@ -59,7 +78,7 @@ pub fn audit_reader<R: std::io::Read>(
         };
         let obstacles = scope.spawn(run(rx_o, Part::Obstacles));
         let self_pairs = scope.spawn(run(rx_s, Part::SelfPairs));
-        let read = feed(&mut reader, &tx_o, &tx_s, &read_failed);
+        let read = feed(reader, &tx_o, &tx_s, &read_failed);
         drop((tx_o, tx_s));
         let join = |h: std::thread::ScopedJoinHandle<'_, Result<Option<AuditReport>, AuditError>>| {
             h.join().unwrap_or_else(|p| std::panic::resume_unwind(p))
@@ -75,8 +94,8 @@ pub fn audit_reader<R: std::io::Read>(
 }
 
 /// Reads every sample and hands them on in batches to both auditors.
-fn feed<R: std::io::Read>(
-    reader: &mut SampleReader<R>,
+fn feed(
+    reader: &mut dyn SampleSource,
     tx_o: &std::sync::mpsc::SyncSender<Batch>,
     tx_s: &std::sync::mpsc::SyncSender<Batch>,
     read_failed: &std::sync::atomic::AtomicBool,

@@ -8,10 +8,10 @@
 
 use std::path::{Path, PathBuf};
 
-use rayon::prelude::*;
-use space_robot::provenance::BuildInfo;
 use judge::Setup;
+use rayon::prelude::*;
 use space_robot::OutputSet;
+use space_robot::provenance::BuildInfo;
 
 use crate::file::SweepError;
 use crate::record::CaseRecord;

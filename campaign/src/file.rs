@@ -88,7 +88,6 @@ impl SweepError {
     pub fn invalid(key: impl Into<String>, value: impl std::fmt::Display, reason: impl Into<String>) -> Self {
         Self::Invalid { key: key.into(), value: value.to_string(), reason: reason.into() }
     }
-
 }
 
 impl space_robot::Classify for SweepError {

@@ -97,7 +97,11 @@ impl Sweep {
         let models = if file.models.is_empty() { registry.ids().iter().map(|s| s.to_string()).collect() } else { file.models.clone() };
         for (i, m) in models.iter().enumerate() {
             if !registry.contains(m) {
-                return Err(SweepError::invalid(format!("models[{i}]"), format!("{m:?}"), format!("unknown model; the models are {}", registry.ids().join(", "))));
+                return Err(SweepError::invalid(
+                    format!("models[{i}]"),
+                    format!("{m:?}"),
+                    format!("unknown model; the models are {}", registry.ids().join(", ")),
+                ));
             }
             if models[..i].contains(m) {
                 return Err(SweepError::invalid(format!("models[{i}]"), m, "is named twice"));

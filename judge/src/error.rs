@@ -1,7 +1,7 @@
 //! The one error type of the crate: what went wrong while comparing, auditing or writing.
 
 use space_robot::run::SimulationError;
-use space_robot::{Classify, OutputError, ScenarioError, TrajectoryError};
+use space_robot::{OutputError, ScenarioError, TrajectoryError};
 
 /// Why a comparison, an audit or writing its outputs failed.
 #[derive(Debug, thiserror::Error)]

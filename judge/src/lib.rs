@@ -11,8 +11,10 @@
 mod criteria;
 mod error;
 mod harness;
+mod knobs;
 mod registry;
 mod result;
+mod select;
 
 pub mod plan;
 
@@ -24,5 +26,7 @@ pub use criteria::{
 };
 pub use error::CompareError;
 pub use harness::{CompareOptions, compare_all, compare_stage};
+pub use knobs::{Integrator, Knobs, Resolved};
 pub use registry::{Build, Entry, ModelSettings, Registry, Setup};
 pub use result::{ModelRun, StageResult, exit_code};
+pub use select::{Keys, select_models};

@@ -109,6 +109,22 @@ fn unresolved(report: &AuditReport) -> Vec<(Real, Real)> {
     out
 }
 
+/// Plans every automatic stage of `s` (or only `only`) with `planner`, in scenario order,
+/// each certified by the audit ([`plan_certified`]); `progress(stage, t)` follows each.
+pub fn plan_each(
+    s: &Scenario,
+    only: Option<&str>,
+    planner: &dyn Planner,
+    progress: &(dyn Fn(&str, Real) + Sync),
+) -> Vec<(String, Result<Plan, PlanError>)> {
+    let auto = s.stages.iter().filter(|st| only.is_none_or(|o| o == st.name)).filter_map(|st| Some((st, st.strategy()?)));
+    auto.map(|(st, strategy)| {
+        let name = st.name.as_str();
+        (st.name.clone(), plan_certified(planner, name, strategy, &AuditSettings::default(), &|t: Real| progress(name, t)))
+    })
+    .collect()
+}
+
 /// `s` with stage `plan.stage` replaced by the planned schedule.
 pub fn splice(s: &Scenario, plan: &Plan) -> Scenario {
     splice_all(s, std::slice::from_ref(plan))

@@ -10,8 +10,8 @@ use rapier_model::RapierSimulator;
 use rigid_model::RigidSimulator;
 use space_robot::integrate::Method;
 use space_robot::planner::Planner;
-use space_robot::{Limits, Scenario};
 use space_robot::simulator::Simulator;
+use space_robot::{Limits, Scenario};
 
 /// The knobs of a run that every model takes its settings from, built once per command
 /// from the command line or the sweep file.

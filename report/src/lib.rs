@@ -15,4 +15,6 @@ pub mod palette;
 pub mod plots;
 mod write;
 
-pub use write::{check_comparison_folder, comparison_set, is_comparison_output, stage_outputs, stage_outputs_with, write_outputs};
+pub use write::{
+    check_comparison_folder, comparison_set, is_comparison_output, stage_outputs, stage_outputs_with, write_comparison, write_outputs,
+};

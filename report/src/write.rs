@@ -23,6 +23,26 @@ pub fn write_outputs(dir: &Path, scenario: &Scenario, results: &[StageResult]) -
     Ok(set.commit()?)
 }
 
+/// Writes everything a comparison leaves in `dir`, all or nothing: [`stage_outputs_with`]
+/// and, when stages were planned, `plans.json` (how each schedule was chosen). Returns the
+/// paths written.
+pub fn write_comparison(
+    dir: &Path,
+    scenario: &Scenario,
+    results: &[StageResult],
+    provenance: &Provenance,
+    extra: &[crate::page::ExtraFigure],
+    plans: &[space_robot::planner::Plan],
+) -> Result<Vec<PathBuf>, CompareError> {
+    let mut set = comparison_set(dir)?;
+    stage_outputs_with(&mut set, dir, scenario, results, provenance, extra)?;
+    if !plans.is_empty() {
+        let doc = crate::json::Document::new(provenance, crate::json::Plans { plans });
+        set.add(&dir.join("plans.json"), doc.to_json().into_bytes())?;
+    }
+    Ok(set.commit()?)
+}
+
 /// A set that replaces the comparison folder `dir` as a whole ([`OutputSet::replacing_folder`]):
 /// `dir` may be missing or hold only a comparison's outputs ([`is_comparison_output`]).
 pub fn comparison_set(dir: &Path) -> Result<OutputSet, CompareError> {

@@ -5,10 +5,9 @@ use std::sync::Arc;
 
 use judge::{CompareError, exit_code};
 use judge::{CompareOptions, compare_stage};
-use judge::{ModelSettings, all_builtin};
-use rapier_model::RapierSimulator;
+use judge::{ModelSettings, Registry};
 use report::write_outputs;
-use space_robot::Scenario;
+use space_robot::{Classify, Scenario};
 
 fn short() -> Scenario {
     let mut s = Scenario::paper();
@@ -86,8 +85,8 @@ fn unknown_stage_is_a_scenario_error() {
 
 #[test]
 fn bad_step_is_a_simulation_error_naming_the_model() {
-    let settings = ModelSettings { rapier: RapierSimulator { dt: Some(3e-3), ..Default::default() }, ..Default::default() };
-    let models: Vec<Arc<dyn space_robot::simulator::Simulator>> = all_builtin(&settings);
+    let settings = ModelSettings { step: Some(3e-3), ..Default::default() };
+    let models: Vec<Arc<dyn space_robot::simulator::Simulator>> = Registry::builtin().all(&settings);
     let e = compare_stage(&short(), "I", &CompareOptions::with_models(models), &|_, _| {}).unwrap_err();
     match &e {
         CompareError::Simulation { model, .. } => assert_eq!(model, "rapier"),

@@ -1,9 +1,9 @@
 //! The free-floating robot as rigid bodies in reduced coordinates, as SPART or SpaceDyn
 //! compute it: base x, y (CM), φ and the joint angles θ₁..θₙ; no pads, no gravity.
 //!
-//! * [`dynamics`]: mass matrix by the composite-rigid-body algorithm, bias forces by the
-//!   recursive Newton–Euler algorithm, both written out with planar spatial vectors in
-//!   world axes; generalised forces are the shared controller's joint torques minus the
+//! * [`dynamics`]: the accelerations by the articulated-body algorithm, O(n), written out
+//!   with planar spatial vectors in world axes (the composite-rigid-body mass matrix with
+//!   Newton–Euler bias is kept as the O(n³) check the tests hold it to); generalised forces are the shared controller's joint torques minus the
 //!   joint damping b θ̇, the base unactuated.
 //! * [`state`]: the state holds the base's momenta (total linear momentum and angular
 //!   momentum about the origin) instead of its rates. No external force or moment acts, so

@@ -21,8 +21,8 @@
 
 use crate::Scenario;
 use crate::math::Real;
-use crate::run::{Progress, RunOutput, SimulationError};
 use crate::planner::Planner;
+use crate::run::{Progress, RunOutput, SimulationError};
 use crate::scenario::StageParams;
 
 /// How closely a model is expected to follow any other model, and how well it conserves

@@ -11,7 +11,7 @@ use crate::scenario::{MAX_START_OFFSET, MotionParams, ObstacleParams, Scenario, 
 
 type Result = std::result::Result<(), ScenarioError>;
 
-/// `lo < v ≤ hi` (or `lo ≤ v` when `inclusive_lo`), finite.
+/// `lo ≤ v ≤ hi`, finite.
 fn in_range(key: &str, v: Real, lo: Real, hi: Real, unit: &str) -> Result {
     if v.is_finite() && v >= lo && v <= hi {
         Ok(())

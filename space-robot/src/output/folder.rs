@@ -33,6 +33,7 @@ const MAX_DEPTH: usize = 8;
 ///
 /// ```
 /// use std::path::Path;
+/// use space_robot::Classify;
 /// let owned: space_robot::Owned = |rel: &Path, _| rel.extension().is_some_and(|e| e == "csv");
 /// let dir = tempfile::tempdir().unwrap();
 /// std::fs::write(dir.path().join("a.csv"), "t\n").unwrap();

@@ -29,6 +29,7 @@ pub enum PathRole {
 /// being) an output folder. Two inputs may be one file. The error names both paths.
 ///
 /// ```
+/// use space_robot::Classify;
 /// use space_robot::PathRole::{Input, Output};
 /// let dir = tempfile::tempdir().unwrap();
 /// let a = dir.path().join("a.csv");

@@ -111,6 +111,7 @@ pub enum OutputError {
 /// Writes `bytes` to `path` (see the module documentation for what each kind of path gets).
 ///
 /// ```
+/// use space_robot::Classify;
 /// let dir = tempfile::tempdir().unwrap();
 /// let e = space_robot::write_file(dir.path(), b"x").unwrap_err();
 /// assert!(e.is_bad_input() && e.to_string().contains("is a directory"));

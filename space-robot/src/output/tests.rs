@@ -1,6 +1,7 @@
 //! The writer's unit tests.
 
 use super::*;
+use crate::Classify;
 
 fn temps_in(dir: &Path) -> Vec<String> {
     fs::read_dir(dir)

@@ -52,6 +52,22 @@ pub struct ReadOptions {
 }
 
 impl ReadOptions {
+    /// An angle as given (`base_angle`, `q_i`) in radians: converted from degrees when
+    /// [`Self::degrees`] is set. Every reader of poses (a CSV here, arrays in the Python
+    /// package) converts through it and [`Self::relative`].
+    #[inline]
+    pub fn radians(&self, v: Real) -> Real {
+        if self.degrees { v.to_radians() } else { v }
+    }
+
+    /// The relative joint angle θ_j from the given angle `v` of joint j and `prev`, the given
+    /// angle before it (φ for q1), both in radians: `v` itself, or with
+    /// [`Self::absolute_angles`] ψ_j − ψ_{j−1} wrapped to (−π, π].
+    #[inline]
+    pub fn relative(&self, v: Real, prev: Real) -> Real {
+        if self.absolute_angles { wrap_angle(v - prev) } else { v }
+    }
+
     /// Adds one `ours=theirs` pair, as given to `--column`.
     pub fn add_column_arg(&mut self, arg: &str) -> Result<(), TrajectoryError> {
         let bad = || TrajectoryError::ColumnMap { key: arg.to_string(), reason: "expected OURS=THEIRS, e.g. q1=theta1".into() };
@@ -349,15 +365,13 @@ impl<R: Read> SampleReader<R> {
             limited(f(l.pose[1])?, POSITION_LIMIT, "m", &l.names[l.pose[1]], line)?,
             limited(f(l.pose[2])?, POSITION_LIMIT, "m", &l.names[l.pose[2]], line)?,
         );
-        let angle = |i: usize| -> Result<Real, TrajectoryError> {
-            let v = f(i)?;
-            limited(if self.opts.degrees { v.to_radians() } else { v }, ANGLE_LIMIT, "rad", &l.names[i], line)
-        };
+        let angle =
+            |i: usize| -> Result<Real, TrajectoryError> { limited(self.opts.radians(f(i)?), ANGLE_LIMIT, "rad", &l.names[i], line) };
         s.phi = angle(l.pose[3])?;
         let mut prev = s.phi;
         for j in 0..self.n {
             let v = angle(l.pose[4 + j])?;
-            s.q[j] = if self.opts.absolute_angles { wrap_angle(v - prev) } else { v };
+            s.q[j] = self.opts.relative(v, prev);
             prev = v;
         }
         // Derived columns: lengths within the position limit, pseudo-distances (m²) within its square.

@@ -1,0 +1,244 @@
+//! `compare`: every model on every stage, judged and audited (judge::compare_all), the
+//! report's JSON, its folder (`report.html`, `report.json`, CSVs, plots) and its figures.
+
+use std::collections::BTreeMap;
+use std::sync::Arc;
+
+use pyo3::prelude::*;
+use space_robot::Scenario;
+use space_robot::planner::Plan;
+use space_robot::simulator::Simulator;
+
+use crate::scenario::Scenario as PyScenario;
+use crate::simulate::{Solver, Trajectory, simulation_error};
+use crate::{OutputError, ScenarioError, chain, guarded, limits_of, provenance, run_detached, value_error};
+
+/// A comparison error as its exception, by its class ([`space_robot::Classify`]): bad
+/// input a `ValueError`, a run that failed a `SimulationError`, writing an `OutputError`.
+fn compare_error(e: judge::CompareError) -> PyErr {
+    use space_robot::{Classify, ExitClass};
+    match e {
+        judge::CompareError::Simulation { source, model, stage } => simulation_error(source, &format!("{model} model, stage {stage}")),
+        e if e.class() == ExitClass::BadInput => value_error(chain(&e)),
+        e => OutputError::new_err(chain(&e)),
+    }
+}
+
+/// The models of `models`, `reference` first ([`judge::select_models`]).
+fn models_of(ids: Option<Vec<String>>, reference: Option<String>, settings: &judge::ModelSettings) -> PyResult<Vec<Arc<dyn Simulator>>> {
+    let keys = judge::Keys { models: "models", reference: "reference" };
+    judge::select_models(&judge::Registry::builtin(), ids.as_deref(), reference.as_deref(), settings, keys)
+        .map_err(|e| value_error(chain(&e)))
+}
+
+/// The results of a comparison (`xcheck compare`).
+#[pyclass(module = "xcheck._native", name = "CompareReport", frozen)]
+pub struct CompareReport {
+    results: Vec<judge::StageResult>,
+    /// The scenario with its automatic stages planned.
+    planned: Scenario,
+    /// The scenario as given (the provenance's).
+    given: Scenario,
+    plans: Vec<Plan>,
+    command: Vec<String>,
+}
+
+impl CompareReport {
+    fn result(&self, stage: &str) -> PyResult<&judge::StageResult> {
+        self.results
+            .iter()
+            .find(|r| r.stage == stage)
+            .ok_or_else(|| value_error(format!("stage = {stage:?}: not compared; the stages are {}", self.stage_names().join(", "))))
+    }
+    fn stage_names(&self) -> Vec<String> {
+        self.results.iter().map(|r| r.stage.clone()).collect()
+    }
+}
+
+#[pymethods]
+impl CompareReport {
+    /// `report.json`, as `xcheck compare` writes it (and `--json` prints).
+    fn to_json(&self) -> String {
+        let prov = provenance(&self.given, self.command.clone());
+        report::json::to_json(&report::json::report(&self.planned, &self.results, &prov))
+    }
+
+    /// `plans.json` of the automatic stages, or None when none was planned.
+    fn plans_json(&self) -> Option<String> {
+        (!self.plans.is_empty()).then(|| {
+            let prov = provenance(&self.given, self.command.clone());
+            report::json::Document::new(&prov, report::json::Plans { plans: &self.plans }).to_json()
+        })
+    }
+
+    /// Writes the folder `xcheck compare --out DIR` writes (report.html, report.json,
+    /// plans.json, per stage CSVs, SVG and PNG plots), replacing `dir` as a whole; returns
+    /// the paths written.
+    fn write(&self, py: Python<'_>, dir: std::path::PathBuf) -> PyResult<Vec<std::path::PathBuf>> {
+        py.detach(|| {
+            guarded(|| {
+                report::check_comparison_folder(&dir).map_err(compare_error)?;
+                let prov = provenance(&self.given, self.command.clone());
+                report::write_comparison(&dir, &self.planned, &self.results, &prov, &[], &self.plans).map_err(compare_error)
+            })
+        })
+    }
+
+    /// The text `xcheck compare` prints.
+    fn text(&self) -> String {
+        report::page::text_summary(&self.results)
+    }
+
+    /// `xcheck compare`'s exit code: 0 the models agree and every run is certified clear.
+    #[getter]
+    fn exit_code(&self) -> i32 {
+        judge::exit_code(&self.results)
+    }
+
+    /// The stages compared, in order.
+    #[getter]
+    fn stages(&self) -> Vec<String> {
+        self.stage_names()
+    }
+
+    /// The models run, the reference first.
+    #[getter]
+    fn models(&self) -> Vec<String> {
+        self.results.first().map_or_else(Vec::new, |r| r.runs.iter().map(|m| m.id.clone()).collect())
+    }
+
+    /// One model's run of one stage as a `Trajectory`.
+    fn run(&self, stage: &str, model: &str) -> PyResult<Trajectory> {
+        let r = self.result(stage)?;
+        let m =
+            r.run(model).ok_or_else(|| value_error(format!("model = {model:?}: not run; the models are {}", self.models().join(", "))))?;
+        Ok(Trajectory {
+            out: m.output.clone(),
+            scenario: self.given.clone(),
+            model: m.id.clone(),
+            stage: stage.to_string(),
+            command: vec!["simulate".into(), "--model".into(), m.id.clone(), "--stage".into(), stage.to_string()],
+        })
+    }
+
+    /// The report's figure `name` of a stage as SVG text: `tip_path` (tip paths, obstacles,
+    /// barriers and the arm), `distances`, `joints` or `drift`.
+    #[pyo3(signature = (stage, name="tip_path"))]
+    fn figure_svg(&self, py: Python<'_>, stage: &str, name: &str) -> PyResult<String> {
+        let r = self.result(stage)?;
+        py.detach(|| {
+            guarded(|| {
+                let model = space_robot::Model::new(&self.planned);
+                let plots = report::plots::stage_plots(&model, r, false).map_err(compare_error)?;
+                let names: Vec<&str> = plots.iter().map(|p| p.name).collect();
+                plots
+                    .iter()
+                    .find(|p| p.name == name)
+                    .map(|p| p.svg.clone())
+                    .ok_or_else(|| value_error(format!("name = {name:?}: no such figure; the figures are {}", names.join(", "))))
+            })
+        })
+    }
+}
+
+/// `xcheck compare`: every model (the first the reference) on every stage or those named.
+#[pyfunction(name = "compare")]
+#[pyo3(signature = (scenario, models=None, stages=None, reference=None, tip_tol=None, joint_tol=None, interval_tol=None,
+    integrator="bdf", dt=None, rtol=1e-8, atol=1e-10, substeps=1, progress=false, limits=None))]
+#[allow(clippy::too_many_arguments)]
+fn compare_py(
+    py: Python<'_>,
+    scenario: &PyScenario,
+    models: Option<Vec<String>>,
+    stages: Option<Vec<String>>,
+    reference: Option<String>,
+    tip_tol: Option<f64>,
+    joint_tol: Option<f64>,
+    interval_tol: Option<f64>,
+    integrator: &str,
+    dt: Option<f64>,
+    rtol: f64,
+    atol: f64,
+    substeps: usize,
+    progress: bool,
+    limits: Option<BTreeMap<String, u64>>,
+) -> PyResult<CompareReport> {
+    let l = limits_of(limits)?;
+    let s = scenario.inner.clone();
+    s.validate_with(&l).map_err(|e| ScenarioError::new_err(chain(&e)))?;
+    let stages = stages.filter(|v| v.as_slice() != ["all"]);
+    for name in stages.iter().flatten() {
+        s.stage(name).map_err(|e| ScenarioError::new_err(chain(&e)))?;
+    }
+    let solver = Solver { integrator: integrator.into(), dt, rtol, atol, substeps };
+    let runs_rapier = models.as_ref().is_none_or(|m| m.iter().any(|id| id == "rapier"));
+    let settings = solver.settings(&s, runs_rapier, &l)?;
+    let mut tolerances = judge::Tolerances::default();
+    for (key, value) in [("tip_tol", tip_tol), ("joint_tol", joint_tol), ("interval_tol", interval_tol)] {
+        if let Some(v) = value
+            && !(v > 0.0 && v.is_finite())
+        {
+            return Err(value_error(format!("{key} = {v}: must be a finite number > 0")));
+        }
+    }
+    tolerances.tip = tip_tol;
+    tolerances.joint_angle_deg = joint_tol;
+    tolerances.interval_end = interval_tol.unwrap_or(tolerances.interval_end);
+    let sims = models_of(models.clone(), reference.clone(), &settings)?;
+    let ids: Vec<String> = sims.iter().map(|m| m.id()).collect();
+    let mut command = vec!["compare".to_string()];
+    if let Some(p) = &scenario.path {
+        command.extend(["--scenario".into(), p.clone()]);
+    }
+    if let Some(st) = &stages {
+        command.extend(["--stage".into(), st.join(",")]);
+    }
+    command.extend(["--models".into(), ids.join(",")]);
+    for (flag, v) in [("--tip-tol", tip_tol), ("--joint-tol", joint_tol), ("--interval-tol", interval_tol)] {
+        if let Some(v) = v {
+            command.extend([flag.into(), v.to_string()]);
+        }
+    }
+    command.extend(solver.flags());
+    let opts = judge::CompareOptions { models: sims, tolerances, limits: l, ..Default::default() };
+    space_robot::integrate::set_rhs_budget(l.max_rhs_per_second);
+    let only = stages.as_ref().filter(|v| v.len() == 1).map(|v| v[0].clone());
+    let (planned, plans, results) = run_detached(py, |cancel| {
+        let (planned, plans) = if stages.as_ref().is_some_and(|v| v.len() > 1) {
+            let mut p = s.clone();
+            let mut all = Vec::new();
+            for name in stages.iter().flatten() {
+                let (next, mut these) = crate::plan::plan_for_run(&p, Some(name), cancel, progress)?;
+                p = next;
+                all.append(&mut these);
+            }
+            (p, all)
+        } else {
+            crate::plan::plan_for_run(&s, only.as_deref(), cancel, progress)?
+        };
+        let multi = indicatif::MultiProgress::new();
+        let bars: Vec<(String, indicatif::ProgressBar)> = ids
+            .iter()
+            .map(|m| {
+                let pb = crate::bar(progress, (planned.duration * 100.0).round() as u64, m);
+                (m.clone(), if progress { multi.add(pb) } else { pb })
+            })
+            .collect();
+        let report = |stage: &str, model: &str, t: f64| {
+            cancel.check();
+            if let Some((_, pb)) = bars.iter().find(|(m, _)| m == model) {
+                pb.set_prefix(format!("stage {stage}, {model}"));
+                pb.set_position((t * 100.0).round() as u64);
+            }
+        };
+        let results = judge::compare_all(&planned, stages.as_deref(), &opts, &report);
+        bars.iter().for_each(|(_, pb)| pb.finish_and_clear());
+        Ok((planned, plans, results.map_err(compare_error)?))
+    })?;
+    Ok(CompareReport { results, planned, given: s, plans, command })
+}
+
+pub(crate) fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add_class::<CompareReport>()?;
+    m.add_function(wrap_pyfunction!(compare_py, m)?)
+}

@@ -1,0 +1,194 @@
+//! `xcheck._native`: the Python package's native module. The Python part (`python/xcheck/`)
+//! wraps it into the public API; every function here is a thin call of the crates the command
+//! line uses.
+//!
+//! One module per API area, and only these name the crates' paths (`use judge::…` lives in
+//! `simulate.rs`, `audit.rs`, `compare.rs`, `plan.rs` and `sweep.rs`): [`scenario`],
+//! [`simulate`], [`audit`], [`compare`], [`plan`], [`sweep`], [`controller`], [`cli`].
+//!
+//! What every call shares lives here: the exceptions, [`run_detached`] (the work on a Rust
+//! thread with the GIL released, Ctrl-C turned into `KeyboardInterrupt` through a
+//! cancellation flag that the work's progress callback checks) and [`guarded`] (no Rust panic
+//! ever reaches Python: it becomes `xcheck.InternalError`).
+
+use std::panic::{AssertUnwindSafe, catch_unwind};
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::{Mutex, mpsc};
+use std::time::Duration;
+
+use pyo3::exceptions::{PyKeyboardInterrupt, PyOSError, PyRuntimeError, PyValueError};
+use pyo3::prelude::*;
+
+mod audit;
+mod cli;
+mod compare;
+mod controller;
+mod plan;
+mod scenario;
+mod simulate;
+mod sweep;
+
+pyo3::create_exception!(
+    _native,
+    ScenarioError,
+    PyValueError,
+    "A scenario that does not validate: the message is the command line's one line naming the key and the value."
+);
+pyo3::create_exception!(
+    _native,
+    SimulationError,
+    PyRuntimeError,
+    "A run failed at run time (diverged, over its work budget, out of memory): the command line's exit 3."
+);
+pyo3::create_exception!(
+    _native,
+    OutputError,
+    PyOSError,
+    "Writing an output failed (the command line's exit 3) or its path is unusable; nothing was half-written."
+);
+pyo3::create_exception!(_native, InternalError, PyRuntimeError, "A Rust panic inside xcheck (a bug): caught before it reached Python.");
+
+/// The error chain as the command line prints it (`anyhow`'s `{:#}`: each cause after a `: `).
+pub(crate) fn chain(e: &dyn std::error::Error) -> String {
+    let mut s = e.to_string();
+    let mut source = e.source();
+    while let Some(c) = source {
+        s += ": ";
+        s += &c.to_string();
+        source = c.source();
+    }
+    s
+}
+
+pub(crate) fn value_error(msg: impl Into<String>) -> PyErr {
+    PyValueError::new_err(msg.into())
+}
+
+/// Marks the unwinding of a cancelled run (never printed: `resume_unwind` skips the panic hook).
+struct Cancelled;
+
+/// The cancellation flag of one call: set on Ctrl-C, checked by the work's progress callback.
+#[derive(Default)]
+pub(crate) struct Cancel(AtomicBool);
+
+impl Cancel {
+    /// Stops the work here when Ctrl-C was pressed: unwinds to [`run_detached`], dropping (and
+    /// so removing) every temporary output file on the way.
+    pub(crate) fn check(&self) {
+        if self.0.load(Ordering::Relaxed) {
+            std::panic::resume_unwind(Box::new(Cancelled));
+        }
+    }
+}
+
+/// A progress bar on stderr over `len` units, or a hidden one unless `show`.
+pub(crate) fn bar(show: bool, len: u64, label: &str) -> indicatif::ProgressBar {
+    if !show {
+        return indicatif::ProgressBar::hidden();
+    }
+    let pb = indicatif::ProgressBar::new(len);
+    pb.set_style(
+        indicatif::ProgressStyle::with_template("{prefix:>22} [{bar:40}] {msg} ({elapsed})").expect("valid template").progress_chars("=> "),
+    );
+    pb.set_prefix(label.to_string());
+    pb
+}
+
+fn panic_message(p: &(dyn std::any::Any + Send)) -> String {
+    p.downcast_ref::<&str>().map(|s| s.to_string()).or_else(|| p.downcast_ref::<String>().cloned()).unwrap_or_else(|| "(no message)".into())
+}
+
+fn from_unwind<T>(r: std::thread::Result<PyResult<T>>) -> PyResult<T> {
+    match r {
+        Ok(r) => r,
+        Err(p) if p.is::<Cancelled>() => Err(PyKeyboardInterrupt::new_err("interrupted")),
+        Err(p) => Err(InternalError::new_err(format!("internal error (a Rust panic, please report it): {}", panic_message(&*p)))),
+    }
+}
+
+/// Runs `f` on this thread, a panic turned into `InternalError`: for the quick calls.
+pub(crate) fn guarded<T>(f: impl FnOnce() -> PyResult<T>) -> PyResult<T> {
+    from_unwind(catch_unwind(AssertUnwindSafe(f)))
+}
+
+/// Stack of the worker thread: the main thread's usual 8 MiB, as the command line has.
+const WORKER_STACK: usize = 8 << 20;
+
+/// Runs `work` on a Rust thread while this one, without the GIL, waits for it and checks for
+/// signals every 50 ms. On Ctrl-C the flag is set, the work unwinds at its next
+/// [`Cancel::check`] (temporary files removed by their owners' `Drop`), and
+/// `KeyboardInterrupt` is raised once it has stopped. A panic becomes `InternalError`.
+pub(crate) fn run_detached<T: Send>(py: Python<'_>, work: impl FnOnce(&Cancel) -> PyResult<T> + Send) -> PyResult<T> {
+    let cancel = Cancel::default();
+    let (tx, rx) = mpsc::channel();
+    let rx = Mutex::new(rx);
+    std::thread::scope(|s| {
+        let c = &cancel;
+        std::thread::Builder::new()
+            .name("xcheck-worker".into())
+            .stack_size(WORKER_STACK)
+            .spawn_scoped(s, move || {
+                let _ = tx.send(catch_unwind(AssertUnwindSafe(|| work(c))));
+            })
+            .map_err(|e| PyRuntimeError::new_err(format!("cannot start a thread: {e}")))?;
+        let mut interrupted: Option<PyErr> = None;
+        loop {
+            let got = py.detach(|| rx.lock().unwrap_or_else(std::sync::PoisonError::into_inner).recv_timeout(Duration::from_millis(50)));
+            match got {
+                Ok(r) => {
+                    return match interrupted {
+                        Some(e) => Err(e),
+                        None => from_unwind(r),
+                    };
+                }
+                Err(mpsc::RecvTimeoutError::Timeout) => {
+                    if interrupted.is_none()
+                        && let Err(e) = py.check_signals()
+                    {
+                        cancel.0.store(true, Ordering::Relaxed);
+                        interrupted = Some(e);
+                    }
+                }
+                Err(mpsc::RecvTimeoutError::Disconnected) => {
+                    return Err(InternalError::new_err("the worker thread ended without a result"));
+                }
+            }
+        }
+    })
+}
+
+/// The budgets of a call: the defaults with each `{key: value}` of `limits` set as
+/// `--limit key=value` would set it.
+pub(crate) fn limits_of(limits: Option<std::collections::BTreeMap<String, u64>>) -> PyResult<space_robot::Limits> {
+    let mut l = space_robot::Limits::default();
+    for (k, v) in limits.unwrap_or_default() {
+        l.set(&format!("{k}={v}")).map_err(|e| ScenarioError::new_err(chain(&e)))?;
+    }
+    Ok(l)
+}
+
+/// This build's provenance for a call named like the command line it matches.
+pub(crate) fn provenance(s: &space_robot::Scenario, command: Vec<String>) -> space_robot::provenance::Provenance {
+    let mut line = vec!["xcheck".to_string()];
+    line.extend(command);
+    space_robot::provenance::Provenance::new(&xcheck::build_info(), s, line)
+}
+
+#[pymodule]
+fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    let py = m.py();
+    m.add("ScenarioError", py.get_type::<ScenarioError>())?;
+    m.add("SimulationError", py.get_type::<SimulationError>())?;
+    m.add("OutputError", py.get_type::<OutputError>())?;
+    m.add("InternalError", py.get_type::<InternalError>())?;
+    m.add("__version__", env!("CARGO_PKG_VERSION"))?;
+    scenario::register(m)?;
+    simulate::register(m)?;
+    audit::register(m)?;
+    self::compare::register(m)?;
+    plan::register(m)?;
+    sweep::register(m)?;
+    controller::register(m)?;
+    cli::register(m)?;
+    Ok(())
+}

@@ -1,0 +1,3 @@
+from . import _console
+
+_console()

@@ -1,0 +1,138 @@
+//! `xcheck compare`: every selected model on every stage (or one), planned, judged,
+//! audited; the report folder and `report.json`.
+
+use std::path::PathBuf;
+
+use clap::Args;
+use indicatif::{MultiProgress, ProgressBar};
+use space_robot::PathRole::{Folder, Input, Output};
+
+use super::plan::plan_stages;
+use crate::cli::{ScenarioArgs, SolverArgs};
+use crate::context::{Ctx, say};
+use crate::exit::{Failure, bad, bad_msg, classed};
+use crate::paths::{claim_paths, claim_target, write_json};
+use crate::progress::time_bar;
+
+/// The flags of `xcheck compare`.
+#[derive(Args)]
+pub struct CompareArgs {
+    #[command(flatten)]
+    scenario: ScenarioArgs,
+    /// Stage name, or `all`.
+    #[arg(long, default_value = "all")]
+    stage: String,
+    #[command(flatten)]
+    solver: SolverArgs,
+    /// Output directory, replaced as a whole: the new run's files go into a new folder
+    /// beside it, swapped in at the end. An existing one may hold only a comparison's
+    /// outputs (report.*, plans.json, stage folders of CSV, SVG and PNG files).
+    #[arg(long, default_value = "out/compare")]
+    out: PathBuf,
+    /// The models to run, comma-separated (default: every registered model).
+    #[arg(long, value_delimiter = ',')]
+    models: Option<Vec<String>>,
+    /// The model every other is judged against (default: the first of --models).
+    #[arg(long)]
+    reference: Option<String>,
+    /// Tip-position tolerance between the models, m (model.md §7: 1e-3).
+    #[arg(long)]
+    tip_tol: Option<f64>,
+    /// Joint-angle tolerance between the models, deg (model.md §7: 0.1).
+    #[arg(long)]
+    joint_tol: Option<f64>,
+    /// Tolerance on a collision interval's start and end, s (model.md §7: 0.1).
+    #[arg(long)]
+    interval_tol: Option<f64>,
+    /// Also write report.json here; `-`: standard output, and nothing else there.
+    #[arg(long, value_name = "FILE|-")]
+    json: Option<PathBuf>,
+    /// Add the convergence study to the rigid model (pad stiffness, Rapier step) over the
+    /// first S seconds of the first stage compared, as a figure of the report.
+    #[arg(long, value_name = "S")]
+    convergence: Option<f64>,
+}
+
+impl CompareArgs {
+    /// The criteria's tolerances of the flags, each a finite number > 0.
+    fn tolerances(&self) -> Result<judge::Tolerances, Failure> {
+        for (key, value) in [("--tip-tol", self.tip_tol), ("--joint-tol", self.joint_tol), ("--interval-tol", self.interval_tol)] {
+            if let Some(v) = value
+                && !(v > 0.0 && v.is_finite())
+            {
+                return Err(bad_msg(format!("{key} = {v}: must be a finite number > 0")));
+            }
+        }
+        let mut t = judge::Tolerances::default();
+        t.tip = self.tip_tol;
+        t.joint_angle_deg = self.joint_tol;
+        t.interval_end = self.interval_tol.unwrap_or(t.interval_end);
+        Ok(t)
+    }
+}
+
+/// Checks everything, plans, runs and judges, writes the outputs; the exit code of the
+/// results.
+pub fn run(ctx: &Ctx, a: &CompareArgs) -> Result<i32, Failure> {
+    let s = a.scenario.load(ctx)?;
+    claim_paths(&[
+        (Input, "--scenario", a.scenario.scenario.as_deref()),
+        (Folder, "--out", Some(&a.out)),
+        (Output, "--json", a.json.as_deref()),
+    ])?;
+    report::check_comparison_folder(&a.out).map_err(classed)?;
+    if let Some(path) = &a.json {
+        claim_target(ctx, path)?;
+    }
+    let only = (a.stage != "all").then_some(a.stage.as_str());
+    if let Some(name) = only {
+        s.stage(name).map_err(bad)?;
+    }
+    if let Some(d) = a.convergence {
+        space_robot::check_duration("--convergence", d, s.sample_interval, s.duration, ctx.limits()).map_err(bad)?;
+    }
+    let runs_rapier = a.models.as_ref().is_none_or(|m| m.iter().any(|id| id == "rapier"));
+    let resolved = a.solver.knobs().resolve(&s, only, runs_rapier, ctx.limits()).map_err(classed)?;
+    let tolerances = a.tolerances()?;
+    let keys = judge::Keys::FLAGS;
+    let models =
+        judge::select_models(ctx.registry(), a.models.as_deref(), a.reference.as_deref(), &resolved.settings, keys).map_err(bad)?;
+    // The provenance holds the scenario as given; the planned schedules are in the report.
+    let prov = ctx.provenance(&s);
+    let plans = plan_stages(ctx, &s, only)?;
+    let s = judge::plan::splice_all(&s, &plans);
+    resolved.notes.iter().for_each(|n| eprintln!("{n}"));
+    let ids: Vec<String> = models.iter().map(|m| m.id()).collect();
+    let opts = judge::CompareOptions { models, tolerances, limits: *ctx.limits(), ..Default::default() };
+    let first = only.map_or(s.stages[0].name.clone(), str::to_string);
+    let multi = MultiProgress::new();
+    let bars: Vec<(&str, ProgressBar)> =
+        ids.iter().map(|m| (m.as_str(), time_bar(ctx, Some(&multi), s.duration, &format!("stage {first}, {m}")))).collect();
+    let progress = |stage: &str, model: &str, t: f64| {
+        if let Some((_, pb)) = bars.iter().find(|(m, _)| *m == model) {
+            pb.set_prefix(format!("stage {stage}, {model}"));
+            pb.set_position((t * 100.0).round() as u64);
+        }
+    };
+    let stages = only.map(|o| vec![o.to_string()]);
+    let results = judge::compare_all(&s, stages.as_deref(), &opts, &progress);
+    bars.iter().for_each(|(_, pb)| pb.finish_and_clear());
+    let results = results.map_err(classed)?;
+    if ctx.human() {
+        print!("{}", report::page::text_summary(&results));
+    }
+    let mut extra = Vec::new();
+    if let Some(d) = a.convergence {
+        let study = studies::convergence::run(&s, &first, d, ctx.limits()).map_err(classed)?;
+        if ctx.human() {
+            print!("{}", study.to_markdown());
+        }
+        extra.push(study.figure().map_err(classed)?);
+    }
+    let files = report::write_comparison(&a.out, &s, &results, &prov, &extra, &plans).map_err(classed)?;
+    say!(ctx, "wrote {} files; open {}", files.len(), a.out.join("report.html").display());
+    if let Some(path) = &a.json {
+        write_json(ctx, path, &report::json::report(&s, &results, &prov))?;
+    }
+    Ok(judge::exit_code(&results))
+}

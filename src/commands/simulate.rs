@@ -1,0 +1,114 @@
+//! `xcheck simulate`: one registered model on one stage, its trajectory CSV and summary.
+
+use std::path::PathBuf;
+
+use anyhow::Context as _;
+use clap::Args;
+use space_robot::PathRole::{Input, Output};
+use space_robot::run::RunOutput;
+use space_robot::summary::RunSummary;
+
+use super::plan::plan_stages;
+use crate::cli::{ScenarioArgs, SolverArgs};
+use crate::context::Ctx;
+use crate::exit::{Failure, bad, bad_msg, classed};
+use crate::paths::{claim_paths, claim_target, is_stdout, write_json};
+use crate::progress::{advance, time_bar};
+
+/// The flags of `xcheck simulate`.
+#[derive(Args)]
+pub struct SimulateArgs {
+    /// The model (its help lists the registered ones).
+    #[arg(long)]
+    model: String,
+    #[command(flatten)]
+    scenario: ScenarioArgs,
+    /// Stage name (default: the first).
+    #[arg(long)]
+    stage: Option<String>,
+    #[command(flatten)]
+    solver: SolverArgs,
+    /// Output CSV (default: out/<stage>-<model>.csv; `-`: standard output, without the summary).
+    #[arg(long)]
+    out: Option<PathBuf>,
+    /// Write the run's summary (tracking, momentum, intervals, work) as JSON with its
+    /// provenance; `-`: standard output, and nothing else there.
+    #[arg(long, value_name = "FILE|-")]
+    json: Option<PathBuf>,
+}
+
+/// Runs the model, writes the CSV, prints the summary.
+pub fn run(ctx: &Ctx, a: &SimulateArgs) -> Result<i32, Failure> {
+    let s = a.scenario.load(ctx)?;
+    let prov = ctx.provenance(&s);
+    let stage = a.stage.clone().unwrap_or_else(|| s.stages[0].name.clone());
+    let s = if s.stage(&stage).map_err(bad)?.is_auto() { judge::plan::splice_all(&s, &plan_stages(ctx, &s, Some(&stage))?) } else { s };
+    if !ctx.registry().contains(&a.model) {
+        return Err(bad_msg(format!("--model = {}: {}", a.model, ctx.registry().unknown(&a.model))));
+    }
+    let resolved = a.solver.knobs().resolve(&s, Some(&stage), a.model == "rapier", ctx.limits()).map_err(classed)?;
+    resolved.notes.iter().for_each(|n| eprintln!("{n}"));
+    let sim = ctx.registry().build(&a.model, &resolved.settings).expect("the model is registered");
+    let label = format!("{} {stage}", a.model);
+    let part = space_robot::file_name_part;
+    let path = a.out.clone().unwrap_or_else(|| PathBuf::from("out").join(format!("{}-{}.csv", part(&stage), part(&a.model))));
+    if a.json.as_deref().is_some_and(is_stdout) && is_stdout(&path) {
+        return Err(bad_msg("--out - and --json -: only one of them can go to standard output".into()));
+    }
+    claim_paths(&[
+        (Input, "--scenario", a.scenario.scenario.as_deref()),
+        (Output, "--out", Some(&path)),
+        (Output, "--json", a.json.as_deref()),
+    ])?;
+    claim_target(ctx, &path)?;
+    if let Some(json) = &a.json {
+        claim_target(ctx, json)?;
+    }
+    let pb = time_bar(ctx, None, s.duration, &label);
+    let out = sim.run(&s, s.stage(&stage).map_err(bad)?, &|t: f64| advance(&pb, t));
+    pb.finish_and_clear();
+    let out = out.map_err(|e| match classed(e) {
+        Failure::Runtime(e) => Failure::Runtime(e.context(format!("{} model, stage {stage}", a.model))),
+        f => f,
+    })?;
+    let csv = out.trajectory.to_csv_parts().with_context(|| format!("writing {}", path.display()))?;
+    space_robot::write_file_parts(&path, csv.into_iter().map(String::into_bytes).collect()).map_err(classed)?;
+    let names: Vec<String> = s.obstacles.iter().map(|o| o.name.clone()).collect();
+    let summary = RunSummary::of(&out.trajectory, &names);
+    if ctx.human() {
+        print_summary(&label, &out, &summary);
+        println!("wrote {}", path.display());
+    }
+    if let Some(json) = &a.json {
+        write_json(ctx, json, &report::json::SimulateDocument::of(&prov, &a.model, &stage, &out, &summary))?;
+    }
+    Ok(0)
+}
+
+/// One screen of numbers about a run.
+fn print_summary(label: &str, out: &RunOutput, sum: &RunSummary) {
+    let st = &out.stats;
+    println!("{label}: {}", out.method);
+    println!(
+        "  steps {} (rejected {}), RHS evaluations {}, Jacobians {}, wall time {:.3} s ({:.3} s of it writing rows)",
+        st.steps, st.rejected_steps, st.rhs_evals, st.jacobian_evals, st.wall_time, st.output_time
+    );
+    let lost = sum
+        .tracking_lost_at
+        .map_or(String::new(), |t| format!(", LOST at t = {t:.2} s (error > {} m)", space_robot::summary::LOST_TRACKING));
+    println!("  tracking error: rms {:.3e} m, max {:.3e} m{lost}", sum.tracking_rms, sum.tracking_max);
+    if let (Some(p), Some(l)) = (sum.max_linear_momentum, sum.max_angular_momentum) {
+        println!("  momentum drift: max |P| {p:.3e} kg m/s, max |L| {l:.3e} kg m²/s");
+    }
+    let describe = space_robot::intervals::describe;
+    for o in &sum.obstacles {
+        println!(
+            "  {}: pseudo<0 {}; along arm {}; exact clearance<0 {}; least clearance {:.4} m (at the samples; `xcheck audit` checks between them)",
+            o.name,
+            describe(&o.pseudo),
+            describe(&o.pseudo_arm),
+            describe(&o.clearance),
+            o.min_clearance
+        );
+    }
+}
