@@ -297,10 +297,17 @@ impl RigidModel {
     /// algorithm, O(n), into `ws.qddot`. Writes every buffer of `ws` but the mass matrix;
     /// allocates nothing.
     pub fn accelerations(&self, t: Real, x: &[Real], modes: &JointModes, ws: &mut Workspace) {
-        let d = self.layout.n + 3;
         self.inertias(x, ws);
         self.rates(x, ws);
         self.generalised_forces(t, x, modes, ws);
+        self.articulated_body_pass(ws);
+    }
+
+    /// The three passes of the articulated-body algorithm: q̈ into `ws.qddot` for the
+    /// generalised forces in `ws.u_force` (overwritten). Needs prior [`Self::inertias`] and
+    /// the rates in `ws.qdot`; allocates nothing.
+    pub(crate) fn articulated_body_pass(&self, ws: &mut Workspace) {
+        let d = self.layout.n + 3;
         // Outward: velocities v_k, velocity-product accelerations c_k = v_k ×ₘ S_k q̇_k,
         // and each body's own inertia and bias force v ×* I v.
         let mut v = [0.0; 3];

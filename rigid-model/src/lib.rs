@@ -8,6 +8,9 @@
 //! * [`state`]: the state holds the base's momenta (total linear momentum and angular
 //!   momentum about the origin) instead of its rates. No external force or moment acts, so
 //!   their rates are exactly zero and momentum is conserved to round-off, not to tolerance.
+//! * [`RigidModel::mass_matrix_at`] and [`RigidModel::free_accelerations`]
+//!   (`free_dynamics.rs`): M(q) and q̈ for given torques at a given state, no controller, for
+//!   an outside engine's check of the exported robot (docs/model.md §11).
 //! * The model is an [`space_robot::integrate::OdeModel`]: it runs on the shared driver
 //!   (BDF by default, RK4, Tsit45, ESDIRK34) and plans with [`space_robot::planner`].
 //!
@@ -27,6 +30,7 @@
 //! ```
 
 pub mod dynamics;
+mod free_dynamics;
 mod integrate;
 mod newton;
 pub mod reference;
