@@ -1,16 +1,18 @@
 //! The robot as the exported files describe it: one frame per body, its origin at the
-//! body's joint, its x axis along the body in the zero configuration, every offset taken
-//! from the shared forward kinematics (`space_robot::robot::Kinematics`, the rigid model's
-//! own) at φ = 0, θ = 0, where every body frame has the world's axes.
+//! body's joint, its x axis along the body. The offsets are the local form of the shared
+//! forward kinematics (`space_robot::robot::Kinematics::update`, the rigid model's own):
+//! joint 1 at (r, 0) in the base frame, link j's CM at (l_j / 2, 0) and joint j + 1 at
+//! (l_j, 0) in link j's frame. Written in the local frame, not differenced from world
+//! positions, so that each is the scenario's number to the bit.
 //!
 //! Certified: the masses and rotary inertias are the scenario's (`Robot::from_scenario`);
-//! the joint and CM offsets are those of the rigid model's kinematics. Not certified: the
-//! out-of-plane inertias and the visual thickness, which no planar motion feels (see
-//! [`out_of_plane_inertia`]).
+//! the frames composed at any configuration put every joint and CM where the rigid
+//! kinematics does (tests/mjcf_reads_back.rs). Not certified: the out-of-plane inertias and
+//! the visual thickness, which no planar motion feels (see [`out_of_plane_inertia`]).
 
 use space_robot::Scenario;
-use space_robot::math::{Real, Vec2};
-use space_robot::robot::{Kinematics, Robot};
+use space_robot::math::Real;
+use space_robot::robot::Robot;
 
 /// One rigid body of the exported chain, in its own frame.
 #[derive(Debug, Clone, PartialEq)]
@@ -73,8 +75,6 @@ pub(crate) fn out_of_plane_inertia(izz: Real) -> Real {
 /// The robot of a checked scenario (`crate::check_scenario`).
 pub(crate) fn describe_robot(s: &Scenario) -> ExportedRobot {
     let robot = Robot::from_scenario(s);
-    let mut kin = Kinematics::new(robot.n);
-    kin.update(&robot, Vec2::zeros(), 0.0, &vec![0.0; robot.n]);
     let base = Body {
         name: "base".into(),
         origin: [0.0, 0.0],
@@ -83,7 +83,7 @@ pub(crate) fn describe_robot(s: &Scenario) -> ExportedRobot {
         cm: [0.0, 0.0],
         size: robot.base_size,
     };
-    let links = (1..=robot.n).map(|j| link_body(&robot, &kin, j)).collect();
+    let links = (1..=robot.n).map(|j| link_body(&robot, j)).collect();
     ExportedRobot {
         base,
         links,
@@ -94,16 +94,15 @@ pub(crate) fn describe_robot(s: &Scenario) -> ExportedRobot {
     }
 }
 
-/// Link `j` (1-based) from the kinematics of the zero configuration.
-fn link_body(robot: &Robot, kin: &Kinematics, j: usize) -> Body {
-    let parent_origin = if j == 1 { kin.base } else { kin.joint(j - 1) };
-    let (origin, cm) = (kin.joint(j) - parent_origin, kin.link_cm[j - 1] - kin.joint(j));
+/// Link `j` (1-based): its frame at joint j, `Kinematics::update`'s offsets in it.
+fn link_body(robot: &Robot, j: usize) -> Body {
+    let origin = if j == 1 { robot.joint1_offset } else { robot.length[j - 2] };
     Body {
         name: link_name(j),
-        origin: [origin.x, origin.y],
+        origin: [origin, 0.0],
         mass: robot.mass[j - 1],
         inertia: robot.inertia[j - 1],
-        cm: [cm.x, cm.y],
+        cm: [0.5 * robot.length[j - 1], 0.0],
         size: [robot.length[j - 1], robot.link_width],
     }
 }
