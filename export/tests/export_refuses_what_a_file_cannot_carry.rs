@@ -11,9 +11,12 @@ fn refused(s: &Scenario) -> ExportError {
     m
 }
 
+/// A change that makes a scenario unexportable.
+type Spoil = fn(&mut Scenario);
+
 #[test]
 fn a_non_positive_or_non_finite_value_is_refused_with_its_key() {
-    let cases: [(&str, fn(&mut Scenario)); 4] = [
+    let cases: [(&str, Spoil); 4] = [
         ("links.mass[2]", |s| s.links.mass[2] = -1.0),
         ("links.inertia[0]", |s| s.links.inertia[0] = 0.0),
         ("links.initial_angles[5]", |s| s.links.initial_angles[5] = f64::NAN),

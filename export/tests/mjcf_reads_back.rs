@@ -64,8 +64,8 @@ fn mjcf_joints_are_slide_x_slide_y_hinge_z_then_one_damped_hinge_per_link() {
             assert!(joint.get("pos").is_none_or(|_| joint.numbers("pos") == [0.0; 3]), "{name} at the base CM");
             assert!(joint.get("damping").is_none_or(|_| joint.numbers("damping") == [0.0]), "{name}: the base is undamped");
         }
-        for j in 1..=n {
-            let joint = bodies[j].one("joint");
+        for (j, body) in bodies.iter().enumerate().skip(1) {
+            let joint = body.one("joint");
             assert_eq!((joint.attr("name"), joint.attr("type")), (format!("joint{j}").as_str(), "hinge"));
             assert_eq!(joint.numbers("axis"), [0.0, 0.0, 1.0]);
             assert_eq!(joint.numbers("damping"), [s.links.joint_damping], "{}: joint {j}", s.name);

@@ -115,7 +115,7 @@ fn joint_torques_do_not_act_on_the_base() {
     let m = model(24);
     let s = state(&mut rng, 24);
     let driven = m.free_accelerations(s.base, &s.q, s.base_velocity, &s.qdot, &s.tau);
-    let free = m.free_accelerations(s.base, &s.q, s.base_velocity, &s.qdot, &vec![0.0; 24]);
+    let free = m.free_accelerations(s.base, &s.q, s.base_velocity, &s.qdot, &[0.0; 24]);
     let force = m.mass_matrix_at(s.base, &s.q) * (driven - free);
     let scale = s.tau.iter().fold(0.0, |a: Real, t| a.max(t.abs()));
     // Round-off of two articulated-body solves times M (entries up to ~200 kg m): 1e-10
