@@ -24,8 +24,9 @@ use crate::dynamics::RigidModel;
 impl RigidModel {
     /// The (n + 3)² joint-space mass matrix M(q) by the composite-rigid-body algorithm (the
     /// matrix behind [`RigidModel::accelerations_crba`] and the kinetic energy), in the
-    /// generalised velocities (Ẋ, Ẏ, φ̇, θ̇₁ … θ̇ₙ) of the module table: T = ½ q̇ᵀ M q̇ with
-    /// the base CM velocity in world axes. `base` = [X, Y, φ] (m, m, rad), `q` = θ (rad, n).
+    /// generalised velocities q̇ = (Ẋ, Ẏ, φ̇, θ̇₁ … θ̇ₙ): the base CM velocity in **world**
+    /// axes, the base rate, the relative joint rates; T = ½ q̇ᵀ M q̇. `base` = [X, Y, φ]
+    /// (m, m, rad), `q` = θ (rad, n entries).
     ///
     /// M does not depend on X and Y (they are cyclic), only on φ and θ.
     ///
@@ -40,10 +41,10 @@ impl RigidModel {
     }
 
     /// Forward dynamics with the given joint torques only: q̈ = (Ẍ, Ÿ, φ̈, θ̈₁ … θ̈ₙ), the
-    /// time derivatives of the velocities of the module table (the base CM acceleration in
-    /// world axes), for generalised forces Q = (0, 0, 0, τ₁ … τₙ). `base` = [X, Y, φ],
-    /// `base_velocity` = [Ẋ, Ẏ, φ̇], `qdot` = θ̇, `tau` the joint torques (N m, τ_j acting on
-    /// link j and, reacted, on link j − 1 or the base).
+    /// time derivatives of q̇ = (Ẋ, Ẏ, φ̇, θ̇) (the base CM acceleration in world axes, the
+    /// relative joint accelerations), for generalised forces Q = (0, 0, 0, τ₁ … τₙ).
+    /// `base` = [X, Y, φ], `base_velocity` = [Ẋ, Ẏ, φ̇], `qdot` = θ̇, `tau` the joint torques
+    /// (N m, τ_j acting on link j and, reacted, on link j − 1 or the base).
     ///
     /// No controller, no lock servos, no [`RigidModel::disturbance_torque`] and **no joint
     /// damping** (the scenario's b is not applied: `tau` is every generalised force). Zero
