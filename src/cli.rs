@@ -52,6 +52,9 @@ enum Command {
     /// Validation campaign: every case of a sweep file, judged and audited; `merge` joins
     /// shard folders, `report` writes one case's full report.
     Sweep(commands::sweep::SweepArgs),
+    /// Write the scenario's robot as MJCF (MuJoCo) or URDF (Pinocchio, ROS tools) for an
+    /// outside engine (docs/model.md §11).
+    Export(commands::export::ExportArgs),
 }
 
 /// `--scenario FILE`, shared by most commands.
@@ -69,6 +72,40 @@ impl ScenarioArgs {
             Some(p) => ctx.load(p),
             None => ctx.builtin(Scenario::paper()),
         }
+    }
+}
+
+/// How another tool's trajectory file is read (`audit`, `compare --with`).
+#[derive(Args, Clone)]
+pub struct ColumnArgs {
+    /// Our column name = the file's, e.g. `--column q1=theta1` (repeatable; overrides --columns).
+    #[arg(long = "column", value_name = "OURS=THEIRS")]
+    pub column: Vec<String>,
+    /// A TOML file of such pairs, one `q1 = "theta1"` per line.
+    #[arg(long, value_name = "FILE")]
+    pub columns: Option<PathBuf>,
+    /// base_angle and q1 … qn (and their rates) are in degrees.
+    #[arg(long)]
+    pub degrees: bool,
+    /// q1 … qn are absolute link angles ψ_i = φ + θ_1 + … + θ_i, not relative joint angles.
+    #[arg(long)]
+    pub absolute_angles: bool,
+}
+
+impl ColumnArgs {
+    /// How the file's columns are read: the column map and the angle conventions.
+    pub fn read_options(&self) -> Result<space_robot::trajectory::ReadOptions, Failure> {
+        use crate::exit::{bad, bad_msg};
+        let mut opts =
+            space_robot::trajectory::ReadOptions { degrees: self.degrees, absolute_angles: self.absolute_angles, ..Default::default() };
+        if let Some(path) = &self.columns {
+            let text = space_robot::scenario::read_small_text(path).map_err(|e| bad_msg(format!("--columns {}: {e}", path.display())))?;
+            opts.add_columns_toml(&text).map_err(|e| bad(anyhow::Error::new(e).context(format!("--columns {}", path.display()))))?;
+        }
+        for c in &self.column {
+            opts.add_column_arg(c).map_err(bad)?;
+        }
+        Ok(opts)
     }
 }
 
@@ -182,5 +219,6 @@ fn dispatch(ctx: &Ctx, command: Command) -> Result<i32, Failure> {
         Command::Bench(a) => commands::bench::run(ctx, &a),
         Command::Bondgraph(a) => commands::bondgraph::run(ctx, &a),
         Command::Sweep(a) => commands::sweep::run(ctx, &a),
+        Command::Export(a) => commands::export::run(ctx, &a),
     }
 }

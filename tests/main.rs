@@ -22,6 +22,7 @@ mod json_outputs_match_their_schemas;
 mod long_names_and_raised_limits_fail_cleanly;
 mod moving_obstacles_are_seen_and_avoided;
 mod outputs_are_written_safely;
+mod outside_runs_are_judged_like_models;
 mod paper_stages_agree;
 mod plans_do_not_depend_on_thread_count;
 mod report_shows_the_convergence_study;

@@ -13,7 +13,8 @@ fn csvs_on(threads: usize, s: &Scenario) -> Vec<(String, String)> {
     let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap();
     let stage = s.stage("I").unwrap();
     pool.install(|| {
-        Registry::builtin().all(&ModelSettings::default())
+        Registry::builtin()
+            .all(&ModelSettings::default())
             .iter()
             .map(|m| (m.id(), m.run(s, stage, &NoProgress).unwrap().trajectory.to_csv().unwrap()))
             .collect()

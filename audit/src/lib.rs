@@ -75,6 +75,7 @@ mod stream;
 
 pub use columns::ColumnCheck;
 pub use error::AuditError;
+pub use motion::Config as Coordinates;
 pub use pairs::{PairKind, audited_pairs, body_label};
 pub use read::{SampleSource, audit, audit_csv, audit_model, audit_reader, audit_samples};
 pub use report::{AngleWrap, AuditReport, BarrierCheck, BetweenSampleContact, CoarseSpan, ContinuousStats, ObstacleAudit, PairAudit};

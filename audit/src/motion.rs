@@ -5,10 +5,13 @@
 use space_robot::math::{Real, Vec2};
 
 /// Generalised coordinates of one sample.
-#[derive(Debug, Clone)]
-pub(crate) struct Config {
+#[derive(Debug, Clone, PartialEq)]
+pub struct Config {
+    /// Base CM, m.
     pub base: Vec2,
+    /// Base angle φ, rad.
     pub phi: Real,
+    /// Relative joint angles θ, rad.
     pub q: Vec<Real>,
 }
 

@@ -92,11 +92,29 @@ pub struct Criterion {
     pub at: Option<Real>,
     /// Human-readable details (intervals of each model, worst joint, …).
     pub detail: String,
+    /// The criterion could not be judged (an outside run without rate columns has no
+    /// momenta): never a pass, and not a failure of the verdict; `detail` says why.
+    #[serde(skip_serializing_if = "std::ops::Not::not")]
+    pub not_judged: bool,
 }
 
 impl Criterion {
     fn bound(name: impl Into<String>, value: Real, tolerance: Real, unit: &str, at: Option<Real>, detail: String) -> Self {
-        Self { name: name.into(), value: Some(value), tolerance, unit: unit.into(), pass: value <= tolerance, at, detail }
+        Self {
+            name: name.into(),
+            value: Some(value),
+            tolerance,
+            unit: unit.into(),
+            pass: value <= tolerance,
+            at,
+            detail,
+            not_judged: false,
+        }
+    }
+
+    /// This criterion marked not judged, for `why`: no value, no pass.
+    pub fn not_judged(self, why: &str) -> Self {
+        Self { value: None, pass: false, at: None, detail: format!("not judged: {why}"), not_judged: true, ..self }
     }
 }
 
@@ -243,6 +261,7 @@ fn judged_window(j: &Judge) -> Vec<Criterion> {
         pass: j.judged >= MIN_JUDGED_SAMPLES,
         at: Some(j.until()),
         detail: format!("{} of {} samples judged (at least {MIN_JUDGED_SAMPLES} needed)", j.judged, j.rows[0].len()),
+        not_judged: false,
     }]
 }
 
@@ -261,6 +280,7 @@ pub fn compare_pair(stage: &str, a: &Judged, b: &Judged, obstacle_names: &[Strin
         pass: same_grid,
         at: first_mismatch.map(|i| ra[i].t),
         detail: format!("{} rows of {}, {} rows of {}", ra.len(), a.id, rb.len(), b.id),
+        not_judged: false,
     }];
     let n = first_mismatch.unwrap_or(n_common);
     let rows = [&ra[..n], &rb[..n]];
@@ -325,6 +345,7 @@ fn tracking_lost(j: &Judge) -> Vec<Criterion> {
         pass: shift.is_some_and(|s| s <= j.tol.lost_tracking_time),
         at: lost.iter().flatten().copied().reduce(Real::min),
         detail: format!("error > {} m first at: {} {}, {} {}", j.tol.lost_tracking, j.ids[0], when(lost[0]), j.ids[1], when(lost[1])),
+        not_judged: false,
     }]
 }
 
@@ -377,6 +398,7 @@ fn collision_intervals(j: &Judge) -> Vec<Criterion> {
                 pass: shift.is_some_and(|s| s <= j.tol.interval_end),
                 at: None,
                 detail: format!("{}: {}; {}: {}", j.ids[0], describe(&ia), j.ids[1], describe(&ib)),
+                not_judged: false,
             });
         }
     }
@@ -418,6 +440,7 @@ fn momentum_criterion(name: String, rows: &[Row], tol: Real, unit: &str, f: impl
             pass: false,
             at: None,
             detail: "the trajectory does not carry this column".into(),
+            not_judged: false,
         },
     }
 }

@@ -23,6 +23,17 @@ pub enum CompareError {
         #[source]
         source: SimulationError,
     },
+    /// An outside run's file (`--with NAME=FILE`) cannot be read as a run of the scenario.
+    #[error("--with {name}={source_name}")]
+    External {
+        /// Its name.
+        name: String,
+        /// The file.
+        source_name: String,
+        /// What is wrong with it.
+        #[source]
+        error: TrajectoryError,
+    },
     /// An audit could not be made.
     #[error(transparent)]
     Audit(#[from] audit::AuditError),
@@ -57,6 +68,7 @@ impl space_robot::Classify for CompareError {
             Self::Trajectory(e) => e.class(),
             Self::Simulation { source, .. } => source.class(),
             Self::Audit(e) => e.class(),
+            Self::External { error, .. } => error.class(),
             Self::Output(e) => e.class(),
             Self::Plot { .. } => Runtime,
             Self::Mismatch { .. } => BadInput,

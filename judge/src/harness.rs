@@ -1,5 +1,6 @@
 //! Runs every model on a stage in parallel, compares every pair, judges each model's
-//! conservation and audits each run's collisions with the exact shapes.
+//! conservation and audits each run's collisions with the exact shapes. Outside runs of the
+//! stage ([`ExternalRun`]) join the models after them and are judged the same way.
 
 use std::sync::Arc;
 
@@ -13,6 +14,7 @@ use space_robot::{Limits, Scenario};
 use crate::audit::{AuditReport, AuditSettings, audit_model};
 use crate::criteria::{Judged, Tolerances, compare_pair, conservation};
 use crate::error::CompareError;
+use crate::external::ExternalRun;
 use crate::registry::{ModelSettings, Registry};
 use crate::result::{ModelRun, StageResult};
 
@@ -27,6 +29,8 @@ pub struct CompareOptions {
     pub audit: AuditSettings,
     /// The budgets the scenario is validated within (`--limit`).
     pub limits: Limits,
+    /// Outside runs, each judged on its own stage after the models (default none).
+    pub external: Vec<Arc<ExternalRun>>,
 }
 
 impl Default for CompareOptions {
@@ -37,6 +41,7 @@ impl Default for CompareOptions {
             tolerances: Tolerances::default(),
             audit: AuditSettings::default(),
             limits: Limits::default(),
+            external: Vec::new(),
         }
     }
 }
@@ -57,8 +62,11 @@ pub fn compare_stage(
     progress: &(dyn Fn(&str, f64) + Sync),
 ) -> Result<StageResult, CompareError> {
     scenario.validate_with(&opts.limits)?;
-    if opts.models.len() < 2 {
-        return Err(CompareError::Mismatch { what: "--models".into(), reason: "a comparison needs at least two models".into() });
+    if opts.models.len() + opts.external.iter().filter(|e| e.stage == stage).count() < 2 {
+        return Err(CompareError::Mismatch {
+            what: "--models".into(),
+            reason: "a comparison needs at least two models (or outside runs)".into(),
+        });
     }
     let params = scenario.stage(stage)?.clone();
     let schedule = Schedule::from_stage(&params).ok_or_else(|| CompareError::Mismatch {
@@ -67,30 +75,16 @@ pub fn compare_stage(
     })?;
     let model = space_robot::Model::new(scenario);
     let names: Vec<String> = model.obstacles.iter().map(|o| o.name.clone()).collect();
-    let runs: Vec<Result<ModelRun, CompareError>> = opts
+    let external = opts.external.iter().filter(|e| e.stage == stage);
+    let entries: Vec<(Arc<dyn Simulator>, bool)> = opts
         .models
+        .iter()
+        .map(|m| (m.clone(), true))
+        .chain(external.map(|e| (e.clone() as Arc<dyn Simulator>, e.has_velocity())))
+        .collect();
+    let runs: Vec<Result<ModelRun, CompareError>> = entries
         .par_iter()
-        .map(|sim| {
-            let id = sim.id();
-            let p = |t: f64| progress(&id, t);
-            let output = sim.run(scenario, &params, &p as &dyn Progress).map_err(|source| CompareError::Simulation {
-                model: id.clone(),
-                stage: stage.to_string(),
-                source,
-            })?;
-            let audit = audit_model(&model, &output.trajectory, &opts.audit)?;
-            let tolerances = sim.tolerances();
-            let conservation = conservation(&Judged { id: &id, trajectory: &output.trajectory, tolerances }, &opts.tolerances);
-            Ok(ModelRun {
-                summary: audited_summary(RunSummary::of(&output.trajectory, &names), &audit),
-                method: output.method.clone(),
-                id,
-                output,
-                audit,
-                tolerances,
-                conservation,
-            })
-        })
+        .map(|(sim, momenta)| run_one(&**sim, *momenta, scenario, &params, &model, &names, opts, &|id, t| progress(id, t)))
         .collect();
     let runs: Vec<ModelRun> = runs.into_iter().collect::<Result<_, _>>()?;
     let judged: Vec<Judged> =
@@ -102,6 +96,46 @@ pub fn compare_stage(
         }
     }
     Ok(StageResult { stage: stage.to_string(), schedule: schedule.switches, runs, pairs })
+}
+
+/// Why an outside run's momenta are not judged.
+const NO_RATES: &str = "the file has no rate columns (base_vx, base_vy, base_omega, dq1 … dqn; docs/model.md §10)";
+
+/// Runs one model (or takes an outside run) and audits and judges it alone; `momenta`:
+/// whether its momentum can be judged.
+#[allow(clippy::too_many_arguments)]
+fn run_one(
+    sim: &dyn Simulator,
+    momenta: bool,
+    scenario: &Scenario,
+    params: &space_robot::scenario::StageParams,
+    model: &space_robot::Model,
+    names: &[String],
+    opts: &CompareOptions,
+    progress: &(dyn Fn(&str, f64) + Sync),
+) -> Result<ModelRun, CompareError> {
+    let id = sim.id();
+    let p = |t: f64| progress(&id, t);
+    let output = sim.run(scenario, params, &p as &dyn Progress).map_err(|source| CompareError::Simulation {
+        model: id.clone(),
+        stage: params.name.clone(),
+        source,
+    })?;
+    let audit = audit_model(model, &output.trajectory, &opts.audit)?;
+    let tolerances = sim.tolerances();
+    let mut conservation = conservation(&Judged { id: &id, trajectory: &output.trajectory, tolerances }, &opts.tolerances);
+    if !momenta {
+        conservation = conservation.into_iter().map(|c| c.not_judged(NO_RATES)).collect();
+    }
+    Ok(ModelRun {
+        summary: audited_summary(RunSummary::of(&output.trajectory, names), &audit),
+        method: output.method.clone(),
+        id,
+        output,
+        audit,
+        tolerances,
+        conservation,
+    })
 }
 
 /// The run's summary with its exact-clearance facts taken from the audit, so that every

@@ -10,6 +10,7 @@
 
 mod criteria;
 mod error;
+mod external;
 mod harness;
 mod knobs;
 mod registry;
@@ -25,6 +26,7 @@ pub use criteria::{
     Criterion, Judge, Judged, MIN_JUDGED_SAMPLES, StageComparison, Tolerances, compare_pair, conservation, interval_shift, tracking_lost_at,
 };
 pub use error::CompareError;
+pub use external::{ExternalRun, ExternalSpec, read_external};
 pub use harness::{CompareOptions, compare_all, compare_stage};
 pub use knobs::{Integrator, Knobs, Resolved};
 pub use registry::{Build, Entry, ModelSettings, Registry, Setup};

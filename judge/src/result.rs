@@ -28,9 +28,9 @@ pub struct ModelRun {
 }
 
 impl ModelRun {
-    /// Whether its momentum criteria hold.
+    /// Whether its momentum criteria hold (those it could be judged on).
     pub fn conserves(&self) -> bool {
-        self.conservation.iter().all(|c| c.pass)
+        self.conservation.iter().all(|c| c.pass || c.not_judged)
     }
 }
 
@@ -93,7 +93,7 @@ impl StageResult {
     /// Names of every failing criterion, prefixed by its pair or model.
     pub fn failing(&self) -> Vec<String> {
         let pairs = self.pairs.iter().flat_map(|p| p.failing().into_iter().map(move |c| format!("{}: {c}", p.label())));
-        let runs = self.runs.iter().flat_map(|r| r.conservation.iter().filter(|c| !c.pass).map(|c| c.name.clone()));
+        let runs = self.runs.iter().flat_map(|r| r.conservation.iter().filter(|c| !c.pass && !c.not_judged).map(|c| c.name.clone()));
         pairs.chain(runs).collect()
     }
 }

@@ -1,5 +1,5 @@
 //! The models of one comparison: chosen by id from the registry, the reference first, each
-//! once, at least two.
+//! once, at least two (counting the outside runs that join them).
 
 use std::sync::Arc;
 
@@ -28,13 +28,14 @@ fn invalid(key: &str, value: impl std::fmt::Display, reason: impl Into<String>) 
 }
 
 /// The models `ids` (default: every registered one) with `settings`, `reference` (default
-/// the first of them) first, every other judged against it.
+/// the first of them) first, every other judged against it; `outside` runs join them.
 pub fn select_models(
     registry: &Registry,
     ids: Option<&[String]>,
     reference: Option<&str>,
     settings: &ModelSettings,
     keys: Keys,
+    outside: usize,
 ) -> Result<Vec<Arc<dyn Simulator>>, ScenarioError> {
     let mut ids: Vec<String> = ids.map_or_else(|| registry.ids().iter().map(|s| s.to_string()).collect(), <[String]>::to_vec);
     if let Some(r) = reference {
@@ -52,8 +53,8 @@ pub fn select_models(
         let unknown = || invalid(keys.models, format!("{id:?}"), format!("unknown model; the models are {}", registry.ids().join(", ")));
         out.push(registry.build(id, settings).ok_or_else(unknown)?);
     }
-    if out.len() < 2 {
-        return Err(invalid(keys.models, ids.join(","), "a comparison needs at least two models"));
+    if out.len() + outside < 2 {
+        return Err(invalid(keys.models, ids.join(","), "a comparison needs at least two models (or outside runs)"));
     }
     Ok(out)
 }

@@ -47,8 +47,11 @@ impl Simulator for Offset {
 fn a_rigid_model_at_another_tolerance_agrees_with_the_reference_at_rigid_tolerances() {
     let s = short();
     let loose = RigidSimulator { method: Method::Bdf(Tolerances { rtol: 1e-6, atol: 1e-8 }), id: "rigid-1e-6".into() };
-    let models: Vec<Arc<dyn Simulator>> =
-        vec![Registry::builtin().build("rigid", &ModelSettings::default()).unwrap(), Arc::new(loose), Registry::builtin().build("rapier", &ModelSettings::default()).unwrap()];
+    let models: Vec<Arc<dyn Simulator>> = vec![
+        Registry::builtin().build("rigid", &ModelSettings::default()).unwrap(),
+        Arc::new(loose),
+        Registry::builtin().build("rapier", &ModelSettings::default()).unwrap(),
+    ];
     let r = compare_stage(&s, "I", &CompareOptions::with_models(models), &|_, _| {}).unwrap();
     assert!(r.agree(), "{:?}", r.failing());
     let pair = r.pairs.iter().find(|p| p.models == ["rigid".to_string(), "rigid-1e-6".to_string()]).unwrap();
@@ -63,7 +66,8 @@ fn a_rigid_model_at_another_tolerance_agrees_with_the_reference_at_rigid_toleran
 #[test]
 fn a_model_that_departs_is_named() {
     let s = short();
-    let models: Vec<Arc<dyn Simulator>> = vec![Registry::builtin().build("rigid", &ModelSettings::default()).unwrap(), Arc::new(Offset { by: 5e-5 })];
+    let models: Vec<Arc<dyn Simulator>> =
+        vec![Registry::builtin().build("rigid", &ModelSettings::default()).unwrap(), Arc::new(Offset { by: 5e-5 })];
     let r = compare_stage(&s, "I", &CompareOptions::with_models(models), &|_, _| {}).unwrap();
     assert!(!r.agree());
     assert_eq!(r.failing(), vec!["rigid vs offset: tip position".to_string()]);

@@ -25,9 +25,14 @@ fn compare_error(e: judge::CompareError) -> PyErr {
 }
 
 /// The models of `models`, `reference` first ([`judge::select_models`]).
-fn models_of(ids: Option<Vec<String>>, reference: Option<String>, settings: &judge::ModelSettings) -> PyResult<Vec<Arc<dyn Simulator>>> {
+fn models_of(
+    ids: Option<Vec<String>>,
+    reference: Option<String>,
+    settings: &judge::ModelSettings,
+    outside: usize,
+) -> PyResult<Vec<Arc<dyn Simulator>>> {
     let keys = judge::Keys { models: "models", reference: "reference" };
-    judge::select_models(&judge::Registry::builtin(), ids.as_deref(), reference.as_deref(), settings, keys)
+    judge::select_models(&judge::Registry::builtin(), ids.as_deref(), reference.as_deref(), settings, keys, outside)
         .map_err(|e| value_error(chain(&e)))
 }
 
@@ -144,7 +149,7 @@ impl CompareReport {
 /// `xcheck compare`: every model (the first the reference) on every stage or those named.
 #[pyfunction(name = "compare")]
 #[pyo3(signature = (scenario, models=None, stages=None, reference=None, tip_tol=None, joint_tol=None, interval_tol=None,
-    integrator="bdf", dt=None, rtol=1e-8, atol=1e-10, substeps=1, progress=false, limits=None))]
+    integrator="bdf", dt=None, rtol=1e-8, atol=1e-10, substeps=1, progress=false, limits=None, external=None))]
 #[allow(clippy::too_many_arguments)]
 fn compare_py(
     py: Python<'_>,
@@ -162,6 +167,7 @@ fn compare_py(
     substeps: usize,
     progress: bool,
     limits: Option<BTreeMap<String, u64>>,
+    external: Option<Vec<(String, std::path::PathBuf, Option<String>, Option<String>)>>,
 ) -> PyResult<CompareReport> {
     let l = limits_of(limits)?;
     let s = scenario.inner.clone();
@@ -184,7 +190,7 @@ fn compare_py(
     tolerances.tip = tip_tol;
     tolerances.joint_angle_deg = joint_tol;
     tolerances.interval_end = interval_tol.unwrap_or(tolerances.interval_end);
-    let sims = models_of(models.clone(), reference.clone(), &settings)?;
+    let sims = models_of(models.clone(), reference.clone(), &settings, external.as_ref().map_or(0, Vec::len))?;
     let ids: Vec<String> = sims.iter().map(|m| m.id()).collect();
     let mut command = vec!["compare".to_string()];
     if let Some(p) = &scenario.path {
@@ -200,7 +206,27 @@ fn compare_py(
         }
     }
     command.extend(solver.flags());
-    let opts = judge::CompareOptions { models: sims, tolerances, limits: l, ..Default::default() };
+    let specs: Vec<judge::ExternalSpec> = external
+        .unwrap_or_default()
+        .into_iter()
+        .map(|(name, file, stage, label)| judge::ExternalSpec { name, file, stage, label })
+        .collect();
+    let compared: Vec<String> = stages.clone().unwrap_or_else(|| s.stages.iter().map(|st| st.name.clone()).collect());
+    let mut taken: Vec<String> = judge::Registry::builtin().ids().into_iter().map(String::from).collect();
+    taken.extend(ids.iter().cloned());
+    let external = judge::read_external(&specs, &s, &compared, &taken, &Default::default(), &l).map_err(compare_error)?;
+    for w in &specs {
+        command.extend([
+            "--with".into(),
+            format!(
+                "{}={}{}",
+                w.name,
+                w.label.clone().unwrap_or_else(|| w.file.display().to_string()),
+                w.stage.as_ref().map_or(String::new(), |st| format!("@{st}"))
+            ),
+        ]);
+    }
+    let opts = judge::CompareOptions { models: sims, tolerances, limits: l, external, ..Default::default() };
     space_robot::integrate::set_rhs_budget(l.max_rhs_per_second);
     let only = stages.as_ref().filter(|v| v.len() == 1).map(|v| v[0].clone());
     let (planned, plans, results) = run_detached(py, |cancel| {

@@ -8,7 +8,7 @@ use space_robot::math::Vec2;
 use space_robot::robot::{Kinematics, Robot};
 
 use crate::scenario::Scenario as PyScenario;
-use crate::{ScenarioError, chain, guarded, value_error};
+use crate::{ScenarioError, chain, guarded, value_error, vector};
 
 /// Two switch times closer than this are one instant, s (as the models switch).
 const SAME_TIME: f64 = 1e-12;
@@ -28,17 +28,6 @@ pub struct Controller {
     last: Option<(f64, Vec2)>,
     tracking_error: f64,
     stage: String,
-}
-
-fn vector<'a>(name: &str, a: &'a PyArrayLike1<'_, f64, AllowTypeChange>, n: usize) -> PyResult<&'a [f64]> {
-    let v = a.as_slice().map_err(|_| value_error(format!("{name}: must be a contiguous 1-D array of float64")))?;
-    if v.len() != n {
-        return Err(value_error(format!("{name}: {} values, expected {n}", v.len())));
-    }
-    if let Some(i) = v.iter().position(|x| !x.is_finite()) {
-        return Err(value_error(format!("{name}[{i}] = {}: not a finite number", v[i])));
-    }
-    Ok(v)
 }
 
 impl Controller {

@@ -16,6 +16,7 @@ use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::{Mutex, mpsc};
 use std::time::Duration;
 
+use numpy::{AllowTypeChange, PyArrayLike1};
 use pyo3::exceptions::{PyKeyboardInterrupt, PyOSError, PyRuntimeError, PyValueError};
 use pyo3::prelude::*;
 
@@ -23,6 +24,7 @@ mod audit;
 mod cli;
 mod compare;
 mod controller;
+mod export;
 mod plan;
 mod scenario;
 mod simulate;
@@ -62,6 +64,18 @@ pub(crate) fn chain(e: &dyn std::error::Error) -> String {
 
 pub(crate) fn value_error(msg: impl Into<String>) -> PyErr {
     PyValueError::new_err(msg.into())
+}
+
+/// A 1-D float64 argument `name` of `n` finite values, or a `ValueError` naming it.
+pub(crate) fn vector<'a>(name: &str, a: &'a PyArrayLike1<'_, f64, AllowTypeChange>, n: usize) -> PyResult<&'a [f64]> {
+    let v = a.as_slice().map_err(|_| value_error(format!("{name}: must be a contiguous 1-D array of float64")))?;
+    if v.len() != n {
+        return Err(value_error(format!("{name}: {} values, expected {n}", v.len())));
+    }
+    if let Some(i) = v.iter().position(|x| !x.is_finite()) {
+        return Err(value_error(format!("{name}[{i}] = {}: not a finite number", v[i])));
+    }
+    Ok(v)
 }
 
 /// Marks the unwinding of a cancelled run (never printed: `resume_unwind` skips the panic hook).
@@ -190,5 +204,6 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     sweep::register(m)?;
     controller::register(m)?;
     cli::register(m)?;
+    export::register(m)?;
     Ok(())
 }

@@ -5,7 +5,9 @@ scenario or your own (:class:`Scenario`), one model's run as NumPy arrays (:func
 the exact collision audit of any trajectory held in arrays (:func:`audit`), every model
 compared and judged (:func:`compare`), automatic stages planned (:func:`plan`), validation
 campaigns into pandas (:func:`sweep`), the shared controller for any engine
-(:class:`Controller`) and the command line itself (:func:`main`).
+(:class:`Controller`), the robot as MJCF and URDF (:func:`export_mjcf`, :func:`export_urdf`)
+with the rigid model's dynamics to check an engine against (:mod:`xcheck.dynamics`), and
+the command line itself (:func:`main`).
 
 Conventions (docs/model.md): SI units; time ``t`` in s, shape (N,); the base pose ``base``
 (N, 3) as x, y (m, the base's centre of mass) and angle phi (rad); joint angles ``q`` (N, n)
@@ -30,7 +32,7 @@ from typing import Any, Dict, List, Mapping, Optional, Sequence, Union
 
 import numpy as _np
 
-from . import _native
+from . import _native, dynamics
 from ._native import (
     Controller,
     InternalError,
@@ -38,6 +40,8 @@ from ._native import (
     Scenario,
     ScenarioError,
     SimulationError,
+    export_mjcf,
+    export_urdf,
 )
 
 __version__: str = _native.__version__
@@ -60,6 +64,9 @@ __all__ = [
     "plan",
     "sweep",
     "main",
+    "export_mjcf",
+    "export_urdf",
+    "dynamics",
     "MODELS",
 ]
 
@@ -456,12 +463,69 @@ def compare(
     substeps: int = 1,
     progress: bool = False,
     limits: Limits = None,
+    external: Optional[Mapping[str, Any]] = None,
 ) -> CompareReport:
     """Every model (default all, the first the reference) on every stage (or ``stages``),
     judged pair by pair and audited, as ``xcheck compare``; tolerances as ``--tip-tol`` (m),
-    ``--joint-tol`` (deg), ``--interval-tol`` (s)."""
+    ``--joint-tol`` (deg), ``--interval-tol`` (s).
+
+    ``external`` adds outside runs, judged like models (``xcheck compare --with``): a key
+    ``"NAME"`` or ``"NAME@STAGE"`` (the stage is needed when more than one is compared), a
+    value that is a CSV path, a :class:`Trajectory`, or a mapping of arrays ``t`` (N,),
+    ``base`` (N, 3), ``q`` (N, n) and optionally ``velocity`` (N, n + 3: the base CM's
+    velocity in world axes, its rate, the joint rates) from which momentum is judged. The
+    run may be sampled at any times covering the stage; it is interpolated onto the stage's."""
     if isinstance(stages, str):
         stages = [stages]
+    with _tempfile.TemporaryDirectory(prefix="xcheck-external-") as folder:
+        return _compare(scenario, models, stages, reference, tip_tol, joint_tol, interval_tol, integrator,
+                        dt, rtol, atol, substeps, progress, limits, _external_files(external, folder))
+
+
+def _external_files(external: Optional[Mapping[str, Any]], folder: str) -> List[Any]:
+    """(name, CSV path, stage, label) per outside run; arrays and trajectories written into
+    ``folder`` (row i of the arrays is line i + 2 of that file, as the messages say)."""
+    out = []
+    for key, run in (external or {}).items():
+        name, _, stage = str(key).partition("@")
+        if isinstance(run, (str, _os.PathLike)):
+            path, label = _os.fspath(run), None
+        else:
+            path = _os.path.join(folder, f"{len(out)}.csv")
+            if isinstance(run, Trajectory):
+                run.write_csv(path)
+                label = "(a Trajectory)"
+            else:
+                _write_arrays(run, path, name)
+                label = "(arrays)"
+        out.append((name, path, stage or None, label))
+    return out
+
+
+def _write_arrays(run: Mapping[str, Any], path: str, name: str) -> None:
+    """An outside run's arrays as a CSV of our columns, every float to its last digit."""
+    try:
+        t = _np.asarray(run["t"], dtype=float)
+        base = _np.asarray(run["base"], dtype=float)
+        q = _np.asarray(run["q"], dtype=float)
+    except (KeyError, TypeError) as e:
+        raise ValueError(f"external[{name!r}]: expected a path, a Trajectory or arrays t, base, q ({e})") from None
+    n = q.shape[1] if q.ndim == 2 else -1
+    if t.ndim != 1 or base.shape != (t.shape[0], 3) or q.ndim != 2 or q.shape[0] != t.shape[0]:
+        raise ValueError(f"external[{name!r}]: shapes t {t.shape}, base {base.shape}, q {q.shape}; expected (N,), (N, 3), (N, n)")
+    columns = [t[:, None], base, q]
+    header = ["t", "base_x", "base_y", "base_angle"] + [f"q{j}" for j in range(1, n + 1)]
+    if run.get("velocity") is not None:
+        v = _np.asarray(run["velocity"], dtype=float)
+        if v.shape != (t.shape[0], n + 3):
+            raise ValueError(f"external[{name!r}]: velocity shape {v.shape}, expected ({t.shape[0]}, {n + 3})")
+        columns.append(v)
+        header += ["base_vx", "base_vy", "base_omega"] + [f"dq{j}" for j in range(1, n + 1)]
+    _np.savetxt(path, _np.hstack(columns), fmt="%.17g", delimiter=",", header=",".join(header), comments="")
+
+
+def _compare(scenario, models, stages, reference, tip_tol, joint_tol, interval_tol, integrator, dt, rtol, atol,
+             substeps, progress, limits, external) -> CompareReport:
     return CompareReport(
         _native.compare(
             _scenario(scenario),
@@ -478,6 +542,7 @@ def compare(
             substeps,
             progress,
             _limits(limits),
+            external,
         )
     )
 

@@ -211,6 +211,8 @@ struct CriterionView {
     unit: String,
     at: String,
     pass: bool,
+    /// Neither pass nor fail (`Criterion::not_judged`).
+    not_judged: bool,
     detail: String,
 }
 
@@ -330,6 +332,7 @@ fn criterion_view(k: &Criterion) -> CriterionView {
         unit: k.unit.clone(),
         at: opt_t(k.at),
         pass: k.pass,
+        not_judged: k.not_judged,
         detail: k.detail.clone(),
     }
 }
@@ -484,7 +487,13 @@ pub fn text_summary(results: &[StageResult]) -> String {
             let _ = writeln!(
                 s,
                 "    {} {:<55} {:>10} ≤ {:<8} {}  {}",
-                if k.pass { "ok  " } else { "FAIL" },
+                if k.pass {
+                    "ok  "
+                } else if k.not_judged {
+                    "n/j "
+                } else {
+                    "FAIL"
+                },
                 k.name,
                 v,
                 k.tolerance,

@@ -8,9 +8,9 @@ use space_robot::PathRole::{Input, Output};
 use space_robot::trajectory::{ReadOptions, SampleReader};
 use space_robot::{Model, Scenario};
 
-use crate::cli::ScenarioArgs;
+use crate::cli::{ColumnArgs, ScenarioArgs};
 use crate::context::Ctx;
-use crate::exit::{Failure, bad, bad_msg, classed};
+use crate::exit::{Failure, bad_msg, classed};
 use crate::paths::{claim_paths, claim_target, write_json};
 
 /// The flags of `xcheck audit`.
@@ -25,33 +25,8 @@ pub struct AuditArgs {
     /// there.
     #[arg(long, value_name = "FILE|-")]
     json: Option<PathBuf>,
-    /// Our column name = the file's, e.g. `--column q1=theta1` (repeatable; overrides --columns).
-    #[arg(long = "column", value_name = "OURS=THEIRS")]
-    column: Vec<String>,
-    /// A TOML file of such pairs, one `q1 = "theta1"` per line.
-    #[arg(long, value_name = "FILE")]
-    columns: Option<PathBuf>,
-    /// base_angle and q1 … qn are in degrees.
-    #[arg(long)]
-    degrees: bool,
-    /// q1 … qn are absolute link angles ψ_i = φ + θ_1 + … + θ_i, not relative joint angles.
-    #[arg(long)]
-    absolute_angles: bool,
-}
-
-impl AuditArgs {
-    /// How the file's columns are read: the column map and the angle conventions.
-    fn read_options(&self) -> Result<ReadOptions, Failure> {
-        let mut opts = ReadOptions { degrees: self.degrees, absolute_angles: self.absolute_angles, ..ReadOptions::default() };
-        if let Some(path) = &self.columns {
-            let text = space_robot::scenario::read_small_text(path).map_err(|e| bad_msg(format!("--columns {}: {e}", path.display())))?;
-            opts.add_columns_toml(&text).map_err(|e| bad(anyhow::Error::new(e).context(format!("--columns {}", path.display()))))?;
-        }
-        for c in &self.column {
-            opts.add_column_arg(c).map_err(bad)?;
-        }
-        Ok(opts)
-    }
+    #[command(flatten)]
+    read: ColumnArgs,
 }
 
 /// Audits, prints the findings, writes the JSON; the audit's exit code.
@@ -60,13 +35,13 @@ pub fn run(ctx: &Ctx, a: &AuditArgs) -> Result<i32, Failure> {
     claim_paths(&[
         (Input, "the trajectory", Some(&a.trajectory)),
         (Input, "--scenario", a.scenario.scenario.as_deref()),
-        (Input, "--columns", a.columns.as_deref()),
+        (Input, "--columns", a.read.columns.as_deref()),
         (Output, "--json", a.json.as_deref()),
     ])?;
     if let Some(path) = &a.json {
         claim_target(ctx, path)?;
     }
-    let report = audit_file(&s, &a.trajectory, &a.read_options()?)?;
+    let report = audit_file(&s, &a.trajectory, &a.read.read_options()?)?;
     if ctx.human() {
         print!("{}", report.text());
     }

@@ -8,7 +8,7 @@ use indicatif::{MultiProgress, ProgressBar};
 use space_robot::PathRole::{Folder, Input, Output};
 
 use super::plan::plan_stages;
-use crate::cli::{ScenarioArgs, SolverArgs};
+use crate::cli::{ColumnArgs, ScenarioArgs, SolverArgs};
 use crate::context::{Ctx, say};
 use crate::exit::{Failure, bad, bad_msg, classed};
 use crate::paths::{claim_paths, claim_target, write_json};
@@ -47,6 +47,14 @@ pub struct CompareArgs {
     /// Also write report.json here; `-`: standard output, and nothing else there.
     #[arg(long, value_name = "FILE|-")]
     json: Option<PathBuf>,
+    /// An outside tool's run, judged like a model against every other: NAME=FILE, or
+    /// NAME=FILE@STAGE when more than one stage is compared (repeatable). The file needs
+    /// t, base_x, base_y, base_angle, q1 … qn at any sampling covering the stage; with
+    /// base_vx, base_vy, base_omega, dq1 … dqn its momentum is judged too (docs/model.md §10).
+    #[arg(long = "with", value_name = "NAME=FILE[@STAGE]")]
+    with: Vec<String>,
+    #[command(flatten)]
+    read: ColumnArgs,
     /// Add the convergence study to the rigid model (pad stiffness, Rapier step) over the
     /// first S seconds of the first stage compared, as a figure of the report.
     #[arg(long, value_name = "S")]
@@ -79,7 +87,10 @@ pub fn run(ctx: &Ctx, a: &CompareArgs) -> Result<i32, Failure> {
         (Input, "--scenario", a.scenario.scenario.as_deref()),
         (Folder, "--out", Some(&a.out)),
         (Output, "--json", a.json.as_deref()),
+        (Input, "--columns", a.read.columns.as_deref()),
     ])?;
+    let with = parse_with(&a.with)?;
+    claim_paths(&with.iter().map(|w| (Input, "--with", Some(w.file.as_path()))).collect::<Vec<_>>())?;
     report::check_comparison_folder(&a.out).map_err(classed)?;
     if let Some(path) = &a.json {
         claim_target(ctx, path)?;
@@ -95,15 +106,19 @@ pub fn run(ctx: &Ctx, a: &CompareArgs) -> Result<i32, Failure> {
     let resolved = a.solver.knobs().resolve(&s, only, runs_rapier, ctx.limits()).map_err(classed)?;
     let tolerances = a.tolerances()?;
     let keys = judge::Keys::FLAGS;
-    let models =
-        judge::select_models(ctx.registry(), a.models.as_deref(), a.reference.as_deref(), &resolved.settings, keys).map_err(bad)?;
+    let models = judge::select_models(ctx.registry(), a.models.as_deref(), a.reference.as_deref(), &resolved.settings, keys, with.len())
+        .map_err(bad)?;
     // The provenance holds the scenario as given; the planned schedules are in the report.
     let prov = ctx.provenance(&s);
     let plans = plan_stages(ctx, &s, only)?;
     let s = judge::plan::splice_all(&s, &plans);
     resolved.notes.iter().for_each(|n| eprintln!("{n}"));
     let ids: Vec<String> = models.iter().map(|m| m.id()).collect();
-    let opts = judge::CompareOptions { models, tolerances, limits: *ctx.limits(), ..Default::default() };
+    let compared: Vec<String> = only.map_or_else(|| s.stages.iter().map(|st| st.name.clone()).collect(), |o| vec![o.to_string()]);
+    let mut taken: Vec<String> = ctx.registry().ids().into_iter().map(String::from).collect();
+    taken.extend(ids.iter().cloned());
+    let external = judge::read_external(&with, &s, &compared, &taken, &a.read.read_options()?, ctx.limits()).map_err(classed)?;
+    let opts = judge::CompareOptions { models, tolerances, limits: *ctx.limits(), external, ..Default::default() };
     let first = only.map_or(s.stages[0].name.clone(), str::to_string);
     let multi = MultiProgress::new();
     let bars: Vec<(&str, ProgressBar)> =
@@ -135,4 +150,23 @@ pub fn run(ctx: &Ctx, a: &CompareArgs) -> Result<i32, Failure> {
         write_json(ctx, path, &report::json::report(&s, &results, &prov))?;
     }
     Ok(judge::exit_code(&results))
+}
+
+/// Splits every `--with NAME=FILE[@STAGE]` (a last `@` followed by a name without `/`
+/// starts the stage).
+fn parse_with(values: &[String]) -> Result<Vec<judge::ExternalSpec>, Failure> {
+    values
+        .iter()
+        .map(|v| {
+            let (name, rest) = v.split_once('=').ok_or_else(|| bad_msg(format!("--with {v}: expected NAME=FILE or NAME=FILE@STAGE")))?;
+            let (file, stage) = match rest.rsplit_once('@') {
+                Some((f, st)) if !st.is_empty() && !st.contains('/') => (f, Some(st.to_string())),
+                _ => (rest, None),
+            };
+            if file.is_empty() {
+                return Err(bad_msg(format!("--with {v}: no file")));
+            }
+            Ok(judge::ExternalSpec { name: name.into(), file: file.into(), stage, label: None })
+        })
+        .collect()
 }

@@ -5,6 +5,7 @@ pub mod bench;
 pub mod bondgraph;
 pub mod check;
 pub mod compare;
+pub mod export;
 pub mod plan;
 pub mod scenario;
 pub mod simulate;

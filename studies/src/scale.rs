@@ -13,14 +13,14 @@
 //! **The error** of a run is its largest tip distance from a tight run (BDF at
 //! [`ScalePlan::reference`]) of the same n: of the same model for the models whose method
 //! takes the tolerances (the ODE models, rigid and bond graph), of the registry's reference
-//! model ([`BUILTIN`]`[0]`, the rigid one) for the others (Rapier), whose error is then the
+//! model (its first, the rigid one) for the others (Rapier), whose error is then the
 //! model difference and its time discretisation together.
 //!
 //! **Rapier** runs only up to [`RAPIER_MAX_LINKS`] links by default: its multibody mass
 //! matrix is built densely every step, O(n³), so one run at 96 links takes minutes.
 //!
 //! ```no_run
-//! use compare::scale::{ScalePlan, run};
+//! use studies::scale::{ScalePlan, run};
 //! let plan = ScalePlan { links: vec![6, 12], models: vec!["rigid".into()], repeats: 1, ..ScalePlan::default() };
 //! let study = run(&plan, &|_, _| {}).unwrap();
 //! assert_eq!(study.points.len(), 2);

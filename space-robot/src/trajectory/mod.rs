@@ -5,6 +5,7 @@ mod read;
 mod write;
 
 pub use read::{
-    ANGLE_LIMIT, LineCapped, MAX_LINE_BYTES, OptionalObstacleColumns, POSITION_LIMIT, ReadOptions, Sample, SampleReader, TIME_LIMIT,
+    ANGLE_LIMIT, LineCapped, MAX_LINE_BYTES, OptionalObstacleColumns, POSITION_LIMIT, RATE_LIMIT, ReadOptions, Sample, SampleReader,
+    TIME_LIMIT, VELOCITY_COLUMNS, velocity_columns,
 };
 pub use write::{ObstacleColumns, Row, Trajectory, header};

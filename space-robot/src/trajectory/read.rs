@@ -2,8 +2,10 @@
 //!
 //! Only `t, base_x, base_y, base_angle, q1 … qn` are required (s, m, rad, relative joint
 //! angles). Our derived columns (`tip_x, tip_y, ref_x, ref_y`, per obstacle k `pseudo_k,
-//! pseudo_arm_k, clearance_k`) are read when present so that the audit can check them;
-//! every other column is ignored. [`ReadOptions`] maps other names onto ours and converts
+//! pseudo_arm_k, clearance_k`) are read when present so that the audit can check them, and
+//! so are the rates [`VELOCITY_COLUMNS`] (`base_vx, base_vy, base_omega, dq1 … dqn`: the base
+//! CM's velocity in world axes, m/s, its rate and the joint rates, rad/s), all or none, from
+//! which the judge computes an outside run's momenta; every other column is ignored. [`ReadOptions`] maps other names onto ours and converts
 //! degrees and absolute link angles. Fields may be quoted; a UTF-8 byte-order mark and CRLF
 //! line ends are accepted. Every error names the 1-based line in the file (the header is
 //! line 1) and the column.
@@ -98,6 +100,17 @@ impl ReadOptions {
     }
 }
 
+/// The names of the optional rate columns of an `n`-link robot, in [`Sample::velocity`]'s
+/// order.
+pub fn velocity_columns(n: usize) -> Vec<String> {
+    let mut v: Vec<String> = VELOCITY_COLUMNS.map(String::from).to_vec();
+    v.extend((1..=n).map(|i| format!("dq{i}")));
+    v
+}
+
+/// The base's rate columns; the joints' follow as `dq1 … dqn`.
+pub const VELOCITY_COLUMNS: [&str; 3] = ["base_vx", "base_vy", "base_omega"];
+
 /// Our derived per-obstacle columns, when the file has them.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct OptionalObstacleColumns {
@@ -129,6 +142,9 @@ pub struct Sample {
     pub reference: Option<Vec2>,
     /// Per obstacle.
     pub obstacles: Vec<OptionalObstacleColumns>,
+    /// The rates (Ẋ, Ẏ, φ̇, θ̇₁ … θ̇ₙ), m/s and rad/s, the base CM's velocity in world axes,
+    /// relative joint rates, when the file has every [`velocity_columns`] column.
+    pub velocity: Option<Vec<Real>>,
 }
 
 impl Sample {
@@ -148,6 +164,7 @@ impl Sample {
             pseudo_arm: Some(o.pseudo_arm),
             clearance: Some(o.clearance),
         }));
+        self.velocity = None;
     }
 }
 
@@ -165,6 +182,8 @@ struct Layout {
     /// Only for our own full CSV ([`Trajectory::parse_csv`]).
     active: Option<usize>,
     momentum: Option<[usize; 3]>,
+    /// `base_vx, base_vy, base_omega, dq1 … dqn`, all or none.
+    velocity: Option<Vec<usize>>,
 }
 
 /// Longest line of a trajectory file, bytes: a row of 128 joints in full precision is
@@ -284,7 +303,8 @@ impl<R: Read> SampleReader<R> {
         if names.iter().all(|h| h.is_empty()) {
             return Err(TrajectoryError::Empty);
         }
-        let ours = header(n, n_obstacles, true);
+        let mut ours = header(n, n_obstacles, true);
+        ours.extend(velocity_columns(n));
         if let Some(key) = opts.columns.keys().find(|k| !ours.contains(k)) {
             return Err(TrajectoryError::ColumnMap {
                 key: key.clone(),
@@ -331,6 +351,10 @@ impl<R: Read> SampleReader<R> {
                 .collect::<Result<_, TrajectoryError>>()?,
             active: None,
             momentum: None,
+            velocity: all_or_none(&velocity_columns(n), &find, |c| TrajectoryError::MissingColumn {
+                column: file_name(c),
+                found: names.len(),
+            })?,
             pose,
             names,
         };
@@ -385,8 +409,40 @@ impl<R: Read> SampleReader<R> {
             o.pseudo_arm = idx[1].map(m2).transpose()?;
             o.clearance = idx[2].map(m).transpose()?;
         }
+        if let Some(idx) = &l.velocity {
+            let v = s.velocity.get_or_insert_with(Vec::new);
+            v.clear();
+            for (k, &i) in idx.iter().enumerate() {
+                let rate = limited(f(i)?, RATE_LIMIT, if k < 2 { "m/s" } else { "rad/s" }, &l.names[i], line)?;
+                v.push(if k < 2 { rate } else { self.opts.radians(rate) });
+            }
+            if self.opts.absolute_angles {
+                // ψ̇_j − ψ̇_{j−1}, from the last joint back to the first (ψ̇_0 = φ̇).
+                for j in (3..v.len()).rev() {
+                    v[j] -= v[j - 1];
+                }
+            }
+        }
         Ok(Some(&self.sample))
     }
+}
+
+/// Largest |rate| accepted in a velocity column, m/s or rad/s (after conversion): far past
+/// any motion of an arm (the models' blow-up bound is 1e3).
+pub const RATE_LIMIT: Real = 1e6;
+
+/// The indices of every column of `names`, or `None` when none is there; a partial set is
+/// the error `missing` of the first one absent.
+fn all_or_none(
+    names: &[String],
+    find: impl Fn(&str) -> Result<Option<usize>, TrajectoryError>,
+    missing: impl Fn(&str) -> TrajectoryError,
+) -> Result<Option<Vec<usize>>, TrajectoryError> {
+    let found: Vec<Option<usize>> = names.iter().map(|c| find(c)).collect::<Result<_, _>>()?;
+    if found.iter().all(Option::is_none) {
+        return Ok(None);
+    }
+    found.iter().zip(names).map(|(i, c)| i.ok_or_else(|| missing(c))).collect::<Result<Vec<_>, _>>().map(Some)
 }
 
 /// Angle wrapped to (−π, π].
