@@ -94,7 +94,7 @@ pub struct Criterion {
     pub detail: String,
     /// The criterion could not be judged (an outside run without rate columns has no
     /// momenta): never a pass, and not a failure of the verdict; `detail` says why.
-    #[serde(skip_serializing_if = "std::ops::Not::not")]
+    #[serde(default, skip_serializing_if = "std::ops::Not::not")]
     pub not_judged: bool,
 }
 
