@@ -157,7 +157,7 @@ impl SolverArgs {
 }
 
 /// The command line, its model flags' help naming the registered models.
-fn command(registry: &Registry) -> clap::Command {
+pub fn command(registry: &Registry) -> clap::Command {
     let models: Vec<String> = registry.entries().iter().map(|e| format!("{} ({})", e.id, e.about)).collect();
     let ids = registry.ids().join(", ");
     let planners = registry.planners().join(", ");

@@ -13,7 +13,7 @@ mod exit;
 mod paths;
 mod progress;
 
-pub use cli::{run, run_with};
+pub use cli::{command as cli_command, run, run_with};
 pub use context::build_info;
 
 /// Every JSON document's schema as pretty text, by file name (`report.schema.json`, …):

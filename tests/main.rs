@@ -8,6 +8,7 @@ mod run_xcheck;
 
 mod a_campaign_with_a_failed_case_exits_3;
 mod a_comparison_folder_is_replaced_whole_even_under_sigterm;
+mod a_registered_model_reaches_every_command;
 mod a_resumed_sweep_retries_failed_cases_when_asked;
 mod an_output_never_replaces_an_input_or_another_output;
 mod audit_cli;

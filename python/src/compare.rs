@@ -91,7 +91,7 @@ impl CompareReport {
 
     /// The text `xcheck compare` prints.
     fn text(&self) -> String {
-        report::page::text_summary(&self.results)
+        report::text_summary(&self.results)
     }
 
     /// `xcheck compare`'s exit code: 0 the models agree and every run is certified clear.

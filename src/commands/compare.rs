@@ -134,7 +134,7 @@ pub fn run(ctx: &Ctx, a: &CompareArgs) -> Result<i32, Failure> {
     bars.iter().for_each(|(_, pb)| pb.finish_and_clear());
     let results = results.map_err(classed)?;
     if ctx.human() {
-        print!("{}", report::page::text_summary(&results));
+        print!("{}", report::text_summary(&results));
     }
     let mut extra = Vec::new();
     if let Some(d) = a.convergence {

@@ -5,6 +5,7 @@
 
 pub mod convergence;
 pub mod scale;
+mod scale_plot;
 mod study;
 pub mod work_precision;
 

@@ -69,19 +69,29 @@ impl Node {
     }
 }
 
-/// Runs the greedy look-ahead from `node` to the end of the stage or to the first check
-/// where no pair is admissible. `snapshots` receives the node at every check (for the
-/// search to go back to). With `lenient`, a check without an admissible pair takes the best
-/// one anyway (the least-bad completion), and re-judges at most once per horizon.
+/// What the greedy run does at a check where no pair is admissible.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(super) enum AtDeadEnd {
+    /// Stop there and report the failure (the plan, and every branch of the search).
+    Stop,
+    /// Take the best pair anyway and re-judge at most once per horizon: the least-bad
+    /// completion of a stage with no clear schedule.
+    TakeTheBest,
+}
+
+/// Runs the greedy look-ahead from `node` to the end of the stage or, with
+/// [`AtDeadEnd::Stop`], to the first check where no pair is admissible. `snapshots`
+/// receives the node at every check (for the search to go back to).
 pub(super) fn run<M: OdeModel + Sync + ?Sized>(
     la: &Lookahead<M>,
     checks: &Checks,
     mut node: Node,
-    lenient: bool,
+    at_dead_end: AtDeadEnd,
     mut snapshots: Option<&mut Vec<Node>>,
     progress: &dyn Progress,
 ) -> Result<(Node, Outcome), SimulationError> {
     let s = la.s;
+    let lenient = at_dead_end == AtDeadEnd::TakeTheBest;
     while node.k < checks.steps {
         let t = checks.time(node.k);
         if let Some(snaps) = snapshots.as_deref_mut() {

@@ -46,9 +46,9 @@ use crate::intervals::{MERGE_GAP, negative_intervals};
 use crate::math::Real;
 use crate::run::{NoProgress, Progress, SimulationError};
 use crate::scenario::StrategyParams;
-use greedy::{Checks, Node, Outcome};
+use greedy::{AtDeadEnd, Checks, Node, Outcome};
 use lookahead::Lookahead;
-use search::LeastBad;
+use search::{Branch, LeastBad};
 
 /// Plans the stage `name` with `strategy` and the default [`SearchParams`], looking ahead
 /// with model `m` integrated by `method`.
@@ -102,7 +102,7 @@ pub fn plan_with<M: OdeModel + Sync + ?Sized>(
         contacts: Vec::new(),
     };
     let mut snapshots = Vec::new();
-    let (end, outcome) = greedy::run(&la, &checks, root, false, Some(&mut snapshots), progress)?;
+    let (end, outcome) = greedy::run(&la, &checks, root, AtDeadEnd::Stop, Some(&mut snapshots), progress)?;
     let first = match outcome {
         Outcome::Done => return Ok(finish(end, FoundBy::Greedy)),
         Outcome::Failed(best) => best,
@@ -110,12 +110,12 @@ pub fn plan_with<M: OdeModel + Sync + ?Sized>(
     let t_fail = checks.time(end.k);
     let mut least_bad = None;
     LeastBad::offer(&mut least_bad, &end, &first);
-    if let Some(node) = search::backtrack(&la, &checks, search, &snapshots, end.k, None, 0, &mut least_bad)? {
+    if let Some(node) = search::backtrack(&la, &checks, search, &snapshots, end.k, Branch::ROOT, &mut least_bad)? {
         progress.advance(model.scenario.duration);
         return Ok(finish(node, FoundBy::Search));
     }
     let lb = least_bad.expect("the greedy failure is offered");
-    let (node, _) = greedy::run(&la, &checks, lb.node, true, None, &NoProgress)?;
+    let (node, _) = greedy::run(&la, &checks, lb.node, AtDeadEnd::TakeTheBest, None, &NoProgress)?;
     let mut plan = finish(node, FoundBy::LeastBad);
     plan.contacts = contacts_of(m, &plan, method)?;
     Err(PlanError::NoAdmissiblePair {

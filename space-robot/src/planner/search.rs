@@ -1,7 +1,7 @@
 //! The bounded search that runs when the greedy look-ahead finds no admissible pair:
 //! backtracking over earlier switch times and pairs, each branch completed greedily.
 
-use super::greedy::{self, Checks, Node, Outcome};
+use super::greedy::{self, AtDeadEnd, Checks, Node, Outcome};
 use super::lookahead::Lookahead;
 use super::outcome::{Candidate, Decision};
 use crate::integrate::OdeModel;
@@ -57,20 +57,34 @@ impl LeastBad {
     }
 }
 
-/// Searches for a clear, tracking completion of a run that failed at check `failed.k`,
-/// trying switches at checks after `floor` (exclusive; `None` from the start), going back
-/// from the failure. `snapshots` holds the failed run's node at every check it made.
-#[allow(clippy::too_many_arguments)] // the search's state, passed down the recursion
+/// Where a branch of the search starts: it may switch only after check `floor` (exclusive;
+/// `None` from the start), at recursion `depth`.
+#[derive(Debug, Clone, Copy)]
+pub(super) struct Branch {
+    /// The last check it may not switch at.
+    pub floor: Option<usize>,
+    /// How many branches lie above it.
+    pub depth: usize,
+}
+
+impl Branch {
+    /// The search's first branch: anywhere, at depth 0.
+    pub const ROOT: Self = Self { floor: None, depth: 0 };
+}
+
+/// Searches for a clear, tracking completion of a run that failed at check `failed_k`,
+/// trying switches within `branch`, going back from the failure. `snapshots` holds the
+/// failed run's node at every check it made.
 pub(super) fn backtrack<M: OdeModel + Sync + ?Sized>(
     la: &Lookahead<M>,
     checks: &Checks,
     params: &SearchParams,
     snapshots: &[Node],
     failed_k: usize,
-    floor: Option<usize>,
-    depth: usize,
+    branch: Branch,
     least_bad: &mut Option<LeastBad>,
 ) -> Result<Option<Node>, SimulationError> {
+    let Branch { floor, depth } = branch;
     let check_interval = la.s.check_interval;
     let step = ((params.backtrack_step / check_interval).round() as usize).max(1);
     let reach = (params.backtrack_window / check_interval).round() as usize;
@@ -104,13 +118,13 @@ pub(super) fn backtrack<M: OdeModel + Sync + ?Sized>(
             node.ic = la.advance(&node.ic, checks.time(kb + 1))?;
             node.k = kb + 1;
             let mut snaps = Vec::new();
-            let (end, outcome) = greedy::run(la, checks, node, false, Some(&mut snaps), &NoProgress)?;
+            let (end, outcome) = greedy::run(la, checks, node, AtDeadEnd::Stop, Some(&mut snaps), &NoProgress)?;
             match outcome {
                 Outcome::Done => return Ok(Some(end)),
                 Outcome::Failed(best) => {
                     LeastBad::offer(least_bad, &end, &best);
                     if depth + 1 < params.max_depth {
-                        let found = backtrack(la, checks, params, &snaps, end.k, Some(kb), depth + 1, least_bad)?;
+                        let found = backtrack(la, checks, params, &snaps, end.k, Branch { floor: Some(kb), depth: depth + 1 }, least_bad)?;
                         if found.is_some() {
                             return Ok(found);
                         }

@@ -3,6 +3,9 @@
 //! Parsing rejects unknown and missing keys (serde `deny_unknown_fields`); [`Scenario::validate`]
 //! rejects non-physical values. Every error names the key and the value.
 //!
+//! Longer than 500 lines on purpose: one documented type per table of the scenario file, so
+//! that the file format (each key, its unit and default) reads in one place.
+//!
 //! ```
 //! use space_robot::scenario::Scenario;
 //! let s = Scenario::paper();

@@ -1,0 +1,71 @@
+//! One registration makes a model available to every command: a fifth model (the rigid
+//! model under another id) registered on a registry handed to `xcheck::run_with` is run by
+//! `simulate`, `compare`, `sweep`, `bench --scale` and, since it can plan, `plan`, and is
+//! named in the help texts, with no other edit.
+
+use std::path::Path;
+use std::sync::Arc;
+
+use judge::Registry;
+use rigid_model::RigidSimulator;
+use space_robot::Scenario;
+
+fn registry() -> Registry {
+    let mut r = Registry::builtin();
+    r.register("twin", "the rigid model under another id", |k| Arc::new(RigidSimulator { method: k.method, id: "twin".into() }));
+    r
+}
+
+fn run(args: &[&str]) -> i32 {
+    let mut all = vec!["xcheck", "--quiet"];
+    all.extend(args);
+    xcheck::run_with(registry(), all)
+}
+
+fn short(dir: &Path, auto: bool) -> String {
+    let mut s = if auto { Scenario::paper_auto() } else { Scenario::paper() };
+    s.duration = 3.0;
+    s.stages.retain(|st| if auto { st.is_auto() } else { st.name == "I" });
+    let p = dir.join(if auto { "auto.toml" } else { "short.toml" });
+    std::fs::write(&p, s.to_toml_string()).unwrap();
+    p.to_str().unwrap().to_string()
+}
+
+#[test]
+fn simulate_compare_plan_sweep_and_bench_run_a_newly_registered_model() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = |name: &str| dir.path().join(name).to_str().unwrap().to_string();
+    let sc = short(dir.path(), false);
+    assert_eq!(run(&["simulate", "--model", "twin", "--scenario", &sc, "--out", &d("twin.csv")]), 0);
+    assert_eq!(std::fs::read(d("twin.csv")).unwrap().len() > 1000, true);
+    assert_eq!(run(&["compare", "--scenario", &sc, "--models", "rigid,twin", "--out", &d("cmp"), "--json", &d("r.json")]), 0);
+    let report: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(d("r.json")).unwrap()).unwrap();
+    assert_eq!(report["stages"][0]["pairs"][0]["models"], serde_json::json!(["rigid", "twin"]));
+    let auto = short(dir.path(), true);
+    assert_eq!(run(&["plan", "--scenario", &auto, "--planner-model", "twin", "--json", &d("plan.json")]), 0);
+    let sweep = format!(
+        "name = \"twin\"\nbase = \"{sc}\"\nstages = [\"I\"]\nmodels = [\"rigid\", \"twin\"]\n\n[[vary]]\nkey = \"obstacles.hexagon.center[0]\"\ngrid = {{ from = 0.8, to = 0.9, steps = 2 }}\n"
+    );
+    std::fs::write(d("sweep.toml"), sweep).unwrap();
+    assert_eq!(run(&["sweep", &d("sweep.toml"), "--out", &d("sw")]), 0);
+    assert!(std::fs::read_to_string(d("sw/summary.csv")).unwrap().contains("twin"));
+    let bench = ["bench", "--scale", "--links", "6", "--models", "twin", "--duration", "0.5", "--repeats", "1", "--out", &d("scale")];
+    assert_eq!(run(&bench), 0);
+    assert!(std::fs::read_to_string(d("scale/scale.csv")).unwrap().contains("twin"));
+}
+
+#[test]
+fn the_help_texts_name_every_registered_model() {
+    let help = |cmd: &str| {
+        let e = match xcheck::cli_command(&registry()).try_get_matches_from(["xcheck", cmd, "--help"]) {
+            Err(e) => e.render().to_string(),
+            Ok(_) => panic!("--help is an early exit"),
+        };
+        e
+    };
+    for cmd in ["simulate", "compare", "plan"] {
+        let text = help(cmd);
+        assert!(text.contains("twin"), "{cmd} --help: {text}");
+        assert!(!text.contains("rapier") || cmd != "plan", "plan --help names only models that can plan: {text}");
+    }
+}
