@@ -16,7 +16,8 @@ use space_robot::provenance::BuildInfo;
 use crate::file::SweepError;
 use crate::record::CaseRecord;
 use crate::resolve::{Manifest, Sweep, same_build};
-use crate::run::run_case;
+use crate::run::run_case_with;
+use crate::share::RunCache;
 use crate::summary::{Table, timings_csv};
 
 /// Largest case record read back, bytes.
@@ -59,20 +60,24 @@ impl Shard {
     }
 }
 
-/// How [`run_campaign`] runs: which shard, and whether to run the invalid and failed cases
-/// of a resumed folder again (after raising a `--limit`, say). A [`Shard`] alone is these
-/// options without retrying.
+/// How [`run_campaign`] runs: which shard, whether to run the invalid and failed cases of a
+/// resumed folder again (after raising a `--limit`, say), and whether cases share their
+/// models' runs ([`RunCache`]). A [`Shard`] alone is these options without retrying, with
+/// sharing.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct RunOptions {
     /// The cases to run.
     pub shard: Shard,
     /// Run again the cases whose record has an invalid or failed stage.
     pub retry_failed: bool,
+    /// Share a model's run between the cases whose model inputs are equal (`--no-share`
+    /// turns it off); the summaries are the same bytes either way.
+    pub share: bool,
 }
 
 impl From<Shard> for RunOptions {
     fn from(shard: Shard) -> Self {
-        Self { shard, retry_failed: false }
+        Self { shard, retry_failed: false, share: true }
     }
 }
 
@@ -171,7 +176,7 @@ pub fn run_campaign(
     options: impl Into<RunOptions>,
     done: &(dyn Fn(usize, usize) + Sync),
 ) -> Result<CampaignReport, SweepError> {
-    let RunOptions { shard, retry_failed } = options.into();
+    let RunOptions { shard, retry_failed, share } = options.into();
     check_summary_targets(dir)?;
     prepare(sweep, dir)?;
     let total = sweep.case_count();
@@ -189,10 +194,11 @@ pub fn run_campaign(
         todo.push(c);
     }
     let finished = std::sync::atomic::AtomicUsize::new(0);
+    let cache = share.then(|| RunCache::plan(sweep, &todo));
     let written: Vec<Result<(), SweepError>> = todo
         .par_iter()
         .map(|c| {
-            let rec = run_case(sweep, c);
+            let rec = run_case_with(sweep, c, cache.as_ref());
             let json = report::json::to_json(&rec);
             let r = space_robot::write_file(&record_path(dir, &c.id), json.as_bytes()).map_err(SweepError::from);
             done(finished.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1, todo.len());

@@ -115,8 +115,14 @@ pub struct ModelRecord {
     pub linear_momentum_drift: Option<f64>,
     /// Largest |angular momentum| over the run, kg m²/s.
     pub angular_momentum_drift: Option<f64>,
-    /// Wall time of the run, s (not in the summary: it differs from run to run).
+    /// Wall time of the run, s (not in the summary: it differs from run to run); of a
+    /// reused run, the time this case spent waiting for it and restating its rows.
     pub wall_time: f64,
+    /// The id of the case whose run of this model this case reused (a campaign shares runs
+    /// between cases whose model inputs are equal); absent for the case's own run. Not in
+    /// the summary: which case runs first differs from run to run.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub run_of: Option<String>,
 }
 
 /// One pair's numbers.

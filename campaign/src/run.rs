@@ -1,5 +1,5 @@
 //! Running one case: its scenario built and validated, every automatic stage planned, every
-//! stage compared, judged and audited through [`compare_stage`] (no plots). Whatever goes
+//! stage compared, judged and audited through [`judge::compare_stage`] (no plots). Whatever goes
 //! wrong is the case's row, never the campaign's end.
 
 use std::sync::Arc;
@@ -12,8 +12,9 @@ use crate::cases::{Case, as_number, format_value};
 use crate::file::ModelKnobs;
 use crate::record::{CaseRecord, ModelRecord, PairRecord, StageRecord, Status, VariedValue, Verdict, finite};
 use crate::resolve::Sweep;
+use crate::share::{CaseRuns, RunCache};
 use judge::StageResult;
-use judge::{CompareOptions, compare_stage};
+use judge::{CompareOptions, compare_stage_with};
 use judge::{ModelSettings, Registry};
 
 /// The models of a case, the reference first, with its settings; Rapier's fixed steps
@@ -57,8 +58,15 @@ pub fn plan_stage(s: &Scenario, name: &str, registry: &Registry) -> Result<Optio
     }
 }
 
-/// Runs every stage of `case`.
+/// Runs every stage of `case`, every model's run its own.
 pub fn run_case(sweep: &Sweep, case: &Case) -> CaseRecord {
+    run_case_with(sweep, case, None)
+}
+
+/// Runs every stage of `case`, taking the runs it shares with other cases from `cache`
+/// (see [`RunCache`]); the record is the same as [`run_case`]'s but for its wall times
+/// and the runs it names as reused.
+pub fn run_case_with(sweep: &Sweep, case: &Case, cache: Option<&RunCache>) -> CaseRecord {
     let values = case
         .values
         .iter()
@@ -73,13 +81,14 @@ pub fn run_case(sweep: &Sweep, case: &Case) -> CaseRecord {
                 limits: sweep.limits,
                 ..Default::default()
             };
-            sweep.stages.iter().map(|st| run_stage(&scenario, st, &opts, &sweep.registry)).collect()
+            let runs = CaseRuns::of_case(cache, sweep, case, &knobs);
+            sweep.stages.iter().map(|st| run_stage(&scenario, st, &opts, &sweep.registry, &runs)).collect()
         }
     };
     CaseRecord { provenance: sweep.provenance(), index: case.index, id: case.id.clone(), values, stages }
 }
 
-fn run_stage(scenario: &Scenario, stage: &str, opts: &CompareOptions, registry: &Registry) -> StageRecord {
+fn run_stage(scenario: &Scenario, stage: &str, opts: &CompareOptions, registry: &Registry, runs: &CaseRuns) -> StageRecord {
     let planned = match plan_stage(scenario, stage, registry) {
         Err((status, message)) => {
             let mut r = StageRecord::not_run(stage, status, message);
@@ -90,7 +99,7 @@ fn run_stage(scenario: &Scenario, stage: &str, opts: &CompareOptions, registry: 
     };
     let auto = planned.is_some();
     let s = planned.as_ref().unwrap_or(scenario);
-    match compare_stage(s, stage, opts, &|_, _| {}) {
+    match compare_stage_with(s, stage, opts, runs, &|_, _| {}) {
         Err(e) => {
             let status = match &e {
                 judge::CompareError::Scenario(_) => Status::Invalid,
@@ -103,6 +112,9 @@ fn run_stage(scenario: &Scenario, stage: &str, opts: &CompareOptions, registry: 
         Ok(result) => {
             let mut r = stage_record(&result);
             r.planned = auto.then_some(true);
+            for m in &mut r.models {
+                m.run_of = runs.reused_from(stage, &m.id);
+            }
             r
         }
     }
@@ -139,6 +151,7 @@ pub fn stage_record(r: &StageResult) -> StageRecord {
             linear_momentum_drift: m.summary.max_linear_momentum.and_then(finite),
             angular_momentum_drift: m.summary.max_angular_momentum.and_then(finite),
             wall_time: m.output.stats.wall_time,
+            run_of: None,
         })
         .collect();
     let pairs = r

@@ -225,13 +225,15 @@ fn push_line<'a>(s: &mut String, fields: impl Iterator<Item = &'a str>) {
     s.push('\n');
 }
 
-/// `timings.csv`: the wall time of every model's run of every case and stage, s.
+/// `timings.csv`: the wall time of every model's run of every case and stage, s, and whose
+/// run it was: `own`, or the id of the case whose shared run it reused.
 pub fn timings_csv(records: &[CaseRecord]) -> String {
-    let mut s = String::from("case,id,stage,model,wall_time_s\n");
+    let mut s = String::from("case,id,stage,model,wall_time_s,run_of\n");
     for r in records {
         for st in &r.stages {
             for m in &st.models {
-                s.push_str(&format!("{},{},{},{},{}\n", r.index, r.id, csv_field(&st.stage), m.id, m.wall_time));
+                let of = m.run_of.as_deref().unwrap_or("own");
+                s.push_str(&format!("{},{},{},{},{},{of}\n", r.index, r.id, csv_field(&st.stage), m.id, m.wall_time));
             }
         }
     }

@@ -12,3 +12,4 @@ mod sweep_page_links_only_case_reports_that_exist;
 mod sweep_parquet_reads_back;
 mod sweep_records_invalid_and_diverging_cases;
 mod sweep_resume_skips_done_cases;
+mod sweep_shares_runs_between_cases;

@@ -5,7 +5,8 @@ use std::sync::Arc;
 
 use rayon::prelude::*;
 use space_robot::control::Schedule;
-use space_robot::run::Progress;
+use space_robot::run::{Progress, RunOutput, SimulationError};
+use space_robot::scenario::StageParams;
 use space_robot::simulator::Simulator;
 use space_robot::summary::RunSummary;
 use space_robot::{Limits, Scenario};
@@ -48,12 +49,54 @@ impl CompareOptions {
     }
 }
 
+/// Where the harness takes a model's run of a stage from: [`RunNow`] runs it; a campaign
+/// shares one run between cases whose model inputs are equal (the `campaign` crate). Whatever
+/// the source, the run's rows must be those `sim.run(scenario, params, progress)` gives, bit
+/// for bit.
+pub trait RunSource: Sync {
+    /// `sim`'s run of stage `params` of `scenario`.
+    fn run(
+        &self,
+        sim: &dyn Simulator,
+        scenario: &Scenario,
+        params: &StageParams,
+        progress: &dyn Progress,
+    ) -> Result<RunOutput, SimulationError>;
+}
+
+/// Runs every model now.
+pub struct RunNow;
+
+impl RunSource for RunNow {
+    fn run(
+        &self,
+        sim: &dyn Simulator,
+        scenario: &Scenario,
+        params: &StageParams,
+        progress: &dyn Progress,
+    ) -> Result<RunOutput, SimulationError> {
+        sim.run(scenario, params, progress)
+    }
+}
+
 /// Runs stage `stage` of `scenario` on every model of `opts` in parallel, compares every
 /// pair and audits every run. `progress` receives (model id, simulated time).
 pub fn compare_stage(
     scenario: &Scenario,
     stage: &str,
     opts: &CompareOptions,
+    progress: &(dyn Fn(&str, f64) + Sync),
+) -> Result<StageResult, CompareError> {
+    compare_stage_with(scenario, stage, opts, &RunNow, progress)
+}
+
+/// [`compare_stage`] with the models' runs taken from `runs`; each run is still audited and
+/// judged against `scenario` (its obstacles).
+pub fn compare_stage_with(
+    scenario: &Scenario,
+    stage: &str,
+    opts: &CompareOptions,
+    runs: &dyn RunSource,
     progress: &(dyn Fn(&str, f64) + Sync),
 ) -> Result<StageResult, CompareError> {
     scenario.validate_with(&opts.limits)?;
@@ -73,7 +116,7 @@ pub fn compare_stage(
         .map(|sim| {
             let id = sim.id();
             let p = |t: f64| progress(&id, t);
-            let output = sim.run(scenario, &params, &p as &dyn Progress).map_err(|source| CompareError::Simulation {
+            let output = runs.run(&**sim, scenario, &params, &p as &dyn Progress).map_err(|source| CompareError::Simulation {
                 model: id.clone(),
                 stage: stage.to_string(),
                 source,

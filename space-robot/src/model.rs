@@ -73,6 +73,22 @@ impl Model {
         }
     }
 
+    /// Every row's obstacle columns computed anew for this model's obstacles from the row's
+    /// own pose (time, base, φ, θ), as [`Model::sample`] computes them: the rows a run of the
+    /// same robot with these obstacles gives, bit for bit (obstacles exert no force, so the
+    /// poses are the same). A campaign shares one run between cases that differ only in
+    /// their obstacles this way. Rows are restated in parallel, each from its own pose.
+    pub fn restate_obstacles(&self, rows: &mut [Row]) {
+        use rayon::prelude::*;
+        rows.par_chunks_mut(256).for_each(|chunk| {
+            let mut kin = Kinematics::new(self.robot.n);
+            for r in chunk {
+                kin.update(&self.robot, r.base, r.phi, &r.q);
+                r.obstacles = self.obstacle_columns(&kin, r.t);
+            }
+        });
+    }
+
     /// Pseudo-distances and clearances of every obstacle at `kin`, obstacles at time t.
     pub fn obstacle_columns(&self, kin: &Kinematics, t: Real) -> Vec<ObstacleColumns> {
         self.obstacles

@@ -46,6 +46,10 @@ pub struct SweepArgs {
     /// (e.g. after raising a --limit), not only the missing ones.
     #[arg(long)]
     retry_failed: bool,
+    /// Run every case's models itself: share no run between cases whose model inputs are
+    /// equal (the summaries are the same bytes either way; see docs/sweeps.md).
+    #[arg(long)]
+    no_share: bool,
     /// Worker threads (default: one per core).
     #[arg(long)]
     threads: Option<usize>,
@@ -118,7 +122,7 @@ fn campaign_run(ctx: &Ctx, a: &SweepArgs, file: &Path, out: &Path) -> Result<i32
     );
     pb.set_prefix("sweep");
     let report = pool.install(|| {
-        campaign::run_campaign(&sweep, out, RunOptions { shard, retry_failed: a.retry_failed }, &|done, todo| {
+        campaign::run_campaign(&sweep, out, RunOptions { shard, retry_failed: a.retry_failed, share: !a.no_share }, &|done, todo| {
             pb.set_length(todo as u64);
             pb.set_position(done as u64);
         })
