@@ -6,7 +6,8 @@ use std::sync::Arc;
 
 use rayon::prelude::*;
 use space_robot::control::Schedule;
-use space_robot::run::Progress;
+use space_robot::run::{Progress, RunOutput, SimulationError};
+use space_robot::scenario::StageParams;
 use space_robot::simulator::Simulator;
 use space_robot::summary::RunSummary;
 use space_robot::{Limits, Scenario};
@@ -53,12 +54,54 @@ impl CompareOptions {
     }
 }
 
+/// Where the harness takes a model's run of a stage from: [`RunNow`] runs it; a campaign
+/// shares one run between cases whose model inputs are equal (the `campaign` crate). Whatever
+/// the source, the run's rows must be those `sim.run(scenario, params, progress)` gives, bit
+/// for bit.
+pub trait RunSource: Sync {
+    /// `sim`'s run of stage `params` of `scenario`.
+    fn run(
+        &self,
+        sim: &dyn Simulator,
+        scenario: &Scenario,
+        params: &StageParams,
+        progress: &dyn Progress,
+    ) -> Result<RunOutput, SimulationError>;
+}
+
+/// Runs every model now.
+pub struct RunNow;
+
+impl RunSource for RunNow {
+    fn run(
+        &self,
+        sim: &dyn Simulator,
+        scenario: &Scenario,
+        params: &StageParams,
+        progress: &dyn Progress,
+    ) -> Result<RunOutput, SimulationError> {
+        sim.run(scenario, params, progress)
+    }
+}
+
 /// Runs stage `stage` of `scenario` on every model of `opts` in parallel, compares every
 /// pair and audits every run. `progress` receives (model id, simulated time).
 pub fn compare_stage(
     scenario: &Scenario,
     stage: &str,
     opts: &CompareOptions,
+    progress: &(dyn Fn(&str, f64) + Sync),
+) -> Result<StageResult, CompareError> {
+    compare_stage_with(scenario, stage, opts, &RunNow, progress)
+}
+
+/// [`compare_stage`] with the models' runs taken from `runs`; each run is still audited and
+/// judged against `scenario` (its obstacles).
+pub fn compare_stage_with(
+    scenario: &Scenario,
+    stage: &str,
+    opts: &CompareOptions,
+    runs: &dyn RunSource,
     progress: &(dyn Fn(&str, f64) + Sync),
 ) -> Result<StageResult, CompareError> {
     scenario.validate_with(&opts.limits)?;
@@ -76,15 +119,16 @@ pub fn compare_stage(
     let model = space_robot::Model::new(scenario);
     let names: Vec<String> = model.obstacles.iter().map(|o| o.name.clone()).collect();
     let external = opts.external.iter().filter(|e| e.stage == stage);
-    let entries: Vec<(Arc<dyn Simulator>, bool)> = opts
+    let entries: Vec<(Arc<dyn Simulator>, bool, &dyn RunSource)> = opts
         .models
         .iter()
-        .map(|m| (m.clone(), true))
-        .chain(external.map(|e| (e.clone() as Arc<dyn Simulator>, e.has_velocity())))
+        .map(|m| (m.clone(), true, runs))
+        .chain(external.map(|e| (e.clone() as Arc<dyn Simulator>, e.has_velocity(), &RunNow as &dyn RunSource)))
         .collect();
+    let at = StageInputs { scenario, params: &params, model: &model, names: &names, opts };
     let runs: Vec<Result<ModelRun, CompareError>> = entries
         .par_iter()
-        .map(|(sim, momenta)| run_one(&**sim, *momenta, scenario, &params, &model, &names, opts, &|id, t| progress(id, t)))
+        .map(|(sim, momenta, source)| run_one(&**sim, *momenta, *source, &at, &|id, t| progress(id, t)))
         .collect();
     let runs: Vec<ModelRun> = runs.into_iter().collect::<Result<_, _>>()?;
     let judged: Vec<Judged> =
@@ -101,34 +145,39 @@ pub fn compare_stage(
 /// Why an outside run's momenta are not judged.
 const NO_RATES: &str = "the file has no rate columns (base_vx, base_vy, base_omega, dq1 … dqn; docs/model.md §10)";
 
-/// Runs one model (or takes an outside run) and audits and judges it alone; `momenta`:
-/// whether its momentum can be judged.
-#[allow(clippy::too_many_arguments)]
+/// What every run of one stage is audited and judged against.
+struct StageInputs<'a> {
+    scenario: &'a Scenario,
+    params: &'a space_robot::scenario::StageParams,
+    model: &'a space_robot::Model,
+    names: &'a [String],
+    opts: &'a CompareOptions,
+}
+
+/// Runs one model through `source` (or takes an outside run) and audits and judges it
+/// alone; `momenta`: whether its momentum can be judged.
 fn run_one(
     sim: &dyn Simulator,
     momenta: bool,
-    scenario: &Scenario,
-    params: &space_robot::scenario::StageParams,
-    model: &space_robot::Model,
-    names: &[String],
-    opts: &CompareOptions,
+    source: &dyn RunSource,
+    at: &StageInputs,
     progress: &(dyn Fn(&str, f64) + Sync),
 ) -> Result<ModelRun, CompareError> {
     let id = sim.id();
     let p = |t: f64| progress(&id, t);
-    let output = sim.run(scenario, params, &p as &dyn Progress).map_err(|source| CompareError::Simulation {
+    let output = source.run(sim, at.scenario, at.params, &p as &dyn Progress).map_err(|source| CompareError::Simulation {
         model: id.clone(),
-        stage: params.name.clone(),
+        stage: at.params.name.clone(),
         source,
     })?;
-    let audit = audit_model(model, &output.trajectory, &opts.audit)?;
+    let audit = audit_model(at.model, &output.trajectory, &at.opts.audit)?;
     let tolerances = sim.tolerances();
-    let mut conservation = conservation(&Judged { id: &id, trajectory: &output.trajectory, tolerances }, &opts.tolerances);
+    let mut conservation = conservation(&Judged { id: &id, trajectory: &output.trajectory, tolerances }, &at.opts.tolerances);
     if !momenta {
         conservation = conservation.into_iter().map(|c| c.not_judged(NO_RATES)).collect();
     }
     Ok(ModelRun {
-        summary: audited_summary(RunSummary::of(&output.trajectory, names), &audit),
+        summary: audited_summary(RunSummary::of(&output.trajectory, at.names), &audit),
         method: output.method.clone(),
         id,
         output,

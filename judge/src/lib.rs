@@ -27,7 +27,7 @@ pub use criteria::{
 };
 pub use error::CompareError;
 pub use external::{ExternalRun, ExternalSpec, read_external};
-pub use harness::{CompareOptions, compare_all, compare_stage};
+pub use harness::{CompareOptions, RunNow, RunSource, compare_all, compare_stage, compare_stage_with};
 pub use knobs::{Integrator, Knobs, Resolved};
 pub use registry::{Build, Entry, ModelSettings, Registry, Setup};
 pub use result::{ModelRun, StageResult, exit_code};
