@@ -3,10 +3,10 @@
 //!
 //! Exit codes (src/exit.rs): 0 success, 1 a negative finding (the models disagree, a
 //! contact, no plan), 2 bad input, 3 a runtime failure (a run diverged, an output could
-//! not be written), 130 / 143 interrupted by SIGINT / SIGTERM
-//! (with every temporary output file removed).
+//! not be written), 130 / 143 interrupted by SIGINT /
+//! SIGTERM, 129 SIGHUP (with every temporary output file removed).
 
-use signal_hook::consts::{SIGINT, SIGTERM};
+use signal_hook::consts::{SIGHUP, SIGINT, SIGTERM};
 
 fn main() {
     // Die quietly on a closed pipe (`xcheck compare | head`), as command-line tools do,
@@ -19,11 +19,11 @@ fn main() {
     std::process::exit(xcheck::run(std::env::args_os()));
 }
 
-/// On SIGINT or SIGTERM, a thread removes every live temporary output file and exits with
+/// On SIGINT, SIGTERM or SIGHUP (a closed terminal), a thread removes every live temporary output file and exits with
 /// 128 + the signal's number. If the handler cannot be installed the signals keep their
 /// default action (no cleanup), which is no reason to refuse to run.
 fn remove_temps_on_signals() {
-    match signal_hook::iterator::Signals::new([SIGINT, SIGTERM]) {
+    match signal_hook::iterator::Signals::new([SIGINT, SIGTERM, SIGHUP]) {
         Ok(mut signals) => {
             std::thread::spawn(move || {
                 if let Some(sig) = signals.forever().next() {

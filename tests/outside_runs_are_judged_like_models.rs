@@ -161,10 +161,57 @@ fn bad_outside_files_are_exit_2_naming_the_file_and_the_problem() {
         (format!("x={}@II", s(&short)), "stage II is not compared"),
         (format!("x={}", s(dir.path())), "directory"),
         ("nofile".into(), "expected NAME=FILE"),
+        (format!("x={}", s(&dir.path().join("missing.csv"))), "No such file"),
+        (format!("{}={}", "n".repeat(65), s(&short)), "1 to 64 letters"),
+        (
+            format!(
+                "x={}",
+                s(&write(
+                    "dq7.csv",
+                    cut(&csv, 10, |_| true).replacen("q6\n", "q6,dq7\n", 1).replace('\n', ",0\n").replacen(",0\n", "\n", 1)
+                ))
+            ),
+            "dq7",
+        ),
     ];
     for (with, says) in cases {
         let (code, err, _) = compare(dir.path(), &sc, &["--with", &with]);
         assert_eq!(code, 2, "--with {with}: {err}");
         assert!(err.contains(says) && err.lines().count() == 1, "--with {with}: {err}");
     }
+}
+
+#[test]
+fn an_outside_file_is_never_an_output_nor_inside_the_output_folder() {
+    let dir = tempfile::tempdir().unwrap();
+    let sc = short_scenario(dir.path());
+    let poses = dir.path().join("poses.csv");
+    std::fs::write(&poses, cut(&rigid_csv(dir.path(), &sc), 10, |_| true)).unwrap();
+    let before = std::fs::read(&poses).unwrap();
+    let with = format!("x={}", s(&poses));
+    let (code, _, err) = codes_and_text(&[
+        "compare",
+        "--quiet",
+        "--scenario",
+        s(&sc),
+        "--models",
+        "rigid",
+        "--with",
+        &with,
+        "--json",
+        s(&poses),
+        "--out",
+        s(&dir.path().join("o")),
+    ]);
+    assert_eq!(code, 2, "{err}");
+    assert_eq!(std::fs::read(&poses).unwrap(), before, "the input is intact");
+    let out = dir.path().join("o2");
+    std::fs::create_dir_all(out.join("I")).unwrap();
+    let inside = out.join("I/x.csv");
+    std::fs::copy(&poses, &inside).unwrap();
+    let with = format!("x={}", s(&inside));
+    let (code, _, err) =
+        codes_and_text(&["compare", "--quiet", "--scenario", s(&sc), "--models", "rigid", "--with", &with, "--out", s(&out)]);
+    assert_eq!(code, 2, "{err}");
+    assert!(inside.is_file(), "the input inside the output folder is intact");
 }

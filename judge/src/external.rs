@@ -8,9 +8,10 @@
 //! samples, angle differences as the shorter turn), and every derived column is ours: tip
 //! and pseudo-distances from the rigid kinematics, exact clearances from the shapes, the
 //! reference from the shared path, the active pair from the stage's schedule. Momenta come
-//! from the rate columns (`base_vx, base_vy, base_omega, dq1 … dqn`, docs/model.md §10),
-//! interpolated the same way, through [`SystemMomentum::of_rigid_robot`]; without them
-//! conservation is not judged (never passed).
+//! from the rate columns (`base_vx, base_vy, base_omega, dq1 … dqn`, docs/model.md §10.1)
+//! at the file's own samples, through [`SystemMomentum::of_rigid_robot`]: each stage row
+//! carries that of the file's nearest sample (an interpolated state has no momentum of its
+//! own); without them conservation is not judged (never passed).
 //!
 //! Certified: the resampled poses are the audit's interpolation of the file's, so a run
 //! sampled at the stage's own times is taken as it is. Not certified: anything the file's
@@ -37,6 +38,10 @@ const COVER_EPS: Real = 1e-9;
 /// Rows of an outside run held in memory, per `--limit samples` (the stage's row budget):
 /// a run at ten times the stage's rate fits.
 const ROWS_PER_SAMPLE_BUDGET: usize = 10;
+
+/// Longest name of an outside run: it names a file, which stays well within file-name
+/// limits.
+pub const MAX_NAME: usize = 64;
 
 /// One outside run: its samples as read, for one stage.
 #[derive(Debug, Clone)]
@@ -66,7 +71,11 @@ impl ExternalRun {
         limits: &Limits,
     ) -> Result<Self, CompareError> {
         let source = label.map_or_else(|| path.display().to_string(), str::to_string);
-        let wrap = |error: TrajectoryError| CompareError::External { name: name.into(), source_name: source.clone(), error };
+        // An input that cannot be opened or read is the caller's to fix: bad input.
+        let wrap = |error: TrajectoryError| match error {
+            TrajectoryError::Io { message, .. } => CompareError::Mismatch { what: format!("--with {name}={source}"), reason: message },
+            error => CompareError::External { name: name.into(), source_name: source.clone(), error },
+        };
         let file = std::fs::File::open(path).map_err(|e| wrap(TrajectoryError::Io { path: source.clone(), message: e.to_string() }))?;
         let mut reader = SampleReader::with_source(file, &source, scenario.n_links(), scenario.obstacles.len(), opts).map_err(wrap)?;
         let most = limits.max_samples.saturating_mul(ROWS_PER_SAMPLE_BUDGET);
@@ -129,7 +138,7 @@ impl ExternalRun {
         let switches = Schedule::from_stage(stage).map(|s| s.switches).unwrap_or_default();
         let mut kin = Kinematics::new(model.robot.n);
         let mut at = Coordinates::zeros(model.robot.n);
-        let mut rates = self.velocity.as_ref().map(|v| v[0].clone());
+        let momenta = self.momenta(&model, &mut kin);
         let (mut i, dt) = (0, scenario.sample_interval);
         let mut rows = Vec::new();
         for tau in (0..).map(|k| k as Real * dt).take_while(|&t| t <= scenario.duration + COVER_EPS) {
@@ -141,13 +150,7 @@ impl ExternalRun {
             let s = if span > 0.0 { ((tau - self.t[i]) / span).clamp(0.0, 1.0) } else { 0.0 };
             self.coordinates[i].lerp_into(&self.coordinates[j], s, &mut at);
             kin.update(&model.robot, at.base, at.phi, &at.q);
-            let momentum = match (&self.velocity, &mut rates) {
-                (Some(v), Some(r)) => {
-                    r.iter_mut().zip(v[i].iter().zip(&v[j])).for_each(|(x, (a, b))| *x = a + s * (b - a));
-                    Some(SystemMomentum::of_rigid_robot(&model.robot, &kin, Vec2::new(r[0], r[1]), r[2], &r[3..]))
-                }
-                _ => None,
-            };
+            let momentum = momenta.as_ref().map(|m| m[if s < 0.5 { i } else { j }]);
             rows.push(Row {
                 t: tau,
                 base: at.base,
@@ -163,6 +166,17 @@ impl ExternalRun {
             });
         }
         Trajectory { rows, extra_columns: Vec::new() }
+    }
+
+    /// The momenta at the file's own samples, from their poses and rates (an interpolated
+    /// state would mix two samples' positions and rates, which no motion has).
+    fn momenta(&self, model: &Model, kin: &mut Kinematics) -> Option<Vec<SystemMomentum>> {
+        let v = self.velocity.as_ref()?;
+        let each = self.coordinates.iter().zip(v).map(|(c, r)| {
+            kin.update(&model.robot, c.base, c.phi, &c.q);
+            SystemMomentum::of_rigid_robot(&model.robot, kin, Vec2::new(r[0], r[1]), r[2], &r[3..])
+        });
+        Some(each.collect())
     }
 }
 
@@ -194,8 +208,8 @@ pub fn read_external(
     for (i, w) in specs.iter().enumerate() {
         let shown = w.label.clone().unwrap_or_else(|| w.file.display().to_string());
         let bad = |reason: String| CompareError::Mismatch { what: format!("--with {}={shown}", w.name), reason };
-        if w.name.is_empty() || !w.name.chars().all(|c| c.is_ascii_alphanumeric() || c == '-' || c == '_') {
-            return Err(bad("the name must be letters, digits, - or _".into()));
+        if w.name.is_empty() || w.name.len() > MAX_NAME || !w.name.chars().all(|c| c.is_ascii_alphanumeric() || c == '-' || c == '_') {
+            return Err(bad(format!("the name must be 1 to {MAX_NAME} letters, digits, - or _ (it names the run's CSV)")));
         }
         let stage = match (&w.stage, compared) {
             (Some(st), _) if compared.contains(st) => st.clone(),

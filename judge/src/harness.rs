@@ -126,10 +126,8 @@ pub fn compare_stage_with(
         .chain(external.map(|e| (e.clone() as Arc<dyn Simulator>, e.has_velocity(), &RunNow as &dyn RunSource)))
         .collect();
     let at = StageInputs { scenario, params: &params, model: &model, names: &names, opts };
-    let runs: Vec<Result<ModelRun, CompareError>> = entries
-        .par_iter()
-        .map(|(sim, momenta, source)| run_one(&**sim, *momenta, *source, &at, &|id, t| progress(id, t)))
-        .collect();
+    let runs: Vec<Result<ModelRun, CompareError>> =
+        entries.par_iter().map(|(sim, momenta, source)| run_one(&**sim, *momenta, *source, &at, &|id, t| progress(id, t))).collect();
     let runs: Vec<ModelRun> = runs.into_iter().collect::<Result<_, _>>()?;
     let judged: Vec<Judged> =
         runs.iter().map(|r| Judged { id: &r.id, trajectory: &r.output.trajectory, tolerances: r.tolerances }).collect();

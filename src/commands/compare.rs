@@ -83,14 +83,15 @@ impl CompareArgs {
 /// results.
 pub fn run(ctx: &Ctx, a: &CompareArgs) -> Result<i32, Failure> {
     let s = a.scenario.load(ctx)?;
-    claim_paths(&[
+    let with = parse_with(&a.with)?;
+    let mut paths = vec![
         (Input, "--scenario", a.scenario.scenario.as_deref()),
-        (Folder, "--out", Some(&a.out)),
+        (Folder, "--out", Some(a.out.as_path())),
         (Output, "--json", a.json.as_deref()),
         (Input, "--columns", a.read.columns.as_deref()),
-    ])?;
-    let with = parse_with(&a.with)?;
-    claim_paths(&with.iter().map(|w| (Input, "--with", Some(w.file.as_path()))).collect::<Vec<_>>())?;
+    ];
+    paths.extend(with.iter().map(|w| (Input, "--with", Some(w.file.as_path()))));
+    claim_paths(&paths)?;
     report::check_comparison_folder(&a.out).map_err(classed)?;
     if let Some(path) = &a.json {
         claim_target(ctx, path)?;

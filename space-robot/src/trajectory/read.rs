@@ -330,9 +330,10 @@ impl<R: Read> SampleReader<R> {
         }
         // A joint column beyond n (by our naming, unmapped) means another robot.
         let mapped: Vec<&String> = opts.columns.values().collect();
-        if let Some(extra) =
-            names.iter().find(|h| !mapped.contains(h) && h.starts_with('q') && h[1..].parse::<usize>().is_ok_and(|k| k > n))
-        {
+        if let Some(extra) = names.iter().find(|h| {
+            let joint = h.strip_prefix("dq").or_else(|| h.strip_prefix('q'));
+            !mapped.contains(h) && joint.is_some_and(|k| k.parse::<usize>().is_ok_and(|k| k > n))
+        }) {
             return Err(TrajectoryError::WrongLinks { column: extra.clone(), n });
         }
         let pair = |a: &str, b: &str| -> Result<Option<[usize; 2]>, TrajectoryError> {
