@@ -2,10 +2,12 @@
 //! code, so the binary and the Python package's `xcheck.main` run the same code;
 //! [`run_with`] runs it with another model registry (a fourth model, in every command).
 //!
-//! One module per command (`commands/`); what they share: the flags ([`cli`]), the context
+//! One module per command (`commands/`); what they share: the flags (`args`), the command
+//! line and its dispatch ([`cli`]), the context
 //! passed down instead of globals (`context`), the exit classes (`exit`), the paths
 //! (`paths`), the progress bars (`progress`).
 
+mod args;
 mod cli;
 mod commands;
 mod context;

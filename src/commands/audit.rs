@@ -8,7 +8,7 @@ use space_robot::PathRole::{Input, Output};
 use space_robot::trajectory::{ReadOptions, SampleReader};
 use space_robot::{Model, Scenario};
 
-use crate::cli::{ColumnArgs, ScenarioArgs};
+use crate::args::{ColumnArgs, ScenarioArgs};
 use crate::context::Ctx;
 use crate::exit::{Failure, bad_msg, classed};
 use crate::paths::{claim_paths, claim_target, write_json};

@@ -6,7 +6,7 @@ use std::path::{Path, PathBuf};
 use clap::Args;
 use space_robot::PathRole::{Folder, Input};
 
-use crate::cli::ScenarioArgs;
+use crate::args::ScenarioArgs;
 use crate::context::{Ctx, say};
 use crate::exit::{Failure, bad, bad_msg, classed};
 use crate::paths::claim_paths;

@@ -2,7 +2,7 @@
 
 use clap::Args;
 
-use crate::cli::ScenarioArgs;
+use crate::args::ScenarioArgs;
 use crate::context::Ctx;
 use crate::exit::{Failure, bad_msg};
 

@@ -8,7 +8,7 @@ use indicatif::{MultiProgress, ProgressBar};
 use space_robot::PathRole::{Folder, Input, Output};
 
 use super::plan::plan_stages;
-use crate::cli::{ColumnArgs, ScenarioArgs, SolverArgs};
+use crate::args::{ColumnArgs, ScenarioArgs, SolverArgs};
 use crate::context::{Ctx, say};
 use crate::exit::{Failure, bad, bad_msg, classed};
 use crate::paths::{claim_paths, claim_target, write_json};

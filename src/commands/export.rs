@@ -6,7 +6,7 @@ use std::path::PathBuf;
 use clap::{Args, ValueEnum};
 use space_robot::PathRole::{Input, Output};
 
-use crate::cli::ScenarioArgs;
+use crate::args::ScenarioArgs;
 use crate::context::{Ctx, say};
 use crate::exit::{Failure, bad, classed};
 use crate::paths::{claim_paths, claim_target, is_stdout};

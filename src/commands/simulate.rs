@@ -9,7 +9,7 @@ use space_robot::run::RunOutput;
 use space_robot::summary::RunSummary;
 
 use super::plan::plan_stages;
-use crate::cli::{ScenarioArgs, SolverArgs};
+use crate::args::{ScenarioArgs, SolverArgs};
 use crate::context::Ctx;
 use crate::exit::{Failure, bad, bad_msg, classed};
 use crate::paths::{claim_paths, claim_target, is_stdout, write_json};

@@ -5,9 +5,9 @@
 
 pub mod convergence;
 pub mod scale;
-mod scale_plot;
 mod study;
 pub mod work_precision;
+mod write_scale;
 
 /// The JSON Schema of each study's document, by file stem: `bench-study`, `convergence`,
 /// `scale`.

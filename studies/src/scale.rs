@@ -28,7 +28,6 @@
 
 use std::collections::BTreeSet;
 use std::fmt::Write as _;
-use std::path::{Path, PathBuf};
 use std::sync::Arc;
 use std::time::Instant;
 
@@ -40,11 +39,9 @@ use space_robot::simulator::Simulator;
 use space_robot::trajectory::Trajectory;
 use space_robot::{Limits, Scenario, ScenarioError};
 
-use crate::scale_plot::ScalePlot;
 use crate::study::{first_seconds, log_log_slope, max_tip_distance};
 use judge::CompareError;
 use judge::{ModelSettings, Registry};
-use report::figure::render;
 
 /// The link counts of the study by default.
 pub const DEFAULT_LINKS: [usize; 5] = [6, 12, 24, 48, 96];
@@ -435,14 +432,6 @@ impl Study {
             );
         }
         s
-    }
-
-    /// Writes `scale.csv`, `scale.md`, `scale.json` (with `provenance`), `scale.png` and
-    /// `scale.svg` into `dir`, all or nothing.
-    pub fn write(&self, dir: &Path, provenance: &space_robot::provenance::Provenance) -> Result<Vec<PathBuf>, CompareError> {
-        let json = report::json::Document::new(provenance, self).to_json();
-        let plot = render(&ScalePlot { study: self }, "scale", "Scaling with the number of links".into(), true)?;
-        crate::study::write_study_files(dir, "scale", Some(self.to_csv()), self.to_markdown(), json, plot)
     }
 }
 

@@ -1,5 +1,5 @@
-//! The scaling study's figure: time per simulated second against n, log-log, one line per
-//! model with its fitted exponent.
+//! The scaling study's files: its figure (time per simulated second against n, log-log,
+//! one line per model with its fitted exponent) and the writer of all five.
 
 use plotters::coord::Shift;
 use plotters::prelude::*;
@@ -7,6 +7,11 @@ use report::axes::LogAxis;
 use report::figure::{Ctx, DrawResult, Figure, JoinedPath, JoinedStroke, Mark, draw_legend_beside};
 use report::palette::RUN_COLORS;
 use space_robot::math::Real;
+
+use std::path::{Path, PathBuf};
+
+use judge::CompareError;
+use report::figure::render;
 
 use crate::scale::{Fit, LARGE_FROM, Study, exponent_text};
 
@@ -18,7 +23,7 @@ const LEGEND_W: u32 = 260;
 
 /// Time per simulated second against n, log-log: one line per model with markers at the
 /// points, and a dashed slope-1 guide (time ∝ n) half a step below the lowest first point.
-pub(crate) struct ScalePlot<'a> {
+struct ScalePlot<'a> {
     /// The study drawn.
     pub study: &'a Study,
 }
@@ -95,5 +100,15 @@ impl Figure for ScalePlot<'_> {
         }
         legend.push(("slope 1 (time ∝ n)".into(), Mark::Dashed));
         draw_legend_beside(&strip, 40, &legend, 12)
+    }
+}
+
+impl Study {
+    /// Writes `scale.csv`, `scale.md`, `scale.json` (with `provenance`), `scale.png` and
+    /// `scale.svg` into `dir`, all or nothing.
+    pub fn write(&self, dir: &Path, provenance: &space_robot::provenance::Provenance) -> Result<Vec<PathBuf>, CompareError> {
+        let json = report::json::Document::new(provenance, self).to_json();
+        let plot = render(&ScalePlot { study: self }, "scale", "Scaling with the number of links".into(), true)?;
+        crate::study::write_study_files(dir, "scale", Some(self.to_csv()), self.to_markdown(), json, plot)
     }
 }
