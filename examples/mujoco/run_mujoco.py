@@ -99,14 +99,6 @@ def time_stepping(scenario: xcheck.Scenario, repeats: int = 5) -> float:
     return best
 
 
-def write_csv(run: dict, path: str, n: int) -> None:
-    """The run as a CSV of our columns (docs/model.md section 10), every digit kept."""
-    header = ["t", "base_x", "base_y", "base_angle"] + [f"q{j}" for j in range(1, n + 1)]
-    header += ["base_vx", "base_vy", "base_omega"] + [f"dq{j}" for j in range(1, n + 1)]
-    table = np.hstack([run["t"][:, None], run["base"], run["q"], run["velocity"]])
-    np.savetxt(path, table, fmt="%.17g", delimiter=",", header=",".join(header), comments="")
-
-
 def tip_to_rigid(report: xcheck.CompareReport, stage: str) -> float:
     """The largest tip distance between the rigid model and MuJoCo on the stage, m."""
     crit = report.criteria(stage)
@@ -129,7 +121,8 @@ def main() -> int:
         start = time.perf_counter()
         runs[stage] = run_stage(scenario, stage)
         files[stage] = os.path.join(args.out, f"mujoco-{stage}.csv")
-        write_csv(runs[stage], files[stage], scenario.n_links)
+        r = runs[stage]
+        xcheck.write_run_csv(files[stage], r["t"], r["base"], r["q"], r["velocity"])
         print(f"stage {stage}: MuJoCo with the controller, {len(runs[stage]['t'])} steps in {time.perf_counter() - start:.2f} s")
     report = xcheck.compare(scenario, models=models, stages=stages, external={f"mujoco@{s}": runs[s] for s in stages})
     report.write(os.path.join(args.out, "report"))

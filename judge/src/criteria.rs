@@ -63,6 +63,29 @@ impl Default for Tolerances {
     }
 }
 
+impl Tolerances {
+    /// The defaults with the caller's tip (m), joint-angle (deg) and interval-end (s)
+    /// tolerances where given, each a finite number > 0; `keys` name the three in errors
+    /// (`--tip-tol` …, or Python's `tip_tol` …).
+    pub fn given(
+        tip: Option<Real>,
+        joint_deg: Option<Real>,
+        interval: Option<Real>,
+        keys: [&str; 3],
+    ) -> Result<Self, space_robot::ScenarioError> {
+        for (key, value) in keys.iter().zip([tip, joint_deg, interval]) {
+            if let Some(v) = value
+                && !(v > 0.0 && v.is_finite())
+            {
+                let reason = "must be a finite number > 0".to_string();
+                return Err(space_robot::ScenarioError::Invalid { key: key.to_string(), value: v.to_string(), reason });
+            }
+        }
+        let d = Self::default();
+        Ok(Self { tip, joint_angle_deg: joint_deg, interval_end: interval.unwrap_or(d.interval_end), ..d })
+    }
+}
+
 /// One model's run as the criteria see it.
 #[derive(Debug, Clone, Copy)]
 pub struct Judged<'a> {

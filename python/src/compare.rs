@@ -179,17 +179,8 @@ fn compare_py(
     let solver = Solver { integrator: integrator.into(), dt, rtol, atol, substeps };
     let runs_rapier = models.as_ref().is_none_or(|m| m.iter().any(|id| id == "rapier"));
     let settings = solver.settings(&s, runs_rapier, &l)?;
-    let mut tolerances = judge::Tolerances::default();
-    for (key, value) in [("tip_tol", tip_tol), ("joint_tol", joint_tol), ("interval_tol", interval_tol)] {
-        if let Some(v) = value
-            && !(v > 0.0 && v.is_finite())
-        {
-            return Err(value_error(format!("{key} = {v}: must be a finite number > 0")));
-        }
-    }
-    tolerances.tip = tip_tol;
-    tolerances.joint_angle_deg = joint_tol;
-    tolerances.interval_end = interval_tol.unwrap_or(tolerances.interval_end);
+    let tolerances = judge::Tolerances::given(tip_tol, joint_tol, interval_tol, ["tip_tol", "joint_tol", "interval_tol"])
+        .map_err(|e| value_error(e.to_string()))?;
     let sims = models_of(models.clone(), reference.clone(), &settings, external.as_ref().map_or(0, Vec::len))?;
     let ids: Vec<String> = sims.iter().map(|m| m.id()).collect();
     let mut command = vec!["compare".to_string()];

@@ -64,6 +64,7 @@ __all__ = [
     "plan",
     "sweep",
     "main",
+    "write_run_csv",
     "export_mjcf",
     "export_urdf",
     "dynamics",
@@ -503,22 +504,31 @@ def _external_files(external: Optional[Mapping[str, Any]], folder: str) -> List[
 
 
 def _write_arrays(run: Mapping[str, Any], path: str, name: str) -> None:
-    """An outside run's arrays as a CSV of our columns, every float to its last digit."""
+    """An outside run's mapping of arrays as a CSV, its errors naming ``external[name]``."""
     try:
-        t = _np.asarray(run["t"], dtype=float)
-        base = _np.asarray(run["base"], dtype=float)
-        q = _np.asarray(run["q"], dtype=float)
+        t, base, q = run["t"], run["base"], run["q"]
     except (KeyError, TypeError) as e:
         raise ValueError(f"external[{name!r}]: expected a path, a Trajectory or arrays t, base, q ({e})") from None
+    try:
+        write_run_csv(path, t, base, q, run.get("velocity"))
+    except ValueError as e:
+        raise ValueError(f"external[{name!r}]: {e}") from None
+
+
+def write_run_csv(path: str, t: Any, base: Any, q: Any, velocity: Any = None) -> None:
+    """Another engine's run as a CSV that ``xcheck audit`` and ``xcheck compare --with``
+    read (docs/model.md section 10.1): ``t`` (N,), ``base`` (N, 3), ``q`` (N, n) and, when
+    given, ``velocity`` (N, n + 3) as the rate columns; every float to its last digit."""
+    t, base, q = (_np.asarray(a, dtype=float) for a in (t, base, q))
     n = q.shape[1] if q.ndim == 2 else -1
     if t.ndim != 1 or base.shape != (t.shape[0], 3) or q.ndim != 2 or q.shape[0] != t.shape[0]:
-        raise ValueError(f"external[{name!r}]: shapes t {t.shape}, base {base.shape}, q {q.shape}; expected (N,), (N, 3), (N, n)")
+        raise ValueError(f"shapes t {t.shape}, base {base.shape}, q {q.shape}; expected (N,), (N, 3), (N, n)")
     columns = [t[:, None], base, q]
     header = ["t", "base_x", "base_y", "base_angle"] + [f"q{j}" for j in range(1, n + 1)]
-    if run.get("velocity") is not None:
-        v = _np.asarray(run["velocity"], dtype=float)
+    if velocity is not None:
+        v = _np.asarray(velocity, dtype=float)
         if v.shape != (t.shape[0], n + 3):
-            raise ValueError(f"external[{name!r}]: velocity shape {v.shape}, expected ({t.shape[0]}, {n + 3})")
+            raise ValueError(f"velocity shape {v.shape}, expected ({t.shape[0]}, {n + 3})")
         columns.append(v)
         header += ["base_vx", "base_vy", "base_omega"] + [f"dq{j}" for j in range(1, n + 1)]
     _np.savetxt(path, _np.hstack(columns), fmt="%.17g", delimiter=",", header=",".join(header), comments="")

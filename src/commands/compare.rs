@@ -64,18 +64,8 @@ pub struct CompareArgs {
 impl CompareArgs {
     /// The criteria's tolerances of the flags, each a finite number > 0.
     fn tolerances(&self) -> Result<judge::Tolerances, Failure> {
-        for (key, value) in [("--tip-tol", self.tip_tol), ("--joint-tol", self.joint_tol), ("--interval-tol", self.interval_tol)] {
-            if let Some(v) = value
-                && !(v > 0.0 && v.is_finite())
-            {
-                return Err(bad_msg(format!("{key} = {v}: must be a finite number > 0")));
-            }
-        }
-        let mut t = judge::Tolerances::default();
-        t.tip = self.tip_tol;
-        t.joint_angle_deg = self.joint_tol;
-        t.interval_end = self.interval_tol.unwrap_or(t.interval_end);
-        Ok(t)
+        judge::Tolerances::given(self.tip_tol, self.joint_tol, self.interval_tol, ["--tip-tol", "--joint-tol", "--interval-tol"])
+            .map_err(bad)
     }
 }
 
