@@ -50,8 +50,7 @@ fn whole_runs(c: &mut Criterion) {
     let mut g = c.benchmark_group("60 s stage III");
     g.sample_size(10);
     let tol = Tolerances::default();
-    for method in [Method::Bdf(tol), Method::Esdirk34(tol), Method::Tsit45(Tolerances { rtol: 1e-6, atol: 1e-9 }), Method::Rk4 { dt: 5e-6 }]
-    {
+    for method in [Method::Bdf(tol), Method::Esdirk34(tol), Method::Tsit45(Tolerances::new(1e-6, 1e-9)), Method::Rk4 { dt: 5e-6 }] {
         g.bench_function(method.label(), |b| b.iter(|| simulate(&bg, &stage, method, &NoProgress).unwrap()));
     }
     let rm = RapierModel::new(&s);

@@ -102,7 +102,6 @@ where
             return 2;
         }
     }
-    space_robot::integrate::set_rhs_budget(limits.max_rhs_per_second);
     let ctx = Ctx::new(Setup { limits, registry }, cli.quiet, args.iter().map(|a| a.to_string_lossy().into_owned()).collect());
     crate::exit::code(dispatch(&ctx, cli.command))
 }

@@ -28,6 +28,9 @@ pub(crate) struct Auditor<'a> {
     pub span: (Real, Real),
     /// Bound on the speed of any point of obstacle i, m/s (0 for a static one).
     obstacle_speed: Vec<Real>,
+    /// Evaluations left to the between-sample search, obstacle pairs and self pairs
+    /// ([`AuditSettings::max_search_evaluations`]).
+    search_left: [u64; 2],
 }
 
 impl<'a> Auditor<'a> {
@@ -53,6 +56,7 @@ impl<'a> Auditor<'a> {
             t: 0.0,
             span: (0.0, 0.0),
             obstacle_speed: model.obstacles.iter().map(|o| o.motion.max_point_speed(o.radius())).collect(),
+            search_left: [settings.max_search_evaluations; 2],
         }
     }
 
@@ -92,15 +96,53 @@ impl<'a> Auditor<'a> {
         d
     }
 
+    /// Max displacement of any point of body k *relative to the base* from a to b:
+    /// Σ_{j ≤ k} |Δq_j| ρ_{jk} (0 for the base). A self pair's clearance does not change
+    /// when the whole robot moves rigidly, so its bound is taken in the base's frame: a
+    /// base that jumps far between samples does not make the search of a self pair longer.
+    pub fn displacement_in_base(&self, a: &Config, b: &Config, k: usize) -> Real {
+        (1..=k).map(|j| wrap(b.q[j - 1] - a.q[j - 1]).abs() * self.rho_joint[k][j - 1]).sum()
+    }
+
     /// Max displacement of any point of either shape of `pair` over an interval of `dt`,
-    /// from the per-body bounds `d` ([`Auditor::displacement`] of each body) and, for an
-    /// obstacle, its point-speed bound × dt. Both parts shrink in proportion on any
-    /// sub-interval (the robot's coordinates move linearly in time, the obstacle's speed
-    /// bound holds at every time), which the search's certificate relies on.
-    pub fn pair_displacement(&self, d: &[Real], pair: PairKind, dt: Real) -> Real {
+    /// from the per-body bounds `d` ([`Auditor::displacement`] of each body), `d_base`
+    /// ([`Auditor::displacement_in_base`]) and, for an obstacle, its point-speed bound × dt.
+    /// Every part shrinks in proportion on any sub-interval (the robot's coordinates move
+    /// linearly in time, the obstacle's speed bound holds at every time), which the search's
+    /// certificate relies on.
+    pub fn pair_displacement(&self, d: &[Real], d_base: &[Real], pair: PairKind, dt: Real) -> Real {
         match pair {
             PairKind::Obstacle { body, obstacle } => d[body] + self.obstacle_speed[obstacle] * dt,
-            PairKind::SelfPair { a, b } => d[a] + d[b],
+            PairKind::SelfPair { a, b } => d_base[a] + d_base[b],
         }
+    }
+
+    /// Takes up to `want` evaluations from the search budget of `pair`'s kind; the number
+    /// granted.
+    pub fn take_budget(&mut self, pair: PairKind, want: u64) -> u64 {
+        let k = kind_index(pair);
+        let granted = want.min(self.search_left[k]);
+        self.search_left[k] -= granted;
+        granted
+    }
+
+    /// Notes that the search budget stopped a search in the current interval (the first
+    /// time is reported).
+    pub fn note_budget_spent(&mut self) {
+        self.stats.search_budget_spent_at.get_or_insert(self.span.0);
+    }
+
+    /// Gives back evaluations granted by [`Auditor::take_budget`] and not spent.
+    pub fn return_budget(&mut self, pair: PairKind, unspent: u64) {
+        self.search_left[kind_index(pair)] += unspent;
+    }
+}
+
+/// 0 for obstacle pairs, 1 for self pairs: each kind has its own search budget, so that the
+/// audit is the same whether the two kinds run on one thread or two.
+fn kind_index(pair: PairKind) -> usize {
+    match pair {
+        PairKind::Obstacle { .. } => 0,
+        PairKind::SelfPair { .. } => 1,
     }
 }

@@ -99,13 +99,19 @@ impl Auditor<'_> {
             Some((s, c)) => vec![Piece { sa: s, sb: 1.0, ca: c, cb: c1 }, Piece { sa: 0.0, sb: s, ca: c0, cb: c }],
             None => vec![Piece { sa: 0.0, sb: 1.0, ca: c0, cb: c1 }],
         };
-        let mut budget = self.settings.max_evaluations;
+        let granted = self.take_budget(pair, self.settings.max_evaluations);
+        let mut budget = granted;
         while let Some(p) = stack.pop() {
             match classify(&p, d, finest) {
                 Verdict::Clear => {}
                 Verdict::Contact => extend(&mut found.contacts, &p, join),
                 Verdict::Unresolved => extend(&mut found.unresolved, &p, join),
-                Verdict::Split if budget == 0 => extend(&mut found.unresolved, &p, join),
+                Verdict::Split if budget == 0 => {
+                    if granted < self.settings.max_evaluations {
+                        self.note_budget_spent();
+                    }
+                    extend(&mut found.unresolved, &p, join)
+                }
                 Verdict::Split => {
                     budget -= 1;
                     let sm = 0.5 * (p.sa + p.sb);
@@ -118,19 +124,28 @@ impl Auditor<'_> {
                 }
             }
         }
+        self.return_budget(pair, budget);
         found
     }
 
     /// The deepest point of a contact run by golden-section search (a refinement: the
     /// run's own least evaluated point is kept when it is deeper).
+    /// Skipped, the run's least kept, when the search budget cannot pay for it.
     pub fn deepest(&mut self, a: &Config, b: &Config, run: &Run, pair: PairKind) -> (Real, Real) {
+        const EVALUATIONS: u64 = 42;
+        let granted = self.take_budget(pair, EVALUATIONS);
+        if granted < EVALUATIONS {
+            self.return_budget(pair, granted);
+            self.note_budget_spent();
+            return (run.least_at, run.least);
+        }
         let g = 0.5 * (5f64.sqrt() - 1.0);
         let (mut x0, mut x3) = (run.sa, run.sb);
         let mut x1 = x3 - g * (x3 - x0);
         let mut x2 = x0 + g * (x3 - x0);
         let mut f1 = self.clearance_at(a, b, x1, pair);
         let mut f2 = self.clearance_at(a, b, x2, pair);
-        for _ in 0..40 {
+        for _ in 0..EVALUATIONS - 2 {
             if f1 < f2 {
                 (x3, x2, f2) = (x2, x1, f1);
                 x1 = x3 - g * (x3 - x0);

@@ -33,7 +33,10 @@
 //! 3. **Search** ([`between`](crate)): the interval is bisected, each piece proved clear or
 //!    in contact throughout by the same bound, down to Δt / 2^`max_depth`; a finest piece
 //!    with a negative end is contact, one without is *unresolved*, and so is whatever is
-//!    left when the interval's `max_evaluations` run out. The whole interval is covered:
+//!    left when the interval's `max_evaluations` or the whole audit's
+//!    `max_search_evaluations` (one budget for the obstacle pairs, one for the self pairs)
+//!    run out. A self pair's bound is taken in the base's frame: a rigid motion of the whole
+//!    robot does not move one body relative to another. The whole interval is covered:
 //!    every contact in it is found, however many (those closer than the merge gap are
 //!    joined), with its ends to the search's resolution and its depth refined by a
 //!    golden-section search.

@@ -135,6 +135,12 @@ pub struct ContinuousStats {
     pub unresolved: u64,
     /// Signed-distance evaluations.
     pub distance_evals: u64,
+    /// Where the between-sample search of a kind of pair (obstacle or self) spent its
+    /// budget ([`crate::AuditSettings::max_search_evaluations`], `--limit search`), s: the
+    /// start of that sample interval; from it on, every interval of that kind not certified
+    /// at once is unresolved. `None`: the budget sufficed.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub search_budget_spent_at: Option<Real>,
 }
 
 impl ContinuousStats {
@@ -149,6 +155,10 @@ impl ContinuousStats {
         self.contacts_found += b.contacts_found;
         self.unresolved += b.unresolved;
         self.distance_evals += b.distance_evals;
+        self.search_budget_spent_at = match (self.search_budget_spent_at, b.search_budget_spent_at) {
+            (Some(x), Some(y)) => Some(x.min(y)),
+            (x, y) => x.or(y),
+        };
     }
 }
 
@@ -258,6 +268,13 @@ impl AuditReport {
             s += &format!(
                 "NOT CERTIFIED: parts of sample intervals unresolved (first {a}–{b} s, {}, least clearance {least:.3e} m)\n",
                 p.label
+            );
+        }
+        if let Some(t) = self.continuous.search_budget_spent_at {
+            s += &format!(
+                "NOT CERTIFIED: the between-sample search spent its budget of {} signed-distance evaluations in the interval from {t} s; \
+                 what it did not reach is unresolved (raise it with --limit search=N)\n",
+                self.settings.max_search_evaluations
             );
         }
         s

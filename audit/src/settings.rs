@@ -3,6 +3,7 @@
 use serde::Serialize;
 use space_robot::intervals::MERGE_GAP;
 use space_robot::math::Real;
+use space_robot::scenario::Limits;
 
 /// Settings of the audit.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, schemars::JsonSchema)]
@@ -15,6 +16,13 @@ pub struct AuditSettings {
     /// Signed-distance evaluations one pair may spend on one sample interval (default
     /// 2^16); what is left unexplored when they run out is reported unresolved.
     pub max_evaluations: u64,
+    /// Signed-distance evaluations the between-sample search may spend over the whole
+    /// audit, for the obstacle pairs and again for the self pairs (default 2^24 each, about
+    /// 10 s of search on the paper's shapes; the paper's runs need none, every interval
+    /// being certified at once). When it is spent, every later interval that is not
+    /// certified at once is unresolved: the audit ends in bounded time on any input, and
+    /// says where the budget ran out (`search_budget_spent_at`). `--limit search=N`.
+    pub max_search_evaluations: u64,
     /// Whether to check between samples at all.
     pub continuous: bool,
     /// A step between samples longer than this multiple of the median of the first
@@ -36,10 +44,18 @@ impl Default for AuditSettings {
             merge_gap: MERGE_GAP,
             max_depth: 16,
             max_evaluations: 1 << 16,
+            max_search_evaluations: space_robot::scenario::DEFAULT_SEARCH_EVALUATIONS,
             continuous: true,
             max_step_ratio: 10.0,
             tip_tolerance: 1e-3,
             derived_tolerance: 1e-6,
         }
+    }
+}
+
+impl AuditSettings {
+    /// The defaults, with the work budget of `limits` (`--limit search`).
+    pub fn within(limits: &Limits) -> Self {
+        Self { max_search_evaluations: limits.max_search_evaluations, ..Self::default() }
     }
 }

@@ -95,8 +95,19 @@ pub struct StreamingAudit<'m> {
     spare: Option<Point>,
     /// Per body, the displacement bound of the current sample interval, m.
     body_displacement: Vec<Real>,
+    /// Per body, the same relative to the base (for the self pairs), m.
+    base_frame_displacement: Vec<Real>,
     samples: usize,
     first_t: Real,
+}
+
+/// Appends an unresolved span, joined to the last one when they touch (so a search budget
+/// spent early leaves one span per pair, not one per interval).
+fn push_unresolved(spans: &mut Vec<(Real, Real, Real)>, u: (Real, Real, Real)) {
+    match spans.last_mut() {
+        Some(last) if u.0 <= last.1 => (last.1, last.2) = (u.1, last.2.min(u.2)),
+        _ => spans.push(u),
+    }
 }
 
 /// A pair's audit before any sample.
@@ -151,6 +162,7 @@ impl<'m> StreamingAudit<'m> {
             prev: None,
             spare: None,
             body_displacement: vec![0.0; n + 1],
+            base_frame_displacement: vec![0.0; n + 1],
             samples: 0,
             first_t: 0.0,
         }
@@ -303,15 +315,16 @@ impl<'m> StreamingAudit<'m> {
 
     /// The search between `prev` and `cur` of every pair not in contact at both.
     fn between_all(&mut self, prev: &Point, cur: &Point) {
-        for (k, d) in self.body_displacement.iter_mut().enumerate() {
-            *d = self.au.displacement(&prev.cfg, &cur.cfg, k);
+        for k in 0..self.body_displacement.len() {
+            self.body_displacement[k] = self.au.displacement(&prev.cfg, &cur.cfg, k);
+            self.base_frame_displacement[k] = self.au.displacement_in_base(&prev.cfg, &cur.cfg, k);
         }
         for i in 0..self.pairs.len() {
             let (c0, c1) = (prev.clear[i], cur.clear[i]);
             if c0 < 0.0 && c1 < 0.0 {
                 continue; // the sampled contact spans the interval
             }
-            let d = self.au.pair_displacement(&self.body_displacement, self.pairs[i], cur.t - prev.t);
+            let d = self.au.pair_displacement(&self.body_displacement, &self.base_frame_displacement, self.pairs[i], cur.t - prev.t);
             self.au.stats.intervals += 1;
             self.au.span = (prev.t, cur.t);
             if c0 > 0.0 && c1 > 0.0 && c0 + c1 > d {
@@ -336,7 +349,9 @@ impl<'m> StreamingAudit<'m> {
         if !found.unresolved.is_empty() {
             self.au.stats.unresolved += 1;
         }
-        out.unresolved.extend(found.unresolved.iter().map(|r| (at(r.sa), at(r.sb), r.least)));
+        for r in &found.unresolved {
+            push_unresolved(&mut out.unresolved, (at(r.sa), at(r.sb), r.least));
+        }
         for run in &found.contacts {
             self.found[i].push(Interval { start: at(run.sa), end: at(run.sb) });
             if (run.sa == 0.0 && c0 < 0.0) || (run.sb == 1.0 && c1 < 0.0) {

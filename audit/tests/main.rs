@@ -5,6 +5,7 @@
 // Helpers shared by several test files (reached as `crate::common`).
 mod common;
 
+mod a_leaping_trajectory_is_audited_in_bounded_time;
 mod an_obstacle_faster_than_the_samples_is_seen;
 mod audit_between_samples;
 mod audit_exact;

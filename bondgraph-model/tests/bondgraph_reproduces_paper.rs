@@ -62,7 +62,7 @@ fn stage_two_runs_to_the_end_and_loses_tracking() {
 /// agree to 1e-5 m on stage III.
 #[test]
 fn integrators_agree_on_stage_three() {
-    let (_, bdf) = run("III", Method::Bdf(Tolerances { rtol: 1e-10, atol: 1e-12 }));
+    let (_, bdf) = run("III", Method::Bdf(Tolerances::new(1e-10, 1e-12)));
     let (_, rk4) = run("III", Method::Rk4 { dt: 5e-6 });
     let (_, esdirk) = run("III", Method::Esdirk34(Tolerances::default()));
     let diff = |a: &RunOutput, b: &RunOutput| {
@@ -80,7 +80,7 @@ fn bad_settings_are_refused() {
     let st = m.model.scenario.stages[0].clone();
     let e = simulate(&m, &st, Method::Rk4 { dt: -1.0 }, &NoProgress).unwrap_err().to_string();
     assert!(e.contains("--dt") && e.contains("-1"), "{e}");
-    let e = simulate(&m, &st, Method::Bdf(Tolerances { rtol: 0.0, atol: 1e-9 }), &NoProgress).unwrap_err().to_string();
+    let e = simulate(&m, &st, Method::Bdf(Tolerances::new(0.0, 1e-9)), &NoProgress).unwrap_err().to_string();
     assert!(e.contains("--rtol"), "{e}");
 }
 

@@ -21,7 +21,7 @@ use judge::{ModelSettings, Registry};
 /// within `limits`.
 pub fn case_models(registry: &Registry, names: &[String], knobs: &ModelKnobs, limits: &Limits) -> Vec<Arc<dyn Simulator>> {
     let defaults = OdeTolerances::default();
-    let tol = OdeTolerances { rtol: knobs.ode.rtol.unwrap_or(defaults.rtol), atol: knobs.ode.atol.unwrap_or(defaults.atol) };
+    let tol = OdeTolerances::new(knobs.ode.rtol.unwrap_or(defaults.rtol), knobs.ode.atol.unwrap_or(defaults.atol)).within(limits);
     let settings = ModelSettings {
         method: Method::Bdf(tol),
         step: knobs.rapier.dt,
@@ -46,11 +46,11 @@ pub fn chain(e: &dyn std::error::Error) -> String {
 /// Plans stage `name` of `s` if it is automatic, with the registry's planner (the
 /// default planner's, as `xcheck compare` does): `Ok(None)` for a given schedule,
 /// `Err((status, message))` when there is no plan.
-pub fn plan_stage(s: &Scenario, name: &str, registry: &Registry) -> Result<Option<Scenario>, (Status, String)> {
+pub fn plan_stage(s: &Scenario, name: &str, registry: &Registry, limits: &Limits) -> Result<Option<Scenario>, (Status, String)> {
     let st = s.stage(name).map_err(|e| (Status::Invalid, e.to_string()))?;
     let Some(strategy) = st.strategy() else { return Ok(None) };
-    let planner = registry.planner(None, s).map_err(|e| (Status::Invalid, format!("stage {name} is automatic: {e}")))?;
-    let audit = judge::audit::AuditSettings::default();
+    let planner = registry.planner(None, s, limits).map_err(|e| (Status::Invalid, format!("stage {name} is automatic: {e}")))?;
+    let audit = judge::audit::AuditSettings::within(limits);
     match judge::plan::plan_certified(&*planner, name, strategy, &audit, &space_robot::run::NoProgress) {
         Ok(p) => Ok(Some(judge::plan::splice(s, &p))),
         Err(e @ space_robot::planner::PlanError::Simulation(_)) => Err((Status::Failed, format!("planning: {}", chain(&e)))),
@@ -89,7 +89,7 @@ pub fn run_case_with(sweep: &Sweep, case: &Case, cache: Option<&RunCache>) -> Ca
 }
 
 fn run_stage(scenario: &Scenario, stage: &str, opts: &CompareOptions, registry: &Registry, runs: &CaseRuns) -> StageRecord {
-    let planned = match plan_stage(scenario, stage, registry) {
+    let planned = match plan_stage(scenario, stage, registry, &opts.limits) {
         Err((status, message)) => {
             let mut r = StageRecord::not_run(stage, status, message);
             r.planned = Some(false).filter(|_| status == Status::Unplanned);

@@ -26,9 +26,7 @@ pub struct CompareOptions {
     pub models: Vec<Arc<dyn Simulator>>,
     /// The criteria's shared tolerances.
     pub tolerances: Tolerances,
-    /// The collision audit's settings.
-    pub audit: AuditSettings,
-    /// The budgets the scenario is validated within (`--limit`).
+    /// The budgets the scenario is validated within and the audit works within (`--limit`).
     pub limits: Limits,
     /// Outside runs, each judged on its own stage after the models (default none).
     pub external: Vec<Arc<ExternalRun>>,
@@ -40,7 +38,6 @@ impl Default for CompareOptions {
         Self {
             models: Registry::builtin().all(&ModelSettings::default()),
             tolerances: Tolerances::default(),
-            audit: AuditSettings::default(),
             limits: Limits::default(),
             external: Vec::new(),
         }
@@ -168,7 +165,7 @@ fn run_one(
         stage: at.params.name.clone(),
         source,
     })?;
-    let audit = audit_model(at.model, &output.trajectory, &at.opts.audit)?;
+    let audit = audit_model(at.model, &output.trajectory, &AuditSettings::within(&at.opts.limits))?;
     let tolerances = sim.tolerances();
     let mut conservation = conservation(&Judged { id: &id, trajectory: &output.trajectory, tolerances }, &at.opts.tolerances);
     if !momenta {

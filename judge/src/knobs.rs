@@ -60,7 +60,7 @@ fn invalid(key: &str, value: impl std::fmt::Display, reason: impl Into<String>) 
 impl Knobs {
     /// The ODE models' method.
     pub fn method(&self) -> Method {
-        let tol = Tolerances { rtol: self.rtol, atol: self.atol };
+        let tol = Tolerances::new(self.rtol, self.atol);
         match self.integrator {
             Integrator::Bdf => Method::Bdf(tol),
             Integrator::Esdirk34 => Method::Esdirk34(tol),
@@ -74,7 +74,7 @@ impl Knobs {
     /// nothing run takes or that is not a positive number, fixed-step work beyond the `steps`
     /// budget of `limits`.
     pub fn resolve(&self, s: &Scenario, stage: Option<&str>, steps: bool, limits: &Limits) -> Result<Resolved, SimulationError> {
-        let method = self.method();
+        let method = self.method().within(limits);
         method.check(s.sample_interval)?;
         if self.substeps == 0 {
             return Err(invalid("--substeps", 0, "must be at least 1"));

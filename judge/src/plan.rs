@@ -5,12 +5,12 @@
 //! `compare` audits a model's run; otherwise it is [`PlanError::NotCertified`], "no clear
 //! plan" (exit 1).
 
-use space_robot::Scenario;
 use space_robot::math::Real;
 use space_robot::planner::{Plan, PlanContact, PlanError, Planner};
 use space_robot::run::{Progress, SimulationError};
 use space_robot::scenario::StrategyParams;
 use space_robot::trajectory::Trajectory;
+use space_robot::{Limits, Scenario};
 
 use crate::audit::{AuditReport, AuditSettings, audit_model};
 
@@ -110,17 +110,19 @@ fn unresolved(report: &AuditReport) -> Vec<(Real, Real)> {
 }
 
 /// Plans every automatic stage of `s` (or only `only`) with `planner`, in scenario order,
-/// each certified by the audit ([`plan_certified`]); `progress(stage, t)` follows each.
+/// each certified by the audit ([`plan_certified`]) within `limits`; `progress(stage, t)`
+/// follows each.
 pub fn plan_each(
     s: &Scenario,
     only: Option<&str>,
     planner: &dyn Planner,
+    limits: &Limits,
     progress: &(dyn Fn(&str, Real) + Sync),
 ) -> Vec<(String, Result<Plan, PlanError>)> {
     let auto = s.stages.iter().filter(|st| only.is_none_or(|o| o == st.name)).filter_map(|st| Some((st, st.strategy()?)));
     auto.map(|(st, strategy)| {
         let name = st.name.as_str();
-        (st.name.clone(), plan_certified(planner, name, strategy, &AuditSettings::default(), &|t: Real| progress(name, t)))
+        (st.name.clone(), plan_certified(planner, name, strategy, &AuditSettings::within(limits), &|t: Real| progress(name, t)))
     })
     .collect()
 }

@@ -101,10 +101,11 @@ impl Registry {
     }
 
     /// The look-aheads of model `id` for planning `scenario` (default: of the first model
-    /// that can plan, the rigid reference among the built-in ones), at the default settings;
+    /// that can plan, the rigid reference among the built-in ones), at the default settings
+    /// within the work budgets of `limits`;
     /// `Err` says why there is none.
-    pub fn planner(&self, id: Option<&str>, scenario: &Scenario) -> Result<Box<dyn Planner>, String> {
-        let settings = ModelSettings::default();
+    pub fn planner(&self, id: Option<&str>, scenario: &Scenario, limits: &Limits) -> Result<Box<dyn Planner>, String> {
+        let settings = ModelSettings { method: Method::default().within(limits), max_steps: Some(limits.max_steps), ..Default::default() };
         match id {
             Some(id) => {
                 let m = self.build(id, &settings).ok_or_else(|| self.unknown(id))?;

@@ -46,7 +46,7 @@ impl Simulator for Offset {
 #[test]
 fn a_rigid_model_at_another_tolerance_agrees_with_the_reference_at_rigid_tolerances() {
     let s = short();
-    let loose = RigidSimulator { method: Method::Bdf(Tolerances { rtol: 1e-6, atol: 1e-8 }), id: "rigid-1e-6".into() };
+    let loose = RigidSimulator { method: Method::Bdf(Tolerances::new(1e-6, 1e-8)), id: "rigid-1e-6".into() };
     let models: Vec<Arc<dyn Simulator>> = vec![
         Registry::builtin().build("rigid", &ModelSettings::default()).unwrap(),
         Arc::new(loose),

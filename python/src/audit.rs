@@ -170,7 +170,7 @@ fn audit(
             ..Sample::default()
         };
         let mut source = Arrays { t, base, q, opts, next: 0, sample, cancel };
-        judge::audit::audit_samples(&model, &mut source, &judge::AuditSettings::default()).map_err(|e| {
+        judge::audit::audit_samples(&model, &mut source, &judge::AuditSettings::within(&l)).map_err(|e| {
             if space_robot::Classify::is_bad_input(&e) { value_error(chain(&e)) } else { crate::SimulationError::new_err(chain(&e)) }
         })
     })?;

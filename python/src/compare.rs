@@ -218,20 +218,19 @@ fn compare_py(
         ]);
     }
     let opts = judge::CompareOptions { models: sims, tolerances, limits: l, external, ..Default::default() };
-    space_robot::integrate::set_rhs_budget(l.max_rhs_per_second);
     let only = stages.as_ref().filter(|v| v.len() == 1).map(|v| v[0].clone());
     let (planned, plans, results) = run_detached(py, |cancel| {
         let (planned, plans) = if stages.as_ref().is_some_and(|v| v.len() > 1) {
             let mut p = s.clone();
             let mut all = Vec::new();
             for name in stages.iter().flatten() {
-                let (next, mut these) = crate::plan::plan_for_run(&p, Some(name), cancel, progress)?;
+                let (next, mut these) = crate::plan::plan_for_run(&p, Some(name), &l, cancel, progress)?;
                 p = next;
                 all.append(&mut these);
             }
             (p, all)
         } else {
-            crate::plan::plan_for_run(&s, only.as_deref(), cancel, progress)?
+            crate::plan::plan_for_run(&s, only.as_deref(), &l, cancel, progress)?
         };
         let multi = indicatif::MultiProgress::new();
         let bars: Vec<(String, indicatif::ProgressBar)> = ids

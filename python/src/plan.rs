@@ -21,6 +21,7 @@ pub(crate) enum PlanFailure {
 pub(crate) fn plan_every_stage(
     s: &Scenario,
     only: Option<&str>,
+    limits: &space_robot::Limits,
     planner: Option<&str>,
     cancel: &Cancel,
     show: bool,
@@ -28,14 +29,14 @@ pub(crate) fn plan_every_stage(
     if !s.stages.iter().any(|st| st.is_auto() && only.is_none_or(|o| o == st.name)) {
         return Ok((Vec::new(), None));
     }
-    let planner = judge::Registry::builtin().planner(planner, s).map_err(|e| value_error(format!("planner_model: {e}")))?;
+    let planner = judge::Registry::builtin().planner(planner, s, limits).map_err(|e| value_error(format!("planner_model: {e}")))?;
     let pb = bar(show, (s.duration * 100.0).round() as u64, "planning");
     let progress = |stage: &str, t: f64| {
         cancel.check();
         pb.set_prefix(format!("planning {stage}"));
         pb.set_position((t * 100.0).round() as u64);
     };
-    let outcomes = judge::plan::plan_each(s, only, &*planner, &progress);
+    let outcomes = judge::plan::plan_each(s, only, &*planner, limits, &progress);
     pb.finish_and_clear();
     let (mut plans, mut failure) = (Vec::new(), None);
     for (stage, outcome) in outcomes {
@@ -60,8 +61,14 @@ pub(crate) fn with_plans(s: &Scenario, plans: &[Plan]) -> Scenario {
 
 /// Plans that must be clear for a run to go on: a stage without one is a `SimulationError`
 /// (the command line's exit 1 or 3 before a `simulate` or `compare`).
-pub(crate) fn plan_for_run(s: &Scenario, only: Option<&str>, cancel: &Cancel, show: bool) -> PyResult<(Scenario, Vec<Plan>)> {
-    let (plans, failure) = plan_every_stage(s, only, None, cancel, show)?;
+pub(crate) fn plan_for_run(
+    s: &Scenario,
+    only: Option<&str>,
+    limits: &space_robot::Limits,
+    cancel: &Cancel,
+    show: bool,
+) -> PyResult<(Scenario, Vec<Plan>)> {
+    let (plans, failure) = plan_every_stage(s, only, limits, None, cancel, show)?;
     match failure {
         Some(PlanFailure::NoClearPlan(m) | PlanFailure::Failed(m)) => Err(SimulationError::new_err(m)),
         None => Ok((with_plans(s, &plans), plans)),
@@ -128,8 +135,7 @@ fn plan(
     if let Some(st) = &stage {
         command.extend(["--stage".into(), st.clone()]);
     }
-    space_robot::integrate::set_rhs_budget(l.max_rhs_per_second);
-    let (plans, failure) = run_detached(py, |cancel| plan_every_stage(&s, stage.as_deref(), Some(planner_model), cancel, progress))?;
+    let (plans, failure) = run_detached(py, |cancel| plan_every_stage(&s, stage.as_deref(), &l, Some(planner_model), cancel, progress))?;
     if plans.is_empty() && failure.is_none() {
         return Err(value_error("scenario: has no stage with schedule = \"auto\""));
     }

@@ -303,9 +303,8 @@ fn simulate(
     }
     command.extend(solver.flags());
     let auto = params.is_auto();
-    space_robot::integrate::set_rhs_budget(l.max_rhs_per_second);
     let out = run_detached(py, |cancel| {
-        let planned = if auto { crate::plan::plan_for_run(&s, Some(&stage), cancel, progress)?.0 } else { s.clone() };
+        let planned = if auto { crate::plan::plan_for_run(&s, Some(&stage), &l, cancel, progress)?.0 } else { s.clone() };
         let params = planned.stage(&stage).map_err(|e| ScenarioError::new_err(chain(&e)))?.clone();
         let pb = bar(progress, (planned.duration * 100.0).round() as u64, &format!("{model} {stage}"));
         let report = |t: f64| {

@@ -3,6 +3,7 @@
 //! (`autotests = false` in Cargo.toml). One binary links the dependencies once instead of
 //! once per file, which is most of the test build's time.
 
+mod an_adaptive_runs_budget_is_its_own;
 mod free_dynamics_matches_reference_paths;
 mod planner_finds_clear_schedules;
 mod rigid_physics;

@@ -6,7 +6,7 @@ use clap::Args;
 use judge::audit::{AuditError, AuditReport, AuditSettings, audit_reader};
 use space_robot::PathRole::{Input, Output};
 use space_robot::trajectory::{ReadOptions, SampleReader};
-use space_robot::{Model, Scenario};
+use space_robot::{Limits, Model, Scenario};
 
 use crate::args::{ColumnArgs, ScenarioArgs};
 use crate::context::Ctx;
@@ -41,7 +41,7 @@ pub fn run(ctx: &Ctx, a: &AuditArgs) -> Result<i32, Failure> {
     if let Some(path) = &a.json {
         claim_target(ctx, path)?;
     }
-    let report = audit_file(&s, &a.trajectory, &a.read.read_options()?)?;
+    let report = audit_file(&s, &a.trajectory, &a.read.read_options()?, ctx.limits())?;
     if ctx.human() {
         print!("{}", report.text());
     }
@@ -52,10 +52,10 @@ pub fn run(ctx: &Ctx, a: &AuditArgs) -> Result<i32, Failure> {
 }
 
 /// The audit of the CSV at `path` (`-`: standard input) against `s`.
-fn audit_file(s: &Scenario, path: &Path, opts: &ReadOptions) -> Result<AuditReport, Failure> {
+fn audit_file(s: &Scenario, path: &Path, opts: &ReadOptions, limits: &Limits) -> Result<AuditReport, Failure> {
     let (n, n_obs) = (s.n_links(), s.obstacles.len());
     let model = Model::new(s);
-    let settings = AuditSettings::default();
+    let settings = AuditSettings::within(limits);
     let result = if path.as_os_str() == "-" {
         let stdin = std::io::stdin().lock();
         SampleReader::with_source(stdin, "standard input", n, n_obs, opts)

@@ -83,7 +83,7 @@ pub fn run(ctx: &Ctx, a: &BenchArgs) -> Result<i32, Failure> {
         return study_outputs(ctx, &study.to_markdown(), study.write(&a.out, &ctx.provenance(&s)), &a.out);
     }
     use studies::work_precision::{StudyPlan, run_study};
-    let mut plan = if a.quick { StudyPlan::quick(&a.stage) } else { StudyPlan::full(&a.stage) };
+    let mut plan = if a.quick { StudyPlan::quick(&a.stage) } else { StudyPlan::full(&a.stage) }.within(ctx.limits());
     if !(1..=100).contains(&a.repeats) {
         return Err(bad_msg(format!("--repeats = {}: must lie in 1..=100 (the wall time is their median)", a.repeats)));
     }
@@ -107,7 +107,7 @@ fn scale(ctx: &Ctx, a: &BenchArgs) -> Result<i32, Failure> {
         models: f.models.clone().unwrap_or(defaults.models.clone()),
         stage: a.stage.clone(),
         duration: f.duration,
-        tolerances: bondgraph_model::Tolerances { rtol: f.rtol, atol: f.atol },
+        tolerances: bondgraph_model::Tolerances::new(f.rtol, f.atol),
         repeats: a.repeats,
         rapier_max_links: f.rapier_max_links,
         limits: *ctx.limits(),

@@ -72,13 +72,13 @@ fn plan_every_stage(ctx: &Ctx, s: &Scenario, only: Option<&str>, planner: Option
     if !s.stages.iter().any(|st| st.is_auto() && only.is_none_or(|o| o == st.name)) {
         return Ok((Vec::new(), None));
     }
-    let planner = ctx.registry().planner(planner, s).map_err(|e| bad_msg(format!("--planner-model: {e}")))?;
+    let planner = ctx.registry().planner(planner, s, ctx.limits()).map_err(|e| bad_msg(format!("--planner-model: {e}")))?;
     let pb = time_bar(ctx, None, s.duration, "planning");
     let progress = |stage: &str, t: f64| {
         pb.set_prefix(format!("planning {stage}"));
         pb.set_position((t * 100.0).round() as u64);
     };
-    let outcomes = judge::plan::plan_each(s, only, &*planner, &progress);
+    let outcomes = judge::plan::plan_each(s, only, &*planner, ctx.limits(), &progress);
     pb.finish_and_clear();
     let (mut plans, mut failure) = (Vec::new(), None);
     for (stage, outcome) in outcomes {

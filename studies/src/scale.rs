@@ -92,8 +92,8 @@ impl Default for ScalePlan {
             models: Registry::builtin().ids().iter().map(|s| s.to_string()).collect(),
             stage: "III".into(),
             duration: None,
-            tolerances: Tolerances { rtol: 5e-7, atol: 5e-9 },
-            reference: Tolerances { rtol: 1e-12, atol: 1e-14 },
+            tolerances: Tolerances::new(5e-7, 5e-9),
+            reference: Tolerances::new(1e-12, 1e-14),
             repeats: 3,
             rapier_max_links: RAPIER_MAX_LINKS,
             limits: Limits::default(),
@@ -115,7 +115,7 @@ struct Size {
 impl ScalePlan {
     /// The model settings of the timed runs (`tight`: of the reference runs).
     fn settings(&self, tight: bool) -> ModelSettings {
-        let method = Method::Bdf(if tight { self.reference } else { self.tolerances });
+        let method = Method::Bdf(if tight { self.reference } else { self.tolerances }).within(&self.limits);
         ModelSettings { method, max_steps: Some(self.limits.max_steps), ..Default::default() }
     }
 
@@ -482,9 +482,9 @@ mod tests {
         refused(ScalePlan { links: vec![], ..Default::default() }, "--links");
         refused(ScalePlan { models: vec!["mujoco".into()], ..Default::default() }, "--models = \"mujoco\"");
         refused(ScalePlan { models: vec![], ..Default::default() }, "--models");
-        refused(ScalePlan { tolerances: Tolerances { rtol: f64::NAN, atol: 1e-8 }, ..Default::default() }, "--rtol = NaN");
-        refused(ScalePlan { tolerances: Tolerances { rtol: 1e-6, atol: f64::INFINITY }, ..Default::default() }, "--atol = inf");
-        refused(ScalePlan { tolerances: Tolerances { rtol: 1e300, atol: 1e-8 }, ..Default::default() }, "--rtol = 1e300");
+        refused(ScalePlan { tolerances: Tolerances::new(f64::NAN, 1e-8), ..Default::default() }, "--rtol = NaN");
+        refused(ScalePlan { tolerances: Tolerances::new(1e-6, f64::INFINITY), ..Default::default() }, "--atol = inf");
+        refused(ScalePlan { tolerances: Tolerances::new(1e300, 1e-8), ..Default::default() }, "--rtol = 1e300");
         refused(ScalePlan { repeats: 0, ..Default::default() }, "--repeats = 0");
         refused(ScalePlan { duration: Some(0.0), ..Default::default() }, "--duration = 0.0");
         refused(ScalePlan { stage: "IV".into(), ..Default::default() }, "--stage");

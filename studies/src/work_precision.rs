@@ -80,9 +80,22 @@ pub struct StudyPlan {
 }
 
 impl StudyPlan {
+    /// This plan within the work budgets of `limits` (`--limit rhs`, `--limit steps`).
+    pub fn within(mut self, limits: &space_robot::Limits) -> Self {
+        self.reference = self.reference.within(limits);
+        self.reference_check = self.reference_check.within(limits);
+        for s in &mut self.settings {
+            match s {
+                Setting::BondGraph(m) | Setting::Rigid(m) => *m = m.within(limits),
+                Setting::Rapier(st) => st.max_steps = limits.max_steps,
+            }
+        }
+        self
+    }
+
     /// The full study of BENCHMARKS.md on stage `stage`.
     pub fn full(stage: &str) -> Self {
-        let tol = |rtol: Real| Tolerances { rtol, atol: rtol * 1e-2 };
+        let tol = |rtol: Real| Tolerances::new(rtol, rtol * 1e-2);
         let mut settings: Vec<Setting> =
             [1e-4, 1e-5, 1e-6, 1e-7, 1e-8, 1e-9, 1e-10].iter().map(|&r| Setting::BondGraph(Method::Bdf(tol(r)))).collect();
         settings.extend([1e-4, 1e-5, 1e-6, 1e-7, 1e-8].iter().map(|&r| Setting::BondGraph(Method::Esdirk34(tol(r)))));
@@ -102,7 +115,7 @@ impl StudyPlan {
     /// (the rigid model's RK4 at 5e-6 s: 39 s) and are left to the full study; the reference
     /// is checked by ESDIRK34 instead of RK4.
     pub fn quick(stage: &str) -> Self {
-        let tol = |rtol: Real| Tolerances { rtol, atol: rtol * 1e-2 };
+        let tol = |rtol: Real| Tolerances::new(rtol, rtol * 1e-2);
         Self {
             stage: stage.into(),
             repeats: 1,

@@ -1,7 +1,6 @@
 //! diffsol's Tsit45, BDF and ESDIRK34, stopped at every switch and sampled by interpolation.
 
 use std::cell::{Cell, RefCell};
-use std::sync::atomic::{AtomicU64, Ordering};
 
 use diffsol::{
     FaerMat, FaerSparseMat, FaerVec, NalgebraLU, NalgebraMat, NalgebraVec, NonLinearOp, OdeBuilder, OdeEquations, OdeSolverMethod,
@@ -120,7 +119,7 @@ macro_rules! run_with {
                 cause: None,
             };
             let own = || if marker.is_some() { structured_newton::with_system(|s| s.rhs_evals()).unwrap_or(0) } else { 0 };
-            let work = Work { evaluations: &|| rhs_count.get() + own(), t0: ic.t, method };
+            let work = Work { evaluations: &|| rhs_count.get() + own(), t0: ic.t, method, per_second: tol.max_rhs_per_second };
             let mut problem = OdeBuilder::<M>::new()
                 .t0(ic.t)
                 .h0(1e-6)
@@ -151,28 +150,19 @@ run_with!(run_dense, NalgebraMat<Real>, NalgebraLU<Real>);
 run_with!(run_faer_dense, FaerMat<Real>, super::partial_pivot_lu::PartialPivotLu);
 run_with!(run_structured, FaerSparseMat<Real>, structured_newton::StructuredNewtonLu);
 
-/// Right-hand-side evaluations per simulated second an adaptive run may take
-/// ([`crate::scenario::Limits::max_rhs_per_second`], `--limit rhs`): one budget for the
-/// process, set by the command line.
-static RHS_BUDGET: AtomicU64 = AtomicU64::new(crate::scenario::DEFAULT_RHS_PER_SECOND);
-
-/// Sets the budget of right-hand-side evaluations per simulated second of every adaptive
-/// run from now on (`--limit rhs=N`).
-pub fn set_rhs_budget(per_second: u64) {
-    RHS_BUDGET.store(per_second, Ordering::Relaxed);
-}
-
 /// What a run has spent: its evaluations so far, from its start `t0`.
 struct Work<'w> {
     evaluations: &'w dyn Fn() -> u64,
     t0: Real,
     method: Method,
+    /// Evaluations per simulated second allowed ([`Tolerances::max_rhs_per_second`]).
+    per_second: u64,
 }
 
 impl Work<'_> {
     /// Fails once the evaluations exceed the budget × (t − t0 + 1 s).
     fn check(&self, t: Real) -> Result<(), SimulationError> {
-        let per_second = RHS_BUDGET.load(Ordering::Relaxed);
+        let per_second = self.per_second;
         let evaluations = (self.evaluations)();
         if (evaluations as Real) <= per_second as Real * (t - self.t0 + 1.0) {
             return Ok(());

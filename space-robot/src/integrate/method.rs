@@ -26,18 +26,33 @@ pub enum Method {
     Esdirk34(Tolerances),
 }
 
-/// Error tolerances of an adaptive method.
+/// Error tolerances of an adaptive method, and the work it may spend for them.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Tolerances {
     /// Relative tolerance; default 1e-8.
     pub rtol: Real,
     /// Absolute tolerance (state units: m, rad, kg m/s …); default 1e-10.
     pub atol: Real,
+    /// Right-hand-side evaluations per simulated second the run may take
+    /// ([`crate::scenario::Limits::max_rhs_per_second`], `--limit rhs`); default 2e6.
+    pub max_rhs_per_second: u64,
 }
 
 impl Default for Tolerances {
     fn default() -> Self {
-        Self { rtol: 1e-8, atol: 1e-10 }
+        Self::new(1e-8, 1e-10)
+    }
+}
+
+impl Tolerances {
+    /// `rtol` and `atol` with the default work budget.
+    pub const fn new(rtol: Real, atol: Real) -> Self {
+        Self { rtol, atol, max_rhs_per_second: crate::scenario::DEFAULT_RHS_PER_SECOND }
+    }
+
+    /// These tolerances with the work budget of `limits`.
+    pub fn within(self, limits: &crate::scenario::Limits) -> Self {
+        Self { max_rhs_per_second: limits.max_rhs_per_second, ..self }
     }
 }
 
@@ -49,6 +64,16 @@ impl Default for Method {
 }
 
 impl Method {
+    /// This method with the work budget of `limits` (an adaptive one's `--limit rhs`).
+    pub fn within(self, limits: &crate::scenario::Limits) -> Self {
+        match self {
+            Method::Rk4 { dt } => Method::Rk4 { dt },
+            Method::Tsit45(t) => Method::Tsit45(t.within(limits)),
+            Method::Bdf(t) => Method::Bdf(t.within(limits)),
+            Method::Esdirk34(t) => Method::Esdirk34(t.within(limits)),
+        }
+    }
+
     /// Short label, e.g. `bdf rtol=1e-8 atol=1e-10`.
     pub fn label(&self) -> String {
         match self {

@@ -17,7 +17,7 @@
 //! and restarts from the same state (BDF at order 1). After every step the model checks its
 //! state ([`OdeModel::check_state`]) and a blow-up names the entry. An adaptive run stops
 //! when it exceeds its budget of right-hand-side evaluations per simulated second
-//! ([`set_rhs_budget`], `--limit rhs`); a run that diverges or goes over budget is blamed
+//! ([`Tolerances::max_rhs_per_second`], `--limit rhs`); a run that diverges or goes over budget is blamed
 //! on the scenario's fastest time scale ([`OdeModel::time_scales`], `stiffness.rs`), by key.
 
 mod diffsol_run;
@@ -33,7 +33,7 @@ mod rk4;
 mod stiffness;
 mod structured_newton;
 
-pub use diffsol_run::{NEWTON_SYSTEM_FROM_LINKS, set_rhs_budget};
+pub use diffsol_run::NEWTON_SYSTEM_FROM_LINKS;
 pub use driver::{locked_joint_deflection, simulate, simulate_span};
 pub use low_rank_newton::{LowRankNewton, MAX_SIGNALS, SplitJacobian};
 pub use method::{Method, Tolerances, sci};

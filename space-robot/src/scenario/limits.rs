@@ -43,6 +43,12 @@ pub struct Limits {
     /// adaptive run does at most `rhs × (duration + 1 s)` evaluations. Pads of 1e12 N/m need
     /// 8e6 (Tsit45) to 1e7 (BDF) a second and stop within 0.3 s of simulated time. Key `rhs`.
     pub max_rhs_per_second: u64,
+    /// Signed-distance evaluations the exact audit's between-sample search may spend, for
+    /// the obstacle pairs and again for the self pairs; default 2^24 (about 10 s on the
+    /// paper's shapes). Past it the audit goes on at the samples and reports the rest
+    /// unresolved, so a trajectory whose bodies leap far between samples ends in bounded
+    /// time. Key `search`.
+    pub max_search_evaluations: u64,
 }
 
 impl Default for Limits {
@@ -53,13 +59,14 @@ impl Default for Limits {
             max_polygon_vertices: 1_000,
             max_steps: 50_000_000,
             max_rhs_per_second: DEFAULT_RHS_PER_SECOND,
+            max_search_evaluations: DEFAULT_SEARCH_EVALUATIONS,
         }
     }
 }
 
 impl Limits {
     /// Raises (or lowers) one budget from `KEY=VALUE` (`samples`, `links`, `vertices`,
-    /// `steps`, `rhs`).
+    /// `steps`, `rhs`, `search`).
     pub fn set(&mut self, spec: &str) -> Result<(), ScenarioError> {
         let bad = |reason: &str| ScenarioError::invalid("--limit", spec, reason);
         let (key, value) = spec.split_once('=').ok_or_else(|| bad("expected KEY=VALUE, e.g. samples=500000"))?;
@@ -74,7 +81,8 @@ impl Limits {
             "vertices" => self.max_polygon_vertices = small(v)?,
             "steps" => self.max_steps = v,
             "rhs" => self.max_rhs_per_second = v,
-            _ => return Err(bad("KEY must be one of samples, links, vertices, steps, rhs")),
+            "search" => self.max_search_evaluations = v,
+            _ => return Err(bad("KEY must be one of samples, links, vertices, steps, rhs, search")),
         }
         Ok(())
     }
@@ -95,6 +103,8 @@ pub const RTOL_RANGE: (Real, Real) = (1e-13, 1e-2);
 pub const ATOL_RANGE: (Real, Real) = (1e-15, 1e-3);
 /// The default of [`Limits::max_rhs_per_second`].
 pub const DEFAULT_RHS_PER_SECOND: u64 = 2_000_000;
+/// The default of [`Limits::max_search_evaluations`].
+pub const DEFAULT_SEARCH_EVALUATIONS: u64 = 1 << 24;
 /// Largest scenario file read, bytes (the paper's is 2 kB).
 pub const MAX_FILE_BYTES: u64 = 1 << 20;
 /// Largest |coordinate| of any position (base, obstacle centre, path point), m. At 1 km an

@@ -34,7 +34,7 @@ pub fn run(ctx: &Ctx, dir: &Path, case: &str) -> Result<i32, Failure> {
     let (scenario, knobs) = sweep.scenario_of(&c).map_err(|m| bad(format!("case {}: {m}", c.id)))?;
     let mut s = scenario;
     for st in &sweep.stages {
-        match campaign::plan_stage(&s, st, &sweep.registry) {
+        match campaign::plan_stage(&s, st, &sweep.registry, &sweep.limits) {
             Ok(Some(planned)) => s = planned,
             Ok(None) => {}
             Err((_, m)) => return Err(Failure::Negative(anyhow::anyhow!("case {}, stage {st}: {m}", c.id))),

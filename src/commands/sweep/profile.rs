@@ -42,7 +42,7 @@ pub fn run(ctx: &Ctx, file: &Path, n: usize) -> Result<i32, Failure> {
         add("build and validate the case", process_cpu() - t);
         for st in &sweep.stages {
             let t = process_cpu();
-            let s = match campaign::plan_stage(&scenario, st, &sweep.registry) {
+            let s = match campaign::plan_stage(&scenario, st, &sweep.registry, &sweep.limits) {
                 Ok(p) => p.unwrap_or_else(|| scenario.clone()),
                 Err(_) => continue,
             };
