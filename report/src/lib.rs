@@ -13,6 +13,7 @@ pub mod json;
 pub mod page;
 pub mod palette;
 pub mod plots;
+pub mod svg;
 mod text;
 mod write;
 
