@@ -14,6 +14,9 @@ use crate::pairs::PairKind;
 /// grows without bound with the turn; the search alone is exact.
 const MAX_CAST_TURN: Real = 0.5;
 
+/// What one cast is charged to the search budget, evaluations (its three probes and more).
+const CAST_COST: u64 = 8;
+
 /// A point of contact the cast found and the signed distance confirmed: (fraction of the
 /// interval, clearance < 0, the cast's time of impact from the interval start, s).
 pub(crate) type CastHit = (Real, Real, Real);
@@ -24,6 +27,14 @@ impl Auditor<'_> {
     pub fn confirmed_cast(&mut self, a: &Config, b: &Config, pair: PairKind) -> Option<CastHit> {
         let dt = self.span.1 - self.span.0;
         if !(dt > 0.0) || self.max_turn(a, b, dt, pair) > MAX_CAST_TURN {
+            return None;
+        }
+        // A cast is charged to the search budget like a few evaluations, so that none runs
+        // once the budget is spent.
+        let granted = self.take_budget(pair, CAST_COST);
+        if granted < CAST_COST {
+            self.return_budget(pair, granted);
+            self.note_budget_spent();
             return None;
         }
         let toi = self.cast(a, b, dt, pair)?;

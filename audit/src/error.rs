@@ -24,6 +24,14 @@ pub enum AuditError {
         /// Obstacles of the scenario.
         scenario_obstacles: usize,
     },
+    /// More rows than the audit reads (10 × `--limit samples`).
+    #[error("audit: line {line}: more than {limit} rows (an audit reads up to 10 × --limit samples; raise it with --limit samples=N)")]
+    TooManyRows {
+        /// 1-based line in the file.
+        line: u64,
+        /// Most rows read.
+        limit: u64,
+    },
     /// The auditing threads stopped without a report (they only do after an error).
     #[error("audit: the auditors stopped without a report")]
     Stopped,

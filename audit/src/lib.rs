@@ -45,7 +45,8 @@
 //! find in contact it reports unresolved ([`PairAudit::unresolved`]), and
 //! [`AuditReport::certified_clear`] is true only when nothing is. Sample intervals it cannot
 //! search — a step longer than `max_step_ratio` × the median step, or an angle turning by
-//! more than [`MAX_TURN`] — are audited at their samples and reported as coarse spans
+//! more than [`MAX_TURN`], or changing by a whole turn or more (no wrap) — are audited at
+//! their samples and reported as coarse spans
 //! ([`AuditReport::coarse`]), never certified. It cannot see motion that the samples do not
 //! represent: if the real motion between samples departs from the interpolated one (a joint
 //! oscillating faster than the sample rate) the audit judges the interpolated motion.

@@ -23,6 +23,9 @@ pub struct AuditSettings {
     /// certified at once is unresolved: the audit ends in bounded time on any input, and
     /// says where the budget ran out (`search_budget_spent_at`). `--limit search=N`.
     pub max_search_evaluations: u64,
+    /// Most rows one audit reads (default 2 000 000, 10 × `--limit samples`): a file or a
+    /// stream longer than that is refused at its first row past it.
+    pub max_rows: u64,
     /// Whether to check between samples at all.
     pub continuous: bool,
     /// A step between samples longer than this multiple of the median of the first
@@ -45,6 +48,7 @@ impl Default for AuditSettings {
             max_depth: 16,
             max_evaluations: 1 << 16,
             max_search_evaluations: space_robot::scenario::DEFAULT_SEARCH_EVALUATIONS,
+            max_rows: 10 * Limits::default().max_samples as u64,
             continuous: true,
             max_step_ratio: 10.0,
             tip_tolerance: 1e-3,
@@ -56,6 +60,7 @@ impl Default for AuditSettings {
 impl AuditSettings {
     /// The defaults, with the work budget of `limits` (`--limit search`).
     pub fn within(limits: &Limits) -> Self {
-        Self { max_search_evaluations: limits.max_search_evaluations, ..Self::default() }
+        let max_rows = (limits.max_samples as u64).saturating_mul(10);
+        Self { max_search_evaluations: limits.max_search_evaluations, max_rows, ..Self::default() }
     }
 }

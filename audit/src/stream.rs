@@ -98,6 +98,8 @@ pub struct StreamingAudit<'m> {
     /// Per body, the same relative to the base (for the self pairs), m.
     base_frame_displacement: Vec<Real>,
     samples: usize,
+    /// Samples pushed, the warm-up included.
+    pushed: u64,
     first_t: Real,
 }
 
@@ -164,6 +166,7 @@ impl<'m> StreamingAudit<'m> {
             body_displacement: vec![0.0; n + 1],
             base_frame_displacement: vec![0.0; n + 1],
             samples: 0,
+            pushed: 0,
             first_t: 0.0,
         }
     }
@@ -175,6 +178,10 @@ impl<'m> StreamingAudit<'m> {
         if s.q.len() != n || s.obstacles.len() != n_obs {
             let (joints, obstacles) = (s.q.len(), s.obstacles.len());
             return Err(AuditError::Mismatch { line: s.line, joints, obstacles, links: n, scenario_obstacles: n_obs });
+        }
+        self.pushed += 1;
+        if self.pushed > self.settings.max_rows {
+            return Err(AuditError::TooManyRows { line: s.line, limit: self.settings.max_rows });
         }
         if let Some(previous) = self.last.filter(|&t| s.t.partial_cmp(&t) != Some(std::cmp::Ordering::Greater)) {
             return Err(TrajectoryError::NotIncreasing { line: s.line, t: s.t, previous }.into());
@@ -235,7 +242,11 @@ impl<'m> StreamingAudit<'m> {
         let angles = std::iter::once(("base_angle".to_string(), s.phi - prev.cfg.phi))
             .chain(s.q.iter().zip(&prev.cfg.q).enumerate().map(|(j, (a, b))| (format!("q{}", j + 1), a - b)));
         for (column, d) in angles {
-            if d.abs() > std::f64::consts::PI {
+            // A jump of a turn or more is no wrap of any 2π-wide convention: the joint moved
+            // that far, and the interpolation cannot say how.
+            if reason.is_none() && d.abs() >= std::f64::consts::TAU {
+                reason = Some(format!("{column} changes by {d:.3} rad, a turn or more"));
+            } else if d.abs() > std::f64::consts::PI {
                 self.note_wrap(column.clone(), prev.t, d);
             }
             if reason.is_none() && wrap(d).abs() > MAX_TURN {

@@ -175,10 +175,9 @@ fn an_angle_turning_too_far_between_samples_is_a_coarse_span_audited_at_its_samp
     let r = run(&text).unwrap();
     assert_eq!(r.samples, 2);
     assert_eq!(r.coarse.len(), 1);
-    assert!(r.coarse[0].reason.starts_with("base_angle turns 2.820 rad"), "{:?}", r.coarse);
-    // The jump of 900 000 rad is read as a wrap, and said so.
-    assert_eq!(r.wraps.len(), 1);
-    assert!(r.text().contains("base_angle: 1 jump(s) of more than π read as the shorter turn"), "{}", r.text());
+    // A jump of a turn or more is no wrap: the interval is coarse, and said why.
+    assert!(r.coarse[0].reason.starts_with("base_angle changes by 900000.000 rad, a turn or more"), "{:?}", r.coarse);
+    assert!(r.wraps.is_empty(), "{:?}", r.wraps);
     // A joint's turn is named by its column; a quarter turn less is searched between samples.
     let text =
         format!("t,base_x,base_y,base_angle,q1,q2,q3,q4,q5,q6\n0,0,0,0,{q}\n1,0,0,0,{}\n", q.replacen("0.5235987755982988", "2.2", 1));
@@ -186,6 +185,44 @@ fn an_angle_turning_too_far_between_samples_is_a_coarse_span_audited_at_its_samp
     let text = format!("t,base_x,base_y,base_angle,q1,q2,q3,q4,q5,q6\n0,0,0,0,{q}\n1,0,0,1.2,{q}\n");
     let r = run(&text).unwrap();
     assert!(r.coarse.is_empty() && r.wraps.is_empty());
+}
+
+#[test]
+fn a_joint_turning_a_whole_turn_between_samples_is_never_certified() {
+    // q1 gains 2π + 0.001 rad a sample: the arm sweeps through the hexagon and the base each
+    // time, though the shorter turn between the samples is 0.001 rad.
+    let (_, lines) = real();
+    let q1 = col("q1");
+    let mut rows = vec![lines[0].clone()];
+    for (k, l) in lines[1..4].iter().enumerate() {
+        let mut l = l.clone();
+        l[q1] = (l[q1].parse::<f64>().unwrap() + k as f64 * (std::f64::consts::TAU + 1e-3)).to_string();
+        rows.push(l);
+    }
+    let r = run(&join(&rows)).unwrap();
+    assert_eq!(r.coarse.len(), 2, "{:?}", r.coarse);
+    assert!(r.coarse[0].reason.starts_with("q1 changes by 6.28") && r.coarse[0].reason.ends_with("rad, a turn or more"), "{:?}", r.coarse);
+    assert!(!r.certified_clear && r.exit_code() == 1);
+}
+
+#[test]
+fn rows_past_the_audits_limit_and_overlong_lines_are_bad_input() {
+    use space_robot::{Classify, ExitClass};
+    let (model, lines) = real();
+    let text = join(&lines[..12]);
+    let settings = AuditSettings { max_rows: 10, ..AuditSettings::default() };
+    let r = SampleReader::new(text.as_bytes(), model.robot.n, model.obstacles.len(), &ReadOptions::default()).unwrap();
+    let e = audit_reader(model, r, &settings).unwrap_err();
+    assert_eq!(e.class(), ExitClass::BadInput);
+    assert_eq!(
+        e.to_string(),
+        "audit: line 12: more than 10 rows (an audit reads up to 10 × --limit samples; raise it with --limit samples=N)"
+    );
+    // A line longer than the reader's 1 MiB cap is the file's fault, not the machine's.
+    let long = format!("{}{}\n", join(&lines[..3]), "1".repeat(space_robot::trajectory::MAX_LINE_BYTES + 10));
+    let e = run(&long).unwrap_err();
+    assert_eq!(e.class(), ExitClass::BadInput, "{e}");
+    assert!(e.to_string().contains("longer than"), "{e}");
 }
 
 #[test]

@@ -54,7 +54,8 @@ impl<'r> Scene<'r> {
         let mut arms: Vec<Arm> = r.runs.iter().enumerate().map(|(i, m)| arm(model, &mut kin, i, &m.output.trajectory.rows)).collect();
         let first = arms[0].rows;
         let times: Vec<Real> = decimate(first, MAX_FRAMES).iter().map(|r| r.t).collect();
-        let mut seen: Vec<Vec2> = arms.iter_mut().flat_map(|a| a.frames.iter().flat_map(|(p, sq, _)| p.iter().chain(sq).copied())).collect();
+        let mut seen: Vec<Vec2> =
+            arms.iter_mut().flat_map(|a| a.frames.iter().flat_map(|(p, sq, _)| p.iter().chain(sq).copied())).collect();
         for o in &model.obstacles {
             for &t in if o.motion.is_static() { &times[..1] } else { &times[..] } {
                 seen.push(o.center_at(t) + Vec2::repeat(o.barrier_radius));
@@ -110,7 +111,10 @@ pub fn animated_svg(model: &Model, r: &StageResult) -> String {
     }
     let reference: Vec<Vec2> = decimate(sc.arms[0].rows, 400).iter().map(|r| r.reference).collect();
     let (pts, width) = (points(&reference), format!("{:.4}", 4.0 * sc.px()));
-    svg.leaf("polyline", &[("points", &pts), ("fill", &"none"), ("stroke", &rgb(REF_COLOR)), ("stroke-width", &width), ("stroke-opacity", &"0.6")]);
+    svg.leaf(
+        "polyline",
+        &[("points", &pts), ("fill", &"none"), ("stroke", &rgb(REF_COLOR)), ("stroke-width", &width), ("stroke-opacity", &"0.6")],
+    );
     for a in &sc.arms {
         arm_moving(&mut svg, &sc, a);
     }
@@ -118,7 +122,8 @@ pub fn animated_svg(model: &Model, r: &StageResult) -> String {
     time_bar(&mut svg, &sc, r);
     let ids = r.runs.iter().map(|m| m.id.as_str()).collect::<Vec<_>>().join(", ");
     let n_frames = sc.arms[0].frames.len();
-    let title = format!("Stage {}: {ids} (thickest first), active joints ringed; {n_frames} frames, ×{:.0} speed", r.stage, sc.end / sc.dur);
+    let title =
+        format!("Stage {}: {ids} (thickest first), active joints ringed; {n_frames} frames, ×{:.0} speed", r.stage, sc.end / sc.dur);
     svg.text("text", &[("x", &10), ("y", &20), ("font-size", &14)], &title);
     svg.close("svg");
     svg.finish()
@@ -155,17 +160,28 @@ fn arm_moving(svg: &mut Svg, sc: &Scene, a: &Arm) {
     svg.leaf("polyline", &[("points", &tip), ("fill", &"none"), ("stroke", &color), ("stroke-width", &one), ("stroke-opacity", &"0.35")]);
     let (sq0, arm0, two) = (points(&f[0].1), points(&f[0].0), format!("{:.4}", 2.0 * lw));
     let base = [("points", values(f, |(_, sq, _)| points(sq)))];
-    svg.animated("polygon", &[("points", &sq0), ("fill", &color), ("fill-opacity", &"0.12"), ("stroke", &color), ("stroke-width", &two)], &base);
+    svg.animated(
+        "polygon",
+        &[("points", &sq0), ("fill", &color), ("fill-opacity", &"0.12"), ("stroke", &color), ("stroke-width", &two)],
+        &base,
+    );
     let thick = format!("{:.4}", a.thick * lw);
     let joints = [("points", values(f, |(p, _, _)| points(p)))];
-    let line: [(&str, &dyn std::fmt::Display); 6] =
-        [("points", &arm0), ("fill", &"none"), ("stroke", &color), ("stroke-opacity", &"0.8"), ("stroke-linejoin", &"round"), ("stroke-width", &thick)];
+    let line: [(&str, &dyn std::fmt::Display); 6] = [
+        ("points", &arm0),
+        ("fill", &"none"),
+        ("stroke", &color),
+        ("stroke-opacity", &"0.8"),
+        ("stroke-linejoin", &"round"),
+        ("stroke-width", &thick),
+    ];
     svg.animated("polyline", &line, &joints);
     for slot in 0..2 {
         let at = |c: usize| values(f, |(p, _, act)| format!("{:.4}", p[act[slot] - 1][c]));
         let p0 = f[0].0[f[0].2[slot] - 1];
         let (cx, cy, r) = (format!("{:.4}", p0.x), format!("{:.4}", p0.y), format!("{:.4}", 9.0 * lw));
-        let ring: [(&str, &dyn std::fmt::Display); 6] = [("cx", &cx), ("cy", &cy), ("r", &r), ("fill", &"none"), ("stroke", &color), ("stroke-width", &two)];
+        let ring: [(&str, &dyn std::fmt::Display); 6] =
+            [("cx", &cx), ("cy", &cy), ("r", &r), ("fill", &"none"), ("stroke", &color), ("stroke-width", &two)];
         svg.animated("circle", &ring, &[("cx", at(0)), ("cy", at(1))]);
     }
 }

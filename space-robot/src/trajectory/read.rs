@@ -263,6 +263,10 @@ impl<R: Read> std::fmt::Debug for SampleReader<R> {
 fn csv_error(e: csv::Error, source: &str) -> TrajectoryError {
     let line = e.position().map_or(0, |p| p.line());
     match e.into_kind() {
+        // Our own line cap (`LineCapped`) reports InvalidData: the file's fault, not the machine's.
+        csv::ErrorKind::Io(io) if io.kind() == std::io::ErrorKind::InvalidData => {
+            TrajectoryError::Malformed { line, reason: io.to_string() }
+        }
         csv::ErrorKind::Io(io) => TrajectoryError::Io { path: source.to_string(), message: io.to_string() },
         csv::ErrorKind::UnequalLengths { expected_len, len, pos } => TrajectoryError::Malformed {
             line: pos.map_or(line, |p| p.line()),
