@@ -132,6 +132,17 @@ impl<'a> Auditor<'a> {
         self.stats.search_budget_spent_at.get_or_insert(self.span.0);
     }
 
+    /// Pays `cost` evaluations whole from the budget of `pair`'s kind, or nothing (noting
+    /// the budget spent); whether it paid. For the fixed-cost parts: a cast, a refinement.
+    pub fn pay(&mut self, pair: PairKind, cost: u64) -> bool {
+        let granted = self.take_budget(pair, cost);
+        if granted < cost {
+            self.return_budget(pair, granted);
+            self.note_budget_spent();
+        }
+        granted == cost
+    }
+
     /// Gives back evaluations granted by [`Auditor::take_budget`] and not spent.
     pub fn return_budget(&mut self, pair: PairKind, unspent: u64) {
         self.search_left[kind_index(pair)] += unspent;

@@ -133,10 +133,7 @@ impl Auditor<'_> {
     /// Skipped, the run's least kept, when the search budget cannot pay for it.
     pub fn deepest(&mut self, a: &Config, b: &Config, run: &Run, pair: PairKind) -> (Real, Real) {
         const EVALUATIONS: u64 = 42;
-        let granted = self.take_budget(pair, EVALUATIONS);
-        if granted < EVALUATIONS {
-            self.return_budget(pair, granted);
-            self.note_budget_spent();
+        if !self.pay(pair, EVALUATIONS) {
             return (run.least_at, run.least);
         }
         let g = 0.5 * (5f64.sqrt() - 1.0);

@@ -31,10 +31,7 @@ impl Auditor<'_> {
         }
         // A cast is charged to the search budget like a few evaluations, so that none runs
         // once the budget is spent.
-        let granted = self.take_budget(pair, CAST_COST);
-        if granted < CAST_COST {
-            self.return_budget(pair, granted);
-            self.note_budget_spent();
+        if !self.pay(pair, CAST_COST) {
             return None;
         }
         let toi = self.cast(a, b, dt, pair)?;
