@@ -1,6 +1,7 @@
 //! The audit engine of one model: the kinematics workspace, the reach bounds behind the
 //! displacement certificate, and the signed clearance of a pair at a configuration and time.
 
+use parry2d_f64::math::Pose;
 use space_robot::Model;
 use space_robot::math::Real;
 use space_robot::robot::Kinematics;
@@ -24,6 +25,9 @@ pub(crate) struct Auditor<'a> {
     pub stats: ContinuousStats,
     /// Time of the configuration in `kin`, s: where the obstacles are.
     t: Real,
+    /// The poses at `kin` and `t` of the bodies, then of the obstacles, each computed when
+    /// first asked for ([`Auditor::pose`]).
+    poses: Vec<Option<Pose>>,
     /// (t0, t1) of the interval under a between-sample check.
     pub span: (Real, Real),
     /// Bound on the speed of any point of obstacle i, m/s (0 for a static one).
@@ -54,6 +58,7 @@ impl<'a> Auditor<'a> {
             settings,
             stats: ContinuousStats::default(),
             t: 0.0,
+            poses: vec![None; n + 1 + model.obstacles.len()],
             span: (0.0, 0.0),
             obstacle_speed: model.obstacles.iter().map(|o| o.motion.max_point_speed(o.radius())).collect(),
             search_left: [settings.max_search_evaluations; 2],
@@ -64,15 +69,30 @@ impl<'a> Auditor<'a> {
     pub fn set(&mut self, c: &Config, t: Real) {
         self.kin.update(&self.model.robot, c.base, c.phi, &c.q);
         self.t = t;
+        self.poses.fill(None);
+    }
+
+    /// Pose `i` at the configuration and time last [`Auditor::set`]: body i for i ≤ n,
+    /// obstacle i − n − 1 past it.
+    fn pose(&mut self, i: usize) -> Pose {
+        let n_body = self.model.robot.n + 1;
+        let sh = &self.model.shapes;
+        let (kin, t) = (&self.kin, self.t);
+        *self.poses[i].get_or_insert_with(|| if i < n_body { sh.body_pose(kin, i) } else { sh.obstacle_pose(i - n_body, t) })
     }
 
     /// The signed clearance of `pair` at the configuration and time last [`Auditor::set`], m.
     pub fn clearance(&mut self, pair: PairKind) -> Real {
         self.stats.distance_evals += 1;
-        let sh = &self.model.shapes;
         match pair {
-            PairKind::Obstacle { body, obstacle } => sh.body_clearance(&self.kin, body, obstacle, self.t),
-            PairKind::SelfPair { a, b } => sh.body_body_clearance(&self.kin, a, b),
+            PairKind::Obstacle { body, obstacle } => {
+                let (b, o) = (self.pose(body), self.pose(self.model.robot.n + 1 + obstacle));
+                self.model.shapes.posed_body_clearance(&b, body, &o, obstacle)
+            }
+            PairKind::SelfPair { a, b } => {
+                let (pa, pb) = (self.pose(a), self.pose(b));
+                self.model.shapes.posed_body_body_clearance(&pa, a, &pb, b)
+            }
         }
     }
 

@@ -17,7 +17,30 @@ pub fn audit(scenario: &Scenario, tr: &Trajectory, settings: &AuditSettings) -> 
 
 /// [`audit`] with a model already built.
 pub fn audit_model(model: &Model, tr: &Trajectory, settings: &AuditSettings) -> Result<AuditReport, AuditError> {
-    let mut a = StreamingAudit::new(model, settings, true);
+    audit_part(model, tr, settings, Part::All)
+}
+
+/// The audit of the self pairs alone, which no obstacle changes: one run's rows, audited once
+/// for every scenario that differs only in its obstacles, then joined to each one's obstacle
+/// pairs by [`audit_model_with_self_pairs`].
+pub fn audit_self_pairs(model: &Model, tr: &Trajectory, settings: &AuditSettings) -> Result<AuditReport, AuditError> {
+    audit_part(model, tr, settings, Part::SelfPairs)
+}
+
+/// [`audit_model`] with the self pairs' audit given ([`audit_self_pairs`] of the same rows'
+/// poses): the same report, the obstacle pairs audited now.
+pub fn audit_model_with_self_pairs(
+    model: &Model,
+    tr: &Trajectory,
+    settings: &AuditSettings,
+    self_pairs: &AuditReport,
+) -> Result<AuditReport, AuditError> {
+    Ok(audit_part(model, tr, settings, Part::Obstacles)?.with_self_pairs(self_pairs.clone()))
+}
+
+/// One part of the pairs of a trajectory in memory (the plot series kept with the obstacles).
+fn audit_part(model: &Model, tr: &Trajectory, settings: &AuditSettings, part: Part) -> Result<AuditReport, AuditError> {
+    let mut a = StreamingAudit::of_part(model, settings, part != Part::SelfPairs, part);
     let mut s = Sample::default();
     for (i, r) in tr.rows.iter().enumerate() {
         s.set_from_row(i, r);

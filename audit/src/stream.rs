@@ -112,6 +112,11 @@ fn push_unresolved(spans: &mut Vec<(Real, Real, Real)>, u: (Real, Real, Real)) {
     }
 }
 
+/// The CSV column of angle j of a sample: 0 the base angle, j ≥ 1 joint j.
+fn angle_column(j: usize) -> String {
+    if j == 0 { "base_angle".into() } else { format!("q{j}") }
+}
+
 /// A pair's audit before any sample.
 fn empty_audit(pair: PairKind, names: &[&str]) -> PairAudit {
     let label = match pair {
@@ -239,18 +244,17 @@ impl<'m> StreamingAudit<'m> {
         let step = s.t - prev.t;
         let mut reason = (step > self.settings.max_step_ratio * median)
             .then(|| format!("a step of {step:.6} s, more than {} × the median step {median:.6} s", self.settings.max_step_ratio));
-        let angles = std::iter::once(("base_angle".to_string(), s.phi - prev.cfg.phi))
-            .chain(s.q.iter().zip(&prev.cfg.q).enumerate().map(|(j, (a, b))| (format!("q{}", j + 1), a - b)));
-        for (column, d) in angles {
+        let angles = std::iter::once(s.phi - prev.cfg.phi).chain(s.q.iter().zip(&prev.cfg.q).map(|(a, b)| a - b));
+        for (j, d) in angles.enumerate() {
             // A jump of a turn or more is no wrap of any 2π-wide convention: the joint moved
             // that far, and the interpolation cannot say how.
             if reason.is_none() && d.abs() >= std::f64::consts::TAU {
-                reason = Some(format!("{column} changes by {d:.3} rad, a turn or more"));
+                reason = Some(format!("{} changes by {d:.3} rad, a turn or more", angle_column(j)));
             } else if d.abs() > std::f64::consts::PI {
-                self.note_wrap(column.clone(), prev.t, d);
+                self.note_wrap(angle_column(j), prev.t, d);
             }
             if reason.is_none() && wrap(d).abs() > MAX_TURN {
-                reason = Some(format!("{column} turns {:.3} rad, more than π/2", wrap(d)));
+                reason = Some(format!("{} turns {:.3} rad, more than π/2", angle_column(j), wrap(d)));
             }
         }
         reason

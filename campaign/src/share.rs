@@ -10,7 +10,9 @@
 //! A shared run is run once, on the scenario *without* obstacles, so it is the same whichever
 //! case asks first; each case then gets a copy with its rows' obstacle columns restated for
 //! its own obstacles from the rows' poses ([`space_robot::Model::restate_obstacles`]): bit
-//! for bit the rows of its own run. The audit, judgement and record stay the case's own.
+//! for bit the rows of its own run. The audit of the run's self pairs, which no obstacle
+//! changes, is shared with it (made by the first case that asks); the audit of the obstacle
+//! pairs, the judgement and the record stay the case's own.
 //!
 //! Not shared: stages with `schedule = "auto"` (their plan depends on the obstacles; a
 //! planned stage's key is not among the counted ones, so it runs on its own), and keys that
@@ -26,6 +28,7 @@ use std::sync::{Arc, Mutex, OnceLock};
 use std::time::Instant;
 
 use judge::RunSource;
+use judge::audit::AuditReport;
 use rayon::prelude::*;
 use space_robot::run::{Progress, RunOutput, SimulationError};
 use space_robot::scenario::StageParams;
@@ -39,10 +42,13 @@ use crate::resolve::Sweep;
 /// Most shared runs held at once (a paper-size run of 60 s holds 6 001 rows, about 1 MB).
 pub const MAX_SHARED_RUNS: usize = 64;
 
-/// A run done once for every case with its key: who ran it, and what came out.
+/// A run done once for every case with its key: who ran it, what came out, and the audit of
+/// its self pairs (made by the first case that asks; `None` when it failed, and each case
+/// then audits its own to get the error).
 struct Shared {
     by: String,
     output: Result<RunOutput, SimulationError>,
+    self_pairs: OnceLock<Option<AuditReport>>,
 }
 
 /// A key's run and how many cases still need it.
@@ -176,14 +182,14 @@ impl RunSource for CaseRuns<'_> {
         progress: &dyn Progress,
     ) -> Result<RunOutput, SimulationError> {
         let id = sim.id();
-        let cell = self.cache.zip(run_key(scenario, &params.name, &id, &self.knobs)).and_then(|(c, k)| Some((c, c.cell(&k)?)));
+        let cell = self.shared_cell(scenario, params, &id);
         let Some((cache, cell)) = cell else { return sim.run(scenario, params, progress) };
         let start = Instant::now();
         let shared = cell.get_or_init(|| {
             cache.held.fetch_add(1, Ordering::SeqCst);
             let mut bare = scenario.clone();
             bare.obstacles.clear();
-            Shared { by: self.case.clone(), output: sim.run(&bare, params, progress) }
+            Shared { by: self.case.clone(), output: sim.run(&bare, params, progress), self_pairs: OnceLock::new() }
         });
         let mut output = shared.output.clone()?;
         Model::new(scenario).restate_obstacles(&mut output.trajectory.rows);
@@ -192,5 +198,24 @@ impl RunSource for CaseRuns<'_> {
             self.reused.lock().unwrap_or_else(|e| e.into_inner()).push((params.name.clone(), id, shared.by.clone()));
         }
         Ok(output)
+    }
+
+    fn shared_self_pairs(
+        &self,
+        sim: &dyn Simulator,
+        scenario: &Scenario,
+        params: &StageParams,
+        audit: &dyn Fn() -> Option<AuditReport>,
+    ) -> Option<AuditReport> {
+        let (_, cell) = self.shared_cell(scenario, params, &sim.id())?;
+        cell.get()?.self_pairs.get_or_init(audit).clone()
+    }
+}
+
+impl CaseRuns<'_> {
+    /// The cache and the cell of `model`'s run of stage `params`, when that run is shared.
+    fn shared_cell(&self, scenario: &Scenario, params: &StageParams, model: &str) -> Option<(&RunCache, Arc<OnceLock<Shared>>)> {
+        let cache = self.cache?;
+        Some((cache, cache.cell(&run_key(scenario, &params.name, model, &self.knobs)?)?))
     }
 }

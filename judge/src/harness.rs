@@ -12,7 +12,7 @@ use space_robot::simulator::Simulator;
 use space_robot::summary::RunSummary;
 use space_robot::{Limits, Scenario};
 
-use crate::audit::{AuditReport, AuditSettings, audit_model};
+use crate::audit::{AuditReport, AuditSettings, audit_model, audit_model_with_self_pairs, audit_self_pairs};
 use crate::criteria::{Judged, Tolerances, compare_pair, conservation};
 use crate::error::CompareError;
 use crate::external::ExternalRun;
@@ -64,6 +64,19 @@ pub trait RunSource: Sync {
         params: &StageParams,
         progress: &dyn Progress,
     ) -> Result<RunOutput, SimulationError>;
+
+    /// The audit of the self pairs of `sim`'s run of `params`, when this source shares one
+    /// between the runs it shares (no obstacle changes a self pair): `audit` makes it the
+    /// first time. `None` (the default): the harness audits the self pairs with the rest.
+    fn shared_self_pairs(
+        &self,
+        _sim: &dyn Simulator,
+        _scenario: &Scenario,
+        _params: &StageParams,
+        _audit: &dyn Fn() -> Option<AuditReport>,
+    ) -> Option<AuditReport> {
+        None
+    }
 }
 
 /// Runs every model now.
@@ -165,7 +178,12 @@ fn run_one(
         stage: at.params.name.clone(),
         source,
     })?;
-    let audit = audit_model(at.model, &output.trajectory, &AuditSettings::within(&at.opts.limits))?;
+    let settings = AuditSettings::within(&at.opts.limits);
+    let self_pairs = || audit_self_pairs(at.model, &output.trajectory, &settings).ok();
+    let audit = match source.shared_self_pairs(sim, at.scenario, at.params, &self_pairs) {
+        Some(shared) => audit_model_with_self_pairs(at.model, &output.trajectory, &settings, &shared)?,
+        None => audit_model(at.model, &output.trajectory, &settings)?,
+    };
     let tolerances = sim.tolerances();
     let mut conservation = conservation(&Judged { id: &id, trajectory: &output.trajectory, tolerances }, &at.opts.tolerances);
     if !momenta {

@@ -68,7 +68,20 @@ impl Shapes {
 
     /// Signed clearance between body k and obstacle i at time t, m.
     pub fn body_clearance(&self, kin: &Kinematics, k: usize, i: usize, t: Real) -> Real {
-        signed_distance(&self.body_pose(kin, k), &self.bodies[k], &self.obstacle_pose(i, t), &self.obstacles[i])
+        self.posed_body_clearance(&self.body_pose(kin, k), k, &self.obstacle_pose(i, t), i)
+    }
+
+    /// [`Shapes::body_clearance`] with the poses given (body k at `body`, obstacle i at
+    /// `obstacle`), for callers that query one pose many times, m.
+    pub fn posed_body_clearance(&self, body: &Pose, k: usize, obstacle: &Pose, i: usize) -> Real {
+        let gap = query::details::distance_support_map_support_map(&body.inv_mul(obstacle), &self.bodies[k], &self.obstacles[i]);
+        if gap > 0.0 { gap } else { penetration(body, &self.bodies[k], obstacle, &self.obstacles[i]) }
+    }
+
+    /// Signed clearance between bodies k1 and k2 at their poses `p1` and `p2`, m.
+    pub fn posed_body_body_clearance(&self, p1: &Pose, k1: usize, p2: &Pose, k2: usize) -> Real {
+        let gap = query::details::distance_cuboid_cuboid(&p1.inv_mul(p2), &self.bodies[k1], &self.bodies[k2]);
+        if gap > 0.0 { gap } else { penetration(p1, &self.bodies[k1], p2, &self.bodies[k2]) }
     }
 
     /// Least signed clearance over every body (base and links) to obstacle i at time t, m.
@@ -112,17 +125,22 @@ impl Shapes {
 
     /// Signed clearance between two robot bodies, m.
     pub fn body_body_clearance(&self, kin: &Kinematics, k1: usize, k2: usize) -> Real {
-        signed_distance(&self.body_pose(kin, k1), &self.bodies[k1], &self.body_pose(kin, k2), &self.bodies[k2])
+        self.posed_body_body_clearance(&self.body_pose(kin, k1), k1, &self.body_pose(kin, k2), k2)
     }
 }
 
 /// Signed distance between two convex shapes: the gap when apart, minus the penetration
-/// depth when overlapping, m.
+/// depth when overlapping, m. The [`Shapes`] queries call the same parry functions as
+/// `query::distance` would pick for a cuboid and a polygon or two cuboids, without its
+/// dispatch.
 pub fn signed_distance(pos1: &Pose, g1: &dyn Shape, pos2: &Pose, g2: &dyn Shape) -> Real {
     let gap = query::distance(pos1, g1, pos2, g2).expect("convex shape pairs are supported").distance;
-    if gap > 0.0 {
-        return gap;
-    }
+    if gap > 0.0 { gap } else { penetration(pos1, g1, pos2, g2) }
+}
+
+/// Minus the penetration depth of two convex shapes that touch or overlap (0 when they
+/// only touch), m.
+fn penetration(pos1: &Pose, g1: &dyn Shape, pos2: &Pose, g2: &dyn Shape) -> Real {
     match query::contact(pos1, g1, pos2, g2, 0.0) {
         Ok(Some(c)) => c.dist.min(0.0),
         _ => 0.0,
