@@ -96,6 +96,17 @@ impl<'a> Auditor<'a> {
         }
     }
 
+    /// A lower bound on [`Auditor::clearance`] of `pair`, without the exact distance, m.
+    pub fn bound(&self, pair: PairKind) -> Real {
+        let sh = &self.model.shapes;
+        match pair {
+            PairKind::Obstacle { body, obstacle } => {
+                sh.body_clearance_bound(&self.kin, body, obstacle, sh.obstacle_motions[obstacle].center_at(self.t))
+            }
+            PairKind::SelfPair { a, b } => sh.body_body_clearance_bound(&self.kin, a, b),
+        }
+    }
+
     /// Clearance of `pair` at fraction s of [`Auditor::span`] between configurations a and b.
     pub fn clearance_at(&mut self, a: &Config, b: &Config, s: Real, pair: PairKind) -> Real {
         let mut c = std::mem::replace(&mut self.scratch, Config::zeros(0));
@@ -106,27 +117,28 @@ impl<'a> Auditor<'a> {
         self.clearance(pair)
     }
 
-    /// Max displacement of any point of body k from a to b under linear interpolation:
-    /// D_k = |Δbase| + |Δφ| ρ_k + Σ_{j ≤ k} |Δq_j| ρ_{jk}.
-    pub fn displacement(&self, a: &Config, b: &Config, k: usize) -> Real {
-        let mut d = (b.base - a.base).norm() + wrap(b.phi - a.phi).abs() * self.rho_base[k];
-        for j in 1..=k {
-            d += wrap(b.q[j - 1] - a.q[j - 1]).abs() * self.rho_joint[k][j - 1];
+    /// Per body k, the max displacement of any point from a to b under linear interpolation,
+    /// into `d`: D_k = |Δbase| + |Δφ| ρ_k + Σ_{j ≤ k} |Δq_j| ρ_{jk}; and the same *relative to
+    /// the base* into `d_base`: Σ_{j ≤ k} |Δq_j| ρ_{jk} (0 for the base). A self pair's
+    /// clearance does not change when the whole robot moves rigidly, so its bound is taken in
+    /// the base's frame: a base that jumps far between samples does not make the search of a
+    /// self pair longer. `turns` is scratch for the joints' |Δq_j|.
+    pub fn displacements(&self, a: &Config, b: &Config, turns: &mut Vec<Real>, d: &mut [Real], d_base: &mut [Real]) {
+        turns.clear();
+        turns.extend(a.q.iter().zip(&b.q).map(|(qa, qb)| wrap(qb - qa).abs()));
+        let (moved, turned) = ((b.base - a.base).norm(), wrap(b.phi - a.phi).abs());
+        for k in 0..d.len() {
+            let mut dk = moved + turned * self.rho_base[k];
+            for j in 1..=k {
+                dk += turns[j - 1] * self.rho_joint[k][j - 1];
+            }
+            d[k] = dk;
+            d_base[k] = (1..=k).map(|j| turns[j - 1] * self.rho_joint[k][j - 1]).sum();
         }
-        d
-    }
-
-    /// Max displacement of any point of body k *relative to the base* from a to b:
-    /// Σ_{j ≤ k} |Δq_j| ρ_{jk} (0 for the base). A self pair's clearance does not change
-    /// when the whole robot moves rigidly, so its bound is taken in the base's frame: a
-    /// base that jumps far between samples does not make the search of a self pair longer.
-    pub fn displacement_in_base(&self, a: &Config, b: &Config, k: usize) -> Real {
-        (1..=k).map(|j| wrap(b.q[j - 1] - a.q[j - 1]).abs() * self.rho_joint[k][j - 1]).sum()
     }
 
     /// Max displacement of any point of either shape of `pair` over an interval of `dt`,
-    /// from the per-body bounds `d` ([`Auditor::displacement`] of each body), `d_base`
-    /// ([`Auditor::displacement_in_base`]) and, for an obstacle, its point-speed bound × dt.
+    /// from the per-body bounds `d` (from [`Auditor::displacements`]), `d_base` and, for an obstacle, its point-speed bound × dt.
     /// Every part shrinks in proportion on any sub-interval (the robot's coordinates move
     /// linearly in time, the obstacle's speed bound holds at every time), which the search's
     /// certificate relies on.

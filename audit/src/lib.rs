@@ -11,6 +11,13 @@
 //! contact intervals (clearance < 0, ends at the interpolated zero crossings, merged across
 //! gaps shorter than the merge gap) and the least clearance and when.
 //!
+//! Parry's distance is computed at a sample only where it can change that: a lower bound
+//! from shapes that hold the two (bounding circles, a link's capsule; valid when they
+//! overlap too) stands for it where the bound is positive and above the pair's least
+//! clearance so far, until a contact next to it or a search between samples needs the exact
+//! value. The figures are those of the exact distance at every sample, bit for bit
+//! (tests/bounds_change_no_figure.rs); only the count of evaluations differs.
+//!
 //! # What is checked between samples, and how it is conservative
 //!
 //! **Motion model.** Between two consecutive samples the robot is assumed to move with its

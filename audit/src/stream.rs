@@ -24,12 +24,15 @@ pub const MEDIAN_WINDOW: usize = 1000;
 /// direction ambiguous, so the interval is reported as a coarse span.
 pub const MAX_TURN: Real = std::f64::consts::FRAC_PI_2;
 
-/// One audited sample: time, configuration and the sampled clearance of every pair.
+/// One audited sample: time, configuration and the clearance of every pair, exact or a lower
+/// bound (see [`StreamingAudit`]).
 #[derive(Debug, Clone)]
 struct Point {
     t: Real,
     cfg: Config,
     clear: Vec<Real>,
+    /// Whether `clear[i]` is the exact clearance (else a positive lower bound).
+    exact: Vec<bool>,
 }
 
 /// Per obstacle, the streamed barrier check and the optional plot series.
@@ -70,6 +73,15 @@ pub(crate) enum Part {
 /// The streamed audit. Every entry point ([`crate::audit_model`], [`crate::audit_reader`])
 /// runs through it.
 ///
+/// A pair's exact clearance is computed at a sample only where it can change the report: a
+/// cheap lower bound ([`Auditor::bound`]) stands for it when the bound is positive, not below
+/// the pair's least clearance so far, and the pair was clear at the sample before; the least
+/// clearance to each obstacle is exact at every sample (bodies queried in the order of their
+/// bounds, as [`space_robot::obstacles::Shapes::robot_clearance`]). A bound at a sample next
+/// to a contact is made exact before the contact's end is interpolated, and one in an interval
+/// not certified by the bounds before the interval is searched: the report is the one exact
+/// clearances everywhere give, but for the count of evaluations.
+///
 /// The first [`MEDIAN_WINDOW`] + 1 samples are held back until the median step is known;
 /// then each step is compared with `max_step_ratio` × that median.
 pub struct StreamingAudit<'m> {
@@ -97,6 +109,8 @@ pub struct StreamingAudit<'m> {
     body_displacement: Vec<Real>,
     /// Per body, the same relative to the base (for the self pairs), m.
     base_frame_displacement: Vec<Real>,
+    /// Per joint, its turn over the current sample interval (scratch), rad.
+    turns: Vec<Real>,
     samples: usize,
     /// Samples pushed, the warm-up included.
     pushed: u64,
@@ -170,6 +184,7 @@ impl<'m> StreamingAudit<'m> {
             spare: None,
             body_displacement: vec![0.0; n + 1],
             base_frame_displacement: vec![0.0; n + 1],
+            turns: Vec::with_capacity(n),
             samples: 0,
             pushed: 0,
             first_t: 0.0,
@@ -220,15 +235,19 @@ impl<'m> StreamingAudit<'m> {
             self.first_t = s.t;
         }
         let mut cur =
-            self.spare.take().unwrap_or_else(|| Point { t: 0.0, cfg: Config::zeros(s.q.len()), clear: vec![0.0; self.pairs.len()] });
+            self.spare.take().unwrap_or_else(|| Point { t: 0.0, cfg: Config::zeros(s.q.len()), clear: Vec::new(), exact: Vec::new() });
         (cur.t, cur.cfg.base, cur.cfg.phi) = (s.t, s.base, s.phi);
         cur.cfg.q.copy_from_slice(&s.q);
-        self.sample_pairs(&mut cur, s)?;
+        let mut prev = prev;
+        self.sample_pairs(&mut cur, prev.as_ref(), s)?;
         self.sample_obstacles(&cur, s)?;
-        if let (Some(prev), true) = (&prev, self.settings.continuous) {
-            match coarse {
-                Some(reason) => self.coarse.push(CoarseSpan { start: prev.t, end: cur.t, reason }),
-                None => self.between_all(prev, &cur),
+        if let Some(prev) = &mut prev {
+            self.settle(prev, &cur);
+            if self.settings.continuous {
+                match coarse {
+                    Some(reason) => self.coarse.push(CoarseSpan { start: prev.t, end: cur.t, reason }),
+                    None => self.between_all(prev, &mut cur),
+                }
             }
         }
         self.samples += 1;
@@ -267,26 +286,81 @@ impl<'m> StreamingAudit<'m> {
         }
     }
 
-    /// The clearance of every pair at the sample, their minima and sampled intervals.
-    fn sample_pairs(&mut self, cur: &mut Point, s: &Sample) -> Result<(), AuditError> {
-        let geometry = |what: String| AuditError::from(TrajectoryError::NonFiniteGeometry { line: s.line, what });
+    /// The clearance of every pair at the sample (exact, or a bound where it cannot change
+    /// the report) and their minima.
+    fn sample_pairs(&mut self, cur: &mut Point, prev: Option<&Point>, s: &Sample) -> Result<(), AuditError> {
         self.au.set(&cur.cfg, s.t);
         if let Some(j) = self.au.kin.points.iter().position(|p| !(p.x.is_finite() && p.y.is_finite())) {
-            return Err(geometry(format!("joint point {}", j + 1)));
+            let what = format!("joint point {}", j + 1);
+            return Err(TrajectoryError::NonFiniteGeometry { line: s.line, what }.into());
         }
-        for (i, p) in self.pairs.iter().enumerate() {
-            let c = self.au.clearance(*p);
-            if !c.is_finite() {
-                return Err(geometry(format!("the clearance {}", self.audits[i].label)));
+        cur.clear.clear();
+        cur.clear.extend(self.pairs.iter().map(|p| self.au.bound(*p)));
+        cur.exact.clear();
+        cur.exact.resize(self.pairs.len(), false);
+        for i in 0..self.pairs.len() {
+            let b = cur.clear[i];
+            let was_contact = prev.is_some_and(|p| p.clear[i] < 0.0);
+            if !(b > 0.0 && b > self.audits[i].min_clearance) || was_contact {
+                self.exact(cur, i, s)?;
             }
-            cur.clear[i] = c;
-            let a = &mut self.audits[i];
-            if c < a.min_clearance {
-                (a.min_clearance, a.min_at) = (c, s.t);
-            }
-            self.sampled[i].push(s.t, c);
+        }
+        let n_body = self.model.robot.n + 1;
+        for o in 0..self.obstacles.len() {
+            self.least_to_obstacle(cur, o * n_body..(o + 1) * n_body, s)?;
         }
         Ok(())
+    }
+
+    /// Makes the least clearance over pairs `range` (one obstacle's bodies) exact: the pairs
+    /// in the order of their bounds, until a bound is not below the least found.
+    fn least_to_obstacle(&mut self, cur: &mut Point, range: std::ops::Range<usize>, s: &Sample) -> Result<(), AuditError> {
+        let mut least = range.clone().filter(|&i| cur.exact[i]).map(|i| cur.clear[i]).fold(Real::INFINITY, Real::min);
+        let mut order: Vec<usize> = range.filter(|&i| !cur.exact[i]).collect();
+        order.sort_by(|&a, &b| cur.clear[a].total_cmp(&cur.clear[b]));
+        for i in order {
+            if cur.clear[i] >= least {
+                break;
+            }
+            least = least.min(self.exact(cur, i, s)?);
+        }
+        Ok(())
+    }
+
+    /// Pair i's exact clearance at the current sample, kept in `cur` and its minimum.
+    fn exact(&mut self, cur: &mut Point, i: usize, s: &Sample) -> Result<Real, AuditError> {
+        let c = self.au.clearance(self.pairs[i]);
+        if !c.is_finite() {
+            let what = format!("the clearance {}", self.audits[i].label);
+            return Err(TrajectoryError::NonFiniteGeometry { line: s.line, what }.into());
+        }
+        (cur.clear[i], cur.exact[i]) = (c, true);
+        let a = &mut self.audits[i];
+        if c < a.min_clearance {
+            (a.min_clearance, a.min_at) = (c, s.t);
+        }
+        Ok(c)
+    }
+
+    /// Pair i's exact clearance at `p`, kept in `p` (no minimum: a bound stood for it only
+    /// where the exact value cannot be a new least one).
+    fn exact_at(&mut self, p: &mut Point, i: usize) -> Real {
+        if !p.exact[i] {
+            self.au.set(&p.cfg, p.t);
+            (p.clear[i], p.exact[i]) = (self.au.clearance(self.pairs[i]), true);
+        }
+        p.clear[i]
+    }
+
+    /// `prev`'s clearances into the sampled intervals, now that `cur` is known: a bound next
+    /// to a contact at `cur` is made exact first (the contact's end is interpolated from it).
+    fn settle(&mut self, prev: &mut Point, cur: &Point) {
+        for i in 0..self.pairs.len() {
+            if cur.clear[i] < 0.0 {
+                self.exact_at(prev, i);
+            }
+            self.sampled[i].push(prev.t, prev.clear[i]);
+        }
     }
 
     /// The barrier check per obstacle and the check of the file's derived columns.
@@ -328,12 +402,10 @@ impl<'m> StreamingAudit<'m> {
         Ok(())
     }
 
-    /// The search between `prev` and `cur` of every pair not in contact at both.
-    fn between_all(&mut self, prev: &Point, cur: &Point) {
-        for k in 0..self.body_displacement.len() {
-            self.body_displacement[k] = self.au.displacement(&prev.cfg, &cur.cfg, k);
-            self.base_frame_displacement[k] = self.au.displacement_in_base(&prev.cfg, &cur.cfg, k);
-        }
+    /// The search between `prev` and `cur` of every pair not in contact at both; bounds that
+    /// do not certify an interval are made exact first.
+    fn between_all(&mut self, prev: &mut Point, cur: &mut Point) {
+        self.au.displacements(&prev.cfg, &cur.cfg, &mut self.turns, &mut self.body_displacement, &mut self.base_frame_displacement);
         for i in 0..self.pairs.len() {
             let (c0, c1) = (prev.clear[i], cur.clear[i]);
             if c0 < 0.0 && c1 < 0.0 {
@@ -341,12 +413,16 @@ impl<'m> StreamingAudit<'m> {
             }
             let d = self.au.pair_displacement(&self.body_displacement, &self.base_frame_displacement, self.pairs[i], cur.t - prev.t);
             self.au.stats.intervals += 1;
-            self.au.span = (prev.t, cur.t);
-            if c0 > 0.0 && c1 > 0.0 && c0 + c1 > d {
-                self.au.stats.certified_at_once += 1;
-                continue;
+            let certified = |c0: Real, c1: Real| c0 > 0.0 && c1 > 0.0 && c0 + c1 > d;
+            if !certified(c0, c1) {
+                let c = (self.exact_at(prev, i), self.exact_at(cur, i));
+                self.au.span = (prev.t, cur.t);
+                if !certified(c.0, c.1) {
+                    self.between(prev, cur, i, d);
+                    continue;
+                }
             }
-            self.between(prev, cur, i, d);
+            self.au.stats.certified_at_once += 1;
         }
     }
 
@@ -397,6 +473,9 @@ impl<'m> StreamingAudit<'m> {
         }
         let Some(last) = &self.prev else { return Err(TrajectoryError::Empty.into()) };
         let span = (self.first_t, last.t);
+        for (i, sampled) in self.sampled.iter_mut().enumerate() {
+            sampled.push(last.t, last.clear[i]);
+        }
         let g = self.settings.merge_gap;
         let mut audits: Vec<PairAudit> = self
             .audits

@@ -59,7 +59,8 @@ fn a_rigid_leap_far_from_the_obstacles_needs_no_search() {
     let r = audit_model(&model, &traj, &AuditSettings::default()).unwrap();
     let c = &r.continuous;
     assert_eq!(c.certified_at_once, c.intervals, "{c:?}");
-    assert_eq!(c.distance_evals, samples as u64 * PAIRS, "{c:?}");
+    // No search: at most one exact distance per pair and sample (fewer where a bound decides).
+    assert!(c.distance_evals <= samples as u64 * PAIRS, "{c:?}");
     assert!(r.certified_clear && c.search_budget_spent_at.is_none());
 }
 

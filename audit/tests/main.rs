@@ -13,4 +13,5 @@ mod audit_hostile_input;
 mod audit_reads_other_tools;
 mod audit_self_collision;
 mod audit_streaming;
+mod bounds_change_no_figure;
 mod the_audit_misses_nothing_brute_force_finds;

@@ -51,7 +51,7 @@ impl SplitJacobian for BondGraphModel {
         grad: &mut [Vec<Real>],
         enters: &mut Vec<(usize, usize, Real)>,
     ) -> usize {
-        let (l, robot, pid) = (&self.layout, &self.model.robot, &self.model.controller.pid);
+        let l = &self.layout;
         let n = l.n;
         flows(self, x, ws);
         let out = efforts(self, t, x, modes, ws);
@@ -62,7 +62,6 @@ impl SplitJacobian for BondGraphModel {
         let (ib, iz) = (l.base_position(), l.integral());
         let pts = &ws.kin.points;
         let base = Vec2::new(x[ib], x[ib + 1]);
-        let seg = |k: usize| if k == 0 { pts[0] - base } else { pts[k] - pts[k - 1] };
         let ep = if modes.has_active() {
             let [a, b] = modes.active;
             *s = [ws.tau[a - 1], ws.tau[b - 1], out.z_dot.x, out.z_dot.y];
@@ -76,18 +75,41 @@ impl SplitJacobian for BondGraphModel {
         for d in 0..2 {
             grad[ep + d][ib + d] = -1.0;
             for k in 0..=n {
-                grad[ep + d][l.angle(k)] = -perp(seg(k))[d];
+                grad[ep + d][l.angle(k)] = -perp(segment(pts, base, k))[d];
             }
             enters.push((ep + d, iz + d, 1.0));
         }
         if !modes.has_active() {
             return 2;
         }
+        self.torque_gradients(ws, base, out.force, modes.active, grad, enters);
+        4
+    }
+}
+
+/// The segment s_k body k spans: base CM to joint 1, joint k to joint k + 1.
+fn segment(pts: &[Vec2], base: Vec2, k: usize) -> Vec2 {
+    if k == 0 { pts[0] - base } else { pts[k] - pts[k - 1] }
+}
+
+impl BondGraphModel {
+    /// The gradients of the driven-joint torques τ_a, τ_b (rows 0 and 1 of `grad`), each
+    /// turning its link and reacting on the body before, given the controller's force `f`.
+    fn torque_gradients(
+        &self,
+        ws: &Workspace,
+        base: Vec2,
+        f: Vec2,
+        active: [usize; 2],
+        grad: &mut [Vec<Real>],
+        enters: &mut Vec<(usize, usize, Real)>,
+    ) {
+        let (l, robot, pid) = (&self.layout, &self.model.robot, &self.model.controller.pid);
+        let (ib, iz) = (l.base_position(), l.integral());
         // τ = c · F with c = ẑ × (p_tip − p_j) = Σ_{k ≥ j} ẑ × s_k and
         // F = K_P (p_ref − p_tip) + K_I z + K_D (v_ref − v_tip).
-        let f = out.force;
         let tip = ws.kin.tip();
-        for (i, &j) in modes.active.iter().enumerate() {
+        for (i, &j) in active.iter().enumerate() {
             let c = perp(tip - ws.kin.joint(j));
             let g = &mut grad[i];
             for d in 0..2 {
@@ -95,8 +117,8 @@ impl SplitJacobian for BondGraphModel {
                 g[iz + d] = pid.ki * c[d];
                 g[l.momentum(0) + d] = -pid.kd / robot.body_mass(0) * c[d];
             }
-            for k in 0..=n {
-                let s = seg(k);
+            for k in 0..=l.n {
+                let s = segment(&ws.kin.points, base, k);
                 let df_dpsi = -pid.kp * perp(s) + pid.kd * ws.omega[k] * s;
                 g[l.angle(k)] = c.dot(&df_dpsi) - if k >= j { s.dot(&f) } else { 0.0 };
                 g[l.momentum(k) + 2] = -pid.kd / robot.body_inertia(k) * c.dot(&perp(s));
@@ -105,7 +127,6 @@ impl SplitJacobian for BondGraphModel {
             enters.push((i, l.momentum(j) + 2, 1.0));
             enters.push((i, l.momentum(j - 1) + 2, -1.0));
         }
-        4
     }
 }
 

@@ -302,6 +302,23 @@ impl Vary {
         }
         Ok(found.pop().expect("one").1)
     }
+
+    /// The spread of the varied key at `at` (`vary[i]`), its key new to `seen` and its values checked.
+    fn checked_spread(&self, at: &str, seen: &mut std::collections::HashSet<String>) -> Result<Spread, SweepError> {
+        if self.key.trim().is_empty() || self.key.len() > 200 {
+            return Err(SweepError::invalid(
+                format!("{at}.key"),
+                format!("{:?}", self.key),
+                "must be a dotted path of at most 200 characters",
+            ));
+        }
+        if !seen.insert(self.key.clone()) {
+            return Err(SweepError::invalid(format!("{at}.key"), &self.key, "is varied twice"));
+        }
+        let s = self.spread(&format!("{at}.key"))?;
+        check_spread(at, &s)?;
+        Ok(s)
+    }
 }
 
 fn finite(key: &str, v: f64) -> Result<(), SweepError> {
@@ -330,6 +347,22 @@ impl SweepFile {
     /// Checks every value that does not depend on the base scenario and returns each key's
     /// spread.
     pub fn validate(&self) -> Result<Vec<Spread>, SweepError> {
+        self.validate_header()?;
+        let mut seen = std::collections::HashSet::new();
+        let mut spreads = Vec::new();
+        for (i, v) in self.vary.iter().enumerate() {
+            spreads.push(v.checked_spread(&format!("vary[{i}]"), &mut seen)?);
+        }
+        let random = spreads.iter().any(Spread::is_random);
+        if self.samples > 1 && !random {
+            return Err(SweepError::invalid("samples", self.samples, "more than one sample needs a key with uniform, normal or lhs"));
+        }
+        self.check_case_count(&spreads)?;
+        Ok(spreads)
+    }
+
+    /// Checks the name, the number of varied keys, the samples and the tolerances.
+    fn validate_header(&self) -> Result<(), SweepError> {
         if self.name.chars().count() > space_robot::scenario::MAX_NAME_CHARS {
             return Err(SweepError::invalid("name", self.name.chars().take(40).collect::<String>() + "…", "longer than 100 characters"));
         }
@@ -356,63 +389,11 @@ impl SweepFile {
                 return Err(SweepError::invalid(k, v, "must be a finite number > 0"));
             }
         }
-        let mut seen = std::collections::HashSet::new();
-        let mut spreads = Vec::new();
-        for (i, v) in self.vary.iter().enumerate() {
-            let at = format!("vary[{i}]");
-            if v.key.trim().is_empty() || v.key.len() > 200 {
-                return Err(SweepError::invalid(
-                    format!("{at}.key"),
-                    format!("{:?}", v.key),
-                    "must be a dotted path of at most 200 characters",
-                ));
-            }
-            if !seen.insert(v.key.clone()) {
-                return Err(SweepError::invalid(format!("{at}.key"), &v.key, "is varied twice"));
-            }
-            let s = v.spread(&format!("{at}.key"))?;
-            match &s {
-                Spread::Values(vals) => {
-                    if vals.is_empty() || vals.len() > MAX_VALUES {
-                        return Err(SweepError::invalid(format!("{at}.values"), vals.len(), format!("needs 1..={MAX_VALUES} entries")));
-                    }
-                    for (j, x) in vals.iter().enumerate() {
-                        check_value(&format!("{at}.values[{j}]"), x)?;
-                    }
-                }
-                Spread::Grid(g) => {
-                    finite(&format!("{at}.grid.from"), g.from)?;
-                    finite(&format!("{at}.grid.to"), g.to)?;
-                    if !(1..=MAX_VALUES).contains(&g.steps) {
-                        return Err(SweepError::invalid(format!("{at}.grid.steps"), g.steps, format!("must lie in 1..={MAX_VALUES}")));
-                    }
-                }
-                Spread::Uniform(r) | Spread::Lhs(r) => {
-                    let name = if matches!(s, Spread::Lhs(_)) { "lhs" } else { "uniform" };
-                    finite(&format!("{at}.{name}.low"), r.low)?;
-                    finite(&format!("{at}.{name}.high"), r.high)?;
-                    if r.high <= r.low {
-                        return Err(SweepError::invalid(
-                            format!("{at}.{name}.high"),
-                            r.high,
-                            format!("must be greater than low = {}", r.low),
-                        ));
-                    }
-                }
-                Spread::Normal(n) => {
-                    finite(&format!("{at}.normal.mean"), n.mean)?;
-                    finite(&format!("{at}.normal.sd"), n.sd)?;
-                    if n.sd <= 0.0 {
-                        return Err(SweepError::invalid(format!("{at}.normal.sd"), n.sd, "must be > 0"));
-                    }
-                }
-            }
-            spreads.push(s);
-        }
-        let random = spreads.iter().any(Spread::is_random);
-        if self.samples > 1 && !random {
-            return Err(SweepError::invalid("samples", self.samples, "more than one sample needs a key with uniform, normal or lhs"));
-        }
+        Ok(())
+    }
+
+    /// Refuses a sweep of more than [`MAX_CASES`] cases, naming the key that passes it.
+    fn check_case_count(&self, spreads: &[Spread]) -> Result<(), SweepError> {
         let mut total: usize = self.samples;
         for (i, s) in spreads.iter().enumerate() {
             let n = match s {
@@ -424,8 +405,45 @@ impl SweepFile {
                 SweepError::invalid(format!("vary[{i}]"), &self.vary[i].key, format!("the sweep would have more than {MAX_CASES} cases"))
             })?;
         }
-        Ok(spreads)
+        Ok(())
     }
+}
+
+/// Checks a spread's numbers: finite, its ranges non-empty, its lists and grids not too long.
+fn check_spread(at: &str, s: &Spread) -> Result<(), SweepError> {
+    match s {
+        Spread::Values(vals) => {
+            if vals.is_empty() || vals.len() > MAX_VALUES {
+                return Err(SweepError::invalid(format!("{at}.values"), vals.len(), format!("needs 1..={MAX_VALUES} entries")));
+            }
+            for (j, x) in vals.iter().enumerate() {
+                check_value(&format!("{at}.values[{j}]"), x)?;
+            }
+        }
+        Spread::Grid(g) => {
+            finite(&format!("{at}.grid.from"), g.from)?;
+            finite(&format!("{at}.grid.to"), g.to)?;
+            if !(1..=MAX_VALUES).contains(&g.steps) {
+                return Err(SweepError::invalid(format!("{at}.grid.steps"), g.steps, format!("must lie in 1..={MAX_VALUES}")));
+            }
+        }
+        Spread::Uniform(r) | Spread::Lhs(r) => {
+            let name = if matches!(s, Spread::Lhs(_)) { "lhs" } else { "uniform" };
+            finite(&format!("{at}.{name}.low"), r.low)?;
+            finite(&format!("{at}.{name}.high"), r.high)?;
+            if r.high <= r.low {
+                return Err(SweepError::invalid(format!("{at}.{name}.high"), r.high, format!("must be greater than low = {}", r.low)));
+            }
+        }
+        Spread::Normal(n) => {
+            finite(&format!("{at}.normal.mean"), n.mean)?;
+            finite(&format!("{at}.normal.sd"), n.sd)?;
+            if n.sd <= 0.0 {
+                return Err(SweepError::invalid(format!("{at}.normal.sd"), n.sd, "must be > 0"));
+            }
+        }
+    }
+    Ok(())
 }
 
 /// Values of a `values` list: numbers finite, nesting shallow, text short.

@@ -188,74 +188,88 @@ struct Counts {
 /// Most worst cases listed.
 const WORST: usize = 25;
 
+impl Worst {
+    /// Stage `s` of case `r`, with its sort key: the largest tip difference, or infinity when
+    /// the stage did not end well.
+    fn of(r: &CaseRecord, s: &StageRecord, dir: &Path) -> (f64, Worst) {
+        let diff = s.pairs.iter().filter_map(|p| p.max_tip_difference).fold(f64::NEG_INFINITY, f64::max);
+        let key = if s.status != Status::Ok { f64::INFINITY } else { diff };
+        let worst = Worst {
+            id: r.id.clone(),
+            report: dir.join("reports").join(&r.id).join("report.html").is_file(),
+            stage: s.stage.clone(),
+            values: r.values.iter().map(|v| format!("{} = {}", v.key, v.value)).collect::<Vec<_>>().join(", "),
+            status: s.status.as_str(),
+            diff: if diff.is_finite() { number(diff) } else { String::new() },
+            failing: s.criteria.iter().filter(|c| !c.pass).map(|c| format!("{}: {}", c.of, c.name)).collect::<Vec<_>>().join("; "),
+            message: s.message.clone(),
+        };
+        (key, worst)
+    }
+}
+
+/// The [`WORST`] worst stages of every case, worst first; ties in case order.
+fn worst_cases(records: &[CaseRecord], dir: &Path) -> Vec<Worst> {
+    let mut worst: Vec<(f64, Worst)> = records.iter().flat_map(|r| r.stages.iter().map(move |s| Worst::of(r, s, dir))).collect();
+    // The sort is stable.
+    worst.sort_by(|a, b| b.0.total_cmp(&a.0));
+    worst.truncate(WORST);
+    worst.into_iter().map(|w| w.1).collect()
+}
+
+impl Counts {
+    /// How the records' runs of stage `st` ended.
+    fn of(st: &str, records: &[CaseRecord]) -> Counts {
+        let rows: Vec<&StageRecord> = records.iter().filter_map(|r| r.stages.iter().find(|s| s.stage == st)).collect();
+        let ok: Vec<&&StageRecord> = rows.iter().filter(|s| s.status == Status::Ok).collect();
+        Counts {
+            stage: st.to_string(),
+            rows: rows.len(),
+            ok: ok.len(),
+            agree: ok.iter().filter(|s| s.agree == Some(true)).count(),
+            disagree: ok.iter().filter(|s| s.agree == Some(false)).count(),
+            contact: ok.iter().filter(|s| s.contact == Some(true)).count(),
+            unplanned: rows.iter().filter(|s| s.status == Status::Unplanned).count(),
+            invalid: rows.iter().filter(|s| s.status == Status::Invalid).count(),
+            failed: rows.iter().filter(|s| s.status == Status::Failed).count(),
+        }
+    }
+}
+
+/// A picture as the page template shows it.
+#[derive(Serialize)]
+struct Fig<'a> {
+    svg: &'a str,
+    title: &'a str,
+}
+
+/// The outcome maps (`maps`) or the other pictures.
+fn figs(pictures: &[Picture], maps: bool) -> Vec<Fig<'_>> {
+    pictures.iter().filter(|p| p.name.starts_with("map-") == maps).map(|p| Fig { svg: &p.svg, title: &p.title }).collect()
+}
+
+/// What the page template is given.
+#[derive(Serialize)]
+struct Page<'a> {
+    name: &'a str,
+    records: usize,
+    total: usize,
+    models: String,
+    stages: String,
+    keys: String,
+    counts: Vec<Counts>,
+    maps: Vec<Fig<'a>>,
+    map_keys: String,
+    histograms: Vec<Fig<'a>>,
+    worst: Vec<Worst>,
+}
+
 /// The page (its pictures inline).
 /// A case's id is a link where its report exists in `dir` (`xcheck sweep report` writes it).
 pub fn page(sweep: &Sweep, records: &[CaseRecord], pictures: &[Picture], dir: &Path) -> Result<String, SweepError> {
-    let mut worst: Vec<(f64, Worst)> = Vec::new();
-    for r in records {
-        for s in &r.stages {
-            let diff = s.pairs.iter().filter_map(|p| p.max_tip_difference).fold(f64::NEG_INFINITY, f64::max);
-            let key = if s.status != Status::Ok { f64::INFINITY } else { diff };
-            worst.push((
-                key,
-                Worst {
-                    id: r.id.clone(),
-                    report: dir.join("reports").join(&r.id).join("report.html").is_file(),
-                    stage: s.stage.clone(),
-                    values: r.values.iter().map(|v| format!("{} = {}", v.key, v.value)).collect::<Vec<_>>().join(", "),
-                    status: s.status.as_str(),
-                    diff: if diff.is_finite() { number(diff) } else { String::new() },
-                    failing: s.criteria.iter().filter(|c| !c.pass).map(|c| format!("{}: {}", c.of, c.name)).collect::<Vec<_>>().join("; "),
-                    message: s.message.clone(),
-                },
-            ));
-        }
-    }
-    // Worst first; ties in case order (the sort is stable).
-    worst.sort_by(|a, b| b.0.total_cmp(&a.0));
-    worst.truncate(WORST);
-    let counts: Vec<Counts> = sweep
-        .stages
-        .iter()
-        .map(|st| {
-            let rows: Vec<&StageRecord> = records.iter().filter_map(|r| r.stages.iter().find(|s| &s.stage == st)).collect();
-            let ok: Vec<&&StageRecord> = rows.iter().filter(|s| s.status == Status::Ok).collect();
-            Counts {
-                stage: st.clone(),
-                rows: rows.len(),
-                ok: ok.len(),
-                agree: ok.iter().filter(|s| s.agree == Some(true)).count(),
-                disagree: ok.iter().filter(|s| s.agree == Some(false)).count(),
-                contact: ok.iter().filter(|s| s.contact == Some(true)).count(),
-                unplanned: rows.iter().filter(|s| s.status == Status::Unplanned).count(),
-                invalid: rows.iter().filter(|s| s.status == Status::Invalid).count(),
-                failed: rows.iter().filter(|s| s.status == Status::Failed).count(),
-            }
-        })
-        .collect();
-    #[derive(Serialize)]
-    struct Fig<'a> {
-        svg: &'a str,
-        title: &'a str,
-    }
-    let figs = |maps: bool| -> Vec<Fig> {
-        pictures.iter().filter(|p| p.name.starts_with("map-") == maps).map(|p| Fig { svg: &p.svg, title: &p.title }).collect()
-    };
+    let worst = worst_cases(records, dir);
+    let counts: Vec<Counts> = sweep.stages.iter().map(|st| Counts::of(st, records)).collect();
     let numeric: Vec<&str> = numeric_keys(sweep, records).into_iter().take(2).map(|j| sweep.file.vary[j].key.as_str()).collect();
-    #[derive(Serialize)]
-    struct Page<'a> {
-        name: &'a str,
-        records: usize,
-        total: usize,
-        models: String,
-        stages: String,
-        keys: String,
-        counts: Vec<Counts>,
-        maps: Vec<Fig<'a>>,
-        map_keys: String,
-        histograms: Vec<Fig<'a>>,
-        worst: Vec<Worst>,
-    }
     let ctx = minijinja::Value::from(minijinja::value::Serde(Page {
         name: &sweep.file.name,
         records: records.len(),
@@ -264,10 +278,10 @@ pub fn page(sweep: &Sweep, records: &[CaseRecord], pictures: &[Picture], dir: &P
         stages: sweep.stages.join(", "),
         keys: sweep.file.vary.iter().map(|v| v.key.as_str()).collect::<Vec<_>>().join(", "),
         counts,
-        maps: figs(true),
+        maps: figs(pictures, true),
         map_keys: numeric.join(" and "),
-        histograms: figs(false),
-        worst: worst.into_iter().map(|w| w.1).collect(),
+        histograms: figs(pictures, false),
+        worst,
     }));
     let mut env = minijinja::Environment::new();
     env.add_template("sweep.html.j2", include_str!("../templates/sweep.html.j2")).expect("the sweep template parses");

@@ -11,7 +11,7 @@ use space_robot::simulator::Simulator;
 
 use crate::scenario::Scenario as PyScenario;
 use crate::simulate::{Solver, Trajectory, simulation_error};
-use crate::{OutputError, ScenarioError, chain, guarded, limits_of, provenance, run_detached, value_error};
+use crate::{Cancel, OutputError, ScenarioError, chain, guarded, limits_of, provenance, run_detached, value_error};
 
 /// A comparison error as its exception, by its class ([`space_robot::Classify`]): bad
 /// input a `ValueError`, a run that failed a `SimulationError`, writing an `OutputError`.
@@ -146,6 +146,121 @@ impl CompareReport {
     }
 }
 
+/// An outside run as Python passes it: name, file, stage, label.
+type ExternalTuple = (String, std::path::PathBuf, Option<String>, Option<String>);
+
+/// The scenario validated against `l`, once every stage named is found in it.
+fn checked_scenario(scenario: &PyScenario, l: &space_robot::Limits, stages: Option<&[String]>) -> PyResult<Scenario> {
+    let s = scenario.inner.clone();
+    s.validate_with(l).map_err(|e| ScenarioError::new_err(chain(&e)))?;
+    for name in stages.into_iter().flatten() {
+        s.stage(name).map_err(|e| ScenarioError::new_err(chain(&e)))?;
+    }
+    Ok(s)
+}
+
+/// The outside runs' specifications from Python's tuples.
+fn external_specs(external: Option<Vec<ExternalTuple>>) -> Vec<judge::ExternalSpec> {
+    external.unwrap_or_default().into_iter().map(|(name, file, stage, label)| judge::ExternalSpec { name, file, stage, label }).collect()
+}
+
+/// Reads the outside runs of the stages compared, their names kept apart from every model's.
+fn read_external(
+    specs: &[judge::ExternalSpec],
+    s: &Scenario,
+    stages: Option<&[String]>,
+    ids: &[String],
+    l: &space_robot::Limits,
+) -> PyResult<Vec<Arc<judge::ExternalRun>>> {
+    let compared: Vec<String> = stages.map_or_else(|| s.stages.iter().map(|st| st.name.clone()).collect(), <[String]>::to_vec);
+    let mut taken: Vec<String> = judge::Registry::builtin().ids().into_iter().map(String::from).collect();
+    taken.extend(ids.iter().cloned());
+    judge::read_external(specs, s, &compared, &taken, &Default::default(), l).map_err(compare_error)
+}
+
+/// The `xcheck compare` command line of this call (for the provenance).
+fn command_of(
+    path: Option<&String>,
+    stages: Option<&[String]>,
+    ids: &[String],
+    tolerances: [(&str, Option<f64>); 3],
+    solver: &Solver,
+    specs: &[judge::ExternalSpec],
+) -> Vec<String> {
+    let mut command = vec!["compare".to_string()];
+    if let Some(p) = path {
+        command.extend(["--scenario".into(), p.clone()]);
+    }
+    if let Some(st) = stages {
+        command.extend(["--stage".into(), st.join(",")]);
+    }
+    command.extend(["--models".into(), ids.join(",")]);
+    for (flag, v) in tolerances {
+        if let Some(v) = v {
+            command.extend([flag.into(), v.to_string()]);
+        }
+    }
+    command.extend(solver.flags());
+    for w in specs {
+        let file = w.label.clone().unwrap_or_else(|| w.file.display().to_string());
+        let stage = w.stage.as_ref().map_or(String::new(), |st| format!("@{st}"));
+        command.extend(["--with".into(), format!("{}={file}{stage}", w.name)]);
+    }
+    command
+}
+
+/// The scenario with the automatic stages among `stages` (all when `None`) planned, and their plans.
+fn plan_stages(
+    s: &Scenario,
+    stages: Option<&[String]>,
+    l: &space_robot::Limits,
+    cancel: &Cancel,
+    progress: bool,
+) -> PyResult<(Scenario, Vec<Plan>)> {
+    let Some(names) = stages.filter(|v| v.len() > 1) else {
+        let only = stages.filter(|v| v.len() == 1).map(|v| v[0].as_str());
+        return crate::plan::plan_for_run(s, only, l, cancel, progress);
+    };
+    let mut p = s.clone();
+    let mut all = Vec::new();
+    for name in names {
+        let (next, mut these) = crate::plan::plan_for_run(&p, Some(name), l, cancel, progress)?;
+        p = next;
+        all.append(&mut these);
+    }
+    Ok((p, all))
+}
+
+/// Compares `stages` of the planned scenario with one progress bar per model (shown when
+/// `progress`), checking `cancel` at every report.
+fn compare_with_bars(
+    planned: &Scenario,
+    stages: Option<&[String]>,
+    opts: &judge::CompareOptions,
+    ids: &[String],
+    cancel: &Cancel,
+    progress: bool,
+) -> PyResult<Vec<judge::StageResult>> {
+    let multi = indicatif::MultiProgress::new();
+    let bars: Vec<(String, indicatif::ProgressBar)> = ids
+        .iter()
+        .map(|m| {
+            let pb = crate::bar(progress, (planned.duration * 100.0).round() as u64, m);
+            (m.clone(), if progress { multi.add(pb) } else { pb })
+        })
+        .collect();
+    let report = |stage: &str, model: &str, t: f64| {
+        cancel.check();
+        if let Some((_, pb)) = bars.iter().find(|(m, _)| m == model) {
+            pb.set_prefix(format!("stage {stage}, {model}"));
+            pb.set_position((t * 100.0).round() as u64);
+        }
+    };
+    let results = judge::compare_all(planned, stages, opts, &report);
+    bars.iter().for_each(|(_, pb)| pb.finish_and_clear());
+    results.map_err(compare_error)
+}
+
 /// `xcheck compare`: every model (the first the reference) on every stage or those named.
 #[pyfunction(name = "compare")]
 #[pyo3(signature = (scenario, models=None, stages=None, reference=None, tip_tol=None, joint_tol=None, interval_tol=None,
@@ -167,89 +282,27 @@ fn compare_py(
     substeps: usize,
     progress: bool,
     limits: Option<BTreeMap<String, u64>>,
-    external: Option<Vec<(String, std::path::PathBuf, Option<String>, Option<String>)>>,
+    external: Option<Vec<ExternalTuple>>,
 ) -> PyResult<CompareReport> {
     let l = limits_of(limits)?;
-    let s = scenario.inner.clone();
-    s.validate_with(&l).map_err(|e| ScenarioError::new_err(chain(&e)))?;
     let stages = stages.filter(|v| v.as_slice() != ["all"]);
-    for name in stages.iter().flatten() {
-        s.stage(name).map_err(|e| ScenarioError::new_err(chain(&e)))?;
-    }
+    let s = checked_scenario(scenario, &l, stages.as_deref())?;
     let solver = Solver { integrator: integrator.into(), dt, rtol, atol, substeps };
     let runs_rapier = models.as_ref().is_none_or(|m| m.iter().any(|id| id == "rapier"));
     let settings = solver.settings(&s, runs_rapier, &l)?;
     let tolerances = judge::Tolerances::given(tip_tol, joint_tol, interval_tol, ["tip_tol", "joint_tol", "interval_tol"])
         .map_err(|e| value_error(e.to_string()))?;
-    let sims = models_of(models.clone(), reference.clone(), &settings, external.as_ref().map_or(0, Vec::len))?;
+    let sims = models_of(models, reference, &settings, external.as_ref().map_or(0, Vec::len))?;
     let ids: Vec<String> = sims.iter().map(|m| m.id()).collect();
-    let mut command = vec!["compare".to_string()];
-    if let Some(p) = &scenario.path {
-        command.extend(["--scenario".into(), p.clone()]);
-    }
-    if let Some(st) = &stages {
-        command.extend(["--stage".into(), st.join(",")]);
-    }
-    command.extend(["--models".into(), ids.join(",")]);
-    for (flag, v) in [("--tip-tol", tip_tol), ("--joint-tol", joint_tol), ("--interval-tol", interval_tol)] {
-        if let Some(v) = v {
-            command.extend([flag.into(), v.to_string()]);
-        }
-    }
-    command.extend(solver.flags());
-    let specs: Vec<judge::ExternalSpec> = external
-        .unwrap_or_default()
-        .into_iter()
-        .map(|(name, file, stage, label)| judge::ExternalSpec { name, file, stage, label })
-        .collect();
-    let compared: Vec<String> = stages.clone().unwrap_or_else(|| s.stages.iter().map(|st| st.name.clone()).collect());
-    let mut taken: Vec<String> = judge::Registry::builtin().ids().into_iter().map(String::from).collect();
-    taken.extend(ids.iter().cloned());
-    let external = judge::read_external(&specs, &s, &compared, &taken, &Default::default(), &l).map_err(compare_error)?;
-    for w in &specs {
-        command.extend([
-            "--with".into(),
-            format!(
-                "{}={}{}",
-                w.name,
-                w.label.clone().unwrap_or_else(|| w.file.display().to_string()),
-                w.stage.as_ref().map_or(String::new(), |st| format!("@{st}"))
-            ),
-        ]);
-    }
+    let specs = external_specs(external);
+    let external = read_external(&specs, &s, stages.as_deref(), &ids, &l)?;
+    let tols = [("--tip-tol", tip_tol), ("--joint-tol", joint_tol), ("--interval-tol", interval_tol)];
+    let command = command_of(scenario.path.as_ref(), stages.as_deref(), &ids, tols, &solver, &specs);
     let opts = judge::CompareOptions { models: sims, tolerances, limits: l, external, ..Default::default() };
-    let only = stages.as_ref().filter(|v| v.len() == 1).map(|v| v[0].clone());
     let (planned, plans, results) = run_detached(py, |cancel| {
-        let (planned, plans) = if stages.as_ref().is_some_and(|v| v.len() > 1) {
-            let mut p = s.clone();
-            let mut all = Vec::new();
-            for name in stages.iter().flatten() {
-                let (next, mut these) = crate::plan::plan_for_run(&p, Some(name), &l, cancel, progress)?;
-                p = next;
-                all.append(&mut these);
-            }
-            (p, all)
-        } else {
-            crate::plan::plan_for_run(&s, only.as_deref(), &l, cancel, progress)?
-        };
-        let multi = indicatif::MultiProgress::new();
-        let bars: Vec<(String, indicatif::ProgressBar)> = ids
-            .iter()
-            .map(|m| {
-                let pb = crate::bar(progress, (planned.duration * 100.0).round() as u64, m);
-                (m.clone(), if progress { multi.add(pb) } else { pb })
-            })
-            .collect();
-        let report = |stage: &str, model: &str, t: f64| {
-            cancel.check();
-            if let Some((_, pb)) = bars.iter().find(|(m, _)| m == model) {
-                pb.set_prefix(format!("stage {stage}, {model}"));
-                pb.set_position((t * 100.0).round() as u64);
-            }
-        };
-        let results = judge::compare_all(&planned, stages.as_deref(), &opts, &report);
-        bars.iter().for_each(|(_, pb)| pb.finish_and_clear());
-        Ok((planned, plans, results.map_err(compare_error)?))
+        let (planned, plans) = plan_stages(&s, stages.as_deref(), &opts.limits, cancel, progress)?;
+        let results = compare_with_bars(&planned, stages.as_deref(), &opts, &ids, cancel, progress)?;
+        Ok((planned, plans, results))
     })?;
     Ok(CompareReport { results, planned, given: s, plans, command })
 }

@@ -115,15 +115,8 @@ fn check_finite(t: Real, s: &MultibodyState) -> Result<(), SimulationError> {
     Ok(())
 }
 
-/// Runs `stage` with Rapier from the initial state to the scenario's duration.
-pub fn simulate(
-    rm: &RapierModel,
-    stage: &StageParams,
-    settings: StepSettings,
-    progress: &dyn Progress,
-) -> Result<RunOutput, SimulationError> {
-    let m = &rm.model;
-    let sc = &m.scenario;
+/// Checks `settings` against the scenario and returns the whole steps per sample.
+fn steps_per_sample(sc: &Scenario, settings: StepSettings) -> Result<u64, SimulationError> {
     if !(settings.dt > 0.0 && settings.dt.is_finite()) {
         return Err(bad("--dt", settings.dt, "must be > 0"));
     }
@@ -145,77 +138,128 @@ pub fn simulate(
             ),
         ));
     }
-    let per_sample = per_sample.round() as u64;
-    let schedule = Schedule::from_stage(stage).ok_or_else(|| SimulationError::unplanned(&stage.name))?;
-    let mut world = RobotWorld::new(m, settings.dt, settings.substeps);
-    let mut modes = JointModes::initial(schedule.switches[0].1, &m.robot.initial_q);
-    apply_modes(&mut world, m, &modes);
-    let mut kin = Kinematics::new(m.robot.n);
-    let mut z = Vec2::zeros();
-    let mut samples: Vec<(Real, MultibodyState, JointModes)> = space_robot::run::samples_buffer(sc.n_samples())?;
-    let mut rows = space_robot::run::samples_buffer(sc.n_samples())?;
-    let mut stats = RunStats::default();
-    let start = Instant::now();
+    Ok(per_sample.round() as u64)
+}
 
-    // The states are kept during the run; their rows are built in parallel after it.
-    let mut record = |t: Real, s: &MultibodyState, modes: &JointModes| {
-        samples.push((t, s.clone(), modes.clone()));
-        progress.advance(t);
-    };
+/// One Rapier run in progress: the world, the controller's state and the recorded samples.
+struct Stepper<'a> {
+    m: &'a Model,
+    world: RobotWorld,
+    kin: Kinematics,
+    /// The PID integral.
+    z: Vec2,
+    state: MultibodyState,
+    modes: JointModes,
+    /// The switches after the first, and the index of the next one.
+    switches: Vec<(Real, [usize; 2])>,
+    next_switch: usize,
+    t: Real,
+    steps: u64,
+    /// The states kept during the run; their rows are built in parallel after it.
+    samples: Vec<(Real, MultibodyState, JointModes)>,
+    progress: &'a dyn Progress,
+}
 
-    let switches: Vec<(Real, [usize; 2])> = schedule.switches[1..].to_vec();
-    let mut next_switch = 0;
-    let n_samples = sc.n_samples() as u64;
-    let mut t = 0.0;
-    let mut state = world.state();
-    record(0.0, &state, &modes);
-    // Time is counted in whole steps (k dt) plus the offset of a shortened step at a switch.
-    let mut k: u64 = 0;
-    let total = (n_samples - 1) * per_sample;
-    while k < total {
-        let t_next = (k + 1) as Real * settings.dt;
-        // A switch inside (t, t_next]: step to it exactly first.
-        if let Some(&(ts, pair)) = switches.get(next_switch) {
-            if ts <= t + 1e-12 {
-                modes.switch_to(pair, &state.q);
-                apply_modes(&mut world, m, &modes);
-                next_switch += 1;
-                continue;
-            }
-            if ts < t_next - 1e-12 {
-                step(&mut world, m, &mut kin, &mut z, &state, &modes, t, ts - t);
-                t = ts;
-                world.read_state(&mut state);
-                stats.steps += 1;
-                check_finite(t, &state)?;
-                continue;
-            }
-        }
-        step(&mut world, m, &mut kin, &mut z, &state, &modes, t, t_next - t);
-        k += 1;
-        t = t_next;
-        world.read_state(&mut state);
-        stats.steps += 1;
-        check_finite(t, &state)?;
-        if let Some(&(ts, pair)) = switches.get(next_switch)
-            && (ts - t).abs() <= 1e-12
-        {
-            modes.switch_to(pair, &state.q);
-            apply_modes(&mut world, m, &modes);
-            next_switch += 1;
-        }
-        if k.is_multiple_of(per_sample) {
-            record((k / per_sample) as Real * sc.sample_interval, &state, &modes);
-        }
+impl Stepper<'_> {
+    /// Records the current state as the sample at time `t`.
+    fn record(&mut self, t: Real) {
+        self.samples.push((t, self.state.clone(), self.modes.clone()));
+        self.progress.advance(t);
     }
-    let t0 = Instant::now();
+
+    /// The time of the next switch, if any is left.
+    fn next_switch_time(&self) -> Option<Real> {
+        self.switches.get(self.next_switch).map(|&(ts, _)| ts)
+    }
+
+    /// Takes the next switch if `due` holds for its time; true if it did.
+    fn switch_if(&mut self, due: impl Fn(Real) -> bool) -> bool {
+        let Some(&(ts, pair)) = self.switches.get(self.next_switch) else { return false };
+        if !due(ts) {
+            return false;
+        }
+        self.modes.switch_to(pair, &self.state.q);
+        apply_modes(&mut self.world, self.m, &self.modes);
+        self.next_switch += 1;
+        true
+    }
+
+    /// Steps from the current time to `to`, reads the new state and checks it.
+    fn advance_to(&mut self, to: Real) -> Result<(), SimulationError> {
+        step(&mut self.world, self.m, &mut self.kin, &mut self.z, &self.state, &self.modes, self.t, to - self.t);
+        self.t = to;
+        self.world.read_state(&mut self.state);
+        self.steps += 1;
+        check_finite(self.t, &self.state)
+    }
+
+    /// Steps `total` whole steps of `dt`, landing on each switch, recording every `per_sample`-th.
+    fn run(&mut self, dt: Real, total: u64, per_sample: u64, sample_interval: Real) -> Result<(), SimulationError> {
+        // Time is counted in whole steps (k dt) plus the offset of a shortened step at a switch.
+        let mut k: u64 = 0;
+        while k < total {
+            let t_next = (k + 1) as Real * dt;
+            let t = self.t;
+            // A switch inside (t, t_next]: step to it exactly first.
+            if self.switch_if(|ts| ts <= t + 1e-12) {
+                continue;
+            }
+            if let Some(ts) = self.next_switch_time()
+                && ts < t_next - 1e-12
+            {
+                self.advance_to(ts)?;
+                continue;
+            }
+            self.advance_to(t_next)?;
+            k += 1;
+            self.switch_if(|ts| (ts - t_next).abs() <= 1e-12);
+            if k.is_multiple_of(per_sample) {
+                self.record((k / per_sample) as Real * sample_interval);
+            }
+        }
+        Ok(())
+    }
+}
+
+/// The CSV rows of the recorded samples, built in parallel.
+fn rows_of(m: &Model, samples: &[(Real, MultibodyState, JointModes)], rows: &mut Vec<space_robot::trajectory::Row>) {
     rows.par_extend(samples.par_chunks(256).flat_map_iter(|chunk| {
         let mut kin = Kinematics::new(m.robot.n);
         chunk.iter().map(move |(t, s, modes)| sample_row(m, *t, s, modes, &mut kin)).collect::<Vec<_>>()
     }));
-    let output_time = t0.elapsed().as_secs_f64();
-    stats.wall_time = start.elapsed().as_secs_f64();
-    stats.output_time = output_time;
+}
+
+/// Runs `stage` with Rapier from the initial state to the scenario's duration.
+pub fn simulate(
+    rm: &RapierModel,
+    stage: &StageParams,
+    settings: StepSettings,
+    progress: &dyn Progress,
+) -> Result<RunOutput, SimulationError> {
+    let m = &rm.model;
+    let sc = &m.scenario;
+    let per_sample = steps_per_sample(sc, settings)?;
+    let schedule = Schedule::from_stage(stage).ok_or_else(|| SimulationError::unplanned(&stage.name))?;
+    let mut world = RobotWorld::new(m, settings.dt, settings.substeps);
+    let modes = JointModes::initial(schedule.switches[0].1, &m.robot.initial_q);
+    apply_modes(&mut world, m, &modes);
+    let samples = space_robot::run::samples_buffer(sc.n_samples())?;
+    let mut rows = space_robot::run::samples_buffer(sc.n_samples())?;
+    let start = Instant::now();
+    let state = world.state();
+    let switches = schedule.switches[1..].to_vec();
+    let kin = Kinematics::new(m.robot.n);
+    let mut run = Stepper { m, world, kin, z: Vec2::zeros(), state, modes, switches, next_switch: 0, t: 0.0, steps: 0, samples, progress };
+    run.record(0.0);
+    run.run(settings.dt, (sc.n_samples() as u64 - 1) * per_sample, per_sample, sc.sample_interval)?;
+    let t0 = Instant::now();
+    rows_of(m, &run.samples, &mut rows);
+    let stats = RunStats {
+        steps: run.steps,
+        output_time: t0.elapsed().as_secs_f64(),
+        wall_time: start.elapsed().as_secs_f64(),
+        ..RunStats::default()
+    };
     let method = format!("rapier dt={:e} substeps={}", settings.dt, settings.substeps);
     Ok(RunOutput { trajectory: Trajectory { rows, extra_columns: Vec::new() }, stats, method })
 }

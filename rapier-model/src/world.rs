@@ -10,6 +10,7 @@ use rapier2d_f64::prelude::*;
 use space_robot::Model;
 use space_robot::glam_adapter::to_glam;
 use space_robot::math::{Real, Vec2};
+use space_robot::robot::Robot;
 
 /// Index of the angular axis of a planar joint in Rapier's spatial layout.
 pub const ANGULAR_AXIS: usize = 2;
@@ -49,75 +50,38 @@ impl RobotWorld {
     /// The robot of `model` at its initial configuration, at rest, with time step `dt` (s)
     /// and `substeps` solver substeps.
     pub fn new(model: &Model, dt: Real, substeps: usize) -> Self {
-        let robot = &model.robot;
         let mut world = PhysicsWorld::default();
         world.gravity = Vector::ZERO;
         world.integration_parameters.dt = dt;
         world.integration_parameters.num_solver_iterations = substeps;
-        let robot_groups = InteractionGroups::new(Group::GROUP_1, Group::GROUP_2, InteractionTestMode::And);
-        let obstacle_groups = InteractionGroups::new(Group::GROUP_2, Group::GROUP_1, InteractionTestMode::And);
-
-        let mut bodies = Vec::with_capacity(robot.n + 1);
-        for k in 0..=robot.n {
-            let rb = RigidBodyBuilder::dynamic().can_sleep(false).additional_mass_properties(MassProperties::new(
-                Vector::ZERO,
-                robot.body_mass(k),
-                robot.body_inertia(k),
-            ));
-            let h = world.bodies.insert(rb);
-            let half = if k == 0 {
-                Vec2::new(robot.base_size[0], robot.base_size[1]) / 2.0
-            } else {
-                Vec2::new(robot.length[k - 1], robot.link_width) / 2.0
-            };
-            let collider = ColliderBuilder::cuboid(half.x, half.y).density(0.0).collision_groups(robot_groups);
-            world.colliders.insert_with_parent(collider, h, &mut world.bodies);
-            bodies.push(h);
-        }
-        let mut joints = Vec::with_capacity(robot.n);
-        for j in 1..=robot.n {
-            let parent_arm = if j == 1 { robot.joint1_offset } else { robot.length[j - 2] / 2.0 };
-            let joint = RevoluteJointBuilder::new()
-                .local_anchor1(Vector::new(parent_arm, 0.0))
-                .local_anchor2(Vector::new(-robot.length[j - 1] / 2.0, 0.0));
-            let h = world.multibody_joints.insert(bodies[j - 1], bodies[j], joint, true).expect("a tree of revolute joints");
-            joints.push(h);
-        }
-        let fixed = world.bodies.insert(RigidBodyBuilder::fixed());
-        let mut moving_obstacles = Vec::new();
-        for (i, o) in model.obstacles.iter().enumerate() {
-            let c = ColliderBuilder::new(SharedShape::new(o.shape.clone())).sensor(true).collision_groups(obstacle_groups);
-            if o.motion.is_static() {
-                world.colliders.insert_with_parent(c.translation(to_glam(o.center)), fixed, &mut world.bodies);
-            } else {
-                let h = world.bodies.insert(RigidBodyBuilder::kinematic_position_based().pose(o.pose_at(0.0)));
-                world.colliders.insert_with_parent(c, h, &mut world.bodies);
-                moving_obstacles.push((i, h));
-            }
-        }
-
+        let bodies = add_bodies(&mut world, &model.robot);
+        let joints = add_joints(&mut world, &model.robot, &bodies);
+        let moving_obstacles = add_obstacles(&mut world, model);
         let mut rw = Self { world, bodies, joints, moving_obstacles };
-        {
-            let (mb, _) = rw.world.multibody_joints.get_mut(rw.joints[0]).expect("joint 1 exists");
-            // Rapier's default 0.1 damping on every angular dof (root too) is an external
-            // torque on a free base: remove it.
-            mb.damping_mut().fill(0.0);
-            // Joint coordinates start at zero and the root ignores the body's pose: set both
-            // through the multibody's own coordinates.
-            let mut disp = vec![0.0; mb.ndofs()];
-            disp[0] = robot.initial_base.x;
-            disp[1] = robot.initial_base.y;
-            disp[2] = robot.initial_phi;
-            disp[ROOT_DOFS..].copy_from_slice(&robot.initial_q);
-            mb.apply_displacements(&disp);
-            mb.forward_kinematics(&rw.world.bodies, false);
-            mb.update_rigid_bodies(&mut rw.world.bodies, true);
-        }
+        rw.place_initial(&model.robot);
         // One step of zero length makes the pipeline process the mass properties.
         rw.world.integration_parameters.dt = 0.0;
         rw.world.step();
         rw.world.integration_parameters.dt = dt;
         rw
+    }
+
+    /// Puts the multibody at the robot's initial configuration, its dofs undamped.
+    fn place_initial(&mut self, robot: &Robot) {
+        let (mb, _) = self.world.multibody_joints.get_mut(self.joints[0]).expect("joint 1 exists");
+        // Rapier's default 0.1 damping on every angular dof (root too) is an external
+        // torque on a free base: remove it.
+        mb.damping_mut().fill(0.0);
+        // Joint coordinates start at zero and the root ignores the body's pose: set both
+        // through the multibody's own coordinates.
+        let mut disp = vec![0.0; mb.ndofs()];
+        disp[0] = robot.initial_base.x;
+        disp[1] = robot.initial_base.y;
+        disp[2] = robot.initial_phi;
+        disp[ROOT_DOFS..].copy_from_slice(&robot.initial_q);
+        mb.apply_displacements(&disp);
+        mb.forward_kinematics(&self.world.bodies, false);
+        mb.update_rigid_bodies(&mut self.world.bodies, true);
     }
 
     fn multibody(&self) -> &Multibody {
@@ -198,4 +162,61 @@ impl RobotWorld {
         let p = rb.position();
         space_robot::glam_adapter::from_pose(p)
     }
+}
+
+/// Inserts the base and links 1..n with their exact mass properties and massless box
+/// colliders (group 1, seeing group 2); their handles, base first.
+fn add_bodies(world: &mut PhysicsWorld, robot: &Robot) -> Vec<RigidBodyHandle> {
+    let robot_groups = InteractionGroups::new(Group::GROUP_1, Group::GROUP_2, InteractionTestMode::And);
+    let mut bodies = Vec::with_capacity(robot.n + 1);
+    for k in 0..=robot.n {
+        let rb = RigidBodyBuilder::dynamic().can_sleep(false).additional_mass_properties(MassProperties::new(
+            Vector::ZERO,
+            robot.body_mass(k),
+            robot.body_inertia(k),
+        ));
+        let h = world.bodies.insert(rb);
+        let half = if k == 0 {
+            Vec2::new(robot.base_size[0], robot.base_size[1]) / 2.0
+        } else {
+            Vec2::new(robot.length[k - 1], robot.link_width) / 2.0
+        };
+        let collider = ColliderBuilder::cuboid(half.x, half.y).density(0.0).collision_groups(robot_groups);
+        world.colliders.insert_with_parent(collider, h, &mut world.bodies);
+        bodies.push(h);
+    }
+    bodies
+}
+
+/// Inserts revolute joint j between body j − 1 and link j, for j = 1..n; their handles.
+fn add_joints(world: &mut PhysicsWorld, robot: &Robot, bodies: &[RigidBodyHandle]) -> Vec<MultibodyJointHandle> {
+    let mut joints = Vec::with_capacity(robot.n);
+    for j in 1..=robot.n {
+        let parent_arm = if j == 1 { robot.joint1_offset } else { robot.length[j - 2] / 2.0 };
+        let joint = RevoluteJointBuilder::new()
+            .local_anchor1(Vector::new(parent_arm, 0.0))
+            .local_anchor2(Vector::new(-robot.length[j - 1] / 2.0, 0.0));
+        let h = world.multibody_joints.insert(bodies[j - 1], bodies[j], joint, true).expect("a tree of revolute joints");
+        joints.push(h);
+    }
+    joints
+}
+
+/// Inserts the obstacles as sensors (group 2, seeing group 1): the static ones on one fixed
+/// body, each moving one on its own kinematic body; those bodies with their scenario index.
+fn add_obstacles(world: &mut PhysicsWorld, model: &Model) -> Vec<(usize, RigidBodyHandle)> {
+    let obstacle_groups = InteractionGroups::new(Group::GROUP_2, Group::GROUP_1, InteractionTestMode::And);
+    let fixed = world.bodies.insert(RigidBodyBuilder::fixed());
+    let mut moving_obstacles = Vec::new();
+    for (i, o) in model.obstacles.iter().enumerate() {
+        let c = ColliderBuilder::new(SharedShape::new(o.shape.clone())).sensor(true).collision_groups(obstacle_groups);
+        if o.motion.is_static() {
+            world.colliders.insert_with_parent(c.translation(to_glam(o.center)), fixed, &mut world.bodies);
+        } else {
+            let h = world.bodies.insert(RigidBodyBuilder::kinematic_position_based().pose(o.pose_at(0.0)));
+            world.colliders.insert_with_parent(c, h, &mut world.bodies);
+            moving_obstacles.push((i, h));
+        }
+    }
+    moving_obstacles
 }

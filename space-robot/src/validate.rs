@@ -221,45 +221,7 @@ fn validate_obstacles(s: &Scenario, limits: &Limits) -> Result {
         }
         position(&key("center"), &o.center)?;
         size(&key("barrier_radius"), o.barrier_radius)?;
-        match (&o.polygon, &o.vertices) {
-            (Some(p), None) => {
-                if p.sides < 3 || p.sides > limits.max_polygon_vertices {
-                    return Err(ScenarioError::invalid(
-                        key("polygon.sides"),
-                        p.sides,
-                        format!(
-                            "a polygon needs 3 to {} sides (raise the upper limit with --limit vertices=N)",
-                            limits.max_polygon_vertices
-                        ),
-                    ));
-                }
-                size(&key("polygon.side"), p.side)?;
-                angle(&key("polygon.rotation"), p.rotation)?;
-            }
-            (None, Some(v)) => {
-                if v.len() > limits.max_polygon_vertices {
-                    return Err(ScenarioError::invalid(
-                        key("vertices"),
-                        format!("{} vertices", v.len()),
-                        format!("at most {} (raise it with --limit vertices=N)", limits.max_polygon_vertices),
-                    ));
-                }
-                for (k, p) in v.iter().enumerate() {
-                    position(&key(&format!("vertices[{k}]")), p)?;
-                }
-                check_convex_ccw(&key("vertices"), v)?;
-            }
-            (Some(_), Some(_)) => {
-                return Err(ScenarioError::invalid(key("polygon"), "polygon and vertices", "give one or the other, not both"));
-            }
-            (None, None) => {
-                return Err(ScenarioError::invalid(
-                    key("polygon"),
-                    "nothing",
-                    "give either polygon = { sides, side, rotation } or vertices = [[x, y], ...]",
-                ));
-            }
-        }
+        validate_shape(o, limits, &key)?;
         // The exact shape is built here once, by the same code every model and the audit
         // use, so that a shape parry refuses is refused up front.
         let built = Obstacle::from_params(o).map_err(|e| match e {
@@ -271,6 +233,42 @@ fn validate_obstacles(s: &Scenario, limits: &Limits) -> Result {
     Ok(())
 }
 
+/// An obstacle's shape: exactly one of a regular polygon and convex counter-clockwise vertices.
+fn validate_shape(o: &ObstacleParams, limits: &Limits, key: &dyn Fn(&str) -> String) -> Result {
+    match (&o.polygon, &o.vertices) {
+        (Some(p), None) => {
+            if p.sides < 3 || p.sides > limits.max_polygon_vertices {
+                return Err(ScenarioError::invalid(
+                    key("polygon.sides"),
+                    p.sides,
+                    format!("a polygon needs 3 to {} sides (raise the upper limit with --limit vertices=N)", limits.max_polygon_vertices),
+                ));
+            }
+            size(&key("polygon.side"), p.side)?;
+            angle(&key("polygon.rotation"), p.rotation)
+        }
+        (None, Some(v)) => {
+            if v.len() > limits.max_polygon_vertices {
+                return Err(ScenarioError::invalid(
+                    key("vertices"),
+                    format!("{} vertices", v.len()),
+                    format!("at most {} (raise it with --limit vertices=N)", limits.max_polygon_vertices),
+                ));
+            }
+            for (k, p) in v.iter().enumerate() {
+                position(&key(&format!("vertices[{k}]")), p)?;
+            }
+            check_convex_ccw(&key("vertices"), v)
+        }
+        (Some(_), Some(_)) => Err(ScenarioError::invalid(key("polygon"), "polygon and vertices", "give one or the other, not both")),
+        (None, None) => Err(ScenarioError::invalid(
+            key("polygon"),
+            "nothing",
+            "give either polygon = { sides, side, rotation } or vertices = [[x, y], ...]",
+        )),
+    }
+}
+
 /// A moving obstacle: finite, its centre within ±MAX_POSITION over [0, duration], its
 /// points no faster than MAX_OBSTACLE_SPEED.
 fn validate_motion(s: &Scenario, o: &ObstacleParams, built: &Obstacle, key: &dyn Fn(&str) -> String) -> Result {
@@ -280,65 +278,9 @@ fn validate_motion(s: &Scenario, o: &ObstacleParams, built: &Obstacle, key: &dyn
     let start = Vec2::new(o.center[0], o.center[1]);
     match &o.motion {
         None => {}
-        Some(MotionParams::Linear { velocity }) => {
-            each(&key("motion.velocity"), velocity, |k, v| in_range(k, v, -MAX_OBSTACLE_SPEED, MAX_OBSTACLE_SPEED, "m/s"))?;
-            // Linear in time: the end of the run is the farthest point.
-            let end = start + Vec2::new(velocity[0], velocity[1]) * s.duration;
-            if end.x.abs().max(end.y.abs()) > MAX_POSITION {
-                return Err(ScenarioError::invalid(
-                    key("motion.velocity"),
-                    velocity,
-                    format!("takes the centre to ({:.3e}, {:.3e}) m at t = {} s, beyond ±{MAX_POSITION:e} m", end.x, end.y, s.duration),
-                ));
-            }
-        }
-        Some(MotionParams::Orbit { center, period }) => {
-            position(&key("motion.center"), center)?;
-            if !(period.is_finite() && period.abs() >= MIN_PERIOD && period.abs() <= MAX_TIME) {
-                return Err(ScenarioError::invalid(
-                    key("motion.period"),
-                    period,
-                    format!("must be finite with {MIN_PERIOD:e} ≤ |period| ≤ {MAX_TIME:e} s (its sign is the direction)"),
-                ));
-            }
-            let r = (start - Vec2::new(center[0], center[1])).norm();
-            if center[0].abs().max(center[1].abs()) + r > MAX_POSITION {
-                return Err(ScenarioError::invalid(
-                    key("motion.center"),
-                    center,
-                    format!("an orbit of radius {r:.3e} m about it leaves ±{MAX_POSITION:e} m"),
-                ));
-            }
-        }
-        Some(MotionParams::Waypoints { times, points }) => {
-            if times.is_empty() || times.len() > MAX_WAYPOINTS {
-                return Err(ScenarioError::invalid(
-                    key("motion.times"),
-                    format!("{} entries", times.len()),
-                    format!("needs 1 to {MAX_WAYPOINTS} times"),
-                ));
-            }
-            if points.len() != times.len() {
-                return Err(ScenarioError::invalid(
-                    key("motion.points"),
-                    format!("{} entries", points.len()),
-                    format!("needs one point per time ({})", times.len()),
-                ));
-            }
-            for (k, &t) in times.iter().enumerate() {
-                positive(&key(&format!("motion.times[{k}]")), t, MAX_TIME, "s (the centre is at `center` at t = 0)")?;
-                if k > 0 && t <= times[k - 1] {
-                    return Err(ScenarioError::invalid(
-                        key(&format!("motion.times[{k}]")),
-                        t,
-                        format!("times must increase strictly (the entry before is {})", times[k - 1]),
-                    ));
-                }
-            }
-            for (k, p) in points.iter().enumerate() {
-                position(&key(&format!("motion.points[{k}]")), p)?;
-            }
-        }
+        Some(MotionParams::Linear { velocity }) => validate_linear(start, velocity, s.duration, key)?,
+        Some(MotionParams::Orbit { center, period }) => validate_orbit(start, center, *period, key)?,
+        Some(MotionParams::Waypoints { times, points }) => validate_waypoints(times, points, key)?,
     }
     let speed = built.motion.max_point_speed(built.radius());
     if speed.is_nan() || speed > MAX_OBSTACLE_SPEED {
@@ -347,6 +289,74 @@ fn validate_motion(s: &Scenario, o: &ObstacleParams, built: &Obstacle, key: &dyn
             &o.name,
             format!("moves a point of the obstacle at {speed:.3e} m/s, over {MAX_OBSTACLE_SPEED:e} m/s"),
         ));
+    }
+    Ok(())
+}
+
+/// A linear motion from `start`: its velocity bounded, its centre within ±MAX_POSITION until `duration`.
+fn validate_linear(start: Vec2, velocity: &[Real; 2], duration: Real, key: &dyn Fn(&str) -> String) -> Result {
+    each(&key("motion.velocity"), velocity, |k, v| in_range(k, v, -MAX_OBSTACLE_SPEED, MAX_OBSTACLE_SPEED, "m/s"))?;
+    // Linear in time: the end of the run is the farthest point.
+    let end = start + Vec2::new(velocity[0], velocity[1]) * duration;
+    if end.x.abs().max(end.y.abs()) > MAX_POSITION {
+        return Err(ScenarioError::invalid(
+            key("motion.velocity"),
+            velocity,
+            format!("takes the centre to ({:.3e}, {:.3e}) m at t = {} s, beyond ±{MAX_POSITION:e} m", end.x, end.y, duration),
+        ));
+    }
+    Ok(())
+}
+
+/// An orbit of `start` about `center`: its period bounded, the whole circle within ±MAX_POSITION.
+fn validate_orbit(start: Vec2, center: &[Real; 2], period: Real, key: &dyn Fn(&str) -> String) -> Result {
+    position(&key("motion.center"), center)?;
+    if !(period.is_finite() && period.abs() >= MIN_PERIOD && period.abs() <= MAX_TIME) {
+        return Err(ScenarioError::invalid(
+            key("motion.period"),
+            period,
+            format!("must be finite with {MIN_PERIOD:e} ≤ |period| ≤ {MAX_TIME:e} s (its sign is the direction)"),
+        ));
+    }
+    let r = (start - Vec2::new(center[0], center[1])).norm();
+    if center[0].abs().max(center[1].abs()) + r > MAX_POSITION {
+        return Err(ScenarioError::invalid(
+            key("motion.center"),
+            center,
+            format!("an orbit of radius {r:.3e} m about it leaves ±{MAX_POSITION:e} m"),
+        ));
+    }
+    Ok(())
+}
+
+/// Waypoints: one point per time, the times positive and strictly increasing.
+fn validate_waypoints(times: &[Real], points: &[[Real; 2]], key: &dyn Fn(&str) -> String) -> Result {
+    if times.is_empty() || times.len() > MAX_WAYPOINTS {
+        return Err(ScenarioError::invalid(
+            key("motion.times"),
+            format!("{} entries", times.len()),
+            format!("needs 1 to {MAX_WAYPOINTS} times"),
+        ));
+    }
+    if points.len() != times.len() {
+        return Err(ScenarioError::invalid(
+            key("motion.points"),
+            format!("{} entries", points.len()),
+            format!("needs one point per time ({})", times.len()),
+        ));
+    }
+    for (k, &t) in times.iter().enumerate() {
+        positive(&key(&format!("motion.times[{k}]")), t, MAX_TIME, "s (the centre is at `center` at t = 0)")?;
+        if k > 0 && t <= times[k - 1] {
+            return Err(ScenarioError::invalid(
+                key(&format!("motion.times[{k}]")),
+                t,
+                format!("times must increase strictly (the entry before is {})", times[k - 1]),
+            ));
+        }
+    }
+    for (k, p) in points.iter().enumerate() {
+        position(&key(&format!("motion.points[{k}]")), p)?;
     }
     Ok(())
 }

@@ -6,6 +6,9 @@ use std::path::PathBuf;
 use clap::Args;
 use indicatif::{MultiProgress, ProgressBar};
 use space_robot::PathRole::{Folder, Input, Output};
+use space_robot::Scenario;
+use space_robot::planner::Plan;
+use space_robot::provenance::Provenance;
 
 use super::plan::plan_stages;
 use crate::args::{ColumnArgs, ScenarioArgs, SolverArgs};
@@ -74,18 +77,7 @@ impl CompareArgs {
 pub fn run(ctx: &Ctx, a: &CompareArgs) -> Result<i32, Failure> {
     let s = a.scenario.load(ctx)?;
     let with = parse_with(&a.with)?;
-    let mut paths = vec![
-        (Input, "--scenario", a.scenario.scenario.as_deref()),
-        (Folder, "--out", Some(a.out.as_path())),
-        (Output, "--json", a.json.as_deref()),
-        (Input, "--columns", a.read.columns.as_deref()),
-    ];
-    paths.extend(with.iter().map(|w| (Input, "--with", Some(w.file.as_path()))));
-    claim_paths(&paths)?;
-    report::check_comparison_folder(&a.out).map_err(classed)?;
-    if let Some(path) = &a.json {
-        claim_target(ctx, path)?;
-    }
+    claim_outputs(ctx, a, &with)?;
     let only = (a.stage != "all").then_some(a.stage.as_str());
     if let Some(name) = only {
         s.stage(name).map_err(bad)?;
@@ -111,6 +103,40 @@ pub fn run(ctx: &Ctx, a: &CompareArgs) -> Result<i32, Failure> {
     let external = judge::read_external(&with, &s, &compared, &taken, &a.read.read_options()?, ctx.limits()).map_err(classed)?;
     let opts = judge::CompareOptions { models, tolerances, limits: *ctx.limits(), external, ..Default::default() };
     let first = only.map_or(s.stages[0].name.clone(), str::to_string);
+    let results = compare_with_bars(ctx, &s, only, &opts, &ids, &first)?;
+    if ctx.human() {
+        print!("{}", report::text_summary(&results));
+    }
+    write_outputs(ctx, a, &s, &first, &results, &prov, &plans)?;
+    Ok(judge::exit_code(&results))
+}
+
+/// Claims every path the flags name, and checks that `--out` may be replaced.
+fn claim_outputs(ctx: &Ctx, a: &CompareArgs, with: &[judge::ExternalSpec]) -> Result<(), Failure> {
+    let mut paths = vec![
+        (Input, "--scenario", a.scenario.scenario.as_deref()),
+        (Folder, "--out", Some(a.out.as_path())),
+        (Output, "--json", a.json.as_deref()),
+        (Input, "--columns", a.read.columns.as_deref()),
+    ];
+    paths.extend(with.iter().map(|w| (Input, "--with", Some(w.file.as_path()))));
+    claim_paths(&paths)?;
+    report::check_comparison_folder(&a.out).map_err(classed)?;
+    if let Some(path) = &a.json {
+        claim_target(ctx, path)?;
+    }
+    Ok(())
+}
+
+/// Compares the stage `only` (or every stage) with one progress bar per model.
+fn compare_with_bars(
+    ctx: &Ctx,
+    s: &Scenario,
+    only: Option<&str>,
+    opts: &judge::CompareOptions,
+    ids: &[String],
+    first: &str,
+) -> Result<Vec<judge::StageResult>, Failure> {
     let multi = MultiProgress::new();
     let bars: Vec<(&str, ProgressBar)> =
         ids.iter().map(|m| (m.as_str(), time_bar(ctx, Some(&multi), s.duration, &format!("stage {first}, {m}")))).collect();
@@ -121,26 +147,35 @@ pub fn run(ctx: &Ctx, a: &CompareArgs) -> Result<i32, Failure> {
         }
     };
     let stages = only.map(|o| vec![o.to_string()]);
-    let results = judge::compare_all(&s, stages.as_deref(), &opts, &progress);
+    let results = judge::compare_all(s, stages.as_deref(), opts, &progress);
     bars.iter().for_each(|(_, pb)| pb.finish_and_clear());
-    let results = results.map_err(classed)?;
-    if ctx.human() {
-        print!("{}", report::text_summary(&results));
-    }
+    results.map_err(classed)
+}
+
+/// Runs the convergence study when asked, then writes the report folder and `--json`.
+fn write_outputs(
+    ctx: &Ctx,
+    a: &CompareArgs,
+    s: &Scenario,
+    first: &str,
+    results: &[judge::StageResult],
+    prov: &Provenance,
+    plans: &[Plan],
+) -> Result<(), Failure> {
     let mut extra = Vec::new();
     if let Some(d) = a.convergence {
-        let study = studies::convergence::run(&s, &first, d, ctx.limits()).map_err(classed)?;
+        let study = studies::convergence::run(s, first, d, ctx.limits()).map_err(classed)?;
         if ctx.human() {
             print!("{}", study.to_markdown());
         }
         extra.push(study.figure().map_err(classed)?);
     }
-    let files = report::write_comparison(&a.out, &s, &results, &prov, &extra, &plans).map_err(classed)?;
+    let files = report::write_comparison(&a.out, s, results, prov, &extra, plans).map_err(classed)?;
     say!(ctx, "wrote {} files; open {}", files.len(), a.out.join("report.html").display());
     if let Some(path) = &a.json {
-        write_json(ctx, path, &report::json::report(&s, &results, &prov))?;
+        write_json(ctx, path, &report::json::report(s, results, prov))?;
     }
-    Ok(judge::exit_code(&results))
+    Ok(())
 }
 
 /// Splits every `--with NAME=FILE[@STAGE]` (a last `@` followed by a name without `/`

@@ -175,6 +175,90 @@ impl<S: SplitJacobian> LowRankNewton<S> {
         lu.solve_in_place_with_conj(Conj::No, rhs, Par::Seq, MemStack::new(&mut self.scratch));
         b.iter().all(|v| v.is_finite())
     }
+
+    /// Factorises I − c J_s; false if there is no analysis or the matrix is not finite or
+    /// singular.
+    fn factor_sparse(&mut self, c: Real) -> bool {
+        let Some(p) = &self.pattern else { return false };
+        let Some(symbolic) = &p.symbolic else { return false };
+        self.a.clear();
+        self.a.extend(self.js.iter().map(|v| -c * v));
+        for &d in &p.diag {
+            self.a[d] += 1.0;
+        }
+        if !self.a.iter().all(|v| v.is_finite()) {
+            return false;
+        }
+        let mat = SparseColMatRef::new(p.sym_mat.as_ref(), &self.a);
+        symbolic.factorize_numeric_lu(&mut self.numeric, mat, Par::Seq, MemStack::new(&mut self.scratch), Default::default()).is_ok()
+    }
+
+    /// W = (I − c J_s)⁻¹ E, one column per signal; false if a solve fails.
+    fn solve_entries(&mut self) -> bool {
+        let mut w = std::mem::take(&mut self.w);
+        for (s, col) in w.iter_mut().enumerate().take(self.k) {
+            col.fill(0.0);
+            for &(_, row, weight) in self.enters.iter().filter(|e| e.0 == s) {
+                col[row] += weight;
+            }
+            if !self.sparse_solve(col) {
+                self.w = w;
+                return false;
+            }
+        }
+        self.w = w;
+        true
+    }
+
+    /// S⁻¹ with S = I − c Gᵀ W into `s_inv`; false if S is singular.
+    fn invert_capacitance(&mut self, c: Real) -> bool {
+        let k = self.k;
+        let mut m = [[0.0; MAX_SIGNALS]; MAX_SIGNALS];
+        for (i, (row, g)) in m.iter_mut().zip(&self.grad).enumerate().take(k) {
+            for (j, (v, w)) in row.iter_mut().zip(&self.w).enumerate().take(k) {
+                let gw: Real = g.iter().zip(w).map(|(g, v)| g * v).sum();
+                *v = if i == j { 1.0 } else { 0.0 } - c * gw;
+            }
+        }
+        let Some(inv) = invert_small(m, k) else { return false };
+        for (row, inv_row) in self.s_inv.iter_mut().zip(&inv).take(k) {
+            row[..k].copy_from_slice(&inv_row[..k]);
+        }
+        true
+    }
+}
+
+/// The inverse of the leading k × k block of `a`, by Gauss–Jordan with partial pivoting
+/// (k ≤ [`MAX_SIGNALS`]); `None` if a pivot is zero or not finite.
+fn invert_small(a: [[Real; MAX_SIGNALS]; MAX_SIGNALS], k: usize) -> Option<[[Real; MAX_SIGNALS]; MAX_SIGNALS]> {
+    let mut m = [[0.0; 2 * MAX_SIGNALS]; MAX_SIGNALS];
+    for i in 0..k {
+        m[i][..k].copy_from_slice(&a[i][..k]);
+        m[i][k + i] = 1.0;
+    }
+    for col in 0..k {
+        let piv = (col..k).max_by(|&a, &b| m[a][col].abs().total_cmp(&m[b][col].abs())).unwrap_or(col);
+        m.swap(col, piv);
+        let d = m[col][col];
+        if !(d.is_finite() && d != 0.0) {
+            return None;
+        }
+        for v in m[col].iter_mut() {
+            *v /= d;
+        }
+        for r in (0..k).filter(|&r| r != col) {
+            let f = m[r][col];
+            let pivot_row = m[col];
+            for (v, pv) in m[r].iter_mut().zip(pivot_row) {
+                *v -= f * pv;
+            }
+        }
+    }
+    let mut inv = [[0.0; MAX_SIGNALS]; MAX_SIGNALS];
+    for i in 0..k {
+        inv[i][..k].copy_from_slice(&m[i][k..2 * k]);
+    }
+    Some(inv)
 }
 
 impl<S: SplitJacobian> NewtonSystem for LowRankNewton<S> {
@@ -209,68 +293,7 @@ impl<S: SplitJacobian> NewtonSystem for LowRankNewton<S> {
 
     fn factor(&mut self, c: Real) -> bool {
         self.c = c;
-        let Some(p) = &self.pattern else { return false };
-        let Some(symbolic) = &p.symbolic else { return false };
-        self.a.clear();
-        self.a.extend(self.js.iter().map(|v| -c * v));
-        for &d in &p.diag {
-            self.a[d] += 1.0;
-        }
-        if !self.a.iter().all(|v| v.is_finite()) {
-            return false;
-        }
-        let mat = SparseColMatRef::new(p.sym_mat.as_ref(), &self.a);
-        let ok =
-            symbolic.factorize_numeric_lu(&mut self.numeric, mat, Par::Seq, MemStack::new(&mut self.scratch), Default::default()).is_ok();
-        if !ok {
-            return false;
-        }
-        let k = self.k;
-        let mut w = std::mem::take(&mut self.w);
-        for (s, col) in w.iter_mut().enumerate().take(k) {
-            col.fill(0.0);
-            for &(_, row, weight) in self.enters.iter().filter(|e| e.0 == s) {
-                col[row] += weight;
-            }
-            if !self.sparse_solve(col) {
-                self.w = w;
-                return false;
-            }
-        }
-        // S = I − c Gᵀ W, inverted by Gauss–Jordan with partial pivoting (k ≤ 4).
-        let mut m = [[0.0; 2 * MAX_SIGNALS]; MAX_SIGNALS];
-        for i in 0..k {
-            for j in 0..k {
-                let gw: Real = self.grad[i].iter().zip(&w[j]).map(|(g, v)| g * v).sum();
-                m[i][j] = if i == j { 1.0 } else { 0.0 } - c * gw;
-            }
-            m[i][k + i] = 1.0;
-        }
-        self.w = w;
-        for col in 0..k {
-            let piv = (col..k).max_by(|&a, &b| m[a][col].abs().total_cmp(&m[b][col].abs())).unwrap_or(col);
-            m.swap(col, piv);
-            let d = m[col][col];
-            if !(d.is_finite() && d != 0.0) {
-                return false;
-            }
-            for v in m[col].iter_mut() {
-                *v /= d;
-            }
-            for r in (0..k).filter(|&r| r != col) {
-                let f = m[r][col];
-                let pivot_row = m[col];
-                for (v, pv) in m[r].iter_mut().zip(pivot_row) {
-                    *v -= f * pv;
-                }
-            }
-        }
-        for i in 0..k {
-            for j in 0..k {
-                self.s_inv[i][j] = m[i][k + j];
-            }
-        }
-        true
+        self.factor_sparse(c) && self.solve_entries() && self.invert_capacitance(c)
     }
 
     fn solve(&mut self, b: &mut [Real]) -> bool {

@@ -19,7 +19,6 @@ use parry2d_f64::shape::{ConvexPolygon, Cuboid, Shape};
 
 use super::obstacle::Motion;
 use super::obstacle::Obstacle;
-use super::pseudo_distance::closest_on_segment;
 use crate::glam_adapter::{pose, to_glam};
 use crate::math::{Real, Vec2};
 use crate::robot::Kinematics;
@@ -88,22 +87,14 @@ impl Shapes {
     ///
     /// The gap between two shapes is at least the gap between shapes that hold them: the
     /// obstacle's bounding circle and, for a body, its bounding circle or (a link) the
-    /// capsule around its centreline of radius half its width, whichever bound is larger.
+    /// capsule around its centreline of radius half its width, whichever bound is larger
+    /// ([`Shapes::body_clearance_bound`]).
     /// The body with the least bound is queried first, and any other whose bound is not
     /// below the least clearance found is skipped. The result is the exact least clearance,
     /// the same value as querying every body.
     pub fn robot_clearance(&self, kin: &Kinematics, i: usize, t: Real) -> Real {
         let center = self.obstacle_motions[i].center_at(t);
-        let bound = |k: usize| {
-            let circle = (kin.body_pose(k).0 - center).norm() - self.body_radii[k];
-            let body = if k == 0 {
-                circle
-            } else {
-                let axis = closest_on_segment(kin.points[k - 1], kin.points[k], center);
-                circle.max((axis - center).norm() - self.bodies[k].half_extents.y)
-            };
-            body - self.obstacle_radii[i]
-        };
+        let bound = |k: usize| self.body_clearance_bound(kin, k, i, center);
         // The bounds on the stack for up to 32 bodies.
         let (mut stack, mut heap) = ([0.0; 32], Vec::new());
         let bounds: &mut [Real] = if self.bodies.len() <= stack.len() {

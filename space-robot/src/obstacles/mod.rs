@@ -3,6 +3,7 @@
 //! ([`Shapes`]).
 
 mod clearance;
+mod clearance_bound;
 mod obstacle;
 pub mod pseudo_distance;
 

@@ -294,19 +294,121 @@ impl<R: Read> SampleReader<R> {
             .has_headers(true)
             .from_reader(LineCapped::new(reader));
         let head = csv.byte_headers().map_err(|e| csv_error(e, source))?.clone();
-        let names: Vec<String> = head
-            .iter()
-            .enumerate()
-            .map(|(i, h)| {
-                let h = std::str::from_utf8(h)
-                    .map_err(|_| TrajectoryError::Malformed { line: 1, reason: format!("header field {} is not UTF-8", i + 1) })?;
-                // The csv crate strips a byte-order mark only from the first record it parses.
-                Ok(if i == 0 { h.trim_start_matches('\u{feff}').trim().to_string() } else { h.trim_ascii().to_string() })
-            })
-            .collect::<Result<_, TrajectoryError>>()?;
+        let names = header_names(&head)?;
         if names.iter().all(|h| h.is_empty()) {
             return Err(TrajectoryError::Empty);
         }
+        let layout = Layout::of(names, opts, n, n_obstacles)?;
+        let sample = Sample { q: vec![0.0; n], obstacles: vec![OptionalObstacleColumns::default(); n_obstacles], ..Sample::default() };
+        Ok(Self { csv, record: csv::ByteRecord::new(), layout, opts: opts.clone(), n, sample, source: source.to_string() })
+    }
+
+    /// The next sample, or `None` at the end of the file.
+    pub fn next_sample(&mut self) -> Result<Option<&Sample>, TrajectoryError> {
+        let Some(line) = self.next_record()? else { return Ok(None) };
+        let (l, s) = (&self.layout, &mut self.sample);
+        let f = Fields { record: &self.record, names: &l.names, opts: &self.opts, line };
+        s.line = line;
+        f.pose(l, self.n, s)?;
+        f.derived(l, s)?;
+        if let Some(idx) = &l.velocity {
+            f.velocity(idx, s.velocity.get_or_insert_with(Vec::new))?;
+        }
+        Ok(Some(&self.sample))
+    }
+
+    /// Reads the next record of the header's length into `self.record`, skipping blank
+    /// lines; its line, or `None` at the end of the file.
+    fn next_record(&mut self) -> Result<Option<u64>, TrajectoryError> {
+        loop {
+            if !self.csv.read_byte_record(&mut self.record).map_err(|e| csv_error(e, &self.source))? {
+                return Ok(None);
+            }
+            let line = self.record.position().map_or(0, |p| p.line());
+            match self.record.len() {
+                n if n == self.layout.names.len() => return Ok(Some(line)),
+                1 if self.record[0].trim_ascii().is_empty() => continue, // a blank line (or "\r")
+                n => {
+                    let reason = format!("{n} fields, the header has {}", self.layout.names.len());
+                    return Err(TrajectoryError::Malformed { line, reason });
+                }
+            }
+        }
+    }
+}
+
+/// The header's column names, trimmed (the first without a byte-order mark).
+fn header_names(head: &csv::ByteRecord) -> Result<Vec<String>, TrajectoryError> {
+    head.iter()
+        .enumerate()
+        .map(|(i, h)| {
+            let h = std::str::from_utf8(h)
+                .map_err(|_| TrajectoryError::Malformed { line: 1, reason: format!("header field {} is not UTF-8", i + 1) })?;
+            // The csv crate strips a byte-order mark only from the first record it parses.
+            Ok(if i == 0 { h.trim_start_matches('\u{feff}').trim().to_string() } else { h.trim_ascii().to_string() })
+        })
+        .collect()
+}
+
+/// The file's columns, looked up by our names through the options' mapping.
+struct Columns<'a> {
+    names: &'a [String],
+    opts: &'a ReadOptions,
+}
+
+impl Columns<'_> {
+    /// The file's name of our column `ours`.
+    fn file_name(&self, ours: &str) -> String {
+        self.opts.columns.get(ours).map_or(ours, String::as_str).to_string()
+    }
+
+    /// The error of our column `ours` missing.
+    fn missing(&self, ours: &str) -> TrajectoryError {
+        TrajectoryError::MissingColumn { column: self.file_name(ours), found: self.names.len() }
+    }
+
+    /// The index of our column `ours`, if the file has it; twice is an error.
+    fn find(&self, ours: &str) -> Result<Option<usize>, TrajectoryError> {
+        let theirs = self.file_name(ours);
+        let mut hits = self.names.iter().enumerate().filter(|(_, h)| **h == theirs).map(|(i, _)| i);
+        let first = hits.next();
+        if hits.next().is_some() {
+            return Err(TrajectoryError::DuplicateColumn { column: theirs });
+        }
+        Ok(first)
+    }
+
+    /// The index of our column `ours`, which the file must have.
+    fn need(&self, ours: &str) -> Result<usize, TrajectoryError> {
+        self.find(ours)?.ok_or_else(|| self.missing(ours))
+    }
+
+    /// The indices of both columns `a` and `b`, or `None` when the file has neither.
+    fn pair(&self, a: &str, b: &str) -> Result<Option<[usize; 2]>, TrajectoryError> {
+        match (self.find(a)?, self.find(b)?) {
+            (Some(x), Some(y)) => Ok(Some([x, y])),
+            (None, None) => Ok(None),
+            (Some(_), None) => Err(self.missing(b)),
+            (None, Some(_)) => Err(self.missing(a)),
+        }
+    }
+
+    /// Refuses a joint column beyond `n` (by our naming, unmapped): another robot's.
+    fn check_links(&self, n: usize) -> Result<(), TrajectoryError> {
+        let mapped: Vec<&String> = self.opts.columns.values().collect();
+        if let Some(extra) = self.names.iter().find(|h| {
+            let joint = h.strip_prefix("dq").or_else(|| h.strip_prefix('q'));
+            !mapped.contains(h) && joint.is_some_and(|k| k.parse::<usize>().is_ok_and(|k| k > n))
+        }) {
+            return Err(TrajectoryError::WrongLinks { column: extra.clone(), n });
+        }
+        Ok(())
+    }
+}
+
+impl Layout {
+    /// Where the columns of a trajectory for `n` links and `n_obstacles` obstacles sit among `names`.
+    fn of(names: Vec<String>, opts: &ReadOptions, n: usize, n_obstacles: usize) -> Result<Layout, TrajectoryError> {
         let mut ours = header(n, n_obstacles, true);
         ours.extend(velocity_columns(n));
         if let Some(key) = opts.columns.keys().find(|k| !ours.contains(k)) {
@@ -315,97 +417,61 @@ impl<R: Read> SampleReader<R> {
                 reason: format!("not one of our columns (t, base_x, base_y, base_angle, q1…q{n}, tip_x, …, clearance_{n_obstacles})"),
             });
         }
-        let file_name = |ours: &str| opts.columns.get(ours).map_or(ours, String::as_str).to_string();
-        let find = |ours: &str| -> Result<Option<usize>, TrajectoryError> {
-            let theirs = file_name(ours);
-            let mut hits = names.iter().enumerate().filter(|(_, h)| **h == theirs).map(|(i, _)| i);
-            let first = hits.next();
-            if hits.next().is_some() {
-                return Err(TrajectoryError::DuplicateColumn { column: theirs });
-            }
-            Ok(first)
-        };
-        let need = |ours: &str| -> Result<usize, TrajectoryError> {
-            find(ours)?.ok_or_else(|| TrajectoryError::MissingColumn { column: file_name(ours), found: names.len() })
-        };
-        let mut pose = vec![need("t")?, need("base_x")?, need("base_y")?, need("base_angle")?];
+        let c = Columns { names: &names, opts };
+        let mut pose = vec![c.need("t")?, c.need("base_x")?, c.need("base_y")?, c.need("base_angle")?];
         for i in 1..=n {
-            pose.push(need(&format!("q{i}"))?);
+            pose.push(c.need(&format!("q{i}"))?);
         }
-        // A joint column beyond n (by our naming, unmapped) means another robot.
-        let mapped: Vec<&String> = opts.columns.values().collect();
-        if let Some(extra) = names.iter().find(|h| {
-            let joint = h.strip_prefix("dq").or_else(|| h.strip_prefix('q'));
-            !mapped.contains(h) && joint.is_some_and(|k| k.parse::<usize>().is_ok_and(|k| k > n))
-        }) {
-            return Err(TrajectoryError::WrongLinks { column: extra.clone(), n });
-        }
-        let pair = |a: &str, b: &str| -> Result<Option<[usize; 2]>, TrajectoryError> {
-            match (find(a)?, find(b)?) {
-                (Some(x), Some(y)) => Ok(Some([x, y])),
-                (None, None) => Ok(None),
-                (Some(_), None) => Err(TrajectoryError::MissingColumn { column: file_name(b), found: names.len() }),
-                (None, Some(_)) => Err(TrajectoryError::MissingColumn { column: file_name(a), found: names.len() }),
-            }
-        };
-        let layout = Layout {
-            tip: pair("tip_x", "tip_y")?,
-            reference: pair("ref_x", "ref_y")?,
-            obstacles: (1..=n_obstacles)
-                .map(|k| Ok([find(&format!("pseudo_{k}"))?, find(&format!("pseudo_arm_{k}"))?, find(&format!("clearance_{k}"))?]))
-                .collect::<Result<_, TrajectoryError>>()?,
-            active: None,
-            momentum: None,
-            velocity: all_or_none(&velocity_columns(n), &find, |c| TrajectoryError::MissingColumn {
-                column: file_name(c),
-                found: names.len(),
-            })?,
-            pose,
-            names,
-        };
-        let sample = Sample { q: vec![0.0; n], obstacles: vec![OptionalObstacleColumns::default(); n_obstacles], ..Sample::default() };
-        Ok(Self { csv, record: csv::ByteRecord::new(), layout, opts: opts.clone(), n, sample, source: source.to_string() })
+        c.check_links(n)?;
+        let obstacle =
+            |k: usize| Ok([c.find(&format!("pseudo_{k}"))?, c.find(&format!("pseudo_arm_{k}"))?, c.find(&format!("clearance_{k}"))?]);
+        let tip = c.pair("tip_x", "tip_y")?;
+        let reference = c.pair("ref_x", "ref_y")?;
+        let obstacles = (1..=n_obstacles).map(obstacle).collect::<Result<_, TrajectoryError>>()?;
+        let velocity = all_or_none(&velocity_columns(n), |col| c.find(col), |col| c.missing(col))?;
+        Ok(Layout { names, pose, tip, reference, obstacles, active: None, momentum: None, velocity })
+    }
+}
+
+/// One record's fields, read as numbers within their limits.
+struct Fields<'a> {
+    record: &'a csv::ByteRecord,
+    names: &'a [String],
+    opts: &'a ReadOptions,
+    line: u64,
+}
+
+impl Fields<'_> {
+    /// Field `i` within `limit`, in `unit`.
+    fn within(&self, i: usize, limit: Real, unit: &str) -> Result<Real, TrajectoryError> {
+        limited(field(self.record, self.names, i, self.line)?, limit, unit, &self.names[i], self.line)
     }
 
-    /// The next sample, or `None` at the end of the file.
-    pub fn next_sample(&mut self) -> Result<Option<&Sample>, TrajectoryError> {
-        let line = loop {
-            if !self.csv.read_byte_record(&mut self.record).map_err(|e| csv_error(e, &self.source))? {
-                return Ok(None);
-            }
-            let line = self.record.position().map_or(0, |p| p.line());
-            match self.record.len() {
-                n if n == self.layout.names.len() => break line,
-                1 if self.record[0].trim_ascii().is_empty() => continue, // a blank line (or "\r")
-                n => {
-                    return Err(TrajectoryError::Malformed {
-                        line,
-                        reason: format!("{n} fields, the header has {}", self.layout.names.len()),
-                    });
-                }
-            }
-        };
-        let l = &self.layout;
-        let f = |i: usize| field(&self.record, &l.names, i, line);
-        let s = &mut self.sample;
-        s.line = line;
-        s.t = limited(f(l.pose[0])?, TIME_LIMIT, "s", &l.names[l.pose[0]], line)?;
-        s.base = Vec2::new(
-            limited(f(l.pose[1])?, POSITION_LIMIT, "m", &l.names[l.pose[1]], line)?,
-            limited(f(l.pose[2])?, POSITION_LIMIT, "m", &l.names[l.pose[2]], line)?,
-        );
-        let angle =
-            |i: usize| -> Result<Real, TrajectoryError> { limited(self.opts.radians(f(i)?), ANGLE_LIMIT, "rad", &l.names[i], line) };
-        s.phi = angle(l.pose[3])?;
+    /// Field `i` as an angle, rad, within [`ANGLE_LIMIT`].
+    fn angle(&self, i: usize) -> Result<Real, TrajectoryError> {
+        let v = self.opts.radians(field(self.record, self.names, i, self.line)?);
+        limited(v, ANGLE_LIMIT, "rad", &self.names[i], self.line)
+    }
+
+    /// Reads `t`, the base's pose and the relative joint angles into `s`.
+    fn pose(&self, l: &Layout, n: usize, s: &mut Sample) -> Result<(), TrajectoryError> {
+        s.t = self.within(l.pose[0], TIME_LIMIT, "s")?;
+        s.base = Vec2::new(self.within(l.pose[1], POSITION_LIMIT, "m")?, self.within(l.pose[2], POSITION_LIMIT, "m")?);
+        s.phi = self.angle(l.pose[3])?;
         let mut prev = s.phi;
-        for j in 0..self.n {
-            let v = angle(l.pose[4 + j])?;
+        for j in 0..n {
+            let v = self.angle(l.pose[4 + j])?;
             s.q[j] = self.opts.relative(v, prev);
             prev = v;
         }
-        // Derived columns: lengths within the position limit, pseudo-distances (m²) within its square.
-        let m = |i: usize| limited(f(i)?, POSITION_LIMIT, "m", &l.names[i], line);
-        let m2 = |i: usize| limited(f(i)?, POSITION_LIMIT * POSITION_LIMIT, "m²", &l.names[i], line);
+        Ok(())
+    }
+
+    /// Reads the derived columns the file has into `s`: lengths within the position limit,
+    /// pseudo-distances (m²) within its square.
+    fn derived(&self, l: &Layout, s: &mut Sample) -> Result<(), TrajectoryError> {
+        let m = |i: usize| self.within(i, POSITION_LIMIT, "m");
+        let m2 = |i: usize| self.within(i, POSITION_LIMIT * POSITION_LIMIT, "m²");
         let opt_pair = |p: Option<[usize; 2]>| p.map(|[x, y]| Ok::<_, TrajectoryError>(Vec2::new(m(x)?, m(y)?))).transpose();
         s.tip = opt_pair(l.tip)?;
         s.reference = opt_pair(l.reference)?;
@@ -414,21 +480,23 @@ impl<R: Read> SampleReader<R> {
             o.pseudo_arm = idx[1].map(m2).transpose()?;
             o.clearance = idx[2].map(m).transpose()?;
         }
-        if let Some(idx) = &l.velocity {
-            let v = s.velocity.get_or_insert_with(Vec::new);
-            v.clear();
-            for (k, &i) in idx.iter().enumerate() {
-                let rate = limited(f(i)?, RATE_LIMIT, if k < 2 { "m/s" } else { "rad/s" }, &l.names[i], line)?;
-                v.push(if k < 2 { rate } else { self.opts.radians(rate) });
-            }
-            if self.opts.absolute_angles {
-                // ψ̇_j − ψ̇_{j−1}, from the last joint back to the first (ψ̇_0 = φ̇).
-                for j in (3..v.len()).rev() {
-                    v[j] -= v[j - 1];
-                }
+        Ok(())
+    }
+
+    /// Reads the rate columns `idx` into `v`, as relative joint rates in rad/s.
+    fn velocity(&self, idx: &[usize], v: &mut Vec<Real>) -> Result<(), TrajectoryError> {
+        v.clear();
+        for (k, &i) in idx.iter().enumerate() {
+            let rate = self.within(i, RATE_LIMIT, if k < 2 { "m/s" } else { "rad/s" })?;
+            v.push(if k < 2 { rate } else { self.opts.radians(rate) });
+        }
+        if self.opts.absolute_angles {
+            // ψ̇_j − ψ̇_{j−1}, from the last joint back to the first (ψ̇_0 = φ̇).
+            for j in (3..v.len()).rev() {
+                v[j] -= v[j - 1];
             }
         }
-        Ok(Some(&self.sample))
+        Ok(())
     }
 }
 
