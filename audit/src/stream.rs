@@ -286,83 +286,6 @@ impl<'m> StreamingAudit<'m> {
         }
     }
 
-    /// The clearance of every pair at the sample (exact, or a bound where it cannot change
-    /// the report) and their minima.
-    fn sample_pairs(&mut self, cur: &mut Point, prev: Option<&Point>, s: &Sample) -> Result<(), AuditError> {
-        self.au.set(&cur.cfg, s.t);
-        if let Some(j) = self.au.kin.points.iter().position(|p| !(p.x.is_finite() && p.y.is_finite())) {
-            let what = format!("joint point {}", j + 1);
-            return Err(TrajectoryError::NonFiniteGeometry { line: s.line, what }.into());
-        }
-        cur.clear.clear();
-        cur.clear.extend(self.pairs.iter().map(|p| self.au.bound(*p)));
-        cur.exact.clear();
-        cur.exact.resize(self.pairs.len(), false);
-        for i in 0..self.pairs.len() {
-            let b = cur.clear[i];
-            let was_contact = prev.is_some_and(|p| p.clear[i] < 0.0);
-            if !(b > 0.0 && b > self.audits[i].min_clearance) || was_contact {
-                self.exact(cur, i, s)?;
-            }
-        }
-        let n_body = self.model.robot.n + 1;
-        for o in 0..self.obstacles.len() {
-            self.least_to_obstacle(cur, o * n_body..(o + 1) * n_body, s)?;
-        }
-        Ok(())
-    }
-
-    /// Makes the least clearance over pairs `range` (one obstacle's bodies) exact: the pairs
-    /// in the order of their bounds, until a bound is not below the least found.
-    fn least_to_obstacle(&mut self, cur: &mut Point, range: std::ops::Range<usize>, s: &Sample) -> Result<(), AuditError> {
-        let mut least = range.clone().filter(|&i| cur.exact[i]).map(|i| cur.clear[i]).fold(Real::INFINITY, Real::min);
-        let mut order: Vec<usize> = range.filter(|&i| !cur.exact[i]).collect();
-        order.sort_by(|&a, &b| cur.clear[a].total_cmp(&cur.clear[b]));
-        for i in order {
-            if cur.clear[i] >= least {
-                break;
-            }
-            least = least.min(self.exact(cur, i, s)?);
-        }
-        Ok(())
-    }
-
-    /// Pair i's exact clearance at the current sample, kept in `cur` and its minimum.
-    fn exact(&mut self, cur: &mut Point, i: usize, s: &Sample) -> Result<Real, AuditError> {
-        let c = self.au.clearance(self.pairs[i]);
-        if !c.is_finite() {
-            let what = format!("the clearance {}", self.audits[i].label);
-            return Err(TrajectoryError::NonFiniteGeometry { line: s.line, what }.into());
-        }
-        (cur.clear[i], cur.exact[i]) = (c, true);
-        let a = &mut self.audits[i];
-        if c < a.min_clearance {
-            (a.min_clearance, a.min_at) = (c, s.t);
-        }
-        Ok(c)
-    }
-
-    /// Pair i's exact clearance at `p`, kept in `p` (no minimum: a bound stood for it only
-    /// where the exact value cannot be a new least one).
-    fn exact_at(&mut self, p: &mut Point, i: usize) -> Real {
-        if !p.exact[i] {
-            self.au.set(&p.cfg, p.t);
-            (p.clear[i], p.exact[i]) = (self.au.clearance(self.pairs[i]), true);
-        }
-        p.clear[i]
-    }
-
-    /// `prev`'s clearances into the sampled intervals, now that `cur` is known: a bound next
-    /// to a contact at `cur` is made exact first (the contact's end is interpolated from it).
-    fn settle(&mut self, prev: &mut Point, cur: &Point) {
-        for i in 0..self.pairs.len() {
-            if cur.clear[i] < 0.0 {
-                self.exact_at(prev, i);
-            }
-            self.sampled[i].push(prev.t, prev.clear[i]);
-        }
-    }
-
     /// The barrier check per obstacle and the check of the file's derived columns.
     fn sample_obstacles(&mut self, cur: &Point, s: &Sample) -> Result<(), AuditError> {
         let n_body = self.model.robot.n + 1;
@@ -561,3 +484,6 @@ impl AuditReport {
         self
     }
 }
+
+#[path = "stream_sample.rs"]
+mod sample;

@@ -53,3 +53,27 @@ fn streaming_from_csv_equals_the_audit_in_memory() {
         assert!(b.clearance_series.is_empty());
     }
 }
+
+#[test]
+fn self_pairs_audited_once_join_any_obstacles_as_the_whole_audit() {
+    // A campaign audits a shared run's self pairs once, for the first case that asks, and
+    // joins that to every case's obstacle pairs: the report must be the one the case's
+    // whole audit gives.
+    let mut s = Scenario::paper();
+    s.duration = 20.0;
+    s.validate().unwrap();
+    let tr = simulate(&BondGraphModel::new(&s), s.stage("I").unwrap(), Method::default(), &NoProgress).unwrap().trajectory;
+    let settings = AuditSettings::default();
+    let shared = audit::audit_self_pairs(&Model::new(&s), &tr, &settings).unwrap();
+    for x in [0.85, 0.95] {
+        let mut case = s.clone();
+        case.obstacles[0].center = [x, 0.72];
+        case.validate().unwrap();
+        let model = Model::new(&case);
+        let mut rows = tr.rows.clone();
+        model.restate_obstacles(&mut rows);
+        let tr = space_robot::trajectory::Trajectory { rows, ..tr.clone() };
+        let whole = audit_model(&model, &tr, &settings).unwrap();
+        assert_eq!(audit::audit_model_with_self_pairs(&model, &tr, &settings, &shared).unwrap(), whole, "hexagon at x = {x}");
+    }
+}
