@@ -33,6 +33,8 @@ struct Point {
     clear: Vec<Real>,
     /// Whether `clear[i]` is the exact clearance (else a positive lower bound).
     exact: Vec<bool>,
+    /// Per obstacle, the pseudo-distance along the arm, m².
+    pa: Vec<Real>,
 }
 
 /// Per obstacle, the streamed barrier check and the optional plot series.
@@ -234,15 +236,20 @@ impl<'m> StreamingAudit<'m> {
         if prev.is_none() {
             self.first_t = s.t;
         }
-        let mut cur =
-            self.spare.take().unwrap_or_else(|| Point { t: 0.0, cfg: Config::zeros(s.q.len()), clear: Vec::new(), exact: Vec::new() });
+        let mut cur = self.spare.take().unwrap_or_else(|| Point {
+            t: 0.0,
+            cfg: Config::zeros(s.q.len()),
+            clear: Vec::new(),
+            exact: Vec::new(),
+            pa: Vec::new(),
+        });
         (cur.t, cur.cfg.base, cur.cfg.phi) = (s.t, s.base, s.phi);
         cur.cfg.q.copy_from_slice(&s.q);
         let mut prev = prev;
         self.sample_pairs(&mut cur, prev.as_ref(), s)?;
-        self.sample_obstacles(&cur, s)?;
+        self.sample_obstacles(&mut cur, s)?;
         if let Some(prev) = &mut prev {
-            self.settle(prev, &cur);
+            self.settle(prev, &mut cur);
             if self.settings.continuous {
                 match coarse {
                     Some(reason) => self.coarse.push(CoarseSpan { start: prev.t, end: cur.t, reason }),
@@ -287,10 +294,11 @@ impl<'m> StreamingAudit<'m> {
     }
 
     /// The barrier check per obstacle and the check of the file's derived columns.
-    fn sample_obstacles(&mut self, cur: &Point, s: &Sample) -> Result<(), AuditError> {
-        let n_body = self.model.robot.n + 1;
+    /// The exact-clearance streams per obstacle follow one sample later ([`Self::settle`]).
+    fn sample_obstacles(&mut self, cur: &mut Point, s: &Sample) -> Result<(), AuditError> {
+        cur.pa.clear();
         for (o, obs) in self.model.obstacles.iter().enumerate().take(self.obstacles.len()) {
-            let c = cur.clear[o * n_body..(o + 1) * n_body].iter().copied().fold(Real::INFINITY, Real::min);
+            let c = self.least(cur, o);
             let pa = pseudo_distance::along_arm(&self.au.kin, obs, s.t);
             let pj = pseudo_distance::at_joints(&self.au.kin, obs, s.t);
             if !(pa.is_finite() && pj.is_finite()) {
@@ -300,9 +308,7 @@ impl<'m> StreamingAudit<'m> {
             let st = &mut self.obstacles[o];
             st.barrier.push(s.t, pa);
             st.joints.push(s.t, pj);
-            st.exact.push(s.t, c);
-            st.false_alarms.push(s.t, pa.max(-c));
-            st.misses.push(s.t, if pa >= 0.0 { c } else { c.max(-pa) });
+            cur.pa.push(pa);
             if self.record_series {
                 st.clearance_series.push(c);
                 st.pseudo_arm_series.push(pa);
@@ -398,6 +404,10 @@ impl<'m> StreamingAudit<'m> {
         let span = (self.first_t, last.t);
         for (i, sampled) in self.sampled.iter_mut().enumerate() {
             sampled.push(last.t, last.clear[i]);
+        }
+        let last = self.prev.take().expect("checked above");
+        for o in 0..self.obstacles.len() {
+            self.push_obstacle(&last, o);
         }
         let g = self.settings.merge_gap;
         let mut audits: Vec<PairAudit> = self

@@ -28,11 +28,25 @@ impl StreamingAudit<'_> {
                 self.exact(cur, i, s)?;
             }
         }
-        let n_body = self.model.robot.n + 1;
         for o in 0..self.obstacles.len() {
-            self.least_to_obstacle(cur, o * n_body..(o + 1) * n_body, s)?;
+            // The plot series and a file's clearance column need the exact least clearance.
+            if self.record_series || s.obstacles[o].clearance.is_some() {
+                self.least_to_obstacle(cur, self.bodies_of(o), s)?;
+            }
         }
         Ok(())
+    }
+
+    /// The pairs of obstacle o's bodies.
+    fn bodies_of(&self, o: usize) -> std::ops::Range<usize> {
+        let n_body = self.model.robot.n + 1;
+        o * n_body..(o + 1) * n_body
+    }
+
+    /// The least clearance to obstacle o at `p` over its bodies' values: exact, or a positive
+    /// lower bound when a bound is the least value.
+    pub(super) fn least(&self, p: &Point, o: usize) -> Real {
+        p.clear[self.bodies_of(o)].iter().copied().fold(Real::INFINITY, Real::min)
     }
 
     /// Makes the least clearance over pairs `range` (one obstacle's bodies) exact: the pairs
@@ -76,13 +90,57 @@ impl StreamingAudit<'_> {
     }
 
     /// `prev`'s clearances into the sampled intervals, now that `cur` is known: a bound next
-    /// to a contact at `cur` is made exact first (the contact's end is interpolated from it).
-    pub(super) fn settle(&mut self, prev: &mut Point, cur: &Point) {
+    /// to a contact at `cur` is made exact first (the contact's end is interpolated from it);
+    /// so is the least clearance to an obstacle at both samples when one of its streams
+    /// changes sign between them.
+    pub(super) fn settle(&mut self, prev: &mut Point, cur: &mut Point) {
         for i in 0..self.pairs.len() {
             if cur.clear[i] < 0.0 {
                 self.exact_at(prev, i);
             }
             self.sampled[i].push(prev.t, prev.clear[i]);
+        }
+        for o in 0..self.obstacles.len() {
+            if self.signs(prev, o) != self.signs(cur, o) {
+                self.least_exact_at(prev, o);
+                self.least_exact_at(cur, o);
+            }
+            self.push_obstacle(prev, o);
+        }
+    }
+
+    /// Obstacle o's streams at `p`: exact clearance, false alarm, miss (model.md §7).
+    fn streams(&self, p: &Point, o: usize) -> [Real; 3] {
+        let (c, pa) = (self.least(p, o), p.pa[o]);
+        [c, pa.max(-c), if pa >= 0.0 { c } else { c.max(-pa) }]
+    }
+
+    /// Which of obstacle o's streams are negative at `p`: the same for a bound (positive,
+    /// below the exact value) as for the exact value.
+    fn signs(&self, p: &Point, o: usize) -> [bool; 3] {
+        self.streams(p, o).map(|v| v < 0.0)
+    }
+
+    /// Obstacle o's streams at `p` into their interval builders.
+    pub(super) fn push_obstacle(&mut self, p: &Point, o: usize) {
+        let [c, false_alarm, miss] = self.streams(p, o);
+        let st = &mut self.obstacles[o];
+        st.exact.push(p.t, c);
+        st.false_alarms.push(p.t, false_alarm);
+        st.misses.push(p.t, miss);
+    }
+
+    /// Makes the least clearance to obstacle o at `p` exact, bodies in the order of their
+    /// bounds (no minimum changes: each bound was above its pair's least clearance).
+    fn least_exact_at(&mut self, p: &mut Point, o: usize) {
+        let mut order: Vec<usize> = self.bodies_of(o).filter(|&i| !p.exact[i]).collect();
+        order.sort_by(|&a, &b| p.clear[a].total_cmp(&p.clear[b]));
+        let mut least = self.bodies_of(o).filter(|&i| p.exact[i]).map(|i| p.clear[i]).fold(Real::INFINITY, Real::min);
+        for i in order {
+            if p.clear[i] >= least {
+                break;
+            }
+            least = least.min(self.exact_at(p, i));
         }
     }
 }

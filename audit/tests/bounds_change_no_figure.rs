@@ -5,14 +5,14 @@
 //! computed at every sample, bit for bit (the least clearance to each obstacle too); and no
 //! bound ever exceeds the exact value, overlapping shapes included.
 
-use audit::{AuditSettings, PairKind, audit_model, audited_pairs};
+use audit::{AuditSettings, PairKind, audit_model, audit_reader, audited_pairs};
 use proptest::prelude::*;
 use space_robot::Model;
 use space_robot::intervals::negative_intervals;
 use space_robot::math::Vec2;
 use space_robot::robot::Kinematics;
 use space_robot::scenario::Scenario;
-use space_robot::trajectory::Trajectory;
+use space_robot::trajectory::{ReadOptions, SampleReader, Trajectory};
 
 /// A random walk of the paper robot from its initial pose: `steps` samples 10 ms apart,
 /// each joint and the base moving by up to `step` (rad, m) a sample.
@@ -31,6 +31,18 @@ fn walk(model: &Model, steps: usize, step: f64, seed: u64) -> Trajectory {
         phi += 0.1 * step * next();
     }
     Trajectory { rows, ..Default::default() }
+}
+
+/// The paper scenario with six more squares around the arm, so that several bodies near
+/// obstacles at once (the least clearance to one changes body between samples).
+fn crowded() -> Scenario {
+    let mut s = Scenario::paper();
+    let square = s.obstacles[1].clone();
+    for (k, c) in [[0.3, 0.45], [0.6, 0.3], [0.45, 0.75], [0.8, 0.45], [0.2, 0.2], [0.65, 0.6]].into_iter().enumerate() {
+        s.obstacles.push(space_robot::scenario::ObstacleParams { name: format!("square {k}"), center: c, ..square.clone() });
+    }
+    s.validate().expect("the crowded scenario is valid");
+    s
 }
 
 /// Pair `p`'s exact clearance at every sample of `tr`.
@@ -73,6 +85,33 @@ proptest! {
             let least: Vec<f64> = (0..tr.rows.len()).map(|i| bodies.iter().map(|s| s[i]).fold(f64::INFINITY, f64::min)).collect();
             prop_assert_eq!(&ob.clearance_series, &least, "{}", ob.name);
         }
+    }
+
+    #[test]
+    fn a_file_of_poses_alone_gets_the_report_of_exact_least_clearances(seed in any::<u64>(), step in prop_oneof![1e-3..1e-2f64, 0.02..0.1f64]) {
+        // Without plot series or a clearance column the least clearance to an obstacle is
+        // itself made exact only where its streams change sign: the barrier's intervals must
+        // be those of the in-memory audit, which makes it exact at every sample.
+        let model = Model::new(&crowded());
+        let tr = walk(&model, 400, step, seed);
+        let settings = AuditSettings::default();
+        let mem = audit_model(&model, &tr, &settings).unwrap();
+        let mut text = String::from("t,base_x,base_y,base_angle,q1,q2,q3,q4,q5,q6\n");
+        for r in &tr.rows {
+            let q: Vec<String> = r.q.iter().map(|v| v.to_string()).collect();
+            text += &format!("{},{},{},{},{}\n", r.t, r.base.x, r.base.y, r.phi, q.join(","));
+        }
+        let reader = SampleReader::new(text.as_bytes(), model.robot.n, model.obstacles.len(), &ReadOptions::default()).unwrap();
+        let poses = audit_reader(&model, reader, &settings).unwrap();
+        for (a, b) in mem.obstacles.iter().zip(&poses.obstacles) {
+            prop_assert_eq!(&a.barrier, &b.barrier, "{}", a.name);
+            prop_assert_eq!(&a.bodies, &b.bodies, "{}", a.name);
+            prop_assert_eq!((a.min_clearance, a.min_at, &a.contacts), (b.min_clearance, b.min_at, &b.contacts));
+        }
+        prop_assert_eq!(&mem.self_collision, &poses.self_collision);
+        let (mut x, mut y) = (mem.continuous, poses.continuous);
+        (x.distance_evals, y.distance_evals) = (0, 0);
+        prop_assert_eq!(x, y);
     }
 
     #[test]
