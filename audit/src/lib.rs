@@ -15,8 +15,11 @@
 //! from shapes that hold the two (bounding circles, a link's capsule; valid when they
 //! overlap too) stands for it where the bound is positive and above the pair's least
 //! clearance so far, until a contact next to it or a search between samples needs the exact
-//! value. The figures are those of the exact distance at every sample, bit for bit
-//! (tests/bounds_change_no_figure.rs); only the count of evaluations differs.
+//! value. The least clearance to each obstacle is exact at every sample when the plot series
+//! are kept or the file has that clearance column, else at the two samples around a sign
+//! change of the barrier check's streams. The figures are those of the exact distance at
+//! every sample, bit for bit (tests/bounds_change_no_figure.rs); only the count of
+//! evaluations differs.
 //!
 //! # What is checked between samples, and how it is conservative
 //!
