@@ -77,9 +77,10 @@ pub(crate) enum Part {
 ///
 /// A pair's exact clearance is computed at a sample only where it can change the report: a
 /// cheap lower bound ([`Auditor::bound`]) stands for it when the bound is positive, not below
-/// the pair's least clearance so far, and the pair was clear at the sample before; the least
-/// clearance to each obstacle is exact at every sample (bodies queried in the order of their
-/// bounds, as [`space_robot::obstacles::Shapes::robot_clearance`]). A bound at a sample next
+/// the pair's least clearance so far, and the pair was clear at the sample before. The least
+/// clearance to each obstacle (bodies queried in the order of their bounds, as
+/// [`space_robot::obstacles::Shapes::robot_clearance`]) is exact at every sample when the plot
+/// series are kept or the sample carries that clearance, else around its streams' sign changes. A bound at a sample next
 /// to a contact is made exact before the contact's end is interpolated, and one in an interval
 /// not certified by the bounds before the interval is searched: the report is the one exact
 /// clearances everywhere give, but for the count of evaluations.
