@@ -28,6 +28,9 @@ pub(crate) struct Auditor<'a> {
     /// The poses at `kin` and `t` of the bodies, then of the obstacles, each computed when
     /// first asked for ([`Auditor::pose`]).
     poses: Vec<Option<Pose>>,
+    /// The time of the sample in `kin`, when it holds a sample's configuration
+    /// ([`Auditor::set_sample`]); `None` after any other [`Auditor::set`].
+    sample_at: Option<Real>,
     /// (t0, t1) of the interval under a between-sample check.
     pub span: (Real, Real),
     /// Bound on the speed of any point of obstacle i, m/s (0 for a static one).
@@ -59,17 +62,29 @@ impl<'a> Auditor<'a> {
             stats: ContinuousStats::default(),
             t: 0.0,
             poses: vec![None; n + 1 + model.obstacles.len()],
+            sample_at: None,
             span: (0.0, 0.0),
             obstacle_speed: model.obstacles.iter().map(|o| o.motion.max_point_speed(o.radius())).collect(),
             search_left: [settings.max_search_evaluations; 2],
         }
     }
 
-    /// The robot at configuration c and the obstacles at time t.
+    /// The robot at configuration c and the obstacles at time t. The only way `kin` changes,
+    /// so that the pose cache and [`Auditor::set_sample`] stay true.
     pub fn set(&mut self, c: &Config, t: Real) {
         self.kin.update(&self.model.robot, c.base, c.phi, &c.q);
         self.t = t;
         self.poses.fill(None);
+        self.sample_at = None;
+    }
+
+    /// [`Auditor::set`] to the sample at time t (sample times increase, so t names it), unless
+    /// `kin` already holds it.
+    pub fn set_sample(&mut self, c: &Config, t: Real) {
+        if self.sample_at != Some(t) {
+            self.set(c, t);
+            self.sample_at = Some(t);
+        }
     }
 
     /// Pose `i` at the configuration and time last [`Auditor::set`]: body i for i ≤ n,
@@ -138,7 +153,8 @@ impl<'a> Auditor<'a> {
     }
 
     /// Max displacement of any point of either shape of `pair` over an interval of `dt`,
-    /// from the per-body bounds `d` (from [`Auditor::displacements`]), `d_base` and, for an obstacle, its point-speed bound × dt.
+    /// from the per-body bounds `d` and `d_base` ([`Auditor::displacements`]) and, for an
+    /// obstacle, its point-speed bound × dt.
     /// Every part shrinks in proportion on any sub-interval (the robot's coordinates move
     /// linearly in time, the obstacle's speed bound holds at every time), which the search's
     /// certificate relies on.

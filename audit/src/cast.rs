@@ -48,15 +48,16 @@ impl Auditor<'_> {
 
     /// The largest turn of either shape of `pair` from a to b over `dt`, rad.
     fn max_turn(&mut self, a: &Config, b: &Config, dt: Real, pair: PairKind) -> Real {
+        let (t0, t1, model) = (self.span.0, self.span.1, self.model);
         let mut turn = |k: usize| -> Real {
-            self.kin.update(&self.model.robot, a.base, a.phi, &a.q);
+            self.set(a, t0);
             let a0 = self.kin.body_pose(k).1;
-            self.kin.update(&self.model.robot, b.base, b.phi, &b.q);
+            self.set(b, t1);
             wrap(self.kin.body_pose(k).1 - a0).abs()
         };
         match pair {
             PairKind::Obstacle { body, obstacle } => {
-                let spin = (self.model.shapes.obstacle_motions[obstacle].rotation_rate * dt).abs();
+                let spin = (model.shapes.obstacle_motions[obstacle].rotation_rate * dt).abs();
                 turn(body).max(spin)
             }
             PairKind::SelfPair { a: ka, b: kb } => turn(ka).max(turn(kb)),

@@ -80,10 +80,11 @@ pub(crate) enum Part {
 /// the pair's least clearance so far, and the pair was clear at the sample before. The least
 /// clearance to each obstacle (bodies queried in the order of their bounds, as
 /// [`space_robot::obstacles::Shapes::robot_clearance`]) is exact at every sample when the plot
-/// series are kept or the sample carries that clearance, else around its streams' sign changes. A bound at a sample next
-/// to a contact is made exact before the contact's end is interpolated, and one in an interval
-/// not certified by the bounds before the interval is searched: the report is the one exact
-/// clearances everywhere give, but for the count of evaluations.
+/// series are kept or the sample carries that clearance, else around its streams' sign
+/// changes. A bound at a sample next to a contact is made exact before the contact's end is
+/// interpolated, and one in an interval not certified by the bounds before the interval is
+/// searched: the report is the one exact clearances everywhere give, but for the count of
+/// evaluations.
 ///
 /// The first [`MEDIAN_WINDOW`] + 1 samples are held back until the median step is known;
 /// then each step is compared with `max_step_ratio` × that median.
@@ -114,6 +115,8 @@ pub struct StreamingAudit<'m> {
     base_frame_displacement: Vec<Real>,
     /// Per joint, its turn over the current sample interval (scratch), rad.
     turns: Vec<Real>,
+    /// Pairs in the order of their bounds (scratch of the least clearance to an obstacle).
+    order: Vec<usize>,
     samples: usize,
     /// Samples pushed, the warm-up included.
     pushed: u64,
@@ -188,6 +191,7 @@ impl<'m> StreamingAudit<'m> {
             body_displacement: vec![0.0; n + 1],
             base_frame_displacement: vec![0.0; n + 1],
             turns: Vec::with_capacity(n),
+            order: Vec::with_capacity(n + 1),
             samples: 0,
             pushed: 0,
             first_t: 0.0,
@@ -401,12 +405,11 @@ impl<'m> StreamingAudit<'m> {
         if self.median_step.is_none() {
             self.flush_warmup()?;
         }
-        let Some(last) = &self.prev else { return Err(TrajectoryError::Empty.into()) };
+        let Some(last) = self.prev.take() else { return Err(TrajectoryError::Empty.into()) };
         let span = (self.first_t, last.t);
         for (i, sampled) in self.sampled.iter_mut().enumerate() {
             sampled.push(last.t, last.clear[i]);
         }
-        let last = self.prev.take().expect("checked above");
         for o in 0..self.obstacles.len() {
             self.push_obstacle(&last, o);
         }

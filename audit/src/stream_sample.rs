@@ -12,7 +12,7 @@ impl StreamingAudit<'_> {
     /// The clearance of every pair at the sample (exact, or a bound where it cannot change
     /// the report) and their minima.
     pub(super) fn sample_pairs(&mut self, cur: &mut Point, prev: Option<&Point>, s: &Sample) -> Result<(), AuditError> {
-        self.au.set(&cur.cfg, s.t);
+        self.au.set_sample(&cur.cfg, s.t);
         if let Some(j) = self.au.kin.points.iter().position(|p| !(p.x.is_finite() && p.y.is_finite())) {
             let what = format!("joint point {}", j + 1);
             return Err(TrajectoryError::NonFiniteGeometry { line: s.line, what }.into());
@@ -31,7 +31,7 @@ impl StreamingAudit<'_> {
         for o in 0..self.obstacles.len() {
             // The plot series and a file's clearance column need the exact least clearance.
             if self.record_series || s.obstacles[o].clearance.is_some() {
-                self.least_to_obstacle(cur, self.bodies_of(o), s)?;
+                self.least_exact(cur, o, |a, cur, i| a.exact(cur, i, s))?;
             }
         }
         Ok(())
@@ -49,19 +49,35 @@ impl StreamingAudit<'_> {
         p.clear[self.bodies_of(o)].iter().copied().fold(Real::INFINITY, Real::min)
     }
 
-    /// Makes the least clearance over pairs `range` (one obstacle's bodies) exact: the pairs
-    /// in the order of their bounds, until a bound is not below the least found.
-    fn least_to_obstacle(&mut self, cur: &mut Point, range: std::ops::Range<usize>, s: &Sample) -> Result<(), AuditError> {
-        let mut least = range.clone().filter(|&i| cur.exact[i]).map(|i| cur.clear[i]).fold(Real::INFINITY, Real::min);
-        let mut order: Vec<usize> = range.filter(|&i| !cur.exact[i]).collect();
-        order.sort_by(|&a, &b| cur.clear[a].total_cmp(&cur.clear[b]));
-        for i in order {
-            if cur.clear[i] >= least {
+    /// Makes the least clearance to obstacle o at `p` exact with `exact`: its bodies in the
+    /// order of their bounds, until a bound is not below the least found. A body queried had a
+    /// bound above its pair's least clearance, so no minimum changes.
+    fn least_exact(
+        &mut self,
+        p: &mut Point,
+        o: usize,
+        mut exact: impl FnMut(&mut Self, &mut Point, usize) -> Result<Real, AuditError>,
+    ) -> Result<(), AuditError> {
+        let mut order = std::mem::take(&mut self.order);
+        order.clear();
+        order.extend(self.bodies_of(o).filter(|&i| !p.exact[i]));
+        order.sort_by(|&a, &b| p.clear[a].total_cmp(&p.clear[b]));
+        let mut least = self.bodies_of(o).filter(|&i| p.exact[i]).map(|i| p.clear[i]).fold(Real::INFINITY, Real::min);
+        let mut result = Ok(());
+        for &i in &order {
+            if p.clear[i] >= least {
                 break;
             }
-            least = least.min(self.exact(cur, i, s)?);
+            match exact(self, p, i) {
+                Ok(c) => least = least.min(c),
+                Err(e) => {
+                    result = Err(e);
+                    break;
+                }
+            }
         }
-        Ok(())
+        self.order = order;
+        result
     }
 
     /// Pair i's exact clearance at the current sample, kept in `cur` and its minimum.
@@ -83,7 +99,7 @@ impl StreamingAudit<'_> {
     /// where the exact value cannot be a new least one).
     pub(super) fn exact_at(&mut self, p: &mut Point, i: usize) -> Real {
         if !p.exact[i] {
-            self.au.set(&p.cfg, p.t);
+            self.au.set_sample(&p.cfg, p.t);
             (p.clear[i], p.exact[i]) = (self.au.clearance(self.pairs[i]), true);
         }
         p.clear[i]
@@ -102,8 +118,8 @@ impl StreamingAudit<'_> {
         }
         for o in 0..self.obstacles.len() {
             if self.signs(prev, o) != self.signs(cur, o) {
-                self.least_exact_at(prev, o);
-                self.least_exact_at(cur, o);
+                let at = |a: &mut Self, p: &mut Point, i| Ok(a.exact_at(p, i));
+                self.least_exact(prev, o, at).and_then(|()| self.least_exact(cur, o, at)).expect("exact_at does not fail");
             }
             self.push_obstacle(prev, o);
         }
@@ -128,19 +144,5 @@ impl StreamingAudit<'_> {
         st.exact.push(p.t, c);
         st.false_alarms.push(p.t, false_alarm);
         st.misses.push(p.t, miss);
-    }
-
-    /// Makes the least clearance to obstacle o at `p` exact, bodies in the order of their
-    /// bounds (no minimum changes: each bound was above its pair's least clearance).
-    fn least_exact_at(&mut self, p: &mut Point, o: usize) {
-        let mut order: Vec<usize> = self.bodies_of(o).filter(|&i| !p.exact[i]).collect();
-        order.sort_by(|&a, &b| p.clear[a].total_cmp(&p.clear[b]));
-        let mut least = self.bodies_of(o).filter(|&i| p.exact[i]).map(|i| p.clear[i]).fold(Real::INFINITY, Real::min);
-        for i in order {
-            if p.clear[i] >= least {
-                break;
-            }
-            least = least.min(self.exact_at(p, i));
-        }
     }
 }
