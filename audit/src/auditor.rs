@@ -21,6 +21,10 @@ pub(crate) struct Auditor<'a> {
     rho_base: Vec<Real>,
     /// ρ_{jk}: bound on the distance of a point of link k from joint j (`[k][j-1]`).
     rho_joint: Vec<Vec<Real>>,
+    /// The largest ρ_k, m.
+    reach: Real,
+    /// P_k: the length of links 1..k, m (P_0 = 0).
+    prefix: Vec<Real>,
     pub settings: AuditSettings,
     pub stats: ContinuousStats,
     /// Time of the configuration in `kin`, s: where the obstacles are.
@@ -54,6 +58,13 @@ impl<'a> Auditor<'a> {
         }
         Self {
             model,
+            reach: rho_base.iter().copied().fold(0.0, Real::max),
+            prefix: std::iter::once(0.0)
+                .chain(r.length.iter().scan(0.0, |p, l| {
+                    *p += l;
+                    Some(*p)
+                }))
+                .collect(),
             kin: Kinematics::new(n),
             scratch: Config::zeros(n),
             rho_base,
@@ -69,10 +80,19 @@ impl<'a> Auditor<'a> {
         }
     }
 
-    /// The robot at configuration c and the obstacles at time t. The only way `kin` changes,
-    /// so that the pose cache and [`Auditor::set_sample`] stay true.
+    /// The robot at configuration c and the obstacles at time t. With
+    /// [`Auditor::set_kinematics`], the only way `kin` changes, so that the pose cache and
+    /// [`Auditor::set_sample`] stay true.
     pub fn set(&mut self, c: &Config, t: Real) {
         self.kin.update(&self.model.robot, c.base, c.phi, &c.q);
+        self.t = t;
+        self.poses.fill(None);
+        self.sample_at = None;
+    }
+
+    /// [`Auditor::set`] from the robot's kinematics already computed, at time t.
+    pub fn set_kinematics(&mut self, kin: &Kinematics, t: Real) {
+        self.kin.copy_from(kin);
         self.t = t;
         self.poses.fill(None);
         self.sample_at = None;
@@ -122,6 +142,15 @@ impl<'a> Auditor<'a> {
         }
     }
 
+    /// The size of the coordinates at configuration c and time t, m: the base's distance from
+    /// the origin, the robot's reach and the farthest point of an obstacle.
+    pub fn scale(&self, c: &Config, t: Real) -> Real {
+        let sh = &self.model.shapes;
+        let far = |i: usize| sh.obstacle_motions[i].center_at(t).norm() + sh.obstacle_radii[i];
+        let obstacles = (0..sh.obstacle_motions.len()).map(far).fold(0.0, Real::max);
+        c.base.norm() + self.reach + obstacles
+    }
+
     /// Clearance of `pair` at fraction s of [`Auditor::span`] between configurations a and b.
     pub fn clearance_at(&mut self, a: &Config, b: &Config, s: Real, pair: PairKind) -> Real {
         let mut c = std::mem::replace(&mut self.scratch, Config::zeros(0));
@@ -149,6 +178,33 @@ impl<'a> Auditor<'a> {
             }
             d[k] = dk;
             d_base[k] = (1..=k).map(|j| turns[j - 1] * self.rho_joint[k][j - 1]).sum();
+        }
+    }
+
+    /// Per body k, T_k = Σ_{j ≤ k} |Δq_j| (rad) into `turn_sum` and U_k = Σ_{j ≤ k} |Δq_j| P_{j−1}
+    /// (rad m) into `moment_sum`, from the joints' turns of an interval
+    /// ([`Auditor::displacements`]): what [`Auditor::pair_reach`] needs.
+    pub fn turn_sums(&self, turns: &[Real], turn_sum: &mut [Real], moment_sum: &mut [Real]) {
+        (turn_sum[0], moment_sum[0]) = (0.0, 0.0);
+        for k in 1..turn_sum.len() {
+            turn_sum[k] = turn_sum[k - 1] + turns[k - 1];
+            moment_sum[k] = moment_sum[k - 1] + turns[k - 1] * self.prefix[k - 1];
+        }
+    }
+
+    /// Bound on how much `pair`'s clearance changes over an interval of `dt` with per-body
+    /// displacements `d` and turn sums `turn_sum`, `moment_sum` ([`Auditor::turn_sums`]), m.
+    /// An obstacle pair's is [`Auditor::pair_displacement`]'s. A self pair's is the motion of
+    /// link b relative to body a, which only the joints between them move:
+    /// Σ_{a < j ≤ b} |Δq_j| ρ_{jb} = (P_b + w/2)(T_b − T_a) − (U_b − U_a), since
+    /// ρ_{jb} = P_b − P_{j−1} + w/2. Joints that turn elsewhere in the arm do not count.
+    pub fn pair_reach(&self, d: &[Real], turn_sum: &[Real], moment_sum: &[Real], pair: PairKind, dt: Real) -> Real {
+        match pair {
+            PairKind::Obstacle { body, obstacle } => d[body] + self.obstacle_speed[obstacle] * dt,
+            PairKind::SelfPair { a, b } => {
+                let lever = self.prefix[b] + 0.5 * self.model.robot.link_width;
+                (lever * (turn_sum[b] - turn_sum[a]) - (moment_sum[b] - moment_sum[a])).max(0.0)
+            }
         }
     }
 

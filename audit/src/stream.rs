@@ -29,6 +29,10 @@ pub const MAX_TURN: Real = std::f64::consts::FRAC_PI_2;
 #[derive(Debug, Clone)]
 struct Point {
     t: Real,
+    /// Index of the sample in the stream.
+    idx: u64,
+    /// Its slot in [`Window`].
+    slot: u32,
     cfg: Config,
     clear: Vec<Real>,
     /// Whether `clear[i]` is the exact clearance (else a positive lower bound).
@@ -76,8 +80,11 @@ pub(crate) enum Part {
 /// runs through it.
 ///
 /// A pair's exact clearance is computed at a sample only where it can change the report: a
-/// cheap lower bound ([`Auditor::bound`]) stands for it when the bound is positive, not below
-/// the pair's least clearance so far, and the pair was clear at the sample before. The least
+/// cheap lower bound stands for it when the bound is positive and the pair was clear at the
+/// sample before. The bound is the sample before's value less the interval's reach bound
+/// ([`Auditor::pair_reach`]) where that is enough, else the shapes' ([`Auditor::bound`]). A
+/// bound not above the pair's least clearance so far waits in a window of recent samples,
+/// made exact where it can set the least clearance (`stream_least.rs`). The least
 /// clearance to each obstacle (bodies queried in the order of their bounds, as
 /// [`space_robot::obstacles::Shapes::robot_clearance`]) is exact at every sample when the plot
 /// series are kept or the sample carries that clearance, else around its streams' sign
@@ -113,10 +120,17 @@ pub struct StreamingAudit<'m> {
     body_displacement: Vec<Real>,
     /// Per body, the same relative to the base (for the self pairs), m.
     base_frame_displacement: Vec<Real>,
+    /// Per body, the sums of [`Auditor::turn_sums`] over the current sample interval.
+    turn_sum: Vec<Real>,
+    moment_sum: Vec<Real>,
     /// Per joint, its turn over the current sample interval (scratch), rad.
     turns: Vec<Real>,
     /// Pairs in the order of their bounds (scratch of the least clearance to an obstacle).
     order: Vec<usize>,
+    /// The recent samples at which a pair's least clearance waits to be made exact.
+    window: Window,
+    /// Per pair, the tie-break key of its least clearance ([`StreamingAudit::record`]).
+    min_key: Vec<u64>,
     samples: usize,
     /// Samples pushed, the warm-up included.
     pushed: u64,
@@ -169,6 +183,7 @@ impl<'m> StreamingAudit<'m> {
         let pairs: Vec<PairKind> = obstacle_pairs.iter().flatten().copied().chain(self_pairs).collect();
         let names: Vec<&str> = model.obstacles.iter().map(|o| o.name.as_str()).collect();
         let g = settings.merge_gap;
+        let n_pairs = pairs.len();
         Self {
             model,
             settings: *settings,
@@ -190,8 +205,12 @@ impl<'m> StreamingAudit<'m> {
             spare: None,
             body_displacement: vec![0.0; n + 1],
             base_frame_displacement: vec![0.0; n + 1],
+            turn_sum: vec![0.0; n + 1],
+            moment_sum: vec![0.0; n + 1],
             turns: Vec::with_capacity(n),
             order: Vec::with_capacity(n + 1),
+            window: Window::new(n, n_pairs),
+            min_key: vec![u64::MAX; n_pairs],
             samples: 0,
             pushed: 0,
             first_t: 0.0,
@@ -243,14 +262,17 @@ impl<'m> StreamingAudit<'m> {
         }
         let mut cur = self.spare.take().unwrap_or_else(|| Point {
             t: 0.0,
+            idx: 0,
+            slot: 0,
             cfg: Config::zeros(s.q.len()),
             clear: Vec::new(),
             exact: Vec::new(),
             pa: Vec::new(),
         });
-        (cur.t, cur.cfg.base, cur.cfg.phi) = (s.t, s.base, s.phi);
+        (cur.t, cur.idx, cur.cfg.base, cur.cfg.phi) = (s.t, self.samples as u64, s.base, s.phi);
         cur.cfg.q.copy_from_slice(&s.q);
         let mut prev = prev;
+        self.open_slot(&mut cur, prev.as_ref(), s)?;
         self.sample_pairs(&mut cur, prev.as_ref(), s)?;
         self.sample_obstacles(&mut cur, s)?;
         if let Some(prev) = &mut prev {
@@ -339,7 +361,6 @@ impl<'m> StreamingAudit<'m> {
     /// The search between `prev` and `cur` of every pair not in contact at both; bounds that
     /// do not certify an interval are made exact first.
     fn between_all(&mut self, prev: &mut Point, cur: &mut Point) {
-        self.au.displacements(&prev.cfg, &cur.cfg, &mut self.turns, &mut self.body_displacement, &mut self.base_frame_displacement);
         for i in 0..self.pairs.len() {
             let (c0, c1) = (prev.clear[i], cur.clear[i]);
             if c0 < 0.0 && c1 < 0.0 {
@@ -367,10 +388,9 @@ impl<'m> StreamingAudit<'m> {
         let hit = if c0 > 0.0 && c1 > 0.0 { self.au.confirmed_cast(&prev.cfg, &cur.cfg, pair) } else { None };
         let found = self.au.search(&prev.cfg, &cur.cfg, (c0, c1), d, pair, hit.map(|(s, c, _)| (s, c)));
         let at = |s: Real| prev.t + s * (cur.t - prev.t);
+        let key = 2 * cur.idx + 1;
+        self.record(i, found.least.0, at(found.least.1), key);
         let out = &mut self.audits[i];
-        if found.least.0 < out.min_clearance {
-            (out.min_clearance, out.min_at) = (found.least.0, at(found.least.1));
-        }
         if !found.unresolved.is_empty() {
             self.au.stats.unresolved += 1;
         }
@@ -384,11 +404,8 @@ impl<'m> StreamingAudit<'m> {
             }
             let (s_min, c_min) = self.au.deepest(&prev.cfg, &cur.cfg, run, pair);
             self.au.stats.contacts_found += 1;
-            let out = &mut self.audits[i];
-            if c_min < out.min_clearance {
-                (out.min_clearance, out.min_at) = (c_min, at(s_min));
-            }
-            out.between_samples.push(BetweenSampleContact {
+            self.record(i, c_min, at(s_min), key);
+            self.audits[i].between_samples.push(BetweenSampleContact {
                 sample_before: prev.t,
                 sample_after: cur.t,
                 start: at(run.sa),
@@ -406,6 +423,7 @@ impl<'m> StreamingAudit<'m> {
             self.flush_warmup()?;
         }
         let Some(last) = self.prev.take() else { return Err(TrajectoryError::Empty.into()) };
+        self.resolve_window()?;
         let span = (self.first_t, last.t);
         for (i, sampled) in self.sampled.iter_mut().enumerate() {
             sampled.push(last.t, last.clear[i]);
@@ -499,5 +517,9 @@ impl AuditReport {
     }
 }
 
+#[path = "stream_least.rs"]
+mod least;
 #[path = "stream_sample.rs"]
 mod sample;
+
+use least::Window;

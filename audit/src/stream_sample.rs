@@ -5,6 +5,7 @@ use space_robot::TrajectoryError;
 use space_robot::math::Real;
 use space_robot::trajectory::Sample;
 
+use super::least::chain_margin;
 use super::{Point, StreamingAudit};
 use crate::error::AuditError;
 
@@ -18,14 +19,16 @@ impl StreamingAudit<'_> {
             return Err(TrajectoryError::NonFiniteGeometry { line: s.line, what }.into());
         }
         cur.clear.clear();
-        cur.clear.extend(self.pairs.iter().map(|p| self.au.bound(*p)));
         cur.exact.clear();
         cur.exact.resize(self.pairs.len(), false);
         for i in 0..self.pairs.len() {
-            let b = cur.clear[i];
+            let b = self.bound(cur, prev, i);
+            cur.clear.push(b);
             let was_contact = prev.is_some_and(|p| p.clear[i] < 0.0);
-            if !(b > 0.0 && b > self.audits[i].min_clearance) || was_contact {
+            if !(b > 0.0) || was_contact {
                 self.exact(cur, i, s)?;
+            } else if b <= self.audits[i].min_clearance {
+                self.window.wait(i, cur.slot, b);
             }
         }
         for o in 0..self.obstacles.len() {
@@ -35,6 +38,21 @@ impl StreamingAudit<'_> {
             }
         }
         Ok(())
+    }
+
+    /// A lower bound on pair i's clearance at `cur`: `prev`'s value less the displacement
+    /// bound of the interval when that is enough to skip the sample (positive and above the
+    /// pair's least clearance), else the better of it and the shapes' bound.
+    fn bound(&self, cur: &Point, prev: Option<&Point>, i: usize) -> Real {
+        let chained = prev.map_or(Real::NEG_INFINITY, |p| {
+            let (d, turn, moment) = (&self.body_displacement, &self.turn_sum, &self.moment_sum);
+            let c = p.clear[i];
+            c - self.au.pair_reach(d, turn, moment, self.pairs[i], cur.t - p.t) - chain_margin(c, 2.0 * self.window.scale(cur.slot))
+        });
+        if chained > 0.0 && chained > self.audits[i].min_clearance {
+            return chained;
+        }
+        self.au.bound(self.pairs[i]).max(chained)
     }
 
     /// The pairs of obstacle o's bodies.
@@ -88,21 +106,39 @@ impl StreamingAudit<'_> {
             return Err(TrajectoryError::NonFiniteGeometry { line: s.line, what }.into());
         }
         (cur.clear[i], cur.exact[i]) = (c, true);
-        let a = &mut self.audits[i];
-        if c < a.min_clearance {
-            (a.min_clearance, a.min_at) = (c, s.t);
-        }
+        self.record(i, c, s.t, 2 * cur.idx);
         Ok(c)
     }
 
-    /// Pair i's exact clearance at `p`, kept in `p` (no minimum: a bound stood for it only
-    /// where the exact value cannot be a new least one).
+    /// Pair i's exact clearance at `p`, kept in `p` and its minimum (a value that is not
+    /// finite is left out of the minimum, as the search leaves it out).
     pub(super) fn exact_at(&mut self, p: &mut Point, i: usize) -> Real {
         if !p.exact[i] {
             self.au.set_sample(&p.cfg, p.t);
-            (p.clear[i], p.exact[i]) = (self.au.clearance(self.pairs[i]), true);
+            let c = self.au.clearance(self.pairs[i]);
+            (p.clear[i], p.exact[i]) = (c, true);
+            self.record(i, c, p.t, 2 * p.idx);
         }
         p.clear[i]
+    }
+
+    /// `cur`'s slot in the window (resolved first when full), with the bounds of the
+    /// interval from `prev`, which [`Self::between_all`] uses too.
+    pub(super) fn open_slot(&mut self, cur: &mut Point, prev: Option<&Point>, s: &Sample) -> Result<(), AuditError> {
+        if self.window.is_full() {
+            self.resolve_window()?;
+        }
+        self.au.set_sample(&cur.cfg, cur.t);
+        let dt = prev.map_or(0.0, |p| {
+            let (d, d_base) = (&mut self.body_displacement, &mut self.base_frame_displacement);
+            self.au.displacements(&p.cfg, &cur.cfg, &mut self.turns, d, d_base);
+            self.au.turn_sums(&self.turns, &mut self.turn_sum, &mut self.moment_sum);
+            cur.t - p.t
+        });
+        let scale = self.au.scale(&cur.cfg, cur.t);
+        let (d, turn, moment) = (&self.body_displacement, &self.turn_sum, &self.moment_sum);
+        cur.slot = self.window.open(&self.au.kin, cur.t, s.line, cur.idx, scale, [d, turn, moment], dt);
+        Ok(())
     }
 
     /// `prev`'s clearances into the sampled intervals, now that `cur` is known: a bound next

@@ -9,29 +9,9 @@ use audit::{AuditSettings, PairKind, audit_model, audit_reader, audited_pairs};
 use proptest::prelude::*;
 use space_robot::Model;
 use space_robot::intervals::negative_intervals;
-use space_robot::math::Vec2;
 use space_robot::robot::Kinematics;
 use space_robot::scenario::Scenario;
-use space_robot::trajectory::{ReadOptions, SampleReader, Trajectory};
-
-/// A random walk of the paper robot from its initial pose: `steps` samples 10 ms apart,
-/// each joint and the base moving by up to `step` (rad, m) a sample.
-fn walk(model: &Model, steps: usize, step: f64, seed: u64) -> Trajectory {
-    let mut rng = seed.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
-    let mut next = || {
-        rng = rng.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
-        ((rng >> 11) as f64 / (1u64 << 53) as f64) * 2.0 - 1.0
-    };
-    let (mut q, mut base, mut phi) = (model.robot.initial_q.clone(), model.robot.initial_base, model.robot.initial_phi);
-    let mut rows = Vec::with_capacity(steps);
-    for i in 0..steps {
-        rows.push(crate::common::row(model, i as f64 * 0.01, base, phi, &q));
-        q.iter_mut().for_each(|v| *v += step * next());
-        base += 0.2 * step * Vec2::new(next(), next());
-        phi += 0.1 * step * next();
-    }
-    Trajectory { rows, ..Default::default() }
-}
+use space_robot::trajectory::{ReadOptions, SampleReader};
 
 /// The paper scenario with six more squares around the arm, so that several bodies near
 /// obstacles at once (the least clearance to one changes body between samples).
@@ -45,35 +25,20 @@ fn crowded() -> Scenario {
     s
 }
 
-/// Pair `p`'s exact clearance at every sample of `tr`.
-fn exact_series(model: &Model, tr: &Trajectory, p: PairKind) -> Vec<f64> {
-    let mut kin = Kinematics::new(model.robot.n);
-    tr.rows
-        .iter()
-        .map(|r| {
-            kin.update(&model.robot, r.base, r.phi, &r.q);
-            match p {
-                PairKind::Obstacle { body, obstacle } => model.shapes.body_clearance(&kin, body, obstacle, r.t),
-                PairKind::SelfPair { a, b } => model.shapes.body_body_clearance(&kin, a, b),
-            }
-        })
-        .collect()
-}
-
 proptest! {
     #![proptest_config(ProptestConfig { cases: 24, ..ProptestConfig::default() })]
 
     #[test]
     fn the_bounds_change_no_sampled_figure(seed in any::<u64>(), step in prop_oneof![1e-3..1e-2f64, 0.02..0.1f64]) {
         let model = Model::new(&Scenario::paper());
-        let tr = walk(&model, 600, step, seed);
+        let tr = crate::common::walk(&model, 600, step, seed);
         let settings = AuditSettings { continuous: false, ..AuditSettings::default() };
         let report = audit_model(&model, &tr, &settings).unwrap();
         let times: Vec<f64> = tr.rows.iter().map(|r| r.t).collect();
         let (obstacle_pairs, self_pairs) = audited_pairs(model.robot.n, model.obstacles.len());
         for (p, audit) in obstacle_pairs.into_iter().flatten().chain(self_pairs).zip(report.pairs()) {
             prop_assert_eq!(p, audit.pair);
-            let exact = exact_series(&model, &tr, p);
+            let exact = crate::common::exact_series(&model, &tr, p);
             let (k, least) = exact.iter().enumerate().fold((0, f64::INFINITY), |m, (k, &c)| if c < m.1 { (k, c) } else { m });
             prop_assert_eq!(audit.min_clearance.to_bits(), least.to_bits(), "{}", audit.label);
             prop_assert_eq!(audit.min_at, times[k], "{}", audit.label);
@@ -81,7 +46,7 @@ proptest! {
         }
         for (o, ob) in report.obstacles.iter().enumerate() {
             let n_body = model.robot.n + 1;
-            let bodies: Vec<Vec<f64>> = (0..n_body).map(|b| exact_series(&model, &tr, PairKind::Obstacle { body: b, obstacle: o })).collect();
+            let bodies: Vec<Vec<f64>> = (0..n_body).map(|b| crate::common::exact_series(&model, &tr, PairKind::Obstacle { body: b, obstacle: o })).collect();
             let least: Vec<f64> = (0..tr.rows.len()).map(|i| bodies.iter().map(|s| s[i]).fold(f64::INFINITY, f64::min)).collect();
             prop_assert_eq!(&ob.clearance_series, &least, "{}", ob.name);
         }
@@ -93,14 +58,10 @@ proptest! {
         // itself made exact only where its streams change sign: the barrier's intervals must
         // be those of the in-memory audit, which makes it exact at every sample.
         let model = Model::new(&crowded());
-        let tr = walk(&model, 400, step, seed);
+        let tr = crate::common::walk(&model, 400, step, seed);
         let settings = AuditSettings::default();
         let mem = audit_model(&model, &tr, &settings).unwrap();
-        let mut text = String::from("t,base_x,base_y,base_angle,q1,q2,q3,q4,q5,q6\n");
-        for r in &tr.rows {
-            let q: Vec<String> = r.q.iter().map(|v| v.to_string()).collect();
-            text += &format!("{},{},{},{},{}\n", r.t, r.base.x, r.base.y, r.phi, q.join(","));
-        }
+        let text = crate::common::poses_csv(&tr);
         let reader = SampleReader::new(text.as_bytes(), model.robot.n, model.obstacles.len(), &ReadOptions::default()).unwrap();
         let poses = audit_reader(&model, reader, &settings).unwrap();
         for (a, b) in mem.obstacles.iter().zip(&poses.obstacles) {
@@ -117,7 +78,7 @@ proptest! {
     #[test]
     fn no_bound_exceeds_the_exact_clearance(seed in any::<u64>()) {
         let model = Model::new(&Scenario::paper());
-        let tr = walk(&model, 200, 0.2, seed);
+        let tr = crate::common::walk(&model, 200, 0.2, seed);
         let mut kin = Kinematics::new(model.robot.n);
         let (obstacle_pairs, self_pairs) = audited_pairs(model.robot.n, model.obstacles.len());
         let sh = &model.shapes;

@@ -14,4 +14,5 @@ mod audit_reads_other_tools;
 mod audit_self_collision;
 mod audit_streaming;
 mod bounds_change_no_figure;
+mod closing_runs_cost_a_few_exact_distances;
 mod the_audit_misses_nothing_brute_force_finds;

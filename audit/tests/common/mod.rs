@@ -3,10 +3,11 @@
 //! distances), written without parry.
 #![allow(dead_code)]
 
+use audit::PairKind;
 use space_robot::Model;
 use space_robot::math::{Vec2, rotate};
 use space_robot::robot::Kinematics;
-use space_robot::trajectory::Row;
+use space_robot::trajectory::{Row, Trajectory};
 
 /// A row with the obstacle columns computed from the rigid kinematics.
 pub fn row(model: &Model, t: f64, base: Vec2, phi: f64, q: &[f64]) -> Row {
@@ -80,4 +81,48 @@ pub fn body_polygons(model: &Model, base: Vec2, phi: f64, q: &[f64]) -> Vec<Vec<
         v.push(rect(kin.link_cm[k], kin.psi[k], r.length[k], r.link_width));
     }
     v
+}
+
+/// A random walk of the paper robot from its initial pose: `steps` samples 10 ms apart,
+/// each joint and the base moving by up to `step` (rad, m) a sample.
+pub fn walk(model: &Model, steps: usize, step: f64, seed: u64) -> Trajectory {
+    let mut rng = seed.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+    let mut next = || {
+        rng = rng.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+        ((rng >> 11) as f64 / (1u64 << 53) as f64) * 2.0 - 1.0
+    };
+    let (mut q, mut base, mut phi) = (model.robot.initial_q.clone(), model.robot.initial_base, model.robot.initial_phi);
+    let mut rows = Vec::with_capacity(steps);
+    for i in 0..steps {
+        rows.push(row(model, i as f64 * 0.01, base, phi, &q));
+        q.iter_mut().for_each(|v| *v += step * next());
+        base += 0.2 * step * Vec2::new(next(), next());
+        phi += 0.1 * step * next();
+    }
+    Trajectory { rows, ..Default::default() }
+}
+
+/// Pair `p`'s exact clearance at every sample of `tr`.
+pub fn exact_series(model: &Model, tr: &Trajectory, p: PairKind) -> Vec<f64> {
+    let mut kin = Kinematics::new(model.robot.n);
+    tr.rows
+        .iter()
+        .map(|r| {
+            kin.update(&model.robot, r.base, r.phi, &r.q);
+            match p {
+                PairKind::Obstacle { body, obstacle } => model.shapes.body_clearance(&kin, body, obstacle, r.t),
+                PairKind::SelfPair { a, b } => model.shapes.body_body_clearance(&kin, a, b),
+            }
+        })
+        .collect()
+}
+
+/// The poses of `tr` as a CSV of the six-link robot: `t, base_x, base_y, base_angle, q1 … q6`.
+pub fn poses_csv(tr: &Trajectory) -> String {
+    let mut text = String::from("t,base_x,base_y,base_angle,q1,q2,q3,q4,q5,q6\n");
+    for r in &tr.rows {
+        let q: Vec<String> = r.q.iter().map(|v| v.to_string()).collect();
+        text += &format!("{},{},{},{},{}\n", r.t, r.base.x, r.base.y, r.phi, q.join(","));
+    }
+    text
 }

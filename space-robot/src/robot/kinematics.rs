@@ -55,6 +55,14 @@ impl Kinematics {
         self.points[robot.n] = p;
     }
 
+    /// Makes this workspace a copy of `other`, of as many links, without allocating.
+    pub fn copy_from(&mut self, other: &Kinematics) {
+        (self.base, self.phi) = (other.base, other.phi);
+        self.points.copy_from_slice(&other.points);
+        self.psi.copy_from_slice(&other.psi);
+        self.link_cm.copy_from_slice(&other.link_cm);
+    }
+
     /// Number of links.
     pub fn n(&self) -> usize {
         self.psi.len()
