@@ -11,15 +11,22 @@
 //! contact intervals (clearance < 0, ends at the interpolated zero crossings, merged across
 //! gaps shorter than the merge gap) and the least clearance and when.
 //!
-//! Parry's distance is computed at a sample only where it can change that: a lower bound
-//! from shapes that hold the two (bounding circles, a link's capsule; valid when they
-//! overlap too) stands for it where the bound is positive and above the pair's least
-//! clearance so far, until a contact next to it or a search between samples needs the exact
-//! value. The least clearance to each obstacle is exact at every sample when the plot series
+//! Parry's distance is computed at a sample only where it can change that. A lower bound
+//! stands for it where the bound is positive and the pair was clear at the sample before:
+//! the value before less how far the interval can change the clearance (the reach bound
+//! below; for a self pair only the joints between its bodies count), or the gap between
+//! shapes that hold the two (bounding circles, a link's capsule; valid when they overlap
+//! too). A sample whose bound is not above the pair's least clearance so far waits in a
+//! window of recent samples; the window's waiting samples are made exact lowest bound first
+//! until a bound is above the least found, each exact value proving its neighbours above it
+//! through the reach bound, so that a pair closing in over thousands of samples costs tens
+//! of evaluations. A contact next to a sample, or a search between samples, makes its value
+//! exact. The least clearance to each obstacle is exact at every sample when the plot series
 //! are kept or the file has that clearance column, else at the two samples around a sign
 //! change of the barrier check's streams. The figures are those of the exact distance at
-//! every sample, bit for bit (tests/bounds_change_no_figure.rs); only the count of
-//! evaluations differs.
+//! every sample, bit for bit, ties going to the earliest sample
+//! (tests/bounds_change_no_figure.rs, tests/closing_runs_cost_a_few_exact_distances.rs);
+//! only the count of evaluations differs.
 //!
 //! # What is checked between samples, and how it is conservative
 //!
