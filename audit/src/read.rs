@@ -27,20 +27,33 @@ pub fn audit_self_pairs(model: &Model, tr: &Trajectory, settings: &AuditSettings
     audit_part(model, tr, settings, Part::SelfPairs)
 }
 
-/// [`audit_model`] with the self pairs' audit given ([`audit_self_pairs`] of the same rows'
-/// poses): the same report, the obstacle pairs audited now.
-pub fn audit_model_with_self_pairs(
+/// [`audit_model`] of a run that `model` sampled: a model's, or an outside run's rows, whose
+/// obstacle columns [`Model::obstacle_columns`] computed. A row's pseudo-distances and
+/// clearance to an obstacle are then the values the audit would compute, bit for bit, so
+/// they are taken as they are instead of being computed again, and not checked against
+/// themselves (the report has no obstacle column checks). With `self_pairs` ([`audit_self_pairs`] of the same rows)
+/// the obstacle pairs alone are audited and joined to it: the same report.
+pub fn audit_sampled(
     model: &Model,
     tr: &Trajectory,
     settings: &AuditSettings,
-    self_pairs: &AuditReport,
+    self_pairs: Option<&AuditReport>,
 ) -> Result<AuditReport, AuditError> {
-    Ok(audit_part(model, tr, settings, Part::Obstacles)?.with_self_pairs(self_pairs.clone()))
+    match self_pairs {
+        Some(sp) => Ok(audit_rows(model, tr, settings, Part::Obstacles, true)?.with_self_pairs(sp.clone())),
+        None => audit_rows(model, tr, settings, Part::All, true),
+    }
 }
 
 /// One part of the pairs of a trajectory in memory (the plot series kept with the obstacles).
 fn audit_part(model: &Model, tr: &Trajectory, settings: &AuditSettings, part: Part) -> Result<AuditReport, AuditError> {
+    audit_rows(model, tr, settings, part, false)
+}
+
+/// [`audit_part`]; `ours`: the rows' obstacle columns are `model`'s ([`audit_sampled`]).
+fn audit_rows(model: &Model, tr: &Trajectory, settings: &AuditSettings, part: Part, ours: bool) -> Result<AuditReport, AuditError> {
     let mut a = StreamingAudit::of_part(model, settings, part != Part::SelfPairs, part);
+    a.obstacle_columns_ours = ours;
     let mut s = Sample::default();
     for (i, r) in tr.rows.iter().enumerate() {
         s.set_from_row(i, r);

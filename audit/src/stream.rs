@@ -5,7 +5,7 @@
 use space_robot::intervals::{Interval, NegativeIntervals, union};
 use space_robot::math::Real;
 use space_robot::obstacles::pseudo_distance;
-use space_robot::trajectory::Sample;
+use space_robot::trajectory::{OptionalObstacleColumns, Sample};
 use space_robot::{Model, TrajectoryError};
 
 use crate::auditor::Auditor;
@@ -106,6 +106,9 @@ pub struct StreamingAudit<'m> {
     found: Vec<Vec<Interval>>,
     obstacles: Vec<ObstacleStream>,
     record_series: bool,
+    /// Whether the samples' obstacle columns are the model's own ([`crate::audit_sampled`]):
+    /// taken as they are, not computed again nor checked.
+    pub(crate) obstacle_columns_ours: bool,
     part: Part,
     checks: ColumnChecks,
     coarse: Vec<CoarseSpan>,
@@ -195,6 +198,7 @@ impl<'m> StreamingAudit<'m> {
             checks: ColumnChecks::new(n_obs, settings.tip_tolerance, settings.derived_tolerance),
             pairs,
             record_series,
+            obstacle_columns_ours: false,
             part,
             coarse: Vec::new(),
             wraps: Vec::new(),
@@ -325,9 +329,16 @@ impl<'m> StreamingAudit<'m> {
     fn sample_obstacles(&mut self, cur: &mut Point, s: &Sample) -> Result<(), AuditError> {
         cur.pa.clear();
         for (o, obs) in self.model.obstacles.iter().enumerate().take(self.obstacles.len()) {
-            let c = self.least(cur, o);
-            let pa = pseudo_distance::along_arm(&self.au.kin, obs, s.t);
-            let pj = pseudo_distance::at_joints(&self.au.kin, obs, s.t);
+            let cols = &s.obstacles[o];
+            // The model's own columns are taken as they are; a file's are checked.
+            let (ours, file) = if self.obstacle_columns_ours {
+                (*cols, OptionalObstacleColumns::default())
+            } else {
+                (OptionalObstacleColumns::default(), *cols)
+            };
+            let c = ours.clearance.unwrap_or_else(|| self.least(cur, o));
+            let pa = ours.pseudo_arm.unwrap_or_else(|| pseudo_distance::along_arm(&self.au.kin, obs, s.t));
+            let pj = ours.pseudo.unwrap_or_else(|| pseudo_distance::at_joints(&self.au.kin, obs, s.t));
             if !(pa.is_finite() && pj.is_finite()) {
                 let what = format!("the pseudo-distance to {}", obs.name);
                 return Err(TrajectoryError::NonFiniteGeometry { line: s.line, what }.into());
@@ -340,8 +351,7 @@ impl<'m> StreamingAudit<'m> {
                 st.clearance_series.push(c);
                 st.pseudo_arm_series.push(pa);
             }
-            let cols = &s.obstacles[o];
-            for (j, (file, ours)) in [(cols.pseudo, pj), (cols.pseudo_arm, pa), (cols.clearance, c)].into_iter().enumerate() {
+            for (j, (file, ours)) in [(file.pseudo, pj), (file.pseudo_arm, pa), (file.clearance, c)].into_iter().enumerate() {
                 if let Some(v) = file {
                     self.checks.obstacle(o, j).add((v - ours).abs(), s.line, s.t);
                 }

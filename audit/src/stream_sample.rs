@@ -32,8 +32,10 @@ impl StreamingAudit<'_> {
             }
         }
         for o in 0..self.obstacles.len() {
-            // The plot series and a file's clearance column need the exact least clearance.
-            if self.record_series || s.obstacles[o].clearance.is_some() {
+            // The plot series and a file's clearance column need the exact least clearance,
+            // unless the column is the model's own.
+            let ours = self.obstacle_columns_ours && s.obstacles[o].clearance.is_some();
+            if !ours && (self.record_series || s.obstacles[o].clearance.is_some()) {
                 self.least_exact(cur, o, |a, cur, i| a.exact(cur, i, s))?;
             }
         }

@@ -55,10 +55,11 @@ fn streaming_from_csv_equals_the_audit_in_memory() {
 }
 
 #[test]
-fn self_pairs_audited_once_join_any_obstacles_as_the_whole_audit() {
+fn self_pairs_audited_once_and_the_rows_own_clearances_give_the_whole_audit() {
     // A campaign audits a shared run's self pairs once, for the first case that asks, and
-    // joins that to every case's obstacle pairs: the report must be the one the case's
-    // whole audit gives.
+    // joins that to every case's obstacle pairs, taking the rows' restated clearance columns
+    // as they are (audit_sampled): the report must be the one the case's whole, checked
+    // audit gives, but for the column checks it no longer makes.
     let mut s = Scenario::paper();
     s.duration = 20.0;
     s.validate().unwrap();
@@ -74,6 +75,17 @@ fn self_pairs_audited_once_join_any_obstacles_as_the_whole_audit() {
         model.restate_obstacles(&mut rows);
         let tr = space_robot::trajectory::Trajectory { rows, ..tr.clone() };
         let whole = audit_model(&model, &tr, &settings).unwrap();
-        assert_eq!(audit::audit_model_with_self_pairs(&model, &tr, &settings, &shared).unwrap(), whole, "hexagon at x = {x}");
+        let sampled = audit::audit_sampled(&model, &tr, &settings, None).unwrap();
+        assert_eq!(audit::audit_sampled(&model, &tr, &settings, Some(&shared)).unwrap(), sampled, "hexagon at x = {x}");
+        assert_eq!((&sampled.obstacles, &sampled.self_collision), (&whole.obstacles, &whole.self_collision), "hexagon at x = {x}");
+        // The rows' obstacle columns are the audit's own values, bit for bit: the checked
+        // audit finds them at a difference of 0, and the sampled one takes them as they are.
+        let is_clearance = |c: &&audit::ColumnCheck| c.column.starts_with("pseudo") || c.column.starts_with("clearance");
+        let checked: Vec<_> = whole.column_checks.iter().filter(is_clearance).collect();
+        assert_eq!(checked.len(), 3 * case.obstacles.len());
+        assert!(checked.iter().all(|c| c.rows as usize == tr.rows.len() && c.max_difference == 0.0), "{checked:?}");
+        assert!(!sampled.column_checks.iter().any(|c| is_clearance(&c)));
+        let others = |r: &audit::AuditReport| r.column_checks.iter().filter(|c| !is_clearance(c)).cloned().collect::<Vec<_>>();
+        assert_eq!(others(&sampled), others(&whole));
     }
 }

@@ -12,7 +12,7 @@ use space_robot::simulator::Simulator;
 use space_robot::summary::RunSummary;
 use space_robot::{Limits, Scenario};
 
-use crate::audit::{AuditReport, AuditSettings, audit_model, audit_model_with_self_pairs, audit_self_pairs};
+use crate::audit::{AuditReport, AuditSettings, audit_sampled, audit_self_pairs};
 use crate::criteria::{Judged, Tolerances, compare_pair, conservation};
 use crate::error::CompareError;
 use crate::external::ExternalRun;
@@ -180,10 +180,8 @@ fn run_one(
     })?;
     let settings = AuditSettings::within(&at.opts.limits);
     let self_pairs = || audit_self_pairs(at.model, &output.trajectory, &settings).ok();
-    let audit = match source.shared_self_pairs(sim, at.scenario, at.params, &self_pairs) {
-        Some(shared) => audit_model_with_self_pairs(at.model, &output.trajectory, &settings, &shared)?,
-        None => audit_model(at.model, &output.trajectory, &settings)?,
-    };
+    let shared = source.shared_self_pairs(sim, at.scenario, at.params, &self_pairs);
+    let audit = audit_sampled(at.model, &output.trajectory, &settings, shared.as_ref())?;
     let tolerances = sim.tolerances();
     let mut conservation = conservation(&Judged { id: &id, trajectory: &output.trajectory, tolerances }, &at.opts.tolerances);
     if !momenta {

@@ -12,7 +12,7 @@ use space_robot::scenario::StrategyParams;
 use space_robot::trajectory::Trajectory;
 use space_robot::{Limits, Scenario};
 
-use crate::audit::{AuditReport, AuditSettings, audit_model};
+use crate::audit::{AuditReport, AuditSettings, audit_sampled};
 
 /// Plans stage `name` with `planner`'s look-aheads, then audits the plan's run over the
 /// whole stage; a least-bad schedule's contacts are the audit's too.
@@ -51,7 +51,7 @@ struct Audited {
 fn audit_run(planner: &dyn Planner, plan: &Plan, settings: &AuditSettings) -> Result<Audited, PlanError> {
     let trajectory = planner.run_plan(plan)?;
     // Our own run's geometry is finite unless the run diverged: say so as a divergence.
-    let report = audit_model(planner.model(), &trajectory, settings).map_err(|e| {
+    let report = audit_sampled(planner.model(), &trajectory, settings, None).map_err(|e| {
         let t = trajectory.rows.last().map_or(0.0, |r| r.t);
         PlanError::Simulation(SimulationError::Diverged {
             t,

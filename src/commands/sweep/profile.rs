@@ -112,7 +112,8 @@ fn profile_stage(
         parts.since(&format!("run {}", sim.id()), t);
         let Ok(out) = out else { continue };
         let t = process_cpu();
-        let audit = judge::audit::audit_model(&model, &out.trajectory, &Default::default()).map_err(|e| Failure::Runtime(e.into()))?;
+        let audit =
+            judge::audit::audit_sampled(&model, &out.trajectory, &Default::default(), None).map_err(|e| Failure::Runtime(e.into()))?;
         parts.since("audit (exact shapes, between samples)", t);
         runs.push((sim.id(), sim.tolerances(), out, audit));
     }
