@@ -25,6 +25,8 @@ pub(crate) struct Auditor<'a> {
     reach: Real,
     /// P_k: the length of links 1..k, m (P_0 = 0).
     prefix: Vec<Real>,
+    /// The farthest point from the origin of an obstacle that stays where it is, m.
+    static_far: Real,
     pub settings: AuditSettings,
     pub stats: ContinuousStats,
     /// Time of the configuration in `kin`, s: where the obstacles are.
@@ -59,6 +61,10 @@ impl<'a> Auditor<'a> {
         Self {
             model,
             reach: rho_base.iter().copied().fold(0.0, Real::max),
+            static_far: (0..model.obstacles.len())
+                .filter(|&i| model.obstacles[i].motion.max_point_speed(1.0) == 0.0)
+                .map(|i| model.shapes.obstacle_motions[i].center_at(0.0).norm() + model.shapes.obstacle_radii[i])
+                .fold(0.0, Real::max),
             prefix: std::iter::once(0.0)
                 .chain(r.length.iter().scan(0.0, |p, l| {
                     *p += l;
@@ -147,8 +153,8 @@ impl<'a> Auditor<'a> {
     pub fn scale(&self, c: &Config, t: Real) -> Real {
         let sh = &self.model.shapes;
         let far = |i: usize| sh.obstacle_motions[i].center_at(t).norm() + sh.obstacle_radii[i];
-        let obstacles = (0..sh.obstacle_motions.len()).map(far).fold(0.0, Real::max);
-        c.base.norm() + self.reach + obstacles
+        let moving = (0..sh.obstacle_motions.len()).filter(|&i| self.obstacle_speed[i] > 0.0);
+        c.base.norm() + self.reach + moving.map(far).fold(self.static_far, Real::max)
     }
 
     /// Clearance of `pair` at fraction s of [`Auditor::span`] between configurations a and b.

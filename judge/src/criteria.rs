@@ -19,7 +19,7 @@
 //! ```
 
 use serde::Serialize;
-use space_robot::intervals::{Interval, describe, negative_intervals};
+use space_robot::intervals::{Interval, NegativeIntervals, describe};
 use space_robot::math::Real;
 use space_robot::simulator::AgreementTolerances;
 use space_robot::summary::LOST_TRACKING;
@@ -220,9 +220,9 @@ impl Column {
 }
 
 fn intervals_of(rows: &[Row], k: usize, col: Column, merge_gap: Real) -> Vec<Interval> {
-    let t: Vec<Real> = rows.iter().map(|r| r.t).collect();
-    let v: Vec<Real> = rows.iter().map(|r| col.get(&r.obstacles[k])).collect();
-    negative_intervals(&t, &v, merge_gap)
+    let mut b = NegativeIntervals::new(merge_gap);
+    rows.iter().for_each(|r| b.push(r.t, col.get(&r.obstacles[k])));
+    b.finish()
 }
 
 /// Largest end shift between two interval sets of the same size, s; `None` if the sizes differ.
