@@ -143,7 +143,7 @@ fn audit(
     q: PyReadonlyArray2<'_, f64>,
     degrees: bool,
     absolute_angles: bool,
-    limits: Option<std::collections::BTreeMap<String, u64>>,
+    limits: crate::LimitsArg,
 ) -> PyResult<AuditReport> {
     let l = limits_of(limits)?;
     let s = scenario.inner.clone();

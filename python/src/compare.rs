@@ -1,7 +1,6 @@
 //! `compare`: every model on every stage, judged and audited (judge::compare_all), the
 //! report's JSON, its folder (`report.html`, `report.json`, CSVs, plots) and its figures.
 
-use std::collections::BTreeMap;
 use std::sync::Arc;
 
 use pyo3::prelude::*;
@@ -281,7 +280,7 @@ fn compare_py(
     atol: f64,
     substeps: usize,
     progress: bool,
-    limits: Option<BTreeMap<String, u64>>,
+    limits: crate::LimitsArg,
     external: Option<Vec<ExternalTuple>>,
 ) -> PyResult<CompareReport> {
     let l = limits_of(limits)?;

@@ -173,9 +173,27 @@ pub(crate) fn run_detached<T: Send>(py: Python<'_>, work: impl FnOnce(&Cancel) -
 
 /// The budgets of a call: the defaults with each `{key: value}` of `limits` set as
 /// `--limit key=value` would set it.
-pub(crate) fn limits_of(limits: Option<std::collections::BTreeMap<String, u64>>) -> PyResult<space_robot::Limits> {
-    let mut l = space_robot::Limits::default();
+/// A `limits` argument as Python gives it: any values, checked by [`limit_values`].
+pub(crate) type LimitsArg<'py> = Option<std::collections::BTreeMap<String, Bound<'py, PyAny>>>;
+
+/// The limits' values as whole numbers; a fraction, a bool, a string or a number outside
+/// 0 … 2^64 − 1 is a `ScenarioError` naming the key and the value (not pyo3's OverflowError).
+pub(crate) fn limit_values(limits: LimitsArg) -> PyResult<std::collections::BTreeMap<String, u64>> {
+    let mut out = std::collections::BTreeMap::new();
     for (k, v) in limits.unwrap_or_default() {
+        let n = if v.is_instance_of::<pyo3::types::PyBool>() { None } else { v.extract::<u64>().ok() };
+        let Some(n) = n else {
+            let shown = v.repr().map_or_else(|_| "?".to_string(), |r| r.to_string());
+            return Err(ScenarioError::new_err(format!("limits['{k}'] = {shown}: must be a whole number from 0 to 2^64 - 1")));
+        };
+        out.insert(k, n);
+    }
+    Ok(out)
+}
+
+pub(crate) fn limits_of(limits: LimitsArg) -> PyResult<space_robot::Limits> {
+    let mut l = space_robot::Limits::default();
+    for (k, v) in limit_values(limits)? {
         l.set(&format!("{k}={v}")).map_err(|e| ScenarioError::new_err(chain(&e)))?;
     }
     Ok(l)

@@ -117,7 +117,7 @@ fn plan(
     stage: Option<String>,
     planner_model: &str,
     progress: bool,
-    limits: Option<std::collections::BTreeMap<String, u64>>,
+    limits: crate::LimitsArg,
 ) -> PyResult<PlanResult> {
     let l = limits_of(limits)?;
     let s = scenario.inner.clone();

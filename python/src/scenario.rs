@@ -1,7 +1,5 @@
 //! `Scenario`: the built-in paper scenario and its variants, a TOML file or string, to TOML.
 
-use std::collections::BTreeMap;
-
 use pyo3::prelude::*;
 use space_robot::Scenario as Inner;
 
@@ -27,7 +25,7 @@ impl Scenario {
     /// obstacle (`--moving`).
     #[staticmethod]
     #[pyo3(signature = (links=None, auto=false, moving=false, limits=None))]
-    fn paper(links: Option<usize>, auto: bool, moving: bool, limits: Option<BTreeMap<String, u64>>) -> PyResult<Self> {
+    fn paper(links: Option<usize>, auto: bool, moving: bool, limits: crate::LimitsArg) -> PyResult<Self> {
         guarded(|| {
             let l = limits_of(limits)?;
             let key = |k: &str| crate::value_error(format!("{k}: combine at most one of links, auto and moving"));
@@ -47,7 +45,7 @@ impl Scenario {
     /// Loads and validates a scenario file (`--scenario FILE`).
     #[staticmethod]
     #[pyo3(signature = (path, limits=None))]
-    fn load(path: std::path::PathBuf, limits: Option<BTreeMap<String, u64>>) -> PyResult<Self> {
+    fn load(path: std::path::PathBuf, limits: crate::LimitsArg) -> PyResult<Self> {
         guarded(|| {
             let l = limits_of(limits)?;
             let inner = Inner::from_file_with(&path, &l).map_err(invalid)?;
@@ -58,7 +56,7 @@ impl Scenario {
     /// Parses and validates scenario TOML text.
     #[staticmethod]
     #[pyo3(signature = (text, limits=None))]
-    fn from_toml(text: &str, limits: Option<BTreeMap<String, u64>>) -> PyResult<Self> {
+    fn from_toml(text: &str, limits: crate::LimitsArg) -> PyResult<Self> {
         guarded(|| {
             let l = limits_of(limits)?;
             Ok(Self { inner: Inner::from_toml_str_with(text, &l).map_err(invalid)?, path: None })

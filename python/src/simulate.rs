@@ -287,7 +287,7 @@ fn simulate(
     atol: f64,
     substeps: usize,
     progress: bool,
-    limits: Option<BTreeMap<String, u64>>,
+    limits: crate::LimitsArg,
 ) -> PyResult<Trajectory> {
     let l = limits_of(limits)?;
     let s = scenario.inner.clone();

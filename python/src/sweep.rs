@@ -10,7 +10,7 @@ use crate::{chain, limits_of, value_error};
 /// file (the base scenario is resolved against `dir`).
 #[pyfunction]
 #[pyo3(signature = (json, dir, limits=None))]
-fn sweep_toml(json: &str, dir: std::path::PathBuf, limits: Option<std::collections::BTreeMap<String, u64>>) -> PyResult<String> {
+fn sweep_toml(json: &str, dir: std::path::PathBuf, limits: crate::LimitsArg) -> PyResult<String> {
     crate::guarded(|| {
         let value: toml::Value = serde_json::from_str(json)
             .map_err(|e| value_error(format!("sweep: cannot be written as TOML ({e}); use numbers, strings, lists and dicts")))?;

@@ -1,6 +1,8 @@
 """Every class of bad input raises the documented exception, naming the key or argument."""
 
 import numpy as np
+import re
+
 import pytest
 
 import xcheck
@@ -41,6 +43,15 @@ def test_a_limit_is_named():
         xcheck.simulate(None, limits={"samples": 0})
     with pytest.raises(xcheck.ScenarioError, match="--limit"):
         xcheck.simulate(None, limits={"nonsense": 3})
+
+
+@pytest.mark.parametrize("value", [-1, 2**70, 1.9, 2.0, True, "10", None])
+def test_a_limit_that_is_not_a_whole_number_is_named_with_its_value(value):
+    # A fraction is not truncated, a bool is not 1, and a number past 2^64 is not an
+    # OverflowError: each is the one scenario error naming the key and the value.
+    for call in (lambda: xcheck.simulate(None, limits={"search": value}), lambda: xcheck.Scenario.paper(limits={"search": value})):
+        with pytest.raises(xcheck.ScenarioError, match=r"limits\['search'\] = " + re.escape(repr(value))):
+            call()
 
 
 @pytest.mark.parametrize(

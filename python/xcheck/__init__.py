@@ -92,8 +92,9 @@ def _scenario(s: Optional[Scenario], **paper: Any) -> Scenario:
     raise TypeError(f"scenario: expected a Scenario, a path or None, got {type(s).__name__}")
 
 
-def _limits(limits: Limits) -> Optional[Dict[str, int]]:
-    return None if limits is None else {str(k): int(v) for k, v in limits.items()}
+def _limits(limits: Limits) -> Optional[Dict[str, Any]]:
+    # The values are checked on the native side (a ScenarioError naming the key and value).
+    return None if limits is None else {str(k): v for k, v in limits.items()}
 
 
 class Trajectory:
