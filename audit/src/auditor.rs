@@ -58,11 +58,12 @@ impl<'a> Auditor<'a> {
             rho_base.push(r.joint1_offset + to_k + 0.5 * r.link_width);
             rho_joint.push((1..=k).map(|j| r.length[j - 1..k].iter().sum::<Real>() + 0.5 * r.link_width).collect());
         }
+        let obstacle_speed: Vec<Real> = model.obstacles.iter().map(|o| o.motion.max_point_speed(o.radius())).collect();
         Self {
             model,
             reach: rho_base.iter().copied().fold(0.0, Real::max),
             static_far: (0..model.obstacles.len())
-                .filter(|&i| model.obstacles[i].motion.max_point_speed(1.0) == 0.0)
+                .filter(|&i| obstacle_speed[i] == 0.0)
                 .map(|i| model.shapes.obstacle_motions[i].center_at(0.0).norm() + model.shapes.obstacle_radii[i])
                 .fold(0.0, Real::max),
             prefix: std::iter::once(0.0)
@@ -81,7 +82,7 @@ impl<'a> Auditor<'a> {
             poses: vec![None; n + 1 + model.obstacles.len()],
             sample_at: None,
             span: (0.0, 0.0),
-            obstacle_speed: model.obstacles.iter().map(|o| o.motion.max_point_speed(o.radius())).collect(),
+            obstacle_speed,
             search_left: [settings.max_search_evaluations; 2],
         }
     }
@@ -206,7 +207,7 @@ impl<'a> Auditor<'a> {
     /// ρ_{jb} = P_b − P_{j−1} + w/2. Joints that turn elsewhere in the arm do not count.
     pub fn pair_reach(&self, d: &[Real], turn_sum: &[Real], moment_sum: &[Real], pair: PairKind, dt: Real) -> Real {
         match pair {
-            PairKind::Obstacle { body, obstacle } => d[body] + self.obstacle_speed[obstacle] * dt,
+            PairKind::Obstacle { .. } => self.pair_displacement(d, d, pair, dt),
             PairKind::SelfPair { a, b } => {
                 let lever = self.prefix[b] + 0.5 * self.model.robot.link_width;
                 (lever * (turn_sum[b] - turn_sum[a]) - (moment_sum[b] - moment_sum[a])).max(0.0)
