@@ -18,7 +18,9 @@ fn watch_git(dir: &Path) {
         files.push(r);
     }
     for f in files {
-        if let Some(p) = git(dir, &["rev-parse", "--path-format=absolute", "--git-path", &f]) {
+        // A file that is not there (a checkout without packed-refs) would make Cargo rerun
+        // this script, and rebuild the binary, on every build.
+        if let Some(p) = git(dir, &["rev-parse", "--path-format=absolute", "--git-path", &f]).filter(|p| Path::new(p).exists()) {
             println!("cargo:rerun-if-changed={p}");
         }
     }

@@ -59,12 +59,19 @@ fn stage_two_runs_to_the_end_and_loses_tracking() {
 }
 
 /// Stiff BDF at a tight tolerance and RK4 at a small step solve the same ODE: their tips
-/// agree to 1e-5 m on stage III.
+/// agree to 1e-5 m over the first 15 s of stage III (one active pair throughout: the start
+/// transient, where the locks take hold, and a quarter of the path; RK4 takes 3 million
+/// steps there). Measured: 8.9e-11 m (RK4) and 5.8e-9 m (ESDIRK34) over the whole 60 s.
 #[test]
 fn integrators_agree_on_stage_three() {
-    let (_, bdf) = run("III", Method::Bdf(Tolerances::new(1e-10, 1e-12)));
-    let (_, rk4) = run("III", Method::Rk4 { dt: 5e-6 });
-    let (_, esdirk) = run("III", Method::Esdirk34(Tolerances::default()));
+    let mut s = Scenario::paper();
+    s.duration = 15.0;
+    let m = BondGraphModel::new(&s);
+    let st = m.model.scenario.stage("III").unwrap().clone();
+    let run = |method| simulate(&m, &st, method, &NoProgress).unwrap();
+    let (bdf, rk4) = (run(Method::Bdf(Tolerances::new(1e-10, 1e-12))), run(Method::Rk4 { dt: 5e-6 }));
+    let esdirk = run(Method::Esdirk34(Tolerances::default()));
+    assert_eq!(bdf.trajectory.rows.len(), 1501);
     let diff = |a: &RunOutput, b: &RunOutput| {
         a.trajectory.rows.iter().zip(&b.trajectory.rows).map(|(x, y)| (x.tip - y.tip).norm()).fold(0.0, Real::max)
     };

@@ -5,3 +5,4 @@
 
 mod bondgraph_physics;
 mod bondgraph_reproduces_paper;
+mod split_newton_solves_the_whole_jacobian;

@@ -98,7 +98,7 @@ def test_ctrl_c_stops_a_long_run_within_a_second_leaving_no_temporary_file(what,
         cwd=tmp_path,
     )
     assert p.stdout.readline().strip() == "started"
-    time.sleep(4.0)  # well into the run (or the campaign's first cases)
+    time.sleep(2.0)  # well into the run (a whole run takes minutes) or the campaign's first cases
     assert p.poll() is None, p.stderr.read()
     sent = time.monotonic()
     p.send_signal(signal.SIGINT)

@@ -8,4 +8,5 @@ mod free_dynamics_matches_reference_paths;
 mod planner_finds_clear_schedules;
 mod rigid_physics;
 mod rigid_reproduces_paper;
+mod structured_newton_matches_dense_jacobian;
 mod structured_newton_matches_dense_lu;
