@@ -25,7 +25,7 @@
 
 use space_robot::control::JointModes;
 use space_robot::control::{ControlOutput, Measured};
-use space_robot::math::{Real, Vec2, cross, perp, rotate};
+use space_robot::math::{Real, Vec2, cross, perp, rotate, rotate_by};
 use space_robot::robot::Kinematics;
 use space_robot::robot::{BodyMotion, SystemMomentum};
 use space_robot::{Model, Scenario};
@@ -135,6 +135,11 @@ impl BondGraphModel {
     /// The physical tip: distal end of link n, pads included, m. Writes `ws`.
     pub fn tip(&self, x: &[Real], ws: &mut Workspace) -> Vec2 {
         positions(self, x, ws);
+        self.tip_at_positions(x, ws)
+    }
+
+    /// [`Self::tip`] from the centres of mass [`positions`] wrote in `ws`.
+    pub fn tip_at_positions(&self, x: &[Real], ws: &Workspace) -> Vec2 {
         let n = self.layout.n;
         ws.cm[n] + rotate(Vec2::new(0.5 * self.model.robot.length[n - 1], 0.0), x[self.layout.angle(n)])
     }
@@ -142,6 +147,11 @@ impl BondGraphModel {
     /// Total linear momentum and angular momentum about the system CM. Writes `ws`.
     pub fn momentum(&self, x: &[Real], ws: &mut Workspace) -> SystemMomentum {
         positions(self, x, ws);
+        self.momentum_at_positions(x, ws)
+    }
+
+    /// [`Self::momentum`] from the centres of mass [`positions`] wrote in `ws`.
+    pub fn momentum_at_positions(&self, x: &[Real], ws: &Workspace) -> SystemMomentum {
         let robot = &self.model.robot;
         SystemMomentum::of_bodies((0..=self.layout.n).map(|k| {
             let i = self.layout.momentum(k);
@@ -177,12 +187,16 @@ pub fn flows(m: &BondGraphModel, x: &[Real], ws: &mut Workspace) {
         ws.v[k] = Layout::vec2(x, i) / robot.body_mass(k);
         ws.omega[k] = x[i + 2] / robot.body_inertia(k);
     }
+    // Each body's angle is a child's and a parent's: its sine and cosine once.
+    let mut turn_p = x[l.angle(0)].sin_cos();
     for j in 1..=l.n {
         let (psi_p, psi_c) = (x[l.angle(j - 1)], x[l.angle(j)]);
+        let turn_c = psi_c.sin_cos();
         // MTF moduli: the lever arms, set by the body angles.
         let arm_p = if j == 1 { robot.joint1_offset } else { 0.5 * robot.length[j - 2] };
-        ws.r_parent[j - 1] = rotate(Vec2::new(arm_p, 0.0), psi_p);
-        ws.r_child[j - 1] = rotate(Vec2::new(-0.5 * robot.length[j - 1], 0.0), psi_c);
+        ws.r_parent[j - 1] = rotate_by(Vec2::new(arm_p, 0.0), turn_p);
+        ws.r_child[j - 1] = rotate_by(Vec2::new(-0.5 * robot.length[j - 1], 0.0), turn_c);
+        turn_p = turn_c;
         // Pad 1-junction: δ̇_j = v(parent point) − v(child point).
         let v_parent = ws.v[j - 1] + ws.omega[j - 1] * perp(ws.r_parent[j - 1]);
         let v_child = ws.v[j] + ws.omega[j] * perp(ws.r_child[j - 1]);

@@ -12,7 +12,7 @@ use space_robot::model::{Model, SampleState};
 use space_robot::run::{MAX_EXTENT, MAX_RATE, SimulationError, check_value};
 use space_robot::trajectory::Row;
 
-use crate::equations::{BondGraphModel, Workspace};
+use crate::equations::{BondGraphModel, Workspace, positions};
 use crate::state::Layout;
 
 /// Extra CSV column of the bond graph: the largest pad deflection |δ_j| at the sample, m.
@@ -82,8 +82,10 @@ impl OdeModel for BondGraphModel {
     /// pose and joint angles for the obstacle columns; the largest pad deflection appended.
     fn sample(&self, t: Real, x: &[Real], modes: &JointModes, ws: &mut Workspace) -> Row {
         let l = &self.layout;
-        let tip = self.tip(x, ws);
-        let momentum = self.momentum(x, ws);
+        // One pass of the flows and positions for both.
+        positions(self, x, ws);
+        let tip = self.tip_at_positions(x, ws);
+        let momentum = self.momentum_at_positions(x, ws);
         let q: Vec<Real> = ws.q.clone();
         let s = SampleState { t, base: Layout::vec2(x, l.base_position()), phi: x[l.angle(0)], q: &q, tip, momentum };
         let mut row = self.model.sample(&s, modes, &mut ws.kin);

@@ -224,9 +224,10 @@ impl Trajectory {
         py.detach(|| {
             guarded(|| {
                 space_robot::check_target(&path).map_err(|e| OutputError::new_err(chain(&e)))?;
-                let parts = self.out.trajectory.to_csv_parts().map_err(|e| value_error(chain(&e)))?;
-                space_robot::write_file_parts(&path, parts.into_iter().map(String::into_bytes).collect())
-                    .map_err(|e| OutputError::new_err(chain(&e)))
+                self.out.trajectory.write_csv_file(&path).map_err(|e| match e {
+                    space_robot::TrajectoryError::Output(o) => OutputError::new_err(chain(&o)),
+                    e => value_error(chain(&e)),
+                })
             })
         })
     }

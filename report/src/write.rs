@@ -98,10 +98,7 @@ pub fn stage_outputs_with(
     for r in results {
         let sdir = dir.join(scenario.stage(&r.stage).map_or_else(|_| "stage".into(), |s| s.folder_name()));
         for run in &r.runs {
-            set.add_parts(
-                &sdir.join(format!("{}.csv", space_robot::file_name_part(&run.id))),
-                run.output.trajectory.to_csv_parts()?.into_iter().map(String::into_bytes).collect(),
-            )?;
+            run.output.trajectory.stage_csv(set, &sdir.join(format!("{}.csv", space_robot::file_name_part(&run.id))))?;
         }
         let plots = crate::plots::stage_plots(&model, r, true)?;
         for p in &plots {

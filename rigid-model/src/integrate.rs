@@ -69,7 +69,8 @@ impl OdeModel for RigidModel {
         let tip = ws.kin.tip();
         let n = self.layout.n;
         let s = SampleState { t, base: Vec2::new(x[0], x[1]), phi: x[2], q: &x[3..3 + n], tip, momentum };
-        self.model.sample(&s, modes, &mut ws.kin)
+        // `momentum` put the kinematics at this pose (`inertias`).
+        self.model.sample_posed(&s, modes, &ws.kin)
     }
 
     fn extra_columns(&self) -> Vec<String> {

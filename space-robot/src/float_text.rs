@@ -1,9 +1,11 @@
 //! Floats as CSV text: exactly `f64`'s `Display` (the shortest digits that read back to the
-//! same value, never an exponent), written from Ryū's shortest digits without allocating.
+//! same value, never an exponent), written from Żmij's shortest digits without allocating
+//! (the `zmij` crate serde_json uses: on the paper stage's CSV its share of the profile is
+//! two thirds of Ryū's).
 //!
-//! Ryū and `Display` both pick, among the shortest digit strings that read back to `v`, the
-//! one closest to `v`; they differ only on an exact tie (Ryū rounds it to even, `Display`
-//! up, e.g. 2⁻²⁵). A tie needs an exact decimal expansion of at most 18 significant digits,
+//! Żmij and `Display` both pick, among the shortest digit strings that read back to `v`, the
+//! one closest to `v`; they may differ only on an exact tie (`Display` rounds it up, e.g.
+//! 2⁻²⁵, where Ryū rounds to even). A tie needs an exact decimal expansion of at most 18 significant digits,
 //! which a cheap test on the bits finds; those rare values go through `Display` itself.
 //!
 //! ```
@@ -29,23 +31,26 @@ pub fn push_display(out: &mut String, v: Real) {
         let _ = write!(out, "{v}");
         return;
     }
-    let mut buf = ryu::Buffer::new();
+    let mut buf = zmij::Buffer::new();
     let text = buf.format_finite(v);
-    // Without an exponent Ryū already writes `Display`'s digits, but for an integer's ".0".
-    // It writes none from 1e-5 to 1e16; the range test spares a search of the text.
-    let plain = (1e-4..1e15).contains(&v.abs()) || !text.as_bytes().contains(&b'e');
-    if plain {
+    // Without an exponent Żmij already writes `Display`'s digits, but for an integer's ".0".
+    // It writes none from 1e-5 to 1e16; the range test spares a search of the text, and
+    // outside it the exponent is found from the end (at most 5 bytes: "e-308").
+    let bytes = text.as_bytes();
+    let e_at = if (1e-4..1e15).contains(&v.abs()) { None } else { bytes.iter().rposition(|&b| b == b'e') };
+    let Some(e_at) = e_at else {
         out.push_str(text.strip_suffix(".0").unwrap_or(text));
         return;
-    }
-    let (sign, text) = match text.strip_prefix('-') {
-        Some(rest) => ("-", rest),
-        None => ("", text),
     };
-    let (mantissa, exp) = text.split_once('e').expect("an exponent");
-    let exp = exp.parse::<i32>().expect("Ryū writes a decimal exponent");
+    let (mantissa, exp) = (&text[..e_at], &text[e_at + 1..]);
+    let (sign, mantissa) = match mantissa.strip_prefix('-') {
+        Some(rest) => ("-", rest),
+        None => ("", mantissa),
+    };
+    let exp = exp.parse::<i32>().expect("Żmij writes a decimal exponent");
     // The digits without the point, and the point's place in them: value = 0.d1d2… × 10^point.
-    let (int, frac) = mantissa.split_once('.').unwrap_or((mantissa, ""));
+    let dot = mantissa.bytes().position(|b| b == b'.');
+    let (int, frac) = dot.map_or((mantissa, ""), |d| (&mantissa[..d], &mantissa[d + 1..]));
     let mut digits = [0u8; 40];
     let mut len = 0;
     for &b in int.as_bytes().iter().chain(frac.as_bytes()) {
@@ -62,7 +67,7 @@ pub fn push_display(out: &mut String, v: Real) {
     let k = digits.len() as i32;
     if point <= 0 {
         out.push_str("0.");
-        (0..-point).for_each(|_| out.push('0'));
+        push_zeros(out, -point);
         out.push_str(ascii(digits));
     } else if point < k {
         out.push_str(ascii(&digits[..point as usize]));
@@ -70,7 +75,18 @@ pub fn push_display(out: &mut String, v: Real) {
         out.push_str(ascii(&digits[point as usize..]));
     } else {
         out.push_str(ascii(digits));
-        (0..point - k).for_each(|_| out.push('0'));
+        push_zeros(out, point - k);
+    }
+}
+
+/// Appends `n` zeros.
+fn push_zeros(out: &mut String, n: i32) {
+    const ZEROS: &str = "0000000000000000000000000000000000000000000000000000000000000000";
+    let mut n = n.max(0) as usize;
+    while n > 0 {
+        let k = n.min(ZEROS.len());
+        out.push_str(&ZEROS[..k]);
+        n -= k;
     }
 }
 

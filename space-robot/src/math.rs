@@ -37,6 +37,11 @@ pub fn unit(psi: Real) -> Vec2 {
 /// Rotates `v` by `angle` (rad).
 #[inline]
 pub fn rotate(v: Vec2, angle: Real) -> Vec2 {
-    let (s, c) = angle.sin_cos();
+    rotate_by(v, angle.sin_cos())
+}
+
+/// Rotates `v` by the angle whose `(sin, cos)` is given: [`rotate`] for an angle used twice.
+#[inline]
+pub fn rotate_by(v: Vec2, (s, c): (Real, Real)) -> Vec2 {
     Vec2::new(c * v.x - s * v.y, s * v.x + c * v.y)
 }

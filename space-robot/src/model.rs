@@ -58,6 +58,12 @@ impl Model {
     /// the base pose and joint angles. Writes `kin`.
     pub fn sample(&self, s: &SampleState, modes: &JointModes, kin: &mut Kinematics) -> Row {
         kin.update(&self.robot, s.base, s.phi, s.q);
+        self.sample_posed(s, modes, kin)
+    }
+
+    /// [`Model::sample`] with `kin` already at the sample's pose (base, φ, θ): a model whose
+    /// own pass updated it spares the second update.
+    pub fn sample_posed(&self, s: &SampleState, modes: &JointModes, kin: &Kinematics) -> Row {
         Row {
             t: s.t,
             base: s.base,

@@ -4,6 +4,7 @@
 //! once per file, which is most of the test build's time.
 
 mod clearance_and_pseudo_distance;
+mod csv_files_stream_the_same_bytes;
 mod float_text_matches_display;
 mod invalid_scenarios_are_refused;
 mod kinematics_matches_paper;

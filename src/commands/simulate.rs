@@ -2,10 +2,9 @@
 
 use std::path::PathBuf;
 
-use anyhow::Context as _;
 use clap::Args;
 use space_robot::PathRole::{Input, Output};
-use space_robot::run::RunOutput;
+use space_robot::run::{NoProgress, Progress, RunOutput};
 use space_robot::summary::RunSummary;
 
 use super::plan::plan_stages;
@@ -65,14 +64,21 @@ pub fn run(ctx: &Ctx, a: &SimulateArgs) -> Result<i32, Failure> {
         claim_target(ctx, json)?;
     }
     let pb = time_bar(ctx, None, s.duration, &label);
-    let out = sim.run(&s, s.stage(&stage).map_err(bad)?, &|t: f64| advance(&pb, t));
+    let on_time = |t: f64| advance(&pb, t);
+    let progress: &dyn Progress = if pb.is_hidden() { &NoProgress } else { &on_time };
+    let out = sim.run(&s, s.stage(&stage).map_err(bad)?, progress);
     pb.finish_and_clear();
     let out = out.map_err(|e| match classed(e) {
         Failure::Runtime(e) => Failure::Runtime(e.context(format!("{} model, stage {stage}", a.model))),
         f => f,
     })?;
-    let csv = out.trajectory.to_csv_parts().with_context(|| format!("writing {}", path.display()))?;
-    space_robot::write_file_parts(&path, csv.into_iter().map(String::into_bytes).collect()).map_err(classed)?;
+    out.trajectory.write_csv_file(&path).map_err(|e| match e {
+        e @ space_robot::TrajectoryError::Output(_) => classed(e),
+        e => Failure::Runtime(anyhow::Error::new(e).context(format!("writing {}", path.display()))),
+    })?;
+    if !ctx.human() && a.json.is_none() {
+        return Ok(0);
+    }
     let names: Vec<String> = s.obstacles.iter().map(|o| o.name.clone()).collect();
     let summary = RunSummary::of(&out.trajectory, &names);
     if ctx.human() {

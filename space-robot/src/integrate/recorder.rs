@@ -1,6 +1,7 @@
 //! What every integrator of the driver shares: the sample recorder and the schedule cut into
 //! segments of constant modes.
 
+use std::collections::BTreeMap;
 use std::sync::Mutex;
 use std::time::Instant;
 
@@ -102,12 +103,12 @@ impl<'a, M: OdeModel + ?Sized> Recorder<'a, M> {
 
 /// Runs `run` (an integration feeding a [`Recorder`] through the sink it is given) while
 /// the rows of its samples are built on the other cores, and returns its result with every
-/// row in time order once all are built (in `out`, reserved by the caller). Inside a parallel caller (a sweep, the planner,
+/// row in time order (in `out`, reserved by the caller). Inside a parallel caller (a sweep, the planner,
 /// `compare`) its own tasks keep every core busy, and for a short span (under 1 024 samples,
 /// e.g. the planner's look-aheads) handing the run to the thread pool and waking it costs
 /// more than it saves (a sixth of the planner's CPU went to scheduling): there the rows are
 /// built by the running task itself as the samples are handed over.
-pub(super) fn rows_alongside<M, R, F>(m: &M, mut out: Vec<Row>, samples: usize, run: F) -> (R, Vec<Row>)
+pub(super) fn rows_alongside<M, R, F>(m: &M, out: Vec<Row>, samples: usize, run: F) -> (R, Vec<Row>)
 where
     M: OdeModel + ?Sized,
     R: Send,
@@ -117,7 +118,7 @@ where
     struct Sink<'s, 'scope, M: OdeModel + ?Sized> {
         scope: Option<&'s rayon::Scope<'scope>>,
         m: &'scope M,
-        built: &'scope Built,
+        built: &'scope Mutex<Built>,
     }
     impl<M: OdeModel + ?Sized> RowSink for Sink<'_, '_, M> {
         fn take(&self, samples: Samples) {
@@ -128,25 +129,41 @@ where
             }
         }
     }
-    let built = Mutex::new(Vec::new());
+    let built = Mutex::new(Built { rows: out, next: 0, waiting: BTreeMap::new() });
     let result = if rayon::current_thread_index().is_some() || samples < 4 * ROWS_PER_TASK {
         run(&Sink { scope: None, m, built: &built })
     } else {
         rayon::scope(|scope| run(&Sink { scope: Some(scope), m, built: &built }))
     };
-    let mut parts = built.into_inner().unwrap_or_else(|e| e.into_inner());
-    parts.sort_unstable_by_key(|(first, _)| *first);
-    out.extend(parts.into_iter().flat_map(|(_, rows)| rows));
-    (result, out)
+    let mut built = built.into_inner().unwrap_or_else(|e| e.into_inner());
+    // Every batch has come in; any still waiting follows the last one appended.
+    let rest = std::mem::take(&mut built.waiting);
+    built.rows.extend(rest.into_values().flatten());
+    (result, built.rows)
 }
 
-/// Built rows, each batch under the index of its first sample.
-type Built = Mutex<Vec<(usize, Vec<Row>)>>;
+/// The rows built so far: those in time order appended to `rows` as soon as every batch
+/// before them is in (on the row tasks, not after the run), the others waiting under the
+/// index of their first sample.
+struct Built {
+    rows: Vec<Row>,
+    /// The index of the next sample to append.
+    next: usize,
+    waiting: BTreeMap<usize, Vec<Row>>,
+}
 
 /// Builds the rows of `samples` and puts them in `built`.
-fn build_into<M: OdeModel + ?Sized>(m: &M, built: &Built, samples: Samples) {
+fn build_into<M: OdeModel + ?Sized>(m: &M, built: &Mutex<Built>, samples: Samples) {
     let rows = build_rows(m, &samples);
-    built.lock().unwrap_or_else(|e| e.into_inner()).push((samples.first, rows));
+    let mut b = built.lock().unwrap_or_else(|e| e.into_inner());
+    b.waiting.insert(samples.first, rows);
+    while let Some(rows) = {
+        let next = b.next;
+        b.waiting.remove(&next)
+    } {
+        b.next += rows.len();
+        b.rows.extend(rows);
+    }
 }
 
 /// The rows of `samples`, one workspace for all.

@@ -28,18 +28,18 @@
 mod folder;
 mod identity;
 mod name;
+mod temp;
 
-use std::fs::{self, OpenOptions, Permissions};
+use std::fs::{self, OpenOptions};
 use std::io::{self, Write};
 use std::os::unix::fs::{FileTypeExt, PermissionsExt};
 use std::path::{Path, PathBuf};
-use std::sync::{Mutex, MutexGuard, PoisonError};
-
-use tempfile::NamedTempFile;
 
 pub use folder::{Owned, check_folder};
 pub use identity::{PathRole, check_paths};
 pub use name::file_name_part;
+pub use temp::exit_removing_temps;
+use temp::{LiveTemp, registry};
 
 /// Every temporary file's and folder's name starts with this (then at most 40 bytes of the
 /// final name, a dot and a random part).
@@ -117,16 +117,20 @@ pub enum OutputError {
 /// assert!(e.is_bad_input() && e.to_string().contains("is a directory"));
 /// ```
 pub fn write_file(path: &Path, bytes: impl Into<Vec<u8>>) -> Result<(), OutputError> {
-    write_file_parts(path, vec![bytes.into()])
+    let bytes = bytes.into();
+    write_file_streamed(path, |sink: &mut PartSink<'_>| sink(&bytes))
 }
 
-/// Writes the concatenation of `parts` to `path`, as [`write_file`] does, without joining
-/// them in memory first.
-pub fn write_file_parts(path: &Path, parts: Vec<Vec<u8>>) -> Result<(), OutputError> {
+/// Writes to `path`, as [`write_file`] does, the bytes `fill` hands its sink, part after part
+/// (see [`OutputSet::add_streamed`]).
+pub fn write_file_streamed<E: From<OutputError>>(path: &Path, fill: impl FnOnce(&mut PartSink<'_>) -> Result<(), E>) -> Result<(), E> {
     let mut set = OutputSet::new();
-    set.add_parts(path, parts)?;
-    set.commit().map(drop)
+    set.add_streamed(path, fill)?;
+    set.commit().map(drop).map_err(E::from)
 }
+
+/// Where [`OutputSet::add_streamed`]'s `fill` puts its bytes: each part goes on at once.
+pub type PartSink<'a> = dyn FnMut(&[u8]) -> Result<(), OutputError> + 'a;
 
 /// Checks, creating nothing, that `path` could be written: it is `-`, a new path whose
 /// existing ancestors are folders, a regular file, a FIFO or a character device (through
@@ -191,31 +195,54 @@ impl OutputSet {
     /// Stages `bytes` for `path`: for a file, creates its folder and a temporary file beside
     /// it holding the bytes; for a stream, keeps the bytes until [`OutputSet::commit`].
     pub fn add(&mut self, path: &Path, bytes: Vec<u8>) -> Result<(), OutputError> {
-        self.add_parts(path, vec![bytes])
+        self.add_streamed(path, |sink: &mut PartSink<'_>| sink(&bytes))
     }
 
-    /// Stages the concatenation of `parts` for `path`, as [`OutputSet::add`] does.
-    pub fn add_parts(&mut self, path: &Path, parts: Vec<Vec<u8>>) -> Result<(), OutputError> {
+    /// Stages for `path` the bytes `fill` hands its sink, part after part: into the temporary
+    /// file as they come (nothing of them is kept in memory), for a stream target kept until
+    /// [`OutputSet::commit`]. When `fill` fails nothing is staged (the temporary file is
+    /// removed) and its error is returned.
+    pub fn add_streamed<E: From<OutputError>>(
+        &mut self,
+        path: &Path,
+        fill: impl FnOnce(&mut PartSink<'_>) -> Result<(), E>,
+    ) -> Result<(), E> {
+        let (target, named, mut temp) = match self.stage_target(path)? {
+            Pending::Temp { target, named, temp } => (target, named, temp),
+            Pending::Stream(target) => {
+                let mut parts = Vec::new();
+                fill(&mut |p: &[u8]| {
+                    parts.push(p.to_vec());
+                    Ok(())
+                })?;
+                self.staged.push(Staged::Stream { shown: path.into(), target, parts });
+                return Ok(());
+            }
+        };
+        fill(&mut |p: &[u8]| temp.write_part(p).map_err(|e| io_error(&named, &e)))?;
+        temp.finish().map_err(|e| io_error(&named, &e))?;
+        self.staged.push(Staged::Temp { shown: path.into(), target, temp });
+        Ok(())
+    }
+
+    /// Where `path`'s bytes go: a new temporary file (in the replaced folder, or beside the
+    /// file it replaces) or a stream.
+    fn stage_target(&mut self, path: &Path) -> Result<Pending, OutputError> {
         if let Some(new) = self.folder.as_ref().map(|f| f.staged_path(path)).transpose()?.flatten() {
             // A file of the replaced folder: written into the new folder, shown as given.
             self.create_parents(&new)?;
-            let mut temp = LiveTemp::beside(&new, None)?;
-            temp.write(&parts).map_err(|e| io_error(path, &e))?;
-            self.staged.push(Staged::Temp { shown: path.into(), target: new, temp });
-            return Ok(());
+            let temp = LiveTemp::beside(&new, None)?;
+            return Ok(Pending::Temp { target: new, named: path.into(), temp });
         }
-        let staged = match resolve(path)? {
-            Target::Stdout => Staged::Stream { shown: path.into(), target: None, parts },
-            Target::Stream(target) => Staged::Stream { shown: path.into(), target: Some(target), parts },
+        match resolve(path)? {
+            Target::Stdout => Ok(Pending::Stream(None)),
+            Target::Stream(target) => Ok(Pending::Stream(Some(target))),
             Target::Replace { path: target, mode } => {
                 self.create_parents(&target)?;
-                let mut temp = LiveTemp::beside(&target, mode)?;
-                temp.write(&parts).map_err(|e| io_error(&target, &e))?;
-                Staged::Temp { shown: path.into(), target, temp }
+                let temp = LiveTemp::beside(&target, mode)?;
+                Ok(Pending::Temp { named: target.clone(), target, temp })
             }
-        };
-        self.staged.push(staged);
-        Ok(())
+        }
     }
 
     /// Streams every stream target, then renames every temporary file into place, then swaps
@@ -283,6 +310,14 @@ impl Drop for OutputSet {
             live.dirs.retain(|x| x != d);
         }
     }
+}
+
+/// Where a staged output's bytes go while it is filled.
+enum Pending {
+    /// A temporary file, renamed to `target` at the commit; errors name `named`.
+    Temp { target: PathBuf, named: PathBuf, temp: LiveTemp },
+    /// A FIFO or character device, or standard output (`None`).
+    Stream(Option<PathBuf>),
 }
 
 /// What writing a path means.
@@ -377,96 +412,6 @@ fn stream(target: Option<&Path>, parts: &[Vec<u8>]) -> io::Result<()> {
         out.write_all(p)?;
     }
     out.flush()
-}
-
-/// A temporary file recorded in the registry until it is renamed or dropped (removed).
-struct LiveTemp {
-    file: Option<NamedTempFile>,
-}
-
-impl LiveTemp {
-    /// Creates a temporary file in `target`'s folder, with `mode` (else 0666 less the umask).
-    fn beside(target: &Path, mode: Option<u32>) -> Result<Self, OutputError> {
-        let dir = target.parent().filter(|d| !d.as_os_str().is_empty()).unwrap_or(Path::new("."));
-        let prefix = temp_prefix(target);
-        // Held from creation to registration, so a signal sees every temporary file.
-        let mut live = registry();
-        let file = tempfile::Builder::new()
-            .prefix(&prefix)
-            .permissions(Permissions::from_mode(mode.unwrap_or(0o666)))
-            .tempfile_in(dir)
-            .map_err(|e| unusable(dir, &e))?;
-        live.files.push(file.path().to_path_buf());
-        drop(live);
-        let temp = Self { file: Some(file) };
-        if let (Some(m), Some(f)) = (mode, &temp.file) {
-            // The umask narrowed it at creation; a replaced file keeps its exact mode.
-            f.as_file().set_permissions(Permissions::from_mode(m)).map_err(|e| io_error(target, &e))?;
-        }
-        Ok(temp)
-    }
-
-    fn write(&mut self, parts: &[Vec<u8>]) -> io::Result<()> {
-        let Some(f) = self.file.as_mut() else { return Ok(()) };
-        for p in parts {
-            f.write_all(p)?;
-        }
-        f.as_file().sync_data()
-    }
-
-    /// Renames the file to `to` and forgets it.
-    fn persist(mut self, to: &Path) -> io::Result<()> {
-        let Some(file) = self.file.take() else { return Ok(()) };
-        let path = file.path().to_path_buf();
-        let mut live = registry();
-        let result = file.persist(to).map(drop).map_err(|e| e.error); // on error the file is removed
-        live.files.retain(|p| *p != path);
-        result
-    }
-}
-
-impl Drop for LiveTemp {
-    fn drop(&mut self) {
-        if let Some(file) = self.file.take() {
-            let path = file.path().to_path_buf();
-            let mut live = registry();
-            drop(file); // removes it
-            live.files.retain(|p| *p != path);
-        }
-    }
-}
-
-/// Live temporary files, temporary folders (removed with what they hold) and the folders
-/// created for them (removed only if empty).
-#[derive(Default)]
-struct Live {
-    files: Vec<PathBuf>,
-    trees: Vec<PathBuf>,
-    dirs: Vec<PathBuf>,
-}
-
-static LIVE: Mutex<Live> = Mutex::new(Live { files: Vec::new(), trees: Vec::new(), dirs: Vec::new() });
-
-fn registry() -> MutexGuard<'static, Live> {
-    LIVE.lock().unwrap_or_else(PoisonError::into_inner)
-}
-
-/// Removes every live temporary file and folder (and every folder created for one, if
-/// empty) and exits
-/// the process with `code`. Holds the registry to the end, so no other thread can create or
-/// rename a temporary file meanwhile. Meant for a signal-handling thread (not a handler).
-pub fn exit_removing_temps(code: i32) -> ! {
-    let live = registry();
-    for f in &live.files {
-        let _ = fs::remove_file(f);
-    }
-    for t in &live.trees {
-        let _ = fs::remove_dir_all(t);
-    }
-    for d in live.dirs.iter().rev() {
-        let _ = fs::remove_dir(d);
-    }
-    std::process::exit(code)
 }
 
 /// An error at a path before any byte is written: bad input when it says the path is unusable

@@ -2,6 +2,7 @@
 
 use super::*;
 use crate::Classify;
+use std::fs::Permissions;
 
 fn temps_in(dir: &Path) -> Vec<String> {
     fs::read_dir(dir)

@@ -3,6 +3,7 @@
 
 mod read;
 mod write;
+mod write_parts;
 
 pub use read::{
     ANGLE_LIMIT, LineCapped, MAX_LINE_BYTES, OptionalObstacleColumns, POSITION_LIMIT, RATE_LIMIT, ReadOptions, Sample, SampleReader,

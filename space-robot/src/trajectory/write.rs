@@ -5,12 +5,12 @@
 //! per obstacle k `pseudo_k, pseudo_arm_k, clearance_k`, then `active`; then the optional
 //! extras `momentum_x, momentum_y, angular_momentum` (kg m/s, kg m²/s) that the models write.
 
-use std::fmt::Write as _;
+use std::path::Path;
 
-use rayon::prelude::*;
-
+use super::write_parts::for_each_part;
 use crate::error::TrajectoryError;
 use crate::math::{Real, Vec2};
+use crate::output::OutputSet;
 
 /// Per-obstacle columns of a row.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -93,39 +93,45 @@ impl Trajectory {
     }
 
     /// Renders the CSV; refuses any non-finite value, naming its row time and column (the
-    /// earliest such row). Rows are formatted in parallel, in chunks joined in order.
+    /// earliest such row).
     pub fn to_csv(&self) -> Result<String, TrajectoryError> {
-        Ok(self.to_csv_parts()?.concat())
+        let mut text = String::new();
+        self.write_csv_parts(&mut |part| {
+            text.push_str(std::str::from_utf8(part).expect("CSV text is UTF-8"));
+            Ok(())
+        })?;
+        Ok(text)
     }
 
-    /// The CSV as consecutive parts (the header line, then chunks of rows) for writing one
-    /// after another without joining them ([`crate::write_file_parts`]); as [`Self::to_csv`]
-    /// otherwise.
-    pub fn to_csv_parts(&self) -> Result<Vec<String>, TrajectoryError> {
-        let Some(first) = self.rows.first() else { return Ok(Vec::new()) };
+    /// Writes the CSV to `path` whole or not at all, as [`crate::write_file`] does, formatting
+    /// while it writes ([`Self::write_csv_parts`]).
+    pub fn write_csv_file(&self, path: &Path) -> Result<(), TrajectoryError> {
+        crate::write_file_streamed(path, |sink| self.write_csv_parts(&mut |part| Ok(sink(part)?)))
+    }
+
+    /// Stages the CSV for `path` in `set` ([`OutputSet::add_streamed`]).
+    pub fn stage_csv(&self, set: &mut OutputSet, path: &Path) -> Result<(), TrajectoryError> {
+        set.add_streamed(path, |sink| self.write_csv_parts(&mut |part| Ok(sink(part)?)))
+    }
+
+    /// Hands `sink` the CSV text in consecutive parts, the header first, then chunks of rows
+    /// formatted in parallel and handed over in order; refuses a non-finite value as
+    /// [`Self::to_csv`] does.
+    pub fn write_csv_parts(&self, sink: &mut dyn FnMut(&[u8]) -> Result<(), TrajectoryError>) -> Result<(), TrajectoryError> {
+        let Some(first) = self.rows.first() else { return Ok(()) };
         let extras = first.momentum.is_some() && first.angular_momentum.is_some();
         let mut cols = header(first.q.len(), first.obstacles.len(), extras);
         cols.extend(self.extra_columns.iter().cloned());
-        let chunks: Vec<Result<String, TrajectoryError>> = self
-            .rows
-            .par_chunks(ROWS_PER_TASK)
-            .map(|rows| {
-                let mut out = String::with_capacity(rows.len() * (cols.len() * 24 + 8));
-                let mut fields: Vec<Real> = Vec::with_capacity(cols.len());
-                for row in rows {
-                    row.write_csv(&cols, extras, &mut fields, &mut out)?;
-                }
-                Ok(out)
-            })
-            .collect();
         let mut head = cols.join(",");
         head.push('\n');
-        std::iter::once(Ok(head)).chain(chunks).collect()
+        sink(head.as_bytes())?;
+        let format = |rows: &[Row], out: &mut String| {
+            let mut fields: Vec<Real> = Vec::with_capacity(cols.len());
+            rows.iter().try_for_each(|row| row.write_csv(&cols, extras, &mut fields, out))
+        };
+        for_each_part(&self.rows, &format, cols.len() * 24 + 8, sink)
     }
 }
-
-/// Rows per parallel formatting task.
-const ROWS_PER_TASK: usize = 512;
 
 impl Row {
     /// Appends the row as one CSV line to `out` (`cols` the header, `fields` a scratch
@@ -146,16 +152,25 @@ impl Row {
         }
         for (i, v) in fields.iter().enumerate() {
             if i == n_main {
-                let _ = write!(out, "{}-{},", self.active[0], self.active[1]);
+                self.push_active(out);
             }
             crate::float_text::push_display(out, *v);
             out.push(',');
         }
         if fields.len() == n_main {
-            let _ = write!(out, "{}-{},", self.active[0], self.active[1]);
+            self.push_active(out);
         }
         out.pop();
         out.push('\n');
         Ok(())
+    }
+
+    /// Appends the active pair as `a-b,`.
+    fn push_active(&self, out: &mut String) {
+        let mut buf = itoa::Buffer::new();
+        out.push_str(buf.format(self.active[0]));
+        out.push('-');
+        out.push_str(buf.format(self.active[1]));
+        out.push(',');
     }
 }
