@@ -157,10 +157,9 @@ fn build_into<M: OdeModel + ?Sized>(m: &M, built: &Mutex<Built>, samples: Sample
     let rows = build_rows(m, &samples);
     let mut b = built.lock().unwrap_or_else(|e| e.into_inner());
     b.waiting.insert(samples.first, rows);
-    while let Some(rows) = {
+    loop {
         let next = b.next;
-        b.waiting.remove(&next)
-    } {
+        let Some(rows) = b.waiting.remove(&next) else { break };
         b.next += rows.len();
         b.rows.extend(rows);
     }
