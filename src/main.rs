@@ -10,10 +10,13 @@ use signal_hook::consts::{SIGHUP, SIGINT, SIGTERM};
 
 fn main() {
     // Die quietly on a closed pipe (`xcheck compare | head`), as command-line tools do,
-    // instead of panicking in println!.
-    // SAFETY: restoring the default disposition of SIGPIPE before any thread starts.
+    // instead of panicking in println!. Ignore SIGXFSZ: a write past `ulimit -f` then fails
+    // as an I/O error (exit 3, temporary files removed) instead of killing the process with
+    // its temporary file left behind.
+    // SAFETY: setting two signals' dispositions before any thread starts.
     unsafe {
         libc::signal(libc::SIGPIPE, libc::SIG_DFL);
+        libc::signal(libc::SIGXFSZ, libc::SIG_IGN);
     }
     remove_temps_on_signals();
     std::process::exit(xcheck::run(std::env::args_os()));

@@ -153,6 +153,52 @@ fn dash_writes_the_csv_alone_to_stdout() {
 }
 
 #[test]
+fn dev_stdout_into_a_pipe_is_streamed_into() {
+    // `/dev/stdout` ends at a /proc link naming the pipe, not a path: opened as given.
+    let dir = tempfile::tempdir().unwrap();
+    let scenario = short_scenario(dir.path());
+    let want = reference(&scenario, "I");
+    let o = simulate(&scenario, "I", Path::new("/dev/stdout"));
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(o.stdout.starts_with(&want) && o.stdout.len() > want.len(), "the CSV, then the human summary");
+}
+
+#[test]
+fn a_path_ending_in_a_slash_is_refused_before_the_run() {
+    let dir = tempfile::tempdir().unwrap();
+    for name in ["new.csv/", "old.csv/"] {
+        std::fs::write(dir.path().join("old.csv"), "old").unwrap();
+        let target = format!("{}/{name}", dir.path().display());
+        let o = xcheck(&["simulate", "--model", "rigid", "--stage", "I", "--out", &target]);
+        assert_eq!(o.status.code(), Some(2), "{name}: {}", stderr(&o));
+        assert!(stderr(&o).contains(&target), "{}", stderr(&o));
+        assert_eq!(std::fs::read_to_string(dir.path().join("old.csv")).unwrap(), "old");
+    }
+    assert!(temps_below(dir.path()).is_empty());
+}
+
+#[test]
+fn a_write_past_the_file_size_limit_fails_as_io_and_leaves_no_temp() {
+    // Under `ulimit -f` a write that passes it raises SIGXFSZ, which would kill the process
+    // with its temporary file behind; ignored, the write fails (exit 3) and it is removed.
+    let dir = tempfile::tempdir().unwrap();
+    let scenario = short_scenario(dir.path());
+    let out = dir.path().join("run.csv");
+    std::fs::write(&out, "old").unwrap();
+    let script = format!(
+        "ulimit -f 20; exec {} simulate --model bondgraph --scenario {} --stage I --out {} --quiet",
+        env!("CARGO_BIN_EXE_xcheck"),
+        scenario.display(),
+        out.display()
+    );
+    let o = Command::new("sh").args(["-c", &script]).stdin(Stdio::null()).output().unwrap();
+    assert_eq!(o.status.code(), Some(3), "{}", stderr(&o));
+    assert!(stderr(&o).contains(out.to_str().unwrap()), "{}", stderr(&o));
+    assert_eq!(std::fs::read_to_string(&out).unwrap(), "old");
+    assert!(temps_below(dir.path()).is_empty(), "{:?}", temps_below(dir.path()));
+}
+
+#[test]
 fn an_existing_directory_is_refused_before_the_run() {
     let dir = tempfile::tempdir().unwrap();
     let target = dir.path().join("outdir");

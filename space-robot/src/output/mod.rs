@@ -336,6 +336,19 @@ fn resolve(path: &Path) -> Result<Target, OutputError> {
     if path.as_os_str() == "-" {
         return Ok(Target::Stdout);
     }
+    if path.as_os_str().as_encoded_bytes().ends_with(b"/") {
+        return Err(OutputError::Unusable {
+            path: path.display().to_string(),
+            message: "ends in a slash: names a folder, not a file".into(),
+        });
+    }
+    // A FIFO or device the system reaches through its links is opened by the path as given:
+    // `/dev/stdout` ends at a link of /proc that names a pipe, not a path.
+    if let Ok(meta) = fs::metadata(path).map(|m| m.file_type()) {
+        if meta.is_fifo() || meta.is_char_device() {
+            return Ok(Target::Stream(path.to_path_buf()));
+        }
+    }
     let (p, meta) = follow_links(path)?;
     let Some(meta) = meta else { return Ok(Target::Replace { path: p, mode: None }) };
     let ft = meta.file_type();
