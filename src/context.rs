@@ -82,12 +82,33 @@ pub fn build_info() -> BuildInfo {
     }
 }
 
-/// `println!` for human-readable text: nothing under `--quiet` or when stdout carries JSON.
+/// A line of human-readable text on standard output ([`out`]): nothing under `--quiet` or
+/// when stdout carries JSON. Returns early with the failure when stdout cannot be written.
 macro_rules! say {
     ($ctx:expr, $($arg:tt)*) => {
         if $ctx.human() {
-            println!($($arg)*);
+            $crate::context::put!($($arg)*);
         }
     };
 }
 pub(crate) use say;
+
+/// `println!` that returns early with a runtime failure where `println!` would panic
+/// (standard output cannot be written): see [`out`].
+macro_rules! put {
+    ($($arg:tt)*) => {
+        $crate::context::out(format_args!("{}\n", format_args!($($arg)*)))?
+    };
+}
+pub(crate) use put;
+
+/// Writes `text` on standard output. A failure to (`> /dev/full`) is a runtime failure that
+/// names it, where `print!` would panic; a closed pipe ends the process (SIGPIPE, main.rs).
+pub fn out(text: std::fmt::Arguments<'_>) -> Result<(), crate::exit::Failure> {
+    use std::io::Write as _;
+    let mut stdout = std::io::stdout().lock();
+    stdout
+        .write_fmt(text)
+        .and_then(|()| stdout.flush())
+        .map_err(|e| crate::exit::Failure::Runtime(anyhow::anyhow!("standard output: writing failed: {e}")))
+}

@@ -136,6 +136,55 @@ fn dev_null_is_written_not_replaced_and_dev_full_is_a_runtime_failure() {
 }
 
 #[test]
+fn a_full_standard_output_is_a_runtime_failure_not_a_panic() {
+    // `println!` panics when stdout cannot be written; every command's text goes through a
+    // writer that says so instead (exit 3, one line).
+    let dir = tempfile::tempdir().unwrap();
+    let scenario = short_scenario(dir.path());
+    let csv = dir.path().join("run.csv");
+    let cases: [&[&str]; 2] = [
+        &["scenario"],
+        &["simulate", "--model", "rigid", "--scenario", scenario.to_str().unwrap(), "--stage", "I", "--out", csv.to_str().unwrap()],
+    ];
+    for args in cases {
+        let full = std::fs::OpenOptions::new().write(true).open("/dev/full").unwrap();
+        let o = Command::new(env!("CARGO_BIN_EXE_xcheck")).args(args).stdin(Stdio::null()).stdout(full).output().unwrap();
+        let err = stderr(&o);
+        assert_eq!(o.status.code(), Some(3), "{args:?}: {err}");
+        assert!(err.contains("standard output: writing failed") && !err.contains("panicked"), "{err}");
+    }
+    assert!(std::fs::read(&csv).unwrap().starts_with(b"t,base_x"), "the CSV was written before the summary");
+}
+
+#[test]
+fn a_json_that_cannot_be_written_leaves_the_old_csv() {
+    // The CSV and the JSON of `simulate` are put in place together: a JSON streamed into a
+    // full device fails before the CSV's temporary file is renamed.
+    let dir = tempfile::tempdir().unwrap();
+    let scenario = short_scenario(dir.path());
+    let csv = dir.path().join("run.csv");
+    std::fs::write(&csv, "old").unwrap();
+    let o = xcheck(&[
+        "simulate",
+        "--model",
+        "rigid",
+        "--scenario",
+        scenario.to_str().unwrap(),
+        "--stage",
+        "I",
+        "--out",
+        csv.to_str().unwrap(),
+        "--json",
+        "/dev/full",
+        "--quiet",
+    ]);
+    assert_eq!(o.status.code(), Some(3), "{}", stderr(&o));
+    assert!(stderr(&o).contains("/dev/full"), "{}", stderr(&o));
+    assert_eq!(std::fs::read_to_string(&csv).unwrap(), "old");
+    assert!(temps_below(dir.path()).is_empty());
+}
+
+#[test]
 fn dash_writes_the_csv_alone_to_stdout() {
     let dir = tempfile::tempdir().unwrap();
     let scenario = short_scenario(dir.path());

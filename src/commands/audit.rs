@@ -43,7 +43,7 @@ pub fn run(ctx: &Ctx, a: &AuditArgs) -> Result<i32, Failure> {
     }
     let report = audit_file(&s, &a.trajectory, &a.read.read_options()?, ctx.limits())?;
     if ctx.human() {
-        print!("{}", report.text());
+        crate::context::out(format_args!("{}", report.text()))?;
     }
     if let Some(path) = &a.json {
         write_json(ctx, path, &report::json::Document::new(&ctx.provenance(&s), &report))?;

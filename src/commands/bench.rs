@@ -123,7 +123,7 @@ fn scale(ctx: &Ctx, a: &BenchArgs) -> Result<i32, Failure> {
 /// Prints a study's markdown (unless quiet) and says where its files went.
 fn study_outputs(ctx: &Ctx, markdown: &str, written: Result<Vec<PathBuf>, judge::CompareError>, out: &Path) -> Result<i32, Failure> {
     if ctx.human() {
-        print!("{markdown}");
+        crate::context::out(format_args!("{markdown}"))?;
     }
     let files = written.map_err(classed)?;
     say!(ctx, "wrote {} files in {}", files.len(), out.display());

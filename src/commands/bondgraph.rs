@@ -3,7 +3,7 @@
 use clap::Args;
 
 use crate::args::ScenarioArgs;
-use crate::context::Ctx;
+use crate::context::{Ctx, put};
 use crate::exit::{Failure, bad_msg};
 
 /// The flags of `xcheck bondgraph`.
@@ -32,11 +32,11 @@ pub fn run(ctx: &Ctx, a: &BondgraphArgs) -> Result<i32, Failure> {
         g = g.around_joint(j);
     }
     if a.dot {
-        print!("{}", g.to_dot());
+        crate::context::out(format_args!("{}", g.to_dot()))?;
     } else {
-        println!("{} elements, {} bonds; causality consistent (all I and C integral)", g.elements.len(), g.bonds.len());
+        put!("{} elements, {} bonds; causality consistent (all I and C integral)", g.elements.len(), g.bonds.len());
         for e in &g.elements {
-            println!("  {:<28} {:?} {}", e.name, e.kind, e.parameter);
+            put!("  {:<28} {:?} {}", e.name, e.kind, e.parameter);
         }
     }
     Ok(0)

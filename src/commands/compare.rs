@@ -105,7 +105,7 @@ pub fn run(ctx: &Ctx, a: &CompareArgs) -> Result<i32, Failure> {
     let first = only.map_or(s.stages[0].name.clone(), str::to_string);
     let results = compare_with_bars(ctx, &s, only, &opts, &ids, &first)?;
     if ctx.human() {
-        print!("{}", report::text_summary(&results));
+        crate::context::out(format_args!("{}", report::text_summary(&results)))?;
     }
     write_outputs(ctx, a, &s, &first, &results, &prov, &plans)?;
     Ok(judge::exit_code(&results))
@@ -166,7 +166,7 @@ fn write_outputs(
     if let Some(d) = a.convergence {
         let study = studies::convergence::run(s, first, d, ctx.limits()).map_err(classed)?;
         if ctx.human() {
-            print!("{}", study.to_markdown());
+            crate::context::out(format_args!("{}", study.to_markdown()))?;
         }
         extra.push(study.figure().map_err(classed)?);
     }

@@ -96,13 +96,13 @@ fn plan_every_stage(ctx: &Ctx, s: &Scenario, only: Option<&str>, planner: Option
                 }
             }
         };
-        print_plan(ctx, &p, clear);
+        print_plan(ctx, &p, clear)?;
         plans.push(p);
     }
     Ok((plans, failure))
 }
 
-fn print_plan(ctx: &Ctx, p: &Plan, clear: bool) {
+fn print_plan(ctx: &Ctx, p: &Plan, clear: bool) -> Result<(), Failure> {
     let by = match p.found_by {
         FoundBy::Greedy => "planned by the greedy planner",
         FoundBy::Search => "planned by the search",
@@ -114,4 +114,5 @@ fn print_plan(ctx: &Ctx, p: &Plan, clear: bool) {
         say!(ctx, "  {:6.2} s: {}-{} -> {}-{} ({})", d.t, d.from[0], d.from[1], d.to[0], d.to[1], d.reason);
     }
     say!(ctx, "  {}", p.toml_line());
+    Ok(())
 }

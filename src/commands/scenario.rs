@@ -29,6 +29,6 @@ pub fn run(ctx: &Ctx, a: &ScenarioCmd) -> Result<i32, Failure> {
         (None, true, false) => space_robot::scenario::PAPER_AUTO_TOML.into(),
         (None, false, false) => space_robot::scenario::PAPER_TOML.into(),
     };
-    print!("{text}");
+    crate::context::out(format_args!("{text}"))?;
     Ok(0)
 }

@@ -9,9 +9,9 @@ use space_robot::summary::RunSummary;
 
 use super::plan::plan_stages;
 use crate::args::{ScenarioArgs, SolverArgs};
-use crate::context::Ctx;
+use crate::context::{Ctx, put, say};
 use crate::exit::{Failure, bad, bad_msg, classed};
-use crate::paths::{claim_paths, claim_target, is_stdout, write_json};
+use crate::paths::{claim_paths, claim_target, is_stdout};
 use crate::progress::{advance, time_bar};
 
 /// The flags of `xcheck simulate`.
@@ -72,43 +72,54 @@ pub fn run(ctx: &Ctx, a: &SimulateArgs) -> Result<i32, Failure> {
         Failure::Runtime(e) => Failure::Runtime(e.context(format!("{} model, stage {stage}", a.model))),
         f => f,
     })?;
-    out.trajectory.write_csv_file(&path).map_err(|e| match e {
+    // The CSV and the JSON are put in place together or not at all.
+    let mut set = space_robot::OutputSet::new();
+    out.trajectory.stage_csv(&mut set, &path).map_err(|e| match e {
         e @ space_robot::TrajectoryError::Output(_) => classed(e),
         e => Failure::Runtime(anyhow::Error::new(e).context(format!("writing {}", path.display()))),
     })?;
-    if !ctx.human() && a.json.is_none() {
-        return Ok(0);
+    let summary = (ctx.human() || a.json.is_some()).then(|| {
+        let names: Vec<String> = s.obstacles.iter().map(|o| o.name.clone()).collect();
+        RunSummary::of(&out.trajectory, &names)
+    });
+    if let (Some(json), Some(summary)) = (&a.json, &summary) {
+        let doc = report::json::SimulateDocument::of(&prov, &a.model, &stage, &out, summary);
+        set.add(json, report::json::to_json(&doc).into_bytes()).map_err(classed)?;
     }
-    let names: Vec<String> = s.obstacles.iter().map(|o| o.name.clone()).collect();
-    let summary = RunSummary::of(&out.trajectory, &names);
-    if ctx.human() {
-        print_summary(&label, &out, &summary);
-        println!("wrote {}", path.display());
+    set.commit().map_err(classed)?;
+    if let (true, Some(summary)) = (ctx.human(), &summary) {
+        print_summary(&label, &out, summary)?;
+        put!("wrote {}", path.display());
     }
-    if let Some(json) = &a.json {
-        write_json(ctx, json, &report::json::SimulateDocument::of(&prov, &a.model, &stage, &out, &summary))?;
+    if let Some(json) = a.json.as_deref().filter(|j| !is_stdout(j)) {
+        say!(ctx, "wrote {}", json.display());
     }
     Ok(0)
 }
 
 /// One screen of numbers about a run.
-fn print_summary(label: &str, out: &RunOutput, sum: &RunSummary) {
+fn print_summary(label: &str, out: &RunOutput, sum: &RunSummary) -> Result<(), Failure> {
     let st = &out.stats;
-    println!("{label}: {}", out.method);
-    println!(
+    put!("{label}: {}", out.method);
+    put!(
         "  steps {} (rejected {}), RHS evaluations {}, Jacobians {}, wall time {:.3} s ({:.3} s of it writing rows)",
-        st.steps, st.rejected_steps, st.rhs_evals, st.jacobian_evals, st.wall_time, st.output_time
+        st.steps,
+        st.rejected_steps,
+        st.rhs_evals,
+        st.jacobian_evals,
+        st.wall_time,
+        st.output_time
     );
     let lost = sum
         .tracking_lost_at
         .map_or(String::new(), |t| format!(", LOST at t = {t:.2} s (error > {} m)", space_robot::summary::LOST_TRACKING));
-    println!("  tracking error: rms {:.3e} m, max {:.3e} m{lost}", sum.tracking_rms, sum.tracking_max);
+    put!("  tracking error: rms {:.3e} m, max {:.3e} m{lost}", sum.tracking_rms, sum.tracking_max);
     if let (Some(p), Some(l)) = (sum.max_linear_momentum, sum.max_angular_momentum) {
-        println!("  momentum drift: max |P| {p:.3e} kg m/s, max |L| {l:.3e} kg m²/s");
+        put!("  momentum drift: max |P| {p:.3e} kg m/s, max |L| {l:.3e} kg m²/s");
     }
     let describe = space_robot::intervals::describe;
     for o in &sum.obstacles {
-        println!(
+        put!(
             "  {}: pseudo<0 {}; along arm {}; exact clearance<0 {}; least clearance {:.4} m (at the samples; `xcheck audit` checks between them)",
             o.name,
             describe(&o.pseudo),
@@ -117,4 +128,5 @@ fn print_summary(label: &str, out: &RunOutput, sum: &RunSummary) {
             o.min_clearance
         );
     }
+    Ok(())
 }

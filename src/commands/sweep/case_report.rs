@@ -52,7 +52,7 @@ pub fn run(ctx: &Ctx, dir: &Path, case: &str) -> Result<i32, Failure> {
     pb.finish_and_clear();
     let results = results.map_err(|e| Failure::Runtime(e.into()))?;
     if ctx.human() {
-        print!("{}", report::text_summary(&results));
+        crate::context::out(format_args!("{}", report::text_summary(&results)))?;
     }
     let out = dir.join("reports").join(&c.id);
     let files = report::write_outputs(&out, &s, &results).map_err(classed)?;

@@ -87,7 +87,7 @@ enum SweepCommand {
 /// Runs `xcheck sweep`.
 pub fn run(ctx: &Ctx, a: &SweepArgs) -> Result<i32, Failure> {
     if a.example {
-        print!("{}", campaign::EXAMPLE);
+        crate::context::out(format_args!("{}", campaign::EXAMPLE))?;
         return Ok(0);
     }
     match &a.command {

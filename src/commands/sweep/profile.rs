@@ -60,7 +60,7 @@ pub fn run(ctx: &Ctx, file: &Path, n: usize) -> Result<i32, Failure> {
         profile_case(ctx, &sweep, i, &tol, &mut parts)?;
     }
     pb.finish_and_clear();
-    say_profile(ctx, &sweep, n, &parts, process_cpu() - start, wall.elapsed().as_secs_f64());
+    say_profile(ctx, &sweep, n, &parts, process_cpu() - start, wall.elapsed().as_secs_f64())?;
     Ok(0)
 }
 
@@ -138,7 +138,7 @@ fn judge_runs(st: &str, runs: &[ProfiledRun], names: &[String], tol: &Tolerances
 }
 
 /// Prints each part's CPU seconds per case and the cases per minute they give.
-fn say_profile(ctx: &Ctx, sweep: &Sweep, n: usize, parts: &Parts, total: f64, wall: f64) {
+fn say_profile(ctx: &Ctx, sweep: &Sweep, n: usize, parts: &Parts, total: f64, wall: f64) -> Result<(), Failure> {
     let check = parts.0.iter().find(|p| p.0.starts_with("(check")).map_or(0.0, |p| p.1);
     let per_case = (total - check) / n as f64;
     say!(ctx, "{}: {n} cases, parts one after the other, CPU seconds per case", sweep.file.name);
@@ -150,4 +150,5 @@ fn say_profile(ctx: &Ctx, sweep: &Sweep, n: usize, parts: &Parts, total: f64, wa
     say!(ctx, "  {:<42} {:8.4} s", "total (the parts one after the other)", per_case);
     say!(ctx, "  {:<42} {:8.4} s", "run_case (the models in parallel threads)", check / n as f64);
     say!(ctx, "  => {:.0} cases per minute on 2 idle cores ({:.0} on one); wall {:.1} s here", 120.0 / per_case, 60.0 / per_case, wall);
+    Ok(())
 }
