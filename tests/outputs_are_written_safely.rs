@@ -39,17 +39,22 @@ fn short_scenario(dir: &Path) -> PathBuf {
 
 /// `simulate --model bondgraph` of `stage` onto `out`.
 fn simulate(scenario: &Path, stage: &str, out: &Path) -> Output {
-    xcheck(&[
-        "simulate",
-        "--model",
-        "bondgraph",
-        "--scenario",
-        scenario.to_str().unwrap(),
-        "--stage",
-        stage,
-        "--out",
-        out.to_str().unwrap(),
-    ])
+    simulate_with("bondgraph", scenario, stage, out, &[])
+}
+
+/// `simulate --model model` of `stage` onto `out`, with `extra` flags.
+fn simulate_with(model: &str, scenario: &Path, stage: &str, out: &Path, extra: &[&str]) -> Output {
+    let (scenario, out) = (scenario.to_str().unwrap(), out.to_str().unwrap());
+    let mut args = vec!["simulate", "--model", model, "--scenario", scenario, "--stage", stage, "--out", out];
+    args.extend_from_slice(extra);
+    xcheck(&args)
+}
+
+/// The short scenario in `dir` and a target `run.csv` beside it that holds `old`.
+fn scenario_and_old_target(dir: &Path) -> (PathBuf, PathBuf) {
+    let out = dir.join("run.csv");
+    std::fs::write(&out, "old").unwrap();
+    (short_scenario(dir), out)
 }
 
 /// The CSV of `stage` written to a plain new file, for comparing bytes (runs are deterministic).
@@ -161,23 +166,8 @@ fn a_json_that_cannot_be_written_leaves_the_old_csv() {
     // The CSV and the JSON of `simulate` are put in place together: a JSON streamed into a
     // full device fails before the CSV's temporary file is renamed.
     let dir = tempfile::tempdir().unwrap();
-    let scenario = short_scenario(dir.path());
-    let csv = dir.path().join("run.csv");
-    std::fs::write(&csv, "old").unwrap();
-    let o = xcheck(&[
-        "simulate",
-        "--model",
-        "rigid",
-        "--scenario",
-        scenario.to_str().unwrap(),
-        "--stage",
-        "I",
-        "--out",
-        csv.to_str().unwrap(),
-        "--json",
-        "/dev/full",
-        "--quiet",
-    ]);
+    let (scenario, csv) = scenario_and_old_target(dir.path());
+    let o = simulate_with("rigid", &scenario, "I", &csv, &["--json", "/dev/full", "--quiet"]);
     assert_eq!(o.status.code(), Some(3), "{}", stderr(&o));
     assert!(stderr(&o).contains("/dev/full"), "{}", stderr(&o));
     assert_eq!(std::fs::read_to_string(&csv).unwrap(), "old");
@@ -185,7 +175,7 @@ fn a_json_that_cannot_be_written_leaves_the_old_csv() {
 }
 
 #[test]
-fn dash_writes_the_csv_alone_to_stdout() {
+fn dash_and_dev_stdout_write_the_csv_to_stdout() {
     let dir = tempfile::tempdir().unwrap();
     let scenario = short_scenario(dir.path());
     let want = reference(&scenario, "I");
@@ -193,23 +183,16 @@ fn dash_writes_the_csv_alone_to_stdout() {
     assert!(o.status.success(), "{}", stderr(&o));
     assert_eq!(o.stdout, want);
     assert!(!Path::new("-").exists());
+    // `/dev/stdout` ends at a /proc link naming the pipe, not a path: opened as given.
+    let o = simulate(&scenario, "I", Path::new("/dev/stdout"));
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(o.stdout.starts_with(&want) && o.stdout.len() > want.len(), "the CSV, then the human summary");
     // The audit's JSON alone on stdout, parseable, of the run's 201 samples.
     let csv = dir.path().join("reference-I/run.csv");
     let o = xcheck(&["audit", csv.to_str().unwrap(), "--scenario", scenario.to_str().unwrap(), "--json", "-"]);
     assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
     let json: serde_json::Value = serde_json::from_slice(&o.stdout).expect("stdout is the JSON alone");
     assert_eq!(json["samples"], 201);
-}
-
-#[test]
-fn dev_stdout_into_a_pipe_is_streamed_into() {
-    // `/dev/stdout` ends at a /proc link naming the pipe, not a path: opened as given.
-    let dir = tempfile::tempdir().unwrap();
-    let scenario = short_scenario(dir.path());
-    let want = reference(&scenario, "I");
-    let o = simulate(&scenario, "I", Path::new("/dev/stdout"));
-    assert!(o.status.success(), "{}", stderr(&o));
-    assert!(o.stdout.starts_with(&want) && o.stdout.len() > want.len(), "the CSV, then the human summary");
 }
 
 #[test]
@@ -231,9 +214,7 @@ fn a_write_past_the_file_size_limit_fails_as_io_and_leaves_no_temp() {
     // Under `ulimit -f` a write that passes it raises SIGXFSZ, which would kill the process
     // with its temporary file behind; ignored, the write fails (exit 3) and it is removed.
     let dir = tempfile::tempdir().unwrap();
-    let scenario = short_scenario(dir.path());
-    let out = dir.path().join("run.csv");
-    std::fs::write(&out, "old").unwrap();
+    let (scenario, out) = scenario_and_old_target(dir.path());
     let script = format!(
         "ulimit -f 20; exec {} simulate --model bondgraph --scenario {} --stage I --out {} --quiet",
         env!("CARGO_BIN_EXE_xcheck"),
