@@ -39,7 +39,7 @@ pub use exit_class::{Classify, ExitClass};
 pub use model::Model;
 pub use output::{
     OutputError, OutputSet, Owned, PartSink, PathRole, TEMP_PREFIX, check_folder, check_paths, check_target, exit_removing_temps,
-    file_name_part, write_file, write_file_streamed,
+    file_name_part, write_file,
 };
 pub use scenario::{Limits, Scenario};
 pub use validate::check_duration;

@@ -117,16 +117,9 @@ pub enum OutputError {
 /// assert!(e.is_bad_input() && e.to_string().contains("is a directory"));
 /// ```
 pub fn write_file(path: &Path, bytes: impl Into<Vec<u8>>) -> Result<(), OutputError> {
-    let bytes = bytes.into();
-    write_file_streamed(path, |sink: &mut PartSink<'_>| sink(&bytes))
-}
-
-/// Writes to `path`, as [`write_file`] does, the bytes `fill` hands its sink, part after part
-/// (see [`OutputSet::add_streamed`]).
-pub fn write_file_streamed<E: From<OutputError>>(path: &Path, fill: impl FnOnce(&mut PartSink<'_>) -> Result<(), E>) -> Result<(), E> {
     let mut set = OutputSet::new();
-    set.add_streamed(path, fill)?;
-    set.commit().map(drop).map_err(E::from)
+    set.add(path, bytes.into())?;
+    set.commit().map(drop)
 }
 
 /// Where [`OutputSet::add_streamed`]'s `fill` puts its bytes: each part goes on at once.

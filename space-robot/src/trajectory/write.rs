@@ -104,9 +104,12 @@ impl Trajectory {
     }
 
     /// Writes the CSV to `path` whole or not at all, as [`crate::write_file`] does, formatting
-    /// while it writes ([`Self::write_csv_parts`]).
+    /// while it writes ([`Self::stage_csv`]).
     pub fn write_csv_file(&self, path: &Path) -> Result<(), TrajectoryError> {
-        crate::write_file_streamed(path, |sink| self.write_csv_parts(&mut |part| Ok(sink(part)?)))
+        let mut set = OutputSet::new();
+        self.stage_csv(&mut set, path)?;
+        set.commit()?;
+        Ok(())
     }
 
     /// Stages the CSV for `path` in `set` ([`OutputSet::add_streamed`]).
