@@ -54,7 +54,14 @@ impl ColumnArgs {
             let text = space_robot::scenario::read_small_text(path).map_err(|e| bad_msg(format!("--columns {}: {e}", path.display())))?;
             opts.add_columns_toml(&text).map_err(|e| bad(anyhow::Error::new(e).context(format!("--columns {}", path.display()))))?;
         }
-        for c in &self.column {
+        for (i, c) in self.column.iter().enumerate() {
+            let ours = c.split_once('=').map(|(o, _)| o.trim());
+            if let Some(earlier) = self.column[..i].iter().find(|e| e.split_once('=').map(|(o, _)| o.trim()) == ours) {
+                return Err(bad_msg(format!(
+                    "--column {c}: {} is mapped already (--column {earlier}); give each of our columns once",
+                    ours.unwrap_or("")
+                )));
+            }
             opts.add_column_arg(c).map_err(bad)?;
         }
         Ok(opts)

@@ -126,10 +126,40 @@ fn momentum_is_judged_from_the_rate_columns() {
     let (code, err, doc) = compare(dir.path(), &sc, &["--with", &with]);
     assert_eq!(code, 1, "it departs from the rigid run and drifts: {err}");
     let run = doc["stages"][0]["runs"].as_array().unwrap().iter().find(|r| r["model"] == "drift").unwrap();
-    let linear = &run["conservation"][0];
+    let rates = criterion(run, "rates agree with poses");
+    assert!(rates["pass"] == true && rates["value"].as_f64().unwrap() < 1e-9, "the rates are the poses': {rates}");
+    let linear = criterion(run, "linear momentum");
     assert_eq!(linear["not_judged"], serde_json::Value::Null, "{linear}");
     assert!((linear["value"].as_f64().unwrap() - 20.6).abs() < 1e-9, "{linear}");
     assert_eq!(linear["pass"], false);
+}
+
+/// The run's conservation criterion whose name starts with `name`.
+fn criterion<'a>(run: &'a serde_json::Value, name: &str) -> &'a serde_json::Value {
+    run["conservation"].as_array().unwrap().iter().find(|c| c["name"].as_str().unwrap().starts_with(name)).unwrap()
+}
+
+#[test]
+fn rates_that_are_not_the_poses_fail_their_criterion_and_leave_momentum_unjudged() {
+    // The rigid run's poses with every rate column zero while the arm moves: its momentum
+    // would pass at zero; the rates disagree with the poses' differences, so it is not judged.
+    let dir = tempfile::tempdir().unwrap();
+    let sc = short_scenario(dir.path());
+    let mut csv = cut(&rigid_csv(dir.path(), &sc), 10, |_| true);
+    csv = csv.replacen("q6\n", "q6,base_vx,base_vy,base_omega,dq1,dq2,dq3,dq4,dq5,dq6\n", 1);
+    csv = csv.lines().enumerate().map(|(i, l)| if i == 0 { format!("{l}\n") } else { format!("{l},0,0,0,0,0,0,0,0,0\n") }).collect();
+    let path = dir.path().join("zero-rates.csv");
+    std::fs::write(&path, csv).unwrap();
+    let with = format!("zero={}", s(&path));
+    let (code, err, doc) = compare(dir.path(), &sc, &["--with", &with]);
+    assert_eq!(code, 1, "{err}");
+    let run = doc["stages"][0]["runs"].as_array().unwrap().iter().find(|r| r["model"] == "zero").unwrap();
+    let rates = criterion(run, "rates agree with poses");
+    assert!(rates["pass"] == false && rates["value"].as_f64().unwrap() > 0.99, "{rates}");
+    for name in ["linear momentum", "angular momentum"] {
+        let c = criterion(run, name);
+        assert!(c["not_judged"] == true && c["detail"].as_str().unwrap().contains("rate columns disagree"), "{c}");
+    }
 }
 
 #[test]

@@ -1,6 +1,8 @@
 //! The audit engine of one model: the kinematics workspace, the reach bounds behind the
 //! displacement certificate, and the signed clearance of a pair at a configuration and time.
 
+use std::sync::atomic::{AtomicBool, Ordering};
+
 use parry2d_f64::math::Pose;
 use space_robot::Model;
 use space_robot::math::Real;
@@ -44,6 +46,9 @@ pub(crate) struct Auditor<'a> {
     /// Evaluations left to the between-sample search, obstacle pairs and self pairs
     /// ([`AuditSettings::max_search_evaluations`]).
     search_left: [u64; 2],
+    /// Set by the caller to stop the audit (Ctrl-C in Python): the search ends at its next
+    /// evaluation and the audit fails with [`crate::AuditError::Cancelled`].
+    pub stop: Option<&'a AtomicBool>,
 }
 
 impl<'a> Auditor<'a> {
@@ -84,7 +89,13 @@ impl<'a> Auditor<'a> {
             span: (0.0, 0.0),
             obstacle_speed,
             search_left: [settings.max_search_evaluations; 2],
+            stop: None,
         }
+    }
+
+    /// Whether the caller asked the audit to stop.
+    pub fn stopped(&self) -> bool {
+        self.stop.is_some_and(|s| s.load(Ordering::Relaxed))
     }
 
     /// The robot at configuration c and the obstacles at time t. With

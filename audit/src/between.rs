@@ -5,10 +5,11 @@
 //! and the pair's displacement bound D over the whole interval is
 //! * **clear** when ca, cb > 0 and ca + cb > D (sb − sa): the clearance is 1-Lipschitz in
 //!   point displacement, so it cannot reach zero inside;
-//! * **in contact throughout** when ca, cb < 0 and −(ca + cb) > D (sb − sa), by the same
-//!   bound (the shapes are convex, so penetration depth is 1-Lipschitz too);
-//! * else split at its midpoint, down to a piece of 2^−`max_depth`, where a piece with a
-//!   negative end counts as contact (the contact's ends are known to that resolution) and
+//! * **in contact throughout** when ca, cb ≤ 0 and −(ca + cb) ≥ D (sb − sa), by the same
+//!   bound (the shapes are convex, so penetration depth is 1-Lipschitz too); touching
+//!   (a clearance of exactly 0) is contact, so a pair resting in touch is found at once;
+//! * else split at its midpoint, down to a piece of 2^−`max_depth`, where a piece with an
+//!   end at or below zero counts as contact (the contact's ends are known to that resolution) and
 //!   one without is **unresolved**, as is every piece left when the interval's
 //!   `max_evaluations` run out.
 //! The search covers the whole interval: several contacts inside one interval are each
@@ -42,10 +43,10 @@ fn classify(p: &Piece, slack: Real, finest: Real) -> Verdict {
     let bound = slack * (p.sb - p.sa);
     if p.ca > 0.0 && p.cb > 0.0 && p.ca + p.cb > bound {
         Verdict::Clear
-    } else if p.ca < 0.0 && p.cb < 0.0 && -(p.ca + p.cb) > bound {
+    } else if p.ca <= 0.0 && p.cb <= 0.0 && -(p.ca + p.cb) >= bound {
         Verdict::Contact
     } else if p.sb - p.sa <= finest {
-        if p.ca < 0.0 || p.cb < 0.0 { Verdict::Contact } else { Verdict::Unresolved }
+        if p.ca <= 0.0 || p.cb <= 0.0 { Verdict::Contact } else { Verdict::Unresolved }
     } else {
         Verdict::Split
     }
@@ -106,6 +107,8 @@ impl Auditor<'_> {
                 Verdict::Clear => {}
                 Verdict::Contact => extend(&mut found.contacts, &p, join),
                 Verdict::Unresolved => extend(&mut found.unresolved, &p, join),
+                // Stopped: the audit fails at its next sample, so nothing here is reported.
+                Verdict::Split if self.stopped() => extend(&mut found.unresolved, &p, join),
                 Verdict::Split if budget == 0 => {
                     if granted < self.settings.max_evaluations {
                         self.note_budget_spent();

@@ -43,7 +43,7 @@ impl ColumnCheck {
     /// The line that says where the column disagrees.
     pub(crate) fn text(&self) -> String {
         format!(
-            "\ncolumn {} disagrees with the {} in {} of {} rows (tolerance {:e}; worst {:.3e} at line {}, t = {} s)",
+            "\ncolumn {} disagrees with the {} in {} of {} rows (tolerance {:e}; worst {:.3e} at line {}, t = {} s; for information: the verdict is the poses' alone)",
             self.column, self.against, self.disagreeing, self.rows, self.tolerance, self.max_difference, self.worst_line, self.worst_t
         )
     }

@@ -32,6 +32,9 @@ pub enum AuditError {
         /// Most rows read.
         limit: u64,
     },
+    /// The caller stopped the audit ([`crate::audit_samples_until`]).
+    #[error("audit: cancelled")]
+    Cancelled,
     /// The auditing threads stopped without a report (they only do after an error).
     #[error("audit: the auditors stopped without a report")]
     Stopped,
@@ -41,7 +44,9 @@ impl space_robot::Classify for AuditError {
     /// The input's fault, but an I/O error while reading and auditors that stopped.
     fn class(&self) -> space_robot::ExitClass {
         match self {
-            AuditError::Trajectory(TrajectoryError::Io { .. }) | AuditError::Stopped => space_robot::ExitClass::Runtime,
+            AuditError::Trajectory(TrajectoryError::Io { .. }) | AuditError::Stopped | AuditError::Cancelled => {
+                space_robot::ExitClass::Runtime
+            }
             _ => space_robot::ExitClass::BadInput,
         }
     }

@@ -96,9 +96,11 @@ mod stream;
 
 pub use columns::ColumnCheck;
 pub use error::AuditError;
-pub use motion::Config as Coordinates;
+pub use motion::{Config as Coordinates, wrap};
 pub use pairs::{PairKind, audited_pairs, body_label};
-pub use read::{SampleSource, audit, audit_csv, audit_model, audit_reader, audit_sampled, audit_samples, audit_self_pairs};
+pub use read::{
+    SampleSource, audit, audit_csv, audit_model, audit_reader, audit_sampled, audit_samples, audit_samples_until, audit_self_pairs,
+};
 pub use report::{AngleWrap, AuditReport, BarrierCheck, BetweenSampleContact, CoarseSpan, ContinuousStats, ObstacleAudit, PairAudit};
 pub use settings::AuditSettings;
 pub use space_robot::intervals::{NegativeIntervals, union};

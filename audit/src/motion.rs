@@ -32,7 +32,7 @@ impl Config {
 }
 
 /// Angle difference wrapped to (−π, π].
-pub(crate) fn wrap(d: Real) -> Real {
+pub fn wrap(d: Real) -> Real {
     let tau = std::f64::consts::TAU;
     let w = d - tau * (d / tau).round();
     if w <= -std::f64::consts::PI { w + tau } else { w }

@@ -95,6 +95,18 @@ impl<R: std::io::Read> SampleSource for SampleReader<R> {
 /// [`audit_reader`] of any [`SampleSource`]: this thread takes the samples while two more
 /// audit the obstacle pairs and the self pairs, in bounded memory (no plot series).
 pub fn audit_samples(model: &Model, reader: &mut dyn SampleSource, settings: &AuditSettings) -> Result<AuditReport, AuditError> {
+    audit_samples_until(model, reader, settings, &std::sync::atomic::AtomicBool::new(false))
+}
+
+/// [`audit_samples`] that stops when `stop` is set (Python's Ctrl-C): the auditors check it
+/// at every sample and every evaluation of the search between samples, and the audit then
+/// fails with [`AuditError::Cancelled`] (unless an error of the input came first).
+pub fn audit_samples_until(
+    model: &Model,
+    reader: &mut dyn SampleSource,
+    settings: &AuditSettings,
+    stop: &std::sync::atomic::AtomicBool,
+) -> Result<AuditReport, AuditError> {
     let (tx_o, rx_o) = std::sync::mpsc::sync_channel::<Batch>(4);
     let (tx_s, rx_s) = std::sync::mpsc::sync_channel::<Batch>(4);
     // Set when the reader fails: the auditors then stop without finishing, so a truncated
@@ -106,6 +118,7 @@ pub fn audit_samples(model: &Model, reader: &mut dyn SampleSource, settings: &Au
             let read_failed = &read_failed;
             move || -> Result<Option<AuditReport>, AuditError> {
                 let mut a = StreamingAudit::of_part(model, settings, false, part);
+                a.stop_when(stop);
                 for batch in rx {
                     batch.iter().try_for_each(|s| a.push(s))?;
                 }

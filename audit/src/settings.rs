@@ -26,6 +26,9 @@ pub struct AuditSettings {
     /// Most rows one audit reads (default 2 000 000, 10 × `--limit samples`): a file or a
     /// stream longer than that is refused at its first row past it.
     pub max_rows: u64,
+    /// Farthest the base may move between two samples for the interval to be searched, m
+    /// (default 1 000, `--limit leap`); a longer leap is a coarse span.
+    pub max_leap: Real,
     /// Whether to check between samples at all.
     pub continuous: bool,
     /// A step between samples longer than this multiple of the median of the first
@@ -49,6 +52,7 @@ impl Default for AuditSettings {
             max_evaluations: 1 << 16,
             max_search_evaluations: space_robot::scenario::DEFAULT_SEARCH_EVALUATIONS,
             max_rows: 10 * Limits::default().max_samples as u64,
+            max_leap: Limits::default().max_leap as Real,
             continuous: true,
             max_step_ratio: 10.0,
             tip_tolerance: 1e-3,
@@ -61,6 +65,6 @@ impl AuditSettings {
     /// The defaults, with the work budget of `limits` (`--limit search`).
     pub fn within(limits: &Limits) -> Self {
         let max_rows = (limits.max_samples as u64).saturating_mul(10);
-        Self { max_search_evaluations: limits.max_search_evaluations, max_rows, ..Self::default() }
+        Self { max_search_evaluations: limits.max_search_evaluations, max_rows, max_leap: limits.max_leap as Real, ..Self::default() }
     }
 }

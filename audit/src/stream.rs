@@ -224,6 +224,9 @@ impl<'m> StreamingAudit<'m> {
     /// Audits the next sample. Refuses a sample of another robot, a time not after the
     /// previous one, and geometry that is not finite.
     pub fn push(&mut self, s: &Sample) -> Result<(), AuditError> {
+        if self.au.stopped() {
+            return Err(AuditError::Cancelled);
+        }
         let (n, n_obs) = (self.model.robot.n, self.model.obstacles.len());
         if s.q.len() != n || s.obstacles.len() != n_obs {
             let (joints, obstacles) = (s.q.len(), s.obstacles.len());
@@ -244,6 +247,13 @@ impl<'m> StreamingAudit<'m> {
         if self.warmup.len() > MEDIAN_WINDOW { self.flush_warmup() } else { Ok(()) }
     }
 
+    /// Stops the audit when `stop` is set: the search between samples ends at its next
+    /// evaluation, and the next [`StreamingAudit::push`] or the finish fails with
+    /// [`AuditError::Cancelled`].
+    pub fn stop_when(&mut self, stop: &'m std::sync::atomic::AtomicBool) {
+        self.au.stop = Some(stop);
+    }
+
     /// Fixes the median step from the held-back samples and audits them.
     fn flush_warmup(&mut self) -> Result<(), AuditError> {
         let mut steps: Vec<Real> = self.warmup.windows(2).map(|w| w[1].t - w[0].t).collect();
@@ -255,7 +265,7 @@ impl<'m> StreamingAudit<'m> {
         };
         self.median_step = Some(median);
         let held = std::mem::take(&mut self.warmup);
-        held.iter().try_for_each(|s| self.process(s))
+        held.iter().try_for_each(|s| if self.au.stopped() { Err(AuditError::Cancelled) } else { self.process(s) })
     }
 
     fn process(&mut self, s: &Sample) -> Result<(), AuditError> {
@@ -373,7 +383,13 @@ impl<'m> StreamingAudit<'m> {
         if self.median_step.is_none() {
             self.flush_warmup()?;
         }
+        if self.au.stopped() {
+            return Err(AuditError::Cancelled);
+        }
         let Some(last) = self.prev.take() else { return Err(TrajectoryError::Empty.into()) };
+        if self.samples < 2 {
+            return Err(TrajectoryError::OneSample { t: last.t }.into());
+        }
         self.resolve_window()?;
         let span = (self.first_t, last.t);
         for (i, sampled) in self.sampled.iter_mut().enumerate() {

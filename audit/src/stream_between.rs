@@ -5,12 +5,14 @@ use space_robot::intervals::Interval;
 use space_robot::math::Real;
 
 use super::{Point, StreamingAudit, push_unresolved};
-use crate::report::BetweenSampleContact;
+use crate::pairs::PairKind;
+use crate::report::{BetweenSampleContact, CoarseSpan};
 
 impl StreamingAudit<'_> {
     /// The search between `prev` and `cur` of every pair not in contact at both; bounds that
     /// do not certify an interval are made exact first.
     pub(super) fn between_all(&mut self, prev: &mut Point, cur: &mut Point) {
+        let leap = (cur.cfg.base - prev.cfg.base).norm();
         for i in 0..self.pairs.len() {
             let (c0, c1) = (prev.clear[i], cur.clear[i]);
             if c0 < 0.0 && c1 < 0.0 {
@@ -23,12 +25,26 @@ impl StreamingAudit<'_> {
                 let c = (self.exact_at(prev, i), self.exact_at(cur, i));
                 self.au.span = (prev.t, cur.t);
                 if !certified(c.0, c.1) {
-                    self.between(prev, cur, i, d);
+                    if leap > self.settings.max_leap && matches!(self.pairs[i], PairKind::Obstacle { .. }) {
+                        self.note_leap(prev.t, cur.t, leap);
+                    } else {
+                        self.between(prev, cur, i, d);
+                    }
                     continue;
                 }
             }
             self.au.stats.certified_at_once += 1;
         }
+    }
+
+    /// An interval across which the base leaps farther than `max_leap` and an obstacle pair
+    /// is not certified at once: a coarse span (once per interval), never searched.
+    fn note_leap(&mut self, start: Real, end: Real, leap: Real) {
+        if self.coarse.last().is_some_and(|c| c.start == start) {
+            return;
+        }
+        let reason = format!("the base leaps {leap:.3e} m, farther than --limit leap = {} m, past an obstacle", self.settings.max_leap);
+        self.coarse.push(CoarseSpan { start, end, reason });
     }
 
     /// The cast hint, the search and what it found, for pair i over one interval.

@@ -27,7 +27,8 @@ fn a_base_leaping_through_the_obstacles_spends_at_most_the_budget() {
     let budget = 20_000;
     // Between x = 0 and x = 10 km: every interval sweeps the arm through both obstacles.
     let traj = leaping(&model, samples, |i| Vec2::new(if i % 2 == 1 { 1e4 } else { 0.0 }, 0.0));
-    let settings = AuditSettings { max_search_evaluations: budget, ..AuditSettings::default() };
+    // Leaps searched however far, so that the budget is what bounds the work.
+    let settings = AuditSettings { max_search_evaluations: budget, max_leap: f64::INFINITY, ..AuditSettings::default() };
     let r = audit_model(&model, &traj, &settings).unwrap();
     let c = &r.continuous;
     // At the samples every pair is evaluated once; between them, the cast hint's three
@@ -72,10 +73,32 @@ fn the_default_budget_ends_a_ten_kilometre_leap_every_sample() {
     let model = Model::new(&s);
     let samples = 600;
     let traj = leaping(&model, samples, |i| Vec2::new(if i % 2 == 1 { 1e4 } else { -1e4 }, 0.0));
-    let settings = AuditSettings::default();
+    let settings = AuditSettings { max_leap: f64::INFINITY, ..AuditSettings::default() };
     let r = audit_model(&model, &traj, &settings).unwrap();
     let c = &r.continuous;
     let bound = samples as u64 * PAIRS + 3 * c.casts + 2 * settings.max_search_evaluations;
     assert!(c.distance_evals <= bound, "{c:?}");
     assert!(!r.certified_clear);
+}
+
+#[test]
+fn a_leap_past_an_obstacle_farther_than_the_leap_limit_is_coarse_at_once() {
+    // The attack's ±999 km leaps at the default limits: every interval sweeps the arm
+    // through both obstacles, so none is certified, and none is searched either: each is a
+    // coarse span named by the leap, with no evaluation spent between samples.
+    let s = Scenario::paper();
+    let model = Model::new(&s);
+    let samples = 2_000;
+    let traj = leaping(&model, samples, |i| Vec2::new(if i % 2 == 1 { 9.99e5 } else { -9.99e5 }, 0.0));
+    let r = audit_model(&model, &traj, &AuditSettings::default()).unwrap();
+    let c = &r.continuous;
+    assert!(!r.certified_clear);
+    assert_eq!(r.coarse.len(), samples - 1, "every interval a coarse span: {:?}", r.coarse.first());
+    assert!(r.coarse[0].reason.contains("--limit leap"), "{}", r.coarse[0].reason);
+    assert!(c.distance_evals <= samples as u64 * PAIRS * 3, "no search between samples: {c:?}");
+    assert!(c.search_budget_spent_at.is_none(), "{c:?}");
+    // Raised past the leap, the same file is searched (and bounded by the search budget).
+    let searched = AuditSettings { max_leap: 2e6, max_search_evaluations: 50_000, ..AuditSettings::default() };
+    let r = audit_model(&model, &traj, &searched).unwrap();
+    assert!(r.coarse.is_empty() && r.continuous.search_budget_spent_at.is_some(), "{:?}", r.continuous);
 }

@@ -122,7 +122,7 @@ pub struct Criterion {
 }
 
 impl Criterion {
-    fn bound(name: impl Into<String>, value: Real, tolerance: Real, unit: &str, at: Option<Real>, detail: String) -> Self {
+    pub(crate) fn bound(name: impl Into<String>, value: Real, tolerance: Real, unit: &str, at: Option<Real>, detail: String) -> Self {
         Self {
             name: name.into(),
             value: Some(value),

@@ -13,13 +13,17 @@
 //! carries that of the file's nearest sample (an interpolated state has no momentum of its
 //! own); without them conservation is not judged (never passed).
 //!
-//! Certified: the resampled poses are the audit's interpolation of the file's, so a run
-//! sampled at the stage's own times is taken as it is. Not certified: anything the file's
-//! sampling does not resolve.
+//! The collision verdict is the file's own: [`ExternalRun::audit`] audits its rows as given,
+//! at the file's sampling, as `xcheck audit` does (contacts between its samples, its coarse
+//! spans). The resampled copy serves only the pair criteria and the plots.
+//!
+//! Certified: the audit of the file's own rows, and the resampled poses are the audit's
+//! interpolation of the file's, so a run sampled at the stage's own times is taken as it
+//! is. Not certified: anything the file's sampling does not resolve (the audit says so).
 
 use std::path::Path;
 
-use audit::Coordinates;
+use audit::{AuditError, AuditReport, AuditSettings, Coordinates, SampleSource};
 use space_robot::control::Schedule;
 use space_robot::math::{Real, Vec2};
 use space_robot::robot::{Kinematics, SystemMomentum};
@@ -39,6 +43,16 @@ const COVER_EPS: Real = 1e-9;
 /// a run at ten times the stage's rate fits.
 const ROWS_PER_SAMPLE_BUDGET: usize = 10;
 
+/// Largest [`ExternalRun::rate_mismatch`] of rates that agree with their poses: a smooth
+/// motion sampled at 8 samples per period or finer, or an engine whose positions step by its
+/// new rates (semi-implicit Euler: a mismatch of ½|a|Δt/|v|), stays well under it; all-zero
+/// rates of a moving arm are at 1.
+pub const RATE_TOLERANCE: Real = 0.05;
+
+/// Added to the RMS of the poses' rates, m/s and rad/s: a run at rest compares its rates with
+/// this instead of with zero.
+const RATE_FLOOR: Real = 1e-9;
+
 /// Longest name of an outside run: it names a file, which stays well within file-name
 /// limits.
 pub const MAX_NAME: usize = 64;
@@ -53,6 +67,8 @@ pub struct ExternalRun {
     /// Where it came from (the file, or `arrays`).
     pub source: String,
     t: Vec<Real>,
+    /// Each sample's 1-based line in the file.
+    lines: Vec<u64>,
     coordinates: Vec<Coordinates>,
     /// (Ẋ, Ẏ, φ̇, θ̇…) per sample, when the file has every rate column.
     velocity: Option<Vec<Vec<Real>>>,
@@ -70,17 +86,29 @@ impl ExternalRun {
         scenario: &Scenario,
         limits: &Limits,
     ) -> Result<Self, CompareError> {
-        let source = label.map_or_else(|| path.display().to_string(), str::to_string);
+        let stdin = path.as_os_str() == "-";
+        let source = label.map_or_else(|| if stdin { "standard input".into() } else { path.display().to_string() }, str::to_string);
         // An input that cannot be opened or read is the caller's to fix: bad input.
         let wrap = |error: TrajectoryError| match error {
             TrajectoryError::Io { message, .. } => CompareError::Mismatch { what: format!("--with {name}={source}"), reason: message },
             error => CompareError::External { name: name.into(), source_name: source.clone(), error },
         };
-        let file = std::fs::File::open(path).map_err(|e| wrap(TrajectoryError::Io { path: source.clone(), message: e.to_string() }))?;
+        let file: Box<dyn std::io::Read> = if stdin {
+            Box::new(std::io::stdin().lock())
+        } else {
+            Box::new(std::fs::File::open(path).map_err(|e| wrap(TrajectoryError::Io { path: source.clone(), message: e.to_string() }))?)
+        };
         let mut reader = SampleReader::with_source(file, &source, scenario.n_links(), scenario.obstacles.len(), opts).map_err(wrap)?;
         let most = limits.max_samples.saturating_mul(ROWS_PER_SAMPLE_BUDGET);
-        let mut run =
-            Self { name: name.into(), stage: stage.into(), source: source.clone(), t: Vec::new(), coordinates: Vec::new(), velocity: None };
+        let mut run = Self {
+            name: name.into(),
+            stage: stage.into(),
+            source: source.clone(),
+            t: Vec::new(),
+            lines: Vec::new(),
+            coordinates: Vec::new(),
+            velocity: None,
+        };
         while let Some(s) = reader.next_sample().map_err(wrap)? {
             if run.t.len() >= most {
                 return Err(run.mismatch(format!("more than {most} rows (10 × --limit samples={})", limits.max_samples)));
@@ -105,6 +133,7 @@ impl ExternalRun {
             _ => return Err(TrajectoryError::Malformed { line: s.line, reason: "rate columns in some rows only".into() }),
         }
         self.t.push(s.t);
+        self.lines.push(s.line);
         self.coordinates.push(Coordinates { base: s.base, phi: s.phi, q: s.q.clone() });
         Ok(())
     }
@@ -130,6 +159,43 @@ impl ExternalRun {
     /// Whether the file carries the rates, so that momentum is judged.
     pub fn has_velocity(&self) -> bool {
         self.velocity.is_some()
+    }
+
+    /// How far the file's rates are from its poses: per group (the base's position, the
+    /// angles), the RMS over the file's intervals of Δc/Δt − (ċ_a + ċ_b)/2 against the RMS of
+    /// Δc/Δt (angle differences as the shorter turn); the worse group's ratio and the start of
+    /// its worst interval. `None` without rate columns or with fewer than two samples.
+    pub fn rate_mismatch(&self) -> Option<(Real, Real)> {
+        let v = self.velocity.as_ref()?;
+        let (mut miss, mut size, mut worst): ([Real; 2], [Real; 2], [(Real, Real); 2]) = ([0.0; 2], [0.0; 2], [(0.0, 0.0); 2]);
+        for i in 1..self.t.len() {
+            let (a, b, dt) = (&self.coordinates[i - 1], &self.coordinates[i], self.t[i] - self.t[i - 1]);
+            let mut diffs = vec![b.base.x - a.base.x, b.base.y - a.base.y, audit::wrap(b.phi - a.phi)];
+            diffs.extend(a.q.iter().zip(&b.q).map(|(x, y)| audit::wrap(y - x)));
+            for (k, d) in diffs.iter().enumerate() {
+                let g = usize::from(k >= 2);
+                let (pose_rate, mean) = (d / dt, 0.5 * (v[i - 1][k] + v[i][k]));
+                let e = (pose_rate - mean).powi(2);
+                (miss[g], size[g]) = (miss[g] + e, size[g] + pose_rate * pose_rate);
+                if e > worst[g].0 {
+                    worst[g] = (e, self.t[i - 1]);
+                }
+            }
+        }
+        if self.t.len() < 2 {
+            return None;
+        }
+        let ratio = |g: usize| miss[g].sqrt() / (size[g].sqrt() + RATE_FLOOR);
+        let g = if ratio(0) >= ratio(1) { 0 } else { 1 };
+        Some((ratio(g), worst[g].1))
+    }
+
+    /// The exact collision audit of the file's own rows (its poses, at its own times), the
+    /// audit `xcheck audit` makes of the file: the run's collision verdict.
+    pub fn audit(&self, model: &Model, settings: &AuditSettings) -> Result<AuditReport, AuditError> {
+        let obstacles = vec![Default::default(); model.obstacles.len()];
+        let mut rows = OwnRows { run: self, next: 0, sample: Sample { obstacles, ..Sample::default() } };
+        audit::audit_samples(model, &mut rows, settings)
     }
 
     /// The run on the stage's sample times, every derived column ours.
@@ -180,6 +246,29 @@ impl ExternalRun {
     }
 }
 
+/// The file's own rows as the audit's samples: poses only (its derived columns are not the
+/// verdict's), each with its line in the file.
+struct OwnRows<'a> {
+    run: &'a ExternalRun,
+    next: usize,
+    sample: Sample,
+}
+
+impl SampleSource for OwnRows<'_> {
+    fn next_sample(&mut self) -> Result<Option<&Sample>, TrajectoryError> {
+        let (i, run) = (self.next, self.run);
+        let (Some(&t), Some(c)) = (run.t.get(i), run.coordinates.get(i)) else { return Ok(None) };
+        self.next += 1;
+        let s = &mut self.sample;
+        s.line = run.lines[i];
+        s.t = t;
+        s.base = c.base;
+        s.phi = c.phi;
+        s.q.clone_from(&c.q);
+        Ok(Some(&self.sample))
+    }
+}
+
 /// One outside run asked for: `--with NAME=FILE[@STAGE]`, or Python's `external=`.
 #[derive(Debug, Clone, PartialEq)]
 pub struct ExternalSpec {
@@ -219,6 +308,9 @@ pub fn read_external(
         };
         if taken.contains(&w.name) || out[..i].iter().any(|o: &std::sync::Arc<ExternalRun>| o.name == w.name && o.stage == stage) {
             return Err(bad(format!("the name {} is taken on stage {stage} (a model's, or another run's)", w.name)));
+        }
+        if w.file.as_os_str() == "-" && specs[..i].iter().any(|o| o.file.as_os_str() == "-") {
+            return Err(bad("standard input is read by another --with already".into()));
         }
         if w.file.is_dir() {
             return Err(bad("is a directory, not a trajectory CSV".into()));

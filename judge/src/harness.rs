@@ -13,9 +13,9 @@ use space_robot::summary::RunSummary;
 use space_robot::{Limits, Scenario};
 
 use crate::audit::{AuditReport, AuditSettings, audit_sampled, audit_self_pairs};
-use crate::criteria::{Judged, Tolerances, compare_pair, conservation};
+use crate::criteria::{Criterion, Judged, Tolerances, compare_pair, conservation};
 use crate::error::CompareError;
-use crate::external::ExternalRun;
+use crate::external::{ExternalRun, RATE_TOLERANCE};
 use crate::registry::{ModelSettings, Registry};
 use crate::result::{ModelRun, StageResult};
 
@@ -129,15 +129,14 @@ pub fn compare_stage_with(
     let model = space_robot::Model::new(scenario);
     let names: Vec<String> = model.obstacles.iter().map(|o| o.name.clone()).collect();
     let external = opts.external.iter().filter(|e| e.stage == stage);
-    let entries: Vec<(Arc<dyn Simulator>, bool, &dyn RunSource)> = opts
+    let entries: Vec<Entry> = opts
         .models
         .iter()
-        .map(|m| (m.clone(), true, runs))
-        .chain(external.map(|e| (e.clone() as Arc<dyn Simulator>, e.has_velocity(), &RunNow as &dyn RunSource)))
+        .map(|m| Entry { sim: m.clone(), source: runs, outside: None })
+        .chain(external.map(|e| Entry { sim: e.clone(), source: &RunNow, outside: Some(e) }))
         .collect();
     let at = StageInputs { scenario, params: &params, model: &model, names: &names, opts };
-    let runs: Vec<Result<ModelRun, CompareError>> =
-        entries.par_iter().map(|(sim, momenta, source)| run_one(&**sim, *momenta, *source, &at, &|id, t| progress(id, t))).collect();
+    let runs: Vec<Result<ModelRun, CompareError>> = entries.par_iter().map(|e| run_one(e, &at, &|id, t| progress(id, t))).collect();
     let runs: Vec<ModelRun> = runs.into_iter().collect::<Result<_, _>>()?;
     let judged: Vec<Judged> =
         runs.iter().map(|r| Judged { id: &r.id, trajectory: &r.output.trajectory, tolerances: r.tolerances }).collect();
@@ -153,6 +152,27 @@ pub fn compare_stage_with(
 /// Why an outside run's momenta are not judged.
 const NO_RATES: &str = "the file has no rate columns (base_vx, base_vy, base_omega, dq1 … dqn; docs/model.md §10)";
 
+/// An outside run's momentum criteria: judged only from rates that agree with its poses
+/// ([`ExternalRun::rate_mismatch`], itself a criterion), else not judged and why.
+fn outside_conservation(run: &ExternalRun, momenta: Vec<Criterion>) -> Vec<Criterion> {
+    let Some((mismatch, at)) = run.rate_mismatch() else {
+        return momenta.into_iter().map(|c| c.not_judged(NO_RATES)).collect();
+    };
+    let detail = "RMS of Δpose/Δt − the mean of the rates at the interval's ends, against the RMS of Δpose/Δt (the worse of the base position and the angles)";
+    let rates =
+        Criterion::bound(format!("rates agree with poses, {}", run.name), mismatch, RATE_TOLERANCE, "relative", Some(at), detail.into());
+    let mut out = vec![rates.clone()];
+    if rates.pass {
+        out.extend(momenta);
+    } else {
+        out.extend(momenta.into_iter().map(|c| c.not_judged(DISAGREEING_RATES)));
+    }
+    out
+}
+
+/// Why an outside run's momenta are not judged when its rates are not its poses'.
+const DISAGREEING_RATES: &str = "the file's rate columns disagree with its poses (criterion `rates agree with poses`)";
+
 /// What every run of one stage is audited and judged against.
 struct StageInputs<'a> {
     scenario: &'a Scenario,
@@ -162,15 +182,19 @@ struct StageInputs<'a> {
     opts: &'a CompareOptions,
 }
 
-/// Runs one model through `source` (or takes an outside run) and audits and judges it
-/// alone; `momenta`: whether its momentum can be judged.
-fn run_one(
-    sim: &dyn Simulator,
-    momenta: bool,
-    source: &dyn RunSource,
-    at: &StageInputs,
-    progress: &(dyn Fn(&str, f64) + Sync),
-) -> Result<ModelRun, CompareError> {
+/// One run of a stage: a model's, taken from `source`, or an outside run's.
+struct Entry<'a> {
+    sim: Arc<dyn Simulator>,
+    source: &'a dyn RunSource,
+    /// The outside run, audited on its own rows and judged on momentum only with rates.
+    outside: Option<&'a Arc<ExternalRun>>,
+}
+
+/// Runs one model through its source (or takes an outside run) and audits and judges it
+/// alone. An outside run's audit is of its own rows ([`ExternalRun::audit`]), not of the
+/// resampled copy the pair criteria read.
+fn run_one(entry: &Entry, at: &StageInputs, progress: &(dyn Fn(&str, f64) + Sync)) -> Result<ModelRun, CompareError> {
+    let (sim, source) = (&*entry.sim, entry.source);
     let id = sim.id();
     let p = |t: f64| progress(&id, t);
     let output = source.run(sim, at.scenario, at.params, &p as &dyn Progress).map_err(|source| CompareError::Simulation {
@@ -179,13 +203,18 @@ fn run_one(
         source,
     })?;
     let settings = AuditSettings::within(&at.opts.limits);
-    let self_pairs = || audit_self_pairs(at.model, &output.trajectory, &settings).ok();
-    let shared = source.shared_self_pairs(sim, at.scenario, at.params, &self_pairs);
-    let audit = audit_sampled(at.model, &output.trajectory, &settings, shared.as_ref())?;
+    let audit = match entry.outside {
+        Some(run) => run.audit(at.model, &settings)?,
+        None => {
+            let self_pairs = || audit_self_pairs(at.model, &output.trajectory, &settings).ok();
+            let shared = source.shared_self_pairs(sim, at.scenario, at.params, &self_pairs);
+            audit_sampled(at.model, &output.trajectory, &settings, shared.as_ref())?
+        }
+    };
     let tolerances = sim.tolerances();
     let mut conservation = conservation(&Judged { id: &id, trajectory: &output.trajectory, tolerances }, &at.opts.tolerances);
-    if !momenta {
-        conservation = conservation.into_iter().map(|c| c.not_judged(NO_RATES)).collect();
+    if let Some(run) = entry.outside {
+        conservation = outside_conservation(run, conservation);
     }
     Ok(ModelRun {
         summary: audited_summary(RunSummary::of(&output.trajectory, at.names), &audit),

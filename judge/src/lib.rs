@@ -26,7 +26,7 @@ pub use criteria::{
     Criterion, Judge, Judged, MIN_JUDGED_SAMPLES, StageComparison, Tolerances, compare_pair, conservation, interval_shift, tracking_lost_at,
 };
 pub use error::CompareError;
-pub use external::{ExternalRun, ExternalSpec, read_external};
+pub use external::{ExternalRun, ExternalSpec, RATE_TOLERANCE, read_external};
 pub use harness::{CompareOptions, RunNow, RunSource, compare_all, compare_stage, compare_stage_with};
 pub use knobs::{Integrator, Knobs, Resolved};
 pub use registry::{Build, Entry, ModelSettings, Registry, Setup};

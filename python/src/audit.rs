@@ -51,10 +51,15 @@ impl judge::audit::SampleSource for Arrays<'_> {
 /// Refuses what a CSV reader would refuse, naming the argument, the row and the column: a
 /// wrong shape, a value that is not finite or beyond the reader's limits, times that do not
 /// increase.
-fn check(t: &ArrayView1<f64>, base: &ArrayView2<f64>, q: &ArrayView2<f64>, n: usize, opts: &ReadOptions) -> PyResult<()> {
+fn check(t: &ArrayView1<f64>, base: &ArrayView2<f64>, q: &ArrayView2<f64>, n: usize, opts: &ReadOptions, max_rows: u64) -> PyResult<()> {
     let rows = t.len();
-    if rows == 0 {
-        return Err(value_error("t: no samples: at least one is needed"));
+    if rows < 2 {
+        return Err(value_error(format!("t: {rows} sample(s): at least two are needed (there is no motion between samples to audit)")));
+    }
+    if rows as u64 > max_rows {
+        return Err(value_error(format!(
+            "t: {rows} samples, more than the audit reads ({max_rows}, 10 × limits['samples']; raise it with limits={{'samples': N}})"
+        )));
     }
     if base.dim() != (rows, 3) {
         return Err(value_error(format!("base: shape {:?}, expected ({rows}, 3) (x, y, angle per sample of t)", base.dim())));
@@ -162,7 +167,8 @@ fn audit(
         command.push("--absolute-angles".into());
     }
     let report = run_detached(py, |cancel| {
-        check(&t, &base, &q, n, &opts)?;
+        let settings = judge::AuditSettings::within(&l);
+        check(&t, &base, &q, n, &opts, settings.max_rows)?;
         let model = space_robot::Model::new(&s);
         let sample = Sample {
             q: vec![0.0; n],
@@ -170,7 +176,7 @@ fn audit(
             ..Sample::default()
         };
         let mut source = Arrays { t, base, q, opts, next: 0, sample, cancel };
-        judge::audit::audit_samples(&model, &mut source, &judge::AuditSettings::within(&l)).map_err(|e| {
+        judge::audit::audit_samples_until(&model, &mut source, &settings, cancel.flag()).map_err(|e| {
             if space_robot::Classify::is_bad_input(&e) { value_error(chain(&e)) } else { crate::SimulationError::new_err(chain(&e)) }
         })
     })?;

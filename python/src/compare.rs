@@ -263,7 +263,7 @@ fn compare_with_bars(
 /// `xcheck compare`: every model (the first the reference) on every stage or those named.
 #[pyfunction(name = "compare")]
 #[pyo3(signature = (scenario, models=None, stages=None, reference=None, tip_tol=None, joint_tol=None, interval_tol=None,
-    integrator="bdf", dt=None, rtol=1e-8, atol=1e-10, substeps=1, progress=false, limits=None, external=None))]
+    integrator="bdf", dt=None, rtol=1e-8, atol=1e-10, substeps=None, progress=false, limits=None, external=None))]
 #[allow(clippy::too_many_arguments)]
 fn compare_py(
     py: Python<'_>,
@@ -278,11 +278,12 @@ fn compare_py(
     dt: Option<f64>,
     rtol: f64,
     atol: f64,
-    substeps: usize,
+    substeps: Option<&Bound<'_, PyAny>>,
     progress: bool,
     limits: crate::LimitsArg,
     external: Option<Vec<ExternalTuple>>,
 ) -> PyResult<CompareReport> {
+    let substeps = crate::substeps_arg(substeps)?;
     let l = limits_of(limits)?;
     let stages = stages.filter(|v| v.as_slice() != ["all"]);
     let s = checked_scenario(scenario, &l, stages.as_deref())?;

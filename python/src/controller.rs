@@ -1,14 +1,36 @@
 //! `Controller`: the shared controller of model.md §2 (space_robot::control) as an object an
 //! external engine calls at every step, keeping the PID integral and the joint modes.
 
-use numpy::{AllowTypeChange, PyArray1, PyArrayLike1, PyArrayMethods};
+use numpy::{PyArray1, PyArrayMethods, PyUntypedArrayMethods};
 use pyo3::prelude::*;
 use space_robot::control::{Controller as Law, JointModes, Measured, Schedule};
 use space_robot::math::Vec2;
 use space_robot::robot::{Kinematics, Robot};
 
 use crate::scenario::Scenario as PyScenario;
-use crate::{ScenarioError, chain, guarded, value_error, vector};
+use crate::{STATE_LIMIT, ScenarioError, chain, guarded, value_error, vector};
+use space_robot::trajectory::TIME_LIMIT;
+
+/// `out=` of [`Controller::torques`]: a writable, contiguous float64 array of shape (n,), or
+/// a one-line `ValueError` saying which of these it is not.
+fn out_array<'py>(o: &Bound<'py, PyAny>, n: usize) -> PyResult<Bound<'py, PyArray1<f64>>> {
+    let want = format!("out: must be a writable contiguous float64 array of shape ({n},)");
+    let Ok(a) = o.cast::<PyArray1<f64>>() else {
+        let dtype = o.getattr("dtype").and_then(|d| d.str().map(|s| s.to_string())).unwrap_or_else(|_| o.get_type().to_string());
+        let shape = o.getattr("shape").map(|s| s.to_string()).unwrap_or_default();
+        return Err(value_error(format!("{want}, got {dtype} {shape}")));
+    };
+    if a.len() != n {
+        return Err(value_error(format!("{want}, got shape ({},)", a.len())));
+    }
+    if !a.is_contiguous() {
+        return Err(value_error(format!("{want}, got a non-contiguous view")));
+    }
+    if !o.getattr("flags")?.getattr("writeable")?.extract::<bool>()? {
+        return Err(value_error(format!("{want}, got a read-only one")));
+    }
+    Ok(a.clone())
+}
 
 /// Two switch times closer than this are one instant, s (as the models switch).
 const SAME_TIME: f64 = 1e-12;
@@ -81,30 +103,26 @@ impl Controller {
         &mut self,
         py: Python<'py>,
         t: f64,
-        base: PyArrayLike1<'py, f64, AllowTypeChange>,
-        base_velocity: PyArrayLike1<'py, f64, AllowTypeChange>,
-        q: PyArrayLike1<'py, f64, AllowTypeChange>,
-        qdot: PyArrayLike1<'py, f64, AllowTypeChange>,
-        out: Option<Bound<'py, PyArray1<f64>>>,
+        base: Bound<'py, PyAny>,
+        base_velocity: Bound<'py, PyAny>,
+        q: Bound<'py, PyAny>,
+        qdot: Bound<'py, PyAny>,
+        out: Option<Bound<'py, PyAny>>,
     ) -> PyResult<Bound<'py, PyArray1<f64>>> {
         let n = self.robot.n;
-        if !t.is_finite() {
-            return Err(value_error(format!("t = {t}: not a finite number")));
+        if !t.is_finite() || t.abs() > TIME_LIMIT {
+            return Err(value_error(format!("t = {t}: not a finite number within ±{TIME_LIMIT:e} s")));
         }
         if let Some((t0, _)) = self.last
             && t < t0
         {
             return Err(value_error(format!("t = {t}: before the last call's t = {t0} (reset() starts again)")));
         }
-        let (b, v) = (vector("base", &base, 3)?, vector("base_velocity", &base_velocity, 3)?);
-        let (q, qdot) = (vector("q", &q, n)?, vector("qdot", &qdot, n)?);
+        let (b, v) = (vector("base", &base, 3, STATE_LIMIT)?, vector("base_velocity", &base_velocity, 3, STATE_LIMIT)?);
+        let (q, qdot) = (vector("q", &q, n, STATE_LIMIT)?, vector("qdot", &qdot, n, STATE_LIMIT)?);
+        let (q, qdot) = (q.as_slice(), qdot.as_slice());
         let out = match out {
-            Some(o) => {
-                if o.len()? != n {
-                    return Err(value_error(format!("out: {} values, expected {n}", o.len()?)));
-                }
-                o
-            }
+            Some(o) => out_array(&o, n)?,
             None => PyArray1::zeros(py, n, false),
         };
         let mut w = out.try_readwrite().map_err(|_| value_error("out: is borrowed elsewhere"))?;
@@ -126,6 +144,10 @@ impl Controller {
             }
             let m = Measured { base: Vec2::new(b[0], b[1]), phi: b[2], v_base: Vec2::new(v[0], v[1]), omega: v[2], q, qdot };
             let o = self.law.joint_torques(&self.robot, t, &m, self.z, &self.modes, &mut self.kin, tau);
+            if let Some(j) = tau.iter().position(|x| !x.is_finite()) {
+                tau.fill(0.0);
+                return Err(value_error(format!("the torque of joint {} is not finite at this state (t = {t})", j + 1)));
+            }
             self.last = Some((t, o.z_dot));
             self.tracking_error = o.tracking_error;
             Ok(())

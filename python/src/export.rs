@@ -3,12 +3,12 @@
 //! `mass_matrix`, `free_accelerations`.
 
 use numpy::ndarray::Array2;
-use numpy::{AllowTypeChange, IntoPyArray, PyArray1, PyArray2, PyArrayLike1};
+use numpy::{IntoPyArray, PyArray1, PyArray2};
 use pyo3::prelude::*;
 use rigid_model::RigidModel;
 
 use crate::scenario::Scenario;
-use crate::{guarded, value_error, vector};
+use crate::{STATE_LIMIT, guarded, value_error, vector};
 
 /// The robot of `scenario` as MJCF text (`xcheck export mjcf`).
 #[pyfunction]
@@ -22,8 +22,11 @@ fn export_urdf(scenario: &Scenario) -> PyResult<String> {
     guarded(|| export::urdf(&scenario.inner).map_err(|e| value_error(e.to_string())))
 }
 
-fn pose(base: &PyArrayLike1<'_, f64, AllowTypeChange>) -> PyResult<[f64; 3]> {
-    let b = vector("base", base, 3)?;
+/// Largest |τ_j| given to the dynamics, N m: 1e6 × the largest gain's reach.
+const TORQUE_LIMIT: f64 = 1e18;
+
+fn pose(base: &Bound<'_, PyAny>) -> PyResult<[f64; 3]> {
+    let b = vector("base", base, 3, STATE_LIMIT)?;
     Ok([b[0], b[1], b[2]])
 }
 
@@ -34,12 +37,12 @@ fn pose(base: &PyArrayLike1<'_, f64, AllowTypeChange>) -> PyResult<[f64; 3]> {
 fn mass_matrix<'py>(
     py: Python<'py>,
     scenario: &Scenario,
-    base: PyArrayLike1<'py, f64, AllowTypeChange>,
-    q: PyArrayLike1<'py, f64, AllowTypeChange>,
+    base: Bound<'py, PyAny>,
+    q: Bound<'py, PyAny>,
 ) -> PyResult<Bound<'py, PyArray2<f64>>> {
     let m = guarded(|| {
         let n = scenario.inner.n_links();
-        Ok(RigidModel::new(&scenario.inner).mass_matrix_at(pose(&base)?, vector("q", &q, n)?))
+        Ok(RigidModel::new(&scenario.inner).mass_matrix_at(pose(&base)?, &vector("q", &q, n, STATE_LIMIT)?))
     })?;
     Ok(Array2::from_shape_fn((m.nrows(), m.ncols()), |(i, j)| m[(i, j)]).into_pyarray(py))
 }
@@ -51,17 +54,18 @@ fn mass_matrix<'py>(
 fn free_accelerations<'py>(
     py: Python<'py>,
     scenario: &Scenario,
-    base: PyArrayLike1<'py, f64, AllowTypeChange>,
-    q: PyArrayLike1<'py, f64, AllowTypeChange>,
-    base_velocity: PyArrayLike1<'py, f64, AllowTypeChange>,
-    qdot: PyArrayLike1<'py, f64, AllowTypeChange>,
-    tau: PyArrayLike1<'py, f64, AllowTypeChange>,
+    base: Bound<'py, PyAny>,
+    q: Bound<'py, PyAny>,
+    base_velocity: Bound<'py, PyAny>,
+    qdot: Bound<'py, PyAny>,
+    tau: Bound<'py, PyAny>,
 ) -> PyResult<Bound<'py, PyArray1<f64>>> {
     let a = guarded(|| {
         let n = scenario.inner.n_links();
-        let v = vector("base_velocity", &base_velocity, 3)?;
-        let (q, qdot, tau) = (vector("q", &q, n)?, vector("qdot", &qdot, n)?, vector("tau", &tau, n)?);
-        Ok(RigidModel::new(&scenario.inner).free_accelerations(pose(&base)?, q, [v[0], v[1], v[2]], qdot, tau))
+        let v = vector("base_velocity", &base_velocity, 3, STATE_LIMIT)?;
+        let (q, qdot) = (vector("q", &q, n, STATE_LIMIT)?, vector("qdot", &qdot, n, STATE_LIMIT)?);
+        let tau = vector("tau", &tau, n, TORQUE_LIMIT)?;
+        Ok(RigidModel::new(&scenario.inner).free_accelerations(pose(&base)?, &q, [v[0], v[1], v[2]], &qdot, &tau))
     })?;
     Ok(a.iter().copied().collect::<Vec<f64>>().into_pyarray(py))
 }

@@ -66,14 +66,44 @@ pub(crate) fn value_error(msg: impl Into<String>) -> PyErr {
     PyValueError::new_err(msg.into())
 }
 
-/// A 1-D float64 argument `name` of `n` finite values, or a `ValueError` naming it.
-pub(crate) fn vector<'a>(name: &str, a: &'a PyArrayLike1<'_, f64, AllowTypeChange>, n: usize) -> PyResult<&'a [f64]> {
-    let v = a.as_slice().map_err(|_| value_error(format!("{name}: must be a contiguous 1-D array of float64")))?;
-    if v.len() != n {
-        return Err(value_error(format!("{name}: {} values, expected {n}", v.len())));
+/// Largest |value| of a state vector given to the controller or the dynamics (positions m,
+/// angles rad, rates m/s and rad/s): the trajectory reader's bounds, the same everywhere.
+pub(crate) const STATE_LIMIT: f64 = space_robot::trajectory::ANGLE_LIMIT;
+
+/// A 1-D argument `name` of `n` finite real numbers within ±`limit`, from a NumPy array or
+/// anything NumPy reads as one, or a one-line `ValueError` naming it: a masked array (its
+/// mask would be ignored), complex or non-numeric values, another shape.
+pub(crate) fn vector(name: &str, obj: &Bound<'_, PyAny>, n: usize, limit: f64) -> PyResult<Vec<f64>> {
+    let py = obj.py();
+    let exact = obj.get_type().name().is_ok_and(|t| t.to_string() == "ndarray");
+    let arr = if exact {
+        obj.clone()
+    } else {
+        if obj.is_instance(&py.import("numpy.ma")?.getattr("MaskedArray")?)? {
+            return Err(value_error(format!("{name}: a masked array (its mask would be ignored): pass {name}.filled(...)")));
+        }
+        let first_line = |e: PyErr| e.to_string().lines().next().unwrap_or("").to_string();
+        py.import("numpy")?
+            .call_method1("asarray", (obj,))
+            .map_err(|e| value_error(format!("{name}: not an array of numbers ({})", first_line(e))))?
+    };
+    let dtype = arr.getattr("dtype")?;
+    let kind: String = dtype.getattr("kind")?.extract()?;
+    if !matches!(kind.as_str(), "i" | "u" | "f") {
+        return Err(value_error(format!("{name}: values of dtype {} (expected real numbers)", dtype.str()?)));
     }
+    let shape: Vec<usize> = arr.getattr("shape")?.extract()?;
+    if shape != [n] {
+        let shown = shape.iter().map(|d| format!("{d},")).collect::<String>();
+        return Err(value_error(format!("{name}: shape ({shown}), expected ({n},)")));
+    }
+    let a: PyArrayLike1<'_, f64, AllowTypeChange> = arr.extract()?;
+    let v = a.as_array().to_vec();
     if let Some(i) = v.iter().position(|x| !x.is_finite()) {
         return Err(value_error(format!("{name}[{i}] = {}: not a finite number", v[i])));
+    }
+    if let Some(i) = v.iter().position(|x| x.abs() > limit) {
+        return Err(value_error(format!("{name}[{i}] = {:e}: beyond the limit ±{limit:e}", v[i])));
     }
     Ok(v)
 }
@@ -86,6 +116,11 @@ struct Cancelled;
 pub(crate) struct Cancel(AtomicBool);
 
 impl Cancel {
+    /// The flag itself, for work that polls it (the audit's search between samples).
+    pub(crate) fn flag(&self) -> &AtomicBool {
+        &self.0
+    }
+
     /// Stops the work here when Ctrl-C was pressed: unwinds to [`run_detached`], dropping (and
     /// so removing) every temporary output file on the way.
     pub(crate) fn check(&self) {
@@ -181,14 +216,31 @@ pub(crate) type LimitsArg<'py> = Option<std::collections::BTreeMap<String, Bound
 pub(crate) fn limit_values(limits: LimitsArg) -> PyResult<std::collections::BTreeMap<String, u64>> {
     let mut out = std::collections::BTreeMap::new();
     for (k, v) in limits.unwrap_or_default() {
-        let n = if v.is_instance_of::<pyo3::types::PyBool>() { None } else { v.extract::<u64>().ok() };
-        let Some(n) = n else {
-            let shown = v.repr().map_or_else(|_| "?".to_string(), |r| r.to_string());
-            return Err(ScenarioError::new_err(format!("limits['{k}'] = {shown}: must be a whole number from 0 to 2^64 - 1")));
-        };
+        let n = whole_arg(&format!("limits['{k}']"), &v, (0, u64::MAX), "2^64 - 1", ScenarioError::new_err)?;
         out.insert(k, n);
     }
     Ok(out)
+}
+
+/// A whole-number argument `name` within `range` (its top shown as `top`); a fraction, a
+/// bool, a string or a number outside it is `err` naming the argument and the value (not
+/// pyo3's OverflowError or TypeError).
+pub(crate) fn whole_arg(name: &str, v: &Bound<'_, PyAny>, range: (u64, u64), top: &str, err: fn(String) -> PyErr) -> PyResult<u64> {
+    let n = if v.is_instance_of::<pyo3::types::PyBool>() { None } else { v.extract::<u64>().ok() };
+    match n {
+        Some(n) if (range.0..=range.1).contains(&n) => Ok(n),
+        _ => {
+            let shown = v.repr().map_or_else(|_| "?".to_string(), |r| r.to_string());
+            Err(err(format!("{name} = {shown}: must be a whole number from {} to {top}", range.0)))
+        }
+    }
+}
+
+/// `substeps` of `simulate` and `compare`: a whole number from 1 (`--substeps`).
+pub(crate) fn substeps_arg(v: Option<&Bound<'_, PyAny>>) -> PyResult<usize> {
+    let Some(v) = v else { return Ok(1) };
+    let n = whole_arg("substeps", v, (1, u32::MAX as u64), "2^32 - 1", PyValueError::new_err)?;
+    Ok(n as usize)
 }
 
 pub(crate) fn limits_of(limits: LimitsArg) -> PyResult<space_robot::Limits> {

@@ -25,9 +25,12 @@ impl Scenario {
     /// obstacle (`--moving`).
     #[staticmethod]
     #[pyo3(signature = (links=None, auto=false, moving=false, limits=None))]
-    fn paper(links: Option<usize>, auto: bool, moving: bool, limits: crate::LimitsArg) -> PyResult<Self> {
+    fn paper(links: Option<&Bound<'_, PyAny>>, auto: bool, moving: bool, limits: crate::LimitsArg) -> PyResult<Self> {
         guarded(|| {
             let l = limits_of(limits)?;
+            let top = l.max_links as u64;
+            let links = links.map(|v| crate::whole_arg("links", v, (1, top), &top.to_string(), ScenarioError::new_err)).transpose()?;
+            let links = links.map(|n| n as usize);
             let key = |k: &str| crate::value_error(format!("{k}: combine at most one of links, auto and moving"));
             let inner = match (links, auto, moving) {
                 (Some(n), false, false) => Inner::paper_links_with(n, &l).map_err(invalid)?,

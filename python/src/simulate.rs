@@ -275,7 +275,7 @@ impl Trajectory {
 
 /// `xcheck simulate`: one model on one stage (an automatic stage planned first).
 #[pyfunction]
-#[pyo3(signature = (scenario, model="rigid", stage=None, integrator="bdf", dt=None, rtol=1e-8, atol=1e-10, substeps=1, progress=false, limits=None))]
+#[pyo3(signature = (scenario, model="rigid", stage=None, integrator="bdf", dt=None, rtol=1e-8, atol=1e-10, substeps=None, progress=false, limits=None))]
 #[allow(clippy::too_many_arguments)]
 fn simulate(
     py: Python<'_>,
@@ -286,10 +286,11 @@ fn simulate(
     dt: Option<f64>,
     rtol: f64,
     atol: f64,
-    substeps: usize,
+    substeps: Option<&Bound<'_, PyAny>>,
     progress: bool,
     limits: crate::LimitsArg,
 ) -> PyResult<Trajectory> {
+    let substeps = crate::substeps_arg(substeps)?;
     let l = limits_of(limits)?;
     let s = scenario.inner.clone();
     s.validate_with(&l).map_err(|e| ScenarioError::new_err(chain(&e)))?;

@@ -246,10 +246,16 @@ def simulate(
 
 
 def _float_array(name: str, a: Any, ndim: int) -> _np.ndarray:
+    # A mask would be dropped and an imaginary part cut off without a word: refused instead.
+    if isinstance(a, _np.ma.MaskedArray):
+        raise ValueError(f"{name}: a masked array (its mask would be ignored): pass a.filled(...) or drop the masked rows")
     try:
-        arr = _np.asarray(a, dtype=_np.float64)
+        raw = _np.asarray(a)
     except (TypeError, ValueError) as e:
-        raise ValueError(f"{name}: not an array of numbers ({e})") from None
+        raise ValueError(f"{name}: not an array of numbers ({str(e).splitlines()[0]})") from None
+    if raw.dtype.kind not in "iuf":
+        raise ValueError(f"{name}: values of dtype {raw.dtype} (expected real numbers: float or int)")
+    arr = raw.astype(_np.float64, copy=False)
     if arr.ndim != ndim:
         want = "(N,)" if ndim == 1 else "(N, 3)" if name == "base" else "(N, n)"
         raise ValueError(f"{name}: shape {arr.shape}, expected {want}")

@@ -20,7 +20,7 @@ __all__ = ["mass_matrix", "free_accelerations"]
 
 def mass_matrix(scenario: Scenario, base: Sequence[float], q: Sequence[float]) -> _np.ndarray:
     """M(q), shape (n + 3, n + 3), at ``base`` = (X, Y, phi) and joint angles ``q`` (n,)."""
-    return _native.mass_matrix(scenario, _np.asarray(base, dtype=float), _np.asarray(q, dtype=float))
+    return _native.mass_matrix(scenario, base, q)
 
 
 def free_accelerations(
@@ -33,5 +33,4 @@ def free_accelerations(
 ) -> _np.ndarray:
     """qddot, shape (n + 3,), of the free robot under joint torques ``tau`` (n,, N m):
     no controller, no joint damping, no external force."""
-    f = lambda a: _np.asarray(a, dtype=float)  # noqa: E731
-    return _native.free_accelerations(scenario, f(base), f(q), f(base_velocity), f(qdot), f(tau))
+    return _native.free_accelerations(scenario, base, q, base_velocity, qdot, tau)

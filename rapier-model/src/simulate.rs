@@ -44,6 +44,9 @@ impl Default for StepSettings {
 /// (on the paper's stages by less than 20 %).
 pub const STABILITY_MARGIN: Real = 0.65;
 
+/// The longest default step, s.
+pub const MAX_DEFAULT_STEP: Real = 1e-3;
+
 /// The explicit tip controller's stability limit for the pairs a stage drives, s:
 /// 2 m_eff / K_D with m_eff the smallest effective tip mass of those pairs at the initial
 /// configuration (Rapier integrates the controller's velocity feedback explicitly). Infinite
@@ -64,7 +67,7 @@ impl StepSettings {
     /// interval at most 1 ms and at most [`STABILITY_MARGIN`] × [`stability_limit`]. The
     /// paper gives 1 ms; two links of 1.5 m give 0.53 ms.
     pub fn for_stage(m: &Model, pairs: &[[usize; 2]]) -> Self {
-        let cap = (STABILITY_MARGIN * stability_limit(m, pairs)).min(1e-3);
+        let cap = (STABILITY_MARGIN * stability_limit(m, pairs)).min(MAX_DEFAULT_STEP);
         let si = m.scenario.sample_interval;
         let k = (si / cap - 1e-9).ceil().max(1.0);
         Self { dt: si / k, ..Self::default() }
@@ -85,8 +88,8 @@ impl RapierModel {
     }
 }
 
-fn bad(key: &str, v: impl ToString, reason: &str) -> SimulationError {
-    SimulationError::BadSetting { key: key.into(), value: v.to_string(), reason: reason.into() }
+fn bad(key: &str, v: Real, reason: &str) -> SimulationError {
+    SimulationError::BadSetting { key: key.into(), value: space_robot::error::short_number(v), reason: reason.into() }
 }
 
 /// Applies `modes` to the world: locked joints get the implicit spring to θ_lock.
@@ -125,7 +128,7 @@ fn steps_per_sample(sc: &Scenario, settings: StepSettings) -> Result<u64, Simula
         return Err(bad("--dt", settings.dt, &format!("must divide sample_interval = {} s into whole steps", sc.sample_interval)));
     }
     if settings.substeps == 0 {
-        return Err(bad("--substeps", 0, "must be at least 1"));
+        return Err(bad("--substeps", 0.0, "must be at least 1"));
     }
     let work = (sc.n_samples() as Real - 1.0) * per_sample.round() * settings.substeps as Real;
     if work > settings.max_steps as Real {

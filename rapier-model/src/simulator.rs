@@ -5,7 +5,7 @@ use space_robot::scenario::StageParams;
 use space_robot::simulator::{AgreementTolerances, Simulator};
 use space_robot::{Model, Scenario};
 
-use crate::simulate::{RapierModel, StepSettings, simulate};
+use crate::simulate::{MAX_DEFAULT_STEP, RapierModel, STABILITY_MARGIN, StepSettings, simulate};
 
 /// The Rapier model with its step.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
@@ -48,6 +48,26 @@ impl Simulator for RapierSimulator {
     fn run(&self, scenario: &Scenario, stage: &StageParams, progress: &dyn Progress) -> Result<RunOutput, SimulationError> {
         let rm = RapierModel::new(scenario);
         let settings = self.settings(&rm.model, stage);
-        simulate(&rm, stage, settings, progress)
+        simulate(&rm, stage, settings, progress).map_err(|e| self.blame_default_step(e, &rm.model, settings.dt))
+    }
+}
+
+impl RapierSimulator {
+    /// A step refused that no `--dt` gave is the scenario's: the default step
+    /// ([`StepSettings::for_stage`]) is set by `tip_pid.kd` (the stability limit) when it is
+    /// under [`MAX_DEFAULT_STEP`], else it is 1 ms and the work is the `duration`'s.
+    fn blame_default_step(&self, e: SimulationError, m: &Model, dt: f64) -> SimulationError {
+        match e {
+            SimulationError::BadSetting { key, value, reason } if key == "--dt" && self.dt.is_none() => {
+                let (key, v, why) = if dt < MAX_DEFAULT_STEP {
+                    ("tip_pid.kd", m.controller.pid.kd, format!("{STABILITY_MARGIN} × the stability limit 2 m_eff/K_D"))
+                } else {
+                    ("duration", m.scenario.duration, "the longest default".to_string())
+                };
+                let reason = format!("sets Rapier's default step to {value} s ({why}), which {reason}");
+                SimulationError::BadSetting { key: key.into(), value: space_robot::error::short_number(v), reason }
+            }
+            e => e,
+        }
     }
 }

@@ -81,6 +81,29 @@ pub fn short_value(text: &str) -> String {
     }
 }
 
+/// A number as an error line shows it: as written when short, else to five significant
+/// digits (`0.003`, `2.3817e-12`, `1e12`).
+///
+/// ```
+/// use space_robot::error::short_number;
+/// assert_eq!(short_number(0.003), "0.003");
+/// assert_eq!(short_number(0.0000000000023816581915951365), "2.3817e-12");
+/// assert_eq!(short_number(1e12), "1e12");
+/// ```
+pub fn short_number(x: f64) -> String {
+    let plain = x.to_string();
+    let sci = format!("{x:e}");
+    if plain.len() <= 10 {
+        return plain;
+    }
+    if sci.len() <= 10 {
+        return sci;
+    }
+    let s = format!("{x:.4e}");
+    let (mantissa, exponent) = s.split_once('e').unwrap_or((&s, "0"));
+    format!("{}e{exponent}", mantissa.trim_end_matches('0').trim_end_matches('.'))
+}
+
 fn key_prefix(key: &str) -> String {
     if key.is_empty() { String::new() } else { format!("{key}: ") }
 }
@@ -128,6 +151,12 @@ pub enum TrajectoryError {
     /// No header or no rows.
     #[error("no samples: a header line and at least one row are needed")]
     Empty,
+    /// One row only: no motion between samples to audit or judge.
+    #[error("one sample only (t = {t} s): at least two are needed, there is no motion between samples to audit")]
+    OneSample {
+        /// Its time, s.
+        t: f64,
+    },
     /// Not well-formed CSV (e.g. a row with more or fewer fields than the header).
     #[error("line {line}: {reason}")]
     Malformed {

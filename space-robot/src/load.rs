@@ -37,6 +37,11 @@ impl Scenario {
     /// Parses TOML text and validates it within `limits`. A parse error names the key path
     /// (e.g. `base.size[2]`), the line and the column.
     pub fn from_toml_str_with(text: &str, limits: &Limits) -> Result<Self, ScenarioError> {
+        let max = crate::scenario::MAX_FILE_BYTES;
+        if text.len() as u64 > max {
+            let (key, value) = ("the scenario text".to_string(), format!("{} bytes", text.len()));
+            return Err(ScenarioError::Invalid { key, value, reason: format!("a scenario is at most {max} bytes (1 MiB), as a file is") });
+        }
         let parse_error = |e: toml::de::Error, key: String| ScenarioError::Parse {
             key,
             message: e.message().to_string(),

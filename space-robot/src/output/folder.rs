@@ -53,6 +53,9 @@ fn locate(dir: &Path, owned: Owned) -> Result<(PathBuf, bool), OutputError> {
     if dir.as_os_str() == "-" {
         return not_a_folder("standard output");
     }
+    if ends_in_dots(dir) {
+        return not_a_folder("a path ending in `.` or `..` (name the folder itself: it is renamed)");
+    }
     let (target, meta) = follow_links(dir)?;
     let Some(meta) = meta else {
         check_parents(&target)?;
@@ -71,6 +74,16 @@ fn locate(dir: &Path, owned: Owned) -> Result<(PathBuf, bool), OutputError> {
     }
     check_contents(dir, &target, Path::new(""), owned)?;
     Ok((target, true))
+}
+
+/// Whether `dir`'s last name, as written, is `.` or `..`: such a path cannot be renamed, so
+/// the folder it means can never be swapped in (`out/.`, `out/x/..`).
+fn ends_in_dots(dir: &Path) -> bool {
+    use std::os::unix::ffi::OsStrExt;
+    let bytes = dir.as_os_str().as_bytes();
+    let trimmed = &bytes[..bytes.iter().rposition(|&b| b != b'/').map_or(0, |i| i + 1)];
+    let last = trimmed.rsplit(|&b| b == b'/').next().unwrap_or(b"");
+    last == b"." || last == b".."
 }
 
 /// Refuses the first entry below `root/rel` that `owned` does not accept.

@@ -49,6 +49,12 @@ pub struct Limits {
     /// unresolved, so a trajectory whose bodies leap far between samples ends in bounded
     /// time. Key `search`.
     pub max_search_evaluations: u64,
+    /// Farthest the base may move between two samples of an audited run and the interval
+    /// still be searched, m; default 1 000 (a scenario's whole scene lies within ±1 km, and a
+    /// space robot's base moves millimetres a sample). An interval across a longer leap is a
+    /// coarse span, not certified, at once: the search across it would cost about
+    /// leap / clearance evaluations for a motion no file represents. Key `leap`.
+    pub max_leap: u64,
 }
 
 impl Default for Limits {
@@ -60,13 +66,14 @@ impl Default for Limits {
             max_steps: 50_000_000,
             max_rhs_per_second: DEFAULT_RHS_PER_SECOND,
             max_search_evaluations: DEFAULT_SEARCH_EVALUATIONS,
+            max_leap: 1_000,
         }
     }
 }
 
 impl Limits {
     /// Raises (or lowers) one budget from `KEY=VALUE` (`samples`, `links`, `vertices`,
-    /// `steps`, `rhs`, `search`).
+    /// `steps`, `rhs`, `search`, `leap`).
     pub fn set(&mut self, spec: &str) -> Result<(), ScenarioError> {
         let bad = |reason: &str| ScenarioError::invalid("--limit", spec, reason);
         let (key, value) = spec.split_once('=').ok_or_else(|| bad("expected KEY=VALUE, e.g. samples=500000"))?;
@@ -82,7 +89,8 @@ impl Limits {
             "steps" => self.max_steps = v,
             "rhs" => self.max_rhs_per_second = v,
             "search" => self.max_search_evaluations = v,
-            _ => return Err(bad("KEY must be one of samples, links, vertices, steps, rhs, search")),
+            "leap" => self.max_leap = v,
+            _ => return Err(bad("KEY must be one of samples, links, vertices, steps, rhs, search, leap")),
         }
         Ok(())
     }

@@ -40,6 +40,8 @@ pub(super) fn header_names(head: &csv::ByteRecord) -> Result<Vec<String>, Trajec
 struct Columns<'a> {
     names: &'a [String],
     opts: &'a ReadOptions,
+    /// The file's columns found so far, each with the one of ours it is read as.
+    used: std::cell::RefCell<Vec<(usize, String)>>,
 }
 
 impl Columns<'_> {
@@ -60,6 +62,16 @@ impl Columns<'_> {
         let first = hits.next();
         if hits.next().is_some() {
             return Err(TrajectoryError::DuplicateColumn { column: theirs });
+        }
+        if let Some(i) = first {
+            let mut used = self.used.borrow_mut();
+            if let Some((_, other)) = used.iter().find(|(j, o)| *j == i && o != ours) {
+                return Err(TrajectoryError::ColumnMap {
+                    key: format!("{ours}={theirs}"),
+                    reason: format!("the file's column {theirs} is already read as {other}: each of our columns needs a column of its own"),
+                });
+            }
+            used.push((i, ours.to_string()));
         }
         Ok(first)
     }
@@ -103,7 +115,7 @@ impl Layout {
                 reason: format!("not one of our columns (t, base_x, base_y, base_angle, q1…q{n}, tip_x, …, clearance_{n_obstacles})"),
             });
         }
-        let c = Columns { names: &names, opts };
+        let c = Columns { names: &names, opts, used: Default::default() };
         let mut pose = vec![c.need("t")?, c.need("base_x")?, c.need("base_y")?, c.need("base_angle")?];
         for i in 1..=n {
             pose.push(c.need(&format!("q{i}"))?);
