@@ -6,6 +6,7 @@
 mod common;
 
 mod a_leaping_trajectory_is_audited_in_bounded_time;
+mod a_touching_pair_is_a_contact_found_at_once;
 mod an_obstacle_faster_than_the_samples_is_seen;
 mod audit_between_samples;
 mod audit_exact;

@@ -94,8 +94,9 @@ pub(crate) fn vector(name: &str, obj: &Bound<'_, PyAny>, n: usize, limit: f64) -
     }
     let shape: Vec<usize> = arr.getattr("shape")?.extract()?;
     if shape != [n] {
-        let shown = shape.iter().map(|d| format!("{d},")).collect::<String>();
-        return Err(value_error(format!("{name}: shape ({shown}), expected ({n},)")));
+        let dims: Vec<String> = shape.iter().map(usize::to_string).collect();
+        let shown = if dims.len() == 1 { format!("({},)", dims[0]) } else { format!("({})", dims.join(", ")) };
+        return Err(value_error(format!("{name}: shape {shown}, expected ({n},)")));
     }
     let a: PyArrayLike1<'_, f64, AllowTypeChange> = arr.extract()?;
     let v = a.as_array().to_vec();

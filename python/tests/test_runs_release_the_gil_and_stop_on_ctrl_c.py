@@ -74,6 +74,15 @@ CHILD = textwrap.dedent(
     try:
         if what == "simulate":
             xcheck.simulate(None, model="rigid", stage="I", integrator="rk4", dt=2e-6, limits={"steps": 10**9})
+        elif what == "audit":
+            # The attack's file: the base leaping +-999 km every 1 ms, searched between its
+            # samples (leaps allowed past the default coarse-span limit): seconds of search.
+            import numpy as np
+            n = 60_001
+            base = np.zeros((n, 3))
+            base[:, 0] = np.where(np.arange(n) % 2 == 1, 9.99e5, -9.99e5)
+            q = np.tile(np.radians([10.0, 30.0, 30.0, -30.0, -30.0, -30.0]), (n, 1))
+            xcheck.audit(None, np.arange(n) * 1e-3, base, q, limits={"leap": 10**7})
         elif what == "compare":
             xcheck.compare(None, models=["rigid", "bondgraph"], integrator="rk4", dt=2e-6, limits={"steps": 10**9})
         else:
@@ -86,7 +95,7 @@ CHILD = textwrap.dedent(
 )
 
 
-@pytest.mark.parametrize("what", ["simulate", "compare", "sweep"])
+@pytest.mark.parametrize("what", ["simulate", "compare", "sweep", "audit"])
 def test_ctrl_c_stops_a_long_run_within_a_second_leaving_no_temporary_file(what, tmp_path):
     root = HERE.parents[1]
     out = tmp_path / "campaign"
@@ -105,6 +114,7 @@ def test_ctrl_c_stops_a_long_run_within_a_second_leaving_no_temporary_file(what,
     line = p.stdout.readline().strip()
     p.wait(timeout=30)
     assert p.returncode == 42 and line.startswith("interrupted"), (line, p.stderr.read())
-    assert float(line.split()[1]) - sent < 1.0
+    # The audit's search checks the flag at every evaluation: half a second at most.
+    assert float(line.split()[1]) - sent < (0.5 if what == "audit" else 1.0)
     left = [q for q in tmp_path.rglob("*") if q.name.startswith(".partial-")]
     assert not left, left

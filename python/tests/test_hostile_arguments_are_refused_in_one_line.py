@@ -1,0 +1,134 @@
+"""What the attack on the wheel found refused with pyo3's or NumPy's wording, silently
+converted, or refused late, is refused up front in one line naming the argument and value."""
+
+import time
+
+import numpy as np
+import pytest
+
+import xcheck
+
+
+def _one_line(e):
+    assert "\n" not in str(e), str(e)
+    return str(e)
+
+
+@pytest.mark.parametrize("links", [-6, 2**70, 1.5, True, "6"])
+def test_a_link_count_that_is_not_a_whole_number_is_a_scenario_error_naming_it(links):
+    with pytest.raises(xcheck.ScenarioError, match=r"links = ") as e:
+        xcheck.Scenario.paper(links=links)
+    _one_line(e.value)
+
+
+@pytest.mark.parametrize("substeps", [-1, 0, 2**70, 2.5, False])
+def test_substeps_that_are_not_a_whole_number_from_one_are_named(substeps):
+    for call in (
+        lambda: xcheck.simulate(None, model="rapier", substeps=substeps),
+        lambda: xcheck.compare(None, substeps=substeps),
+    ):
+        with pytest.raises(ValueError, match=r"substeps = ") as e:
+            call()
+        assert not isinstance(e.value, OverflowError)
+        _one_line(e.value)
+
+
+def _state():
+    c = xcheck.Controller(xcheck.Scenario.paper())
+    base, q = c.initial_state()
+    return c, np.asarray(base, dtype=float), np.asarray(q, dtype=float)
+
+
+@pytest.mark.parametrize(
+    "out, words",
+    [
+        (np.zeros(6, dtype=np.float32), "float32"),
+        (np.zeros(6).reshape(2, 3), "(2, 3)"),
+        (np.zeros(12)[::2], "non-contiguous"),
+        ("nope", "str"),
+    ],
+)
+def test_an_unusable_out_array_is_named_in_one_line(out, words):
+    c, base, q = _state()
+    with pytest.raises(ValueError, match=r"^out: must be a writable contiguous float64 array") as e:
+        c.torques(0.0, base, np.zeros(3), q, np.zeros(6), out=out)
+    assert words in _one_line(e.value)
+
+
+def test_a_read_only_out_array_is_refused_and_left_unchanged():
+    c, base, q = _state()
+    out = np.full(6, 7.0)
+    out.flags.writeable = False
+    with pytest.raises(ValueError, match="read-only"):
+        c.torques(0.0, base, np.zeros(3), q, np.zeros(6), out=out)
+    assert (out == 7.0).all()
+
+
+def test_a_two_dimensional_state_is_named_in_one_line():
+    c, base, q = _state()
+    with pytest.raises(ValueError, match=r"^q: shape \(2, 6\), expected \(6,\)$") as e:
+        c.torques(0.0, base, np.zeros(3), np.tile(q, (2, 1)), np.zeros(6))
+    _one_line(e.value)
+
+
+@pytest.mark.parametrize("bad", [np.zeros(6, dtype=complex), np.ma.masked_array(np.zeros(6), mask=[0, 1, 0, 0, 0, 0])])
+def test_complex_and_masked_states_are_refused_not_cut(bad):
+    c, base, q = _state()
+    with pytest.raises(ValueError, match=r"^qdot: ") as e:
+        c.torques(0.0, base, np.zeros(3), q, bad)
+    _one_line(e.value)
+    with pytest.raises(ValueError, match=r"^q: "):
+        xcheck.dynamics.mass_matrix(xcheck.Scenario.paper(), base, bad)
+
+
+@pytest.mark.parametrize("where, value", [("qdot", 1e308), ("q", 1e300), ("base_velocity", -1e7)])
+def test_the_controller_holds_its_state_to_the_readers_bounds(where, value):
+    # The bounds `audit` holds a file's poses and rates to (1e6 m, rad, m/s, rad/s): a torque
+    # is never -inf, nor a state of 1e300 rad accepted.
+    c, base, q = _state()
+    args = {"base": base, "base_velocity": np.zeros(3), "q": q.copy(), "qdot": np.zeros(6)}
+    args[where] = args[where].copy()
+    args[where][0] = value
+    with pytest.raises(ValueError, match=rf"^{where}\[0\] = .*beyond the limit"):
+        c.torques(0.0, args["base"], args["base_velocity"], args["q"], args["qdot"])
+
+
+def _arrays(rows):
+    t = np.arange(rows) * 0.01
+    base = np.zeros((rows, 3))
+    q = np.tile(np.radians([10.0, 30.0, 30.0, -30.0, -30.0, -30.0]), (rows, 1))
+    return t, base, q
+
+
+@pytest.mark.parametrize(
+    "mutate, name",
+    [
+        (lambda t, b, q: (t, b.astype(complex), q), "base"),
+        (lambda t, b, q: (t, b, np.ma.masked_array(q, mask=np.zeros_like(q))), "q"),
+    ],
+)
+def test_audit_refuses_complex_and_masked_arrays(mutate, name):
+    with pytest.raises(ValueError, match=rf"^{name}: ") as e:
+        xcheck.audit(None, *mutate(*_arrays(10)))
+    _one_line(e.value)
+
+
+def test_audit_refuses_one_row_it_cannot_audit_between():
+    with pytest.raises(ValueError, match="at least two"):
+        xcheck.audit(None, *_arrays(1))
+
+
+def test_an_array_past_the_row_limit_is_refused_from_its_shape_at_once():
+    t, base, q = _arrays(2_000_001)
+    t0 = time.perf_counter()
+    with pytest.raises(ValueError, match=r"2000001 samples, more than the audit reads \(2000000"):
+        xcheck.audit(None, t, base, q)
+    assert time.perf_counter() - t0 < 1.0
+
+
+def test_a_scenario_text_past_the_file_limit_is_refused_before_parsing():
+    text = xcheck.Scenario.paper().to_toml() + "#" * (2 << 20) + "\n"
+    t0 = time.perf_counter()
+    with pytest.raises(xcheck.ScenarioError, match=r"1048576 bytes"):
+        xcheck.Scenario.from_toml(text)
+    assert time.perf_counter() - t0 < 0.5
