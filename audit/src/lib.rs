@@ -71,7 +71,8 @@
 //! # Input, streamed
 //!
 //! Any tool's trajectory: only the poses are needed ([`space_robot::trajectory`]); our
-//! derived columns, when present, are checked against them ([`ColumnCheck`]). Times must
+//! derived columns, when present, are checked against them ([`ColumnCheck`]), for information
+//! only: the verdict is the poses' alone. Times must
 //! increase. [`StreamingAudit`] holds two samples at a time; [`audit_reader`] parses on one
 //! thread and audits the obstacle and the self pairs on two more.
 //!

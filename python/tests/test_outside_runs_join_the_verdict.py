@@ -38,13 +38,19 @@ def test_a_trajectory_of_the_rigid_model_agrees_with_it_exactly_and_its_momentum
 def test_arrays_with_rates_have_their_momentum_judged_and_match_the_command_line(tmp_path):
     s = _short()
     rigid = xcheck.simulate(s, model="rigid", stage="I")
-    t, base, q = rigid.t, rigid.base, rigid.q
+    # The robot at its initial pose drifting rigidly at 0.1 m/s, its rates those of its
+    # poses: P = 206 kg x 0.1 m/s.
+    t = rigid.t
+    base = np.tile(rigid.base[0], (len(t), 1))
+    base[:, 0] += 0.1 * t
+    q = np.tile(rigid.q[0], (len(t), 1))
     velocity = np.zeros((len(t), 9))
-    velocity[:, 0] = 0.1  # the base drifting at 0.1 m/s: P = 206 kg x 0.1 m/s
+    velocity[:, 0] = 0.1
     arrays = {"t": t, "base": base, "q": q, "velocity": velocity}
     report = xcheck.compare(s, models=["rigid"], external={"ext@I": arrays})
     run = next(r for r in json.loads(report.to_json())["stages"][0]["runs"] if r["model"] == "ext")
-    linear = run["conservation"][0]
+    rates, linear = (next(c for c in run["conservation"] if c["name"].startswith(k)) for k in ("rates agree", "linear momentum"))
+    assert rates["pass"] and rates["value"] < 1e-9, rates
     assert "not_judged" not in linear and abs(linear["value"] - 20.6) < 1e-9 and not linear["pass"]
     assert not report.agree and report.exit_code == 1
     # The same run as a file, through the command line: the same verdict and criteria.
