@@ -120,18 +120,29 @@ fn momentum_is_judged_from_the_rate_columns() {
         let t = k as f64 * 0.01;
         csv += &format!("{t},{},0,0,{q0},0.1,0,0,0,0,0,0,0,0\n", 0.1 * t);
     }
-    let path = dir.path().join("drift.csv");
-    std::fs::write(&path, csv).unwrap();
-    let with = format!("drift={}", s(&path));
-    let (code, err, doc) = compare(dir.path(), &sc, &["--with", &with]);
-    assert_eq!(code, 1, "it departs from the rigid run and drifts: {err}");
-    let run = doc["stages"][0]["runs"].as_array().unwrap().iter().find(|r| r["model"] == "drift").unwrap();
+    let doc = compared_with(dir.path(), &sc, "drift", csv);
+    let run = run_of(&doc, "drift");
     let rates = criterion(run, "rates agree with poses");
     assert!(rates["pass"] == true && rates["value"].as_f64().unwrap() < 1e-9, "the rates are the poses': {rates}");
     let linear = criterion(run, "linear momentum");
     assert_eq!(linear["not_judged"], serde_json::Value::Null, "{linear}");
     assert!((linear["value"].as_f64().unwrap() - 20.6).abs() < 1e-9, "{linear}");
     assert_eq!(linear["pass"], false);
+}
+
+/// `compare` of the short stage with `csv` as the outside run `name`, which departs from the
+/// rigid run (exit 1): report.json.
+fn compared_with(dir: &Path, sc: &Path, name: &str, csv: String) -> serde_json::Value {
+    let path = dir.join(format!("{name}.csv"));
+    std::fs::write(&path, csv).unwrap();
+    let (code, err, doc) = compare(dir, sc, &["--with", &format!("{name}={}", s(&path))]);
+    assert_eq!(code, 1, "{err}");
+    doc
+}
+
+/// The run of `model` in report.json's first stage.
+fn run_of<'a>(doc: &'a serde_json::Value, model: &str) -> &'a serde_json::Value {
+    doc["stages"][0]["runs"].as_array().unwrap().iter().find(|r| r["model"] == model).unwrap()
 }
 
 /// The run's conservation criterion whose name starts with `name`.
@@ -148,12 +159,8 @@ fn rates_that_are_not_the_poses_fail_their_criterion_and_leave_momentum_unjudged
     let mut csv = cut(&rigid_csv(dir.path(), &sc), 10, |_| true);
     csv = csv.replacen("q6\n", "q6,base_vx,base_vy,base_omega,dq1,dq2,dq3,dq4,dq5,dq6\n", 1);
     csv = csv.lines().enumerate().map(|(i, l)| if i == 0 { format!("{l}\n") } else { format!("{l},0,0,0,0,0,0,0,0,0\n") }).collect();
-    let path = dir.path().join("zero-rates.csv");
-    std::fs::write(&path, csv).unwrap();
-    let with = format!("zero={}", s(&path));
-    let (code, err, doc) = compare(dir.path(), &sc, &["--with", &with]);
-    assert_eq!(code, 1, "{err}");
-    let run = doc["stages"][0]["runs"].as_array().unwrap().iter().find(|r| r["model"] == "zero").unwrap();
+    let doc = compared_with(dir.path(), &sc, "zero", csv);
+    let run = run_of(&doc, "zero");
     let rates = criterion(run, "rates agree with poses");
     assert!(rates["pass"] == false && rates["value"].as_f64().unwrap() > 0.99, "{rates}");
     for name in ["linear momentum", "angular momentum"] {
