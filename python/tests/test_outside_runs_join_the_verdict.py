@@ -96,3 +96,20 @@ def test_the_mujoco_example_agrees_with_the_rigid_model_to_a_tenth_of_a_millimet
     assert all(v <= 1e-4 for v in found["tip_to_rigid_m"].values()), found
     assert found["agree"] is True and found["cli_agree"] is True and found["cli_exit_code"] == 0
     print(p.stdout)
+
+
+def test_a_contact_between_the_stage_samples_fails_compare_as_it_fails_audit():
+    """The outside run's collisions are judged on its own rows (1 ms here), not on the copy
+    resampled onto the stage's 10 ms grid: a 4 ms dip of joint 2 into the hexagon between
+    two stage samples fails both `audit` and `compare`."""
+    s = xcheck.Scenario.paper()
+    rigid = xcheck.simulate(s, model="rigid", stage="I")
+    t = np.arange(60_001) * 1e-3
+    base = np.column_stack([np.interp(t, rigid.t, rigid.base[:, k]) for k in range(3)])
+    q = np.column_stack([np.interp(t, rigid.t, rigid.q[:, k]) for k in range(6)])
+    q[(t >= 14.703 - 1e-9) & (t <= 14.707 + 1e-9), 1] += 0.15
+    assert xcheck.audit(s, t, base, q).exit_code == 1
+    report = xcheck.compare(s, models=["rigid"], stages="I", external={"me@I": {"t": t, "base": base, "q": q}})
+    assert report.exit_code == 1
+    run = next(r for r in json.loads(report.to_json())["stages"][0]["runs"] if r["model"] == "me")
+    assert run["audit"]["samples"] == 60_001 and not run["audit"]["certified_clear"], run["audit"]["samples"]
