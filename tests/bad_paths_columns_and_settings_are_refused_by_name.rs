@@ -46,16 +46,18 @@ fn an_output_folder_ending_in_a_dot_is_refused_before_anything_runs() {
 #[test]
 fn a_tip_gain_that_sets_rapiers_step_is_named_not_a_dt_never_given() {
     let dir = tempfile::tempdir().unwrap();
-    let mut sc = Scenario::paper();
-    sc.tip_pid.kd = 1e12;
-    let path = dir.path().join("stiff.toml");
-    std::fs::write(&path, sc.to_toml_string()).unwrap();
-    let (code, _, err) = codes_and_text(&["simulate", "--quiet", "--model", "rapier", "--scenario", s(&path), "--out", "-"]);
-    assert_eq!(code, 2, "{err}");
-    let line = err.lines().find(|l| l.contains("error")).unwrap_or(&err);
-    assert!(line.contains("tip_pid.kd = 1e12") && !line.contains("--dt ="), "{err}");
-    // The step in a short form, not 0.0000000000023816581915951365.
-    assert!(line.contains("e-12 s") && !line.contains("0.00000"), "{err}");
+    for (kd, shown) in [(1e12, "1e12"), (1e9, "1e9")] {
+        let mut sc = Scenario::paper();
+        sc.tip_pid.kd = kd;
+        let path = dir.path().join("stiff.toml");
+        std::fs::write(&path, sc.to_toml_string()).unwrap();
+        let (code, _, err) = codes_and_text(&["simulate", "--quiet", "--model", "rapier", "--scenario", s(&path), "--out", "-"]);
+        assert_eq!(code, 2, "{err}");
+        let line = err.lines().find(|l| l.contains("error")).unwrap_or(&err);
+        assert!(line.contains(&format!("tip_pid.kd = {shown}:")) && !line.contains("--dt ="), "{err}");
+        // The step in a short form, not 0.0000000000023816581915951365.
+        assert!(line.contains("default step to 2.38") && !line.contains("0.00000"), "{err}");
+    }
 }
 
 #[test]
@@ -63,9 +65,11 @@ fn a_column_map_reading_one_column_twice_or_naming_ours_twice_is_refused() {
     let dir = tempfile::tempdir().unwrap();
     let file = dir.path().join("run.csv");
     std::fs::write(&file, "t,base_x,base_y,base_angle,q1,q2,q3,q4,q5,q6\n0,0,0,0,0,0,0,0,0,0\n0.01,0,0,0,0,0,0,0,0,0\n").unwrap();
-    let (code, _, err) = codes_and_text(&["audit", "--quiet", s(&file), "--column", "q1=q2"]);
-    assert_eq!(code, 2, "{err}");
-    assert!(err.contains("q2") && err.contains("already read as"), "{err}");
+    for (map, both) in [("q1=q2", "both q1 and q2"), ("t=q1", "both t and q1")] {
+        let (code, _, err) = codes_and_text(&["audit", "--quiet", s(&file), "--column", map]);
+        assert_eq!(code, 2, "{err}");
+        assert!(err.contains(&format!("column map `{map}`")) && err.contains(both), "{err}");
+    }
     let (code, _, err) = codes_and_text(&["audit", "--quiet", s(&file), "--column", "q1=q1", "--column", "q1=q3"]);
     assert_eq!(code, 2, "{err}");
     assert!(err.contains("--column q1=q3") && err.contains("mapped already"), "{err}");

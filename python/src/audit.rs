@@ -70,7 +70,7 @@ fn check(t: &ArrayView1<f64>, base: &ArrayView2<f64>, q: &ArrayView2<f64>, n: us
             q.dim()
         )));
     }
-    let bad = |what: String, v: f64, why: &str| Err(value_error(format!("{what} = {v}: {why}")));
+    let bad = |what: String, v: f64, why: &str| Err(value_error(format!("{what} = {}: {why}", space_robot::error::short_number(v))));
     let mut previous = f64::NEG_INFINITY;
     for i in 0..rows {
         let ti = t[i];

@@ -111,6 +111,7 @@ impl Controller {
     ) -> PyResult<Bound<'py, PyArray1<f64>>> {
         let n = self.robot.n;
         if !t.is_finite() || t.abs() > TIME_LIMIT {
+            let t = space_robot::error::short_number(t);
             return Err(value_error(format!("t = {t}: not a finite number within ±{TIME_LIMIT:e} s")));
         }
         if let Some((t0, _)) = self.last

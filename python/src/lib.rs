@@ -19,6 +19,7 @@ use std::time::Duration;
 use numpy::{AllowTypeChange, PyArrayLike1};
 use pyo3::exceptions::{PyKeyboardInterrupt, PyOSError, PyRuntimeError, PyValueError};
 use pyo3::prelude::*;
+use space_robot::error::short_number;
 
 mod audit;
 mod cli;
@@ -104,7 +105,7 @@ pub(crate) fn vector(name: &str, obj: &Bound<'_, PyAny>, n: usize, limit: f64) -
         return Err(value_error(format!("{name}[{i}] = {}: not a finite number", v[i])));
     }
     if let Some(i) = v.iter().position(|x| x.abs() > limit) {
-        return Err(value_error(format!("{name}[{i}] = {:e}: beyond the limit ±{limit:e}", v[i])));
+        return Err(value_error(format!("{name}[{i}] = {}: beyond the limit ±{limit:e}", short_number(v[i]))));
     }
     Ok(v)
 }

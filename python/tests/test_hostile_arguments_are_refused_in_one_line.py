@@ -132,3 +132,30 @@ def test_a_scenario_text_past_the_file_limit_is_refused_before_parsing():
     with pytest.raises(xcheck.ScenarioError, match=r"1048576 bytes"):
         xcheck.Scenario.from_toml(text)
     assert time.perf_counter() - t0 < 0.5
+
+
+@pytest.mark.parametrize(
+    "mutate, name",
+    [
+        (lambda t, b, q: (t, b, q.astype(complex) + 0.15j), "q"),
+        (lambda t, b, q: (t, np.ma.masked_array(b), q), "base"),
+    ],
+)
+def test_compare_refuses_complex_and_masked_outside_arrays(mutate, name):
+    # The attack's complex q hid its dip in the imaginary part, which a float conversion cut
+    # off: the run was certified clear where audit refused the arrays.
+    t, base, q = mutate(*_arrays(301))
+    with pytest.raises(ValueError, match=rf"^external\['me'\]: {name}: ") as e:
+        xcheck.compare(None, models=["rigid"], stages="I", external={"me@I": {"t": t, "base": base, "q": q}})
+    _one_line(e.value)
+
+
+def test_long_numbers_in_messages_are_short():
+    c, base, q = _state()
+    with pytest.raises(ValueError, match=r"^t = 1e300: ") as e:
+        c.torques(1e300, base, np.zeros(3), q, np.zeros(6))
+    t, b, q2 = _arrays(2)
+    q2[0, 0] = 1e300
+    with pytest.raises(ValueError, match=r"q\[0, 0\] = 1e300: beyond"):
+        xcheck.audit(None, t, b, q2)
+    assert len(str(e.value)) < 100

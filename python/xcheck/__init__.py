@@ -245,8 +245,9 @@ def simulate(
     )
 
 
-def _float_array(name: str, a: Any, ndim: int) -> _np.ndarray:
-    # A mask would be dropped and an imaginary part cut off without a word: refused instead.
+def _real_array(name: str, a: Any) -> _np.ndarray:
+    """``a`` as float64, refusing what a conversion would lose without a word: a mask (it
+    would be ignored) and an imaginary part (it would be cut off)."""
     if isinstance(a, _np.ma.MaskedArray):
         raise ValueError(f"{name}: a masked array (its mask would be ignored): pass a.filled(...) or drop the masked rows")
     try:
@@ -255,7 +256,11 @@ def _float_array(name: str, a: Any, ndim: int) -> _np.ndarray:
         raise ValueError(f"{name}: not an array of numbers ({str(e).splitlines()[0]})") from None
     if raw.dtype.kind not in "iuf":
         raise ValueError(f"{name}: values of dtype {raw.dtype} (expected real numbers: float or int)")
-    arr = raw.astype(_np.float64, copy=False)
+    return raw.astype(_np.float64, copy=False)
+
+
+def _float_array(name: str, a: Any, ndim: int) -> _np.ndarray:
+    arr = _real_array(name, a)
     if arr.ndim != ndim:
         want = "(N,)" if ndim == 1 else "(N, 3)" if name == "base" else "(N, n)"
         raise ValueError(f"{name}: shape {arr.shape}, expected {want}")
@@ -526,14 +531,14 @@ def write_run_csv(path: str, t: Any, base: Any, q: Any, velocity: Any = None) ->
     """Another engine's run as a CSV that ``xcheck audit`` and ``xcheck compare --with``
     read (docs/model.md section 10.1): ``t`` (N,), ``base`` (N, 3), ``q`` (N, n) and, when
     given, ``velocity`` (N, n + 3) as the rate columns; every float to its last digit."""
-    t, base, q = (_np.asarray(a, dtype=float) for a in (t, base, q))
+    t, base, q = (_real_array(k, a) for k, a in (("t", t), ("base", base), ("q", q)))
     n = q.shape[1] if q.ndim == 2 else -1
     if t.ndim != 1 or base.shape != (t.shape[0], 3) or q.ndim != 2 or q.shape[0] != t.shape[0]:
         raise ValueError(f"shapes t {t.shape}, base {base.shape}, q {q.shape}; expected (N,), (N, 3), (N, n)")
     columns = [t[:, None], base, q]
     header = ["t", "base_x", "base_y", "base_angle"] + [f"q{j}" for j in range(1, n + 1)]
     if velocity is not None:
-        v = _np.asarray(velocity, dtype=float)
+        v = _real_array("velocity", velocity)
         if v.shape != (t.shape[0], n + 3):
             raise ValueError(f"velocity shape {v.shape}, expected ({t.shape[0]}, {n + 3})")
         columns.append(v)

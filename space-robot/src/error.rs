@@ -81,22 +81,26 @@ pub fn short_value(text: &str) -> String {
     }
 }
 
-/// A number as an error line shows it: as written when short, else to five significant
-/// digits (`0.003`, `2.3817e-12`, `1e12`).
+/// A number as an error line shows it: in plain decimals when that is short and not longer
+/// than the scientific form, else scientific, to five significant digits at most
+/// (`0.003`, `2000`, `1e9`, `2.3817e-12`).
 ///
 /// ```
 /// use space_robot::error::short_number;
 /// assert_eq!(short_number(0.003), "0.003");
+/// assert_eq!(short_number(2000.0), "2000");
+/// assert_eq!(short_number(1e9), "1e9");
+/// assert_eq!(short_number(1e300), "1e300");
 /// assert_eq!(short_number(0.0000000000023816581915951365), "2.3817e-12");
-/// assert_eq!(short_number(1e12), "1e12");
+/// assert_eq!(short_number(f64::INFINITY), "inf");
 /// ```
 pub fn short_number(x: f64) -> String {
     let plain = x.to_string();
     let sci = format!("{x:e}");
-    if plain.len() <= 10 {
+    if plain.len() <= 6 || plain.len() <= sci.len() {
         return plain;
     }
-    if sci.len() <= 10 {
+    if sci.len() <= 12 {
         return sci;
     }
     let s = format!("{x:.4e}");

@@ -16,7 +16,8 @@ fn in_range(key: &str, v: Real, lo: Real, hi: Real, unit: &str) -> Result {
     if v.is_finite() && v >= lo && v <= hi {
         Ok(())
     } else {
-        Err(ScenarioError::invalid(key, v, format!("must be a finite number in [{lo:e}, {hi:e}] {unit}")))
+        let bound = |x: Real| if x == 0.0 { "0".to_string() } else { format!("{x:e}") };
+        Err(ScenarioError::invalid(key, v, format!("must be a finite number in [{}, {}] {unit}", bound(lo), bound(hi))))
     }
 }
 

@@ -66,9 +66,13 @@ impl Columns<'_> {
         if let Some(i) = first {
             let mut used = self.used.borrow_mut();
             if let Some((_, other)) = used.iter().find(|(j, o)| *j == i && o != ours) {
+                // The entry the user gave (one of the two is mapped; the other reads its own name).
+                let given = [ours, other.as_str()].into_iter().find(|k| self.opts.columns.contains_key(*k)).unwrap_or(ours);
                 return Err(TrajectoryError::ColumnMap {
-                    key: format!("{ours}={theirs}"),
-                    reason: format!("the file's column {theirs} is already read as {other}: each of our columns needs a column of its own"),
+                    key: format!("{given}={theirs}"),
+                    reason: format!(
+                        "the file's column {theirs} would be read as both {other} and {ours}: each of our columns needs a column of its own"
+                    ),
                 });
             }
             used.push((i, ours.to_string()));
