@@ -3,7 +3,7 @@
 
 use std::path::PathBuf;
 
-use clap::{Args, ValueEnum};
+use clap::Args;
 use space_robot::Scenario;
 
 use crate::context::Ctx;
@@ -68,25 +68,19 @@ impl ColumnArgs {
     }
 }
 
-/// The ODE models' integrators.
-#[derive(Clone, Copy, ValueEnum, PartialEq, Eq, Debug)]
-pub enum IntegratorKind {
-    /// Adaptive BDF (stiff; default).
-    Bdf,
-    /// Adaptive ESDIRK3(4) (stiff).
-    Esdirk34,
-    /// Adaptive explicit Tsit5(4).
-    Tsit45,
-    /// Fixed-step RK4 (needs --dt).
-    Rk4,
+/// `--integrator`'s values: the judge's integrators by name, each with its help line.
+fn integrators() -> clap::builder::PossibleValuesParser {
+    clap::builder::PossibleValuesParser::new(
+        judge::Integrator::ALL.map(|(name, _, about)| clap::builder::PossibleValue::new(name).help(about)),
+    )
 }
 
 /// The solver knobs of `simulate` and `compare`.
 #[derive(Args, Clone)]
 pub struct SolverArgs {
     /// Integrator of the ODE models (the rigid model and the bond graph).
-    #[arg(long, value_enum, default_value_t = IntegratorKind::Bdf)]
-    pub integrator: IntegratorKind,
+    #[arg(long, value_parser = integrators(), default_value = "bdf")]
+    pub integrator: String,
     /// Step, s: RK4's fixed step (default 5e-6) or Rapier's time step (default 1e-3).
     /// Refused when nothing run takes it (an adaptive integrator without Rapier).
     #[arg(long)]
@@ -105,12 +99,8 @@ pub struct SolverArgs {
 impl SolverArgs {
     /// The knobs, for [`judge::Knobs::resolve`].
     pub fn knobs(&self) -> judge::Knobs {
-        let integrator = match self.integrator {
-            IntegratorKind::Bdf => judge::Integrator::Bdf,
-            IntegratorKind::Esdirk34 => judge::Integrator::Esdirk34,
-            IntegratorKind::Tsit45 => judge::Integrator::Tsit45,
-            IntegratorKind::Rk4 => judge::Integrator::Rk4,
-        };
+        // clap has checked the name against the same list.
+        let integrator = judge::Integrator::from_name(&self.integrator).unwrap_or_default();
         judge::Knobs { integrator, dt: self.dt, rtol: self.rtol, atol: self.atol, substeps: self.substeps }
     }
 }

@@ -18,7 +18,8 @@ struct Cli {
     /// Raise a work budget, KEY=VALUE: samples (rows per stage, default 200000), links
     /// (128), vertices (per obstacle polygon, 1000), steps (fixed steps per run, 5e7), rhs
     /// (right-hand-side evaluations of an adaptive run per simulated second, 2e6), search
-    /// (signed distances of the audit's search between samples, per kind of pair, 2^24).
+    /// (signed distances of the audit's search between samples, per kind of pair, 2^24), leap
+    /// (m the base may move between two audited samples and the interval be searched, 1000).
     #[arg(long = "limit", global = true, value_name = "KEY=VALUE")]
     limits: Vec<String>,
     /// No progress and no human-readable summary on stdout (errors still go to stderr).

@@ -52,6 +52,11 @@ impl Ctx {
         Provenance::new(&build_info(), scenario, self.args.clone())
     }
 
+    /// The application's environment of this invocation, telling `observer` of the work.
+    pub fn env<'a>(&'a self, observer: &'a dyn crate::app::Observer) -> crate::app::Env<'a> {
+        crate::app::Env { limits: *self.limits(), registry: self.registry(), observer, names: &crate::app::Names::FLAGS }
+    }
+
     /// Loads a scenario file within the budgets.
     pub fn load(&self, path: &Path) -> Result<Scenario, Failure> {
         Scenario::from_file_with(path, self.limits()).map_err(crate::exit::classed)

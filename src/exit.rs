@@ -48,6 +48,12 @@ pub fn classed<E: Classify + Into<anyhow::Error>>(e: E) -> Failure {
     }
 }
 
+/// The failure of an application error: a stage without a clear plan is a negative
+/// finding, the rest as their class says.
+pub fn failure(e: crate::app::AppError) -> Failure {
+    if e.is_negative() { Failure::Negative(e.into()) } else { classed(e) }
+}
+
 /// Prints a failure as one line on stderr (with its causes) and returns the exit code.
 pub fn code(result: Result<i32, Failure>) -> i32 {
     match result {

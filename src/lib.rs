@@ -1,12 +1,15 @@
-//! The `xcheck` command line as a library: [`run`] takes the arguments and returns the exit
-//! code, so the binary and the Python package's `xcheck.main` run the same code;
-//! [`run_with`] runs it with another model registry (a fourth model, in every command).
+//! The `xcheck` application and its command line: [`app`] has one typed function per
+//! command flow, which the command line here and the Python package only adapt; [`run`]
+//! takes the arguments and returns the exit code, so the binary and the Python package's
+//! `xcheck.main` run the same code; [`run_with`] runs it with another model registry (a
+//! fourth model, in every command).
 //!
-//! One module per command (`commands/`); what they share: the flags (`args`), the command
-//! line and its dispatch ([`cli`]), the context
-//! passed down instead of globals (`context`), the exit classes (`exit`), the paths
-//! (`paths`), the progress bars (`progress`).
+//! The command line: one module per command (`commands/`); what they share: the flags
+//! (`args`), the command line and its dispatch ([`cli`]), the context passed down instead of
+//! globals (`context`), the exit classes (`exit`), the paths (`paths`), the progress bars
+//! (`progress`, the command line's [`app::Observer`]).
 
+pub mod app;
 mod args;
 mod cli;
 mod commands;
@@ -17,6 +20,7 @@ mod progress;
 
 pub use cli::{command as cli_command, run, run_with};
 pub use context::build_info;
+pub use progress::{advance, time_style};
 
 /// Every JSON document's schema as pretty text, by file name (`report.schema.json`, …):
 /// the report's, the studies' and the campaign's (docs/schemas holds them).

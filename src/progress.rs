@@ -1,8 +1,13 @@
 //! Progress on a terminal: bars over simulated time and over a study's runs, drawn on
-//! stderr, hidden under `--quiet`.
+//! stderr, hidden under `--quiet`; [`Bars`], the command line's observer of a flow.
+
+use std::io::IsTerminal as _;
+use std::sync::{Mutex, OnceLock};
 
 use indicatif::{MultiProgress, ProgressBar, ProgressDrawTarget, ProgressStyle};
+use space_robot::planner::Plan;
 
+use crate::app::Observer;
 use crate::context::Ctx;
 use crate::exit::{Failure, classed};
 
@@ -14,7 +19,7 @@ pub fn time_bar(ctx: &Ctx, multi: Option<&MultiProgress>, duration: f64, label: 
     if ctx.quiet {
         return pb;
     }
-    pb.set_style(ProgressStyle::with_template("{prefix:>22} [{bar:40}] {msg} ({elapsed})").expect("valid template").progress_chars("=> "));
+    pb.set_style(time_style());
     pb.set_prefix(label.to_string());
     match multi {
         Some(m) => m.add(pb),
@@ -23,6 +28,11 @@ pub fn time_bar(ctx: &Ctx, multi: Option<&MultiProgress>, duration: f64, label: 
             pb
         }
     }
+}
+
+/// The style of every bar over simulated time, the command line's and Python's.
+pub fn time_style() -> ProgressStyle {
+    ProgressStyle::with_template("{prefix:>22} [{bar:40}] {msg} ({elapsed})").expect("valid template").progress_chars("=> ")
 }
 
 /// Moves `pb` to time `t`, its message each 0.1 s of simulated time (called at every sample).
@@ -73,4 +83,82 @@ pub fn with_count_bar<S>(
 /// A bar of `len` steps on stderr, hidden under `--quiet`.
 pub fn plain_bar(ctx: &Ctx, len: u64) -> ProgressBar {
     if ctx.quiet { ProgressBar::hidden() } else { ProgressBar::new(len) }
+}
+
+/// The command line's [`Observer`] of a flow: a bar while planning, then one bar per model
+/// while the runs go (`simulate`'s one labelled `model stage`, with the time as its
+/// message), each plan printed as it is made, notes on stderr; nothing drawn under
+/// `--quiet` or off a terminal.
+pub struct Bars<'a> {
+    ctx: &'a Ctx,
+    single: bool,
+    planning: Mutex<Option<ProgressBar>>,
+    multi: MultiProgress,
+    runs: OnceLock<Vec<(String, ProgressBar)>>,
+    /// The first failure to print a plan (standard output unwritable).
+    failed: Mutex<Option<Failure>>,
+}
+
+impl<'a> Bars<'a> {
+    /// The bars of `simulate` (`single`) or of `plan` and `compare`.
+    pub fn new(ctx: &'a Ctx, single: bool) -> Self {
+        Self { ctx, single, planning: Mutex::new(None), multi: MultiProgress::new(), runs: OnceLock::new(), failed: Mutex::new(None) }
+    }
+
+    /// Clears every bar; the first failure to print a plan, if any.
+    pub fn finish(self) -> Result<(), Failure> {
+        self.runs_finished();
+        self.failed.into_inner().unwrap_or_else(std::sync::PoisonError::into_inner).map_or(Ok(()), Err)
+    }
+}
+
+impl Observer for Bars<'_> {
+    fn shows_progress(&self) -> bool {
+        !self.ctx.quiet && std::io::stderr().is_terminal()
+    }
+    fn note(&self, line: &str) {
+        eprintln!("{line}");
+    }
+    fn planning_started(&self, duration: f64) {
+        *lock(&self.planning) = Some(time_bar(self.ctx, None, duration, "planning"));
+    }
+    fn planning(&self, stage: &str, t: f64) {
+        if let Some(pb) = lock(&self.planning).as_ref() {
+            pb.set_prefix(format!("planning {stage}"));
+            pb.set_position((t * 100.0).round() as u64);
+        }
+    }
+    fn planning_finished(&self) {
+        if let Some(pb) = lock(&self.planning).take() {
+            pb.finish_and_clear();
+        }
+    }
+    fn planned(&self, plan: &Plan, clear: bool) {
+        if let Err(e) = crate::commands::plan::print_plan(self.ctx, plan, clear) {
+            lock(&self.failed).get_or_insert(e);
+        }
+    }
+    fn runs_started(&self, models: &[String], first: &str, duration: f64) {
+        let bar = |m: &String| match self.single {
+            true => (m.clone(), time_bar(self.ctx, None, duration, &format!("{m} {first}"))),
+            false => (m.clone(), time_bar(self.ctx, Some(&self.multi), duration, &format!("stage {first}, {m}"))),
+        };
+        let _ = self.runs.set(models.iter().map(bar).collect());
+    }
+    fn running(&self, stage: &str, model: &str, t: f64) {
+        let Some((_, pb)) = self.runs.get().and_then(|r| r.iter().find(|(m, _)| m == model)) else { return };
+        if self.single {
+            advance(pb, t);
+        } else {
+            pb.set_prefix(format!("stage {stage}, {model}"));
+            pb.set_position((t * 100.0).round() as u64);
+        }
+    }
+    fn runs_finished(&self) {
+        self.runs.get().into_iter().flatten().for_each(|(_, pb)| pb.finish_and_clear());
+    }
+}
+
+fn lock<T>(m: &Mutex<T>) -> std::sync::MutexGuard<'_, T> {
+    m.lock().unwrap_or_else(std::sync::PoisonError::into_inner)
 }

@@ -22,6 +22,30 @@ pub enum Integrator {
     Rk4,
 }
 
+impl Integrator {
+    /// Every integrator: its name (`--integrator`, Python's `integrator=`) and a line for help
+    /// texts, the default first.
+    pub const ALL: [(&'static str, Integrator, &'static str); 4] = [
+        ("bdf", Integrator::Bdf, "Adaptive BDF (stiff; default)"),
+        ("esdirk34", Integrator::Esdirk34, "Adaptive ESDIRK3(4) (stiff)"),
+        ("tsit45", Integrator::Tsit45, "Adaptive explicit Tsit5(4)"),
+        ("rk4", Integrator::Rk4, "Fixed-step RK4 (needs --dt)"),
+    ];
+
+    /// The integrator named `name`, or why not (naming every integrator).
+    pub fn from_name(name: &str) -> Result<Self, String> {
+        Self::ALL.iter().find(|(n, ..)| *n == name).map(|&(_, i, _)| i).ok_or_else(|| {
+            let names: Vec<&str> = Self::ALL.iter().map(|(n, ..)| *n).collect();
+            format!("expected one of {}", names.join(", "))
+        })
+    }
+
+    /// Its name.
+    pub fn name(self) -> &'static str {
+        Self::ALL.iter().find(|(_, i, _)| *i == self).map_or("bdf", |(n, ..)| n)
+    }
+}
+
 /// The knobs as given.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Knobs {

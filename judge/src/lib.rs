@@ -29,6 +29,6 @@ pub use error::CompareError;
 pub use external::{ExternalRun, ExternalSpec, RATE_TOLERANCE, read_external};
 pub use harness::{CompareOptions, RunNow, RunSource, compare_all, compare_stage, compare_stage_with};
 pub use knobs::{Integrator, Knobs, Resolved};
-pub use registry::{Build, Entry, ModelSettings, Registry, Setup};
+pub use registry::{Build, Capabilities, Entry, ModelSettings, Registry, Setup};
 pub use result::{ModelRun, StageResult, exit_code};
 pub use select::{Keys, select_models};

@@ -31,6 +31,24 @@ pub struct ModelSettings {
 /// How a registered model is built from the run's settings.
 pub type Build = Arc<dyn Fn(&ModelSettings) -> Arc<dyn Simulator> + Send + Sync>;
 
+/// Which of the run's knobs a model takes, declared where it is registered: every command
+/// asks this, never the model's id.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Capabilities {
+    /// It steps at a fixed time step of its own ([`ModelSettings::step`], `--dt`) with
+    /// solver substeps (`--substeps`), as Rapier does; default false.
+    pub fixed_step: bool,
+    /// It is integrated by the shared ODE driver ([`ModelSettings::method`], `--integrator`,
+    /// `--rtol`, `--atol`); default true.
+    pub integrator: bool,
+}
+
+impl Default for Capabilities {
+    fn default() -> Self {
+        Self { fixed_step: false, integrator: true }
+    }
+}
+
 /// One registered model.
 #[derive(Clone)]
 pub struct Entry {
@@ -38,6 +56,8 @@ pub struct Entry {
     pub id: String,
     /// One line for help texts.
     pub about: String,
+    /// The knobs it takes.
+    pub capabilities: Capabilities,
     build: Build,
 }
 
@@ -60,15 +80,28 @@ impl Registry {
             Arc::new(RigidSimulator { method: k.method, ..Default::default() })
         });
         r.register("bondgraph", "the paper's bond graph with soft pads", |k| Arc::new(BondGraphSimulator { method: k.method }));
-        r.register("rapier", "a rapier2d-f64 multibody, locks as implicit springs", |k| {
+        let stepping = Capabilities { fixed_step: true, integrator: false };
+        r.register_with("rapier", "a rapier2d-f64 multibody, locks as implicit springs", stepping, |k| {
             Arc::new(RapierSimulator { dt: k.step, substeps: k.substeps, max_steps: k.max_steps })
         });
         r
     }
 
-    /// Adds model `id` (replacing one of that id), built by `build` from the run's settings.
+    /// Adds model `id` (replacing one of that id), built by `build` from the run's settings;
+    /// an ODE model ([`Capabilities::default`]).
     pub fn register(&mut self, id: &str, about: &str, build: impl Fn(&ModelSettings) -> Arc<dyn Simulator> + Send + Sync + 'static) {
-        let entry = Entry { id: id.into(), about: about.into(), build: Arc::new(build) };
+        self.register_with(id, about, Capabilities::default(), build);
+    }
+
+    /// [`Registry::register`] of a model that takes the knobs `capabilities` says.
+    pub fn register_with(
+        &mut self,
+        id: &str,
+        about: &str,
+        capabilities: Capabilities,
+        build: impl Fn(&ModelSettings) -> Arc<dyn Simulator> + Send + Sync + 'static,
+    ) {
+        let entry = Entry { id: id.into(), about: about.into(), capabilities, build: Arc::new(build) };
         match self.entries.iter_mut().find(|e| e.id == id) {
             Some(e) => *e = entry,
             None => self.entries.push(entry),
@@ -83,6 +116,12 @@ impl Registry {
     /// The entries, in order.
     pub fn entries(&self) -> &[Entry] {
         &self.entries
+    }
+
+    /// Whether any of `ids` (default: every registered model) takes a fixed step (`--dt` as
+    /// its time step, `--substeps`).
+    pub fn any_fixed_step(&self, ids: Option<&[String]>) -> bool {
+        self.entries.iter().filter(|e| ids.is_none_or(|ids| ids.contains(&e.id))).any(|e| e.capabilities.fixed_step)
     }
 
     /// Whether `id` is registered.

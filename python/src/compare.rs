@@ -1,38 +1,24 @@
-//! `compare`: every model on every stage, judged and audited (judge::compare_all), the
+//! `compare`: every model on every stage, judged and audited ([`xcheck::app::compare`]), the
 //! report's JSON, its folder (`report.html`, `report.json`, CSVs, plots) and its figures.
-
-use std::sync::Arc;
 
 use pyo3::prelude::*;
 use space_robot::Scenario;
 use space_robot::planner::Plan;
-use space_robot::simulator::Simulator;
 
+use crate::observe::PyObserver;
 use crate::scenario::Scenario as PyScenario;
 use crate::simulate::{Solver, Trajectory, simulation_error};
-use crate::{Cancel, OutputError, ScenarioError, chain, guarded, limits_of, provenance, run_detached, value_error};
+use crate::{OutputError, ScenarioError, chain, guarded, limits_of, provenance, run_detached, value_error};
 
 /// A comparison error as its exception, by its class ([`space_robot::Classify`]): bad
 /// input a `ValueError`, a run that failed a `SimulationError`, writing an `OutputError`.
-fn compare_error(e: judge::CompareError) -> PyErr {
+pub(crate) fn compare_error(e: judge::CompareError) -> PyErr {
     use space_robot::{Classify, ExitClass};
     match e {
         judge::CompareError::Simulation { source, model, stage } => simulation_error(source, &format!("{model} model, stage {stage}")),
         e if e.class() == ExitClass::BadInput => value_error(chain(&e)),
         e => OutputError::new_err(chain(&e)),
     }
-}
-
-/// The models of `models`, `reference` first ([`judge::select_models`]).
-fn models_of(
-    ids: Option<Vec<String>>,
-    reference: Option<String>,
-    settings: &judge::ModelSettings,
-    outside: usize,
-) -> PyResult<Vec<Arc<dyn Simulator>>> {
-    let keys = judge::Keys { models: "models", reference: "reference" };
-    judge::select_models(&judge::Registry::builtin(), ids.as_deref(), reference.as_deref(), settings, keys, outside)
-        .map_err(|e| value_error(chain(&e)))
 }
 
 /// The results of a comparison (`xcheck compare`).
@@ -148,33 +134,9 @@ impl CompareReport {
 /// An outside run as Python passes it: name, file, stage, label.
 type ExternalTuple = (String, std::path::PathBuf, Option<String>, Option<String>);
 
-/// The scenario validated against `l`, once every stage named is found in it.
-fn checked_scenario(scenario: &PyScenario, l: &space_robot::Limits, stages: Option<&[String]>) -> PyResult<Scenario> {
-    let s = scenario.inner.clone();
-    s.validate_with(l).map_err(|e| ScenarioError::new_err(chain(&e)))?;
-    for name in stages.into_iter().flatten() {
-        s.stage(name).map_err(|e| ScenarioError::new_err(chain(&e)))?;
-    }
-    Ok(s)
-}
-
 /// The outside runs' specifications from Python's tuples.
 fn external_specs(external: Option<Vec<ExternalTuple>>) -> Vec<judge::ExternalSpec> {
     external.unwrap_or_default().into_iter().map(|(name, file, stage, label)| judge::ExternalSpec { name, file, stage, label }).collect()
-}
-
-/// Reads the outside runs of the stages compared, their names kept apart from every model's.
-fn read_external(
-    specs: &[judge::ExternalSpec],
-    s: &Scenario,
-    stages: Option<&[String]>,
-    ids: &[String],
-    l: &space_robot::Limits,
-) -> PyResult<Vec<Arc<judge::ExternalRun>>> {
-    let compared: Vec<String> = stages.map_or_else(|| s.stages.iter().map(|st| st.name.clone()).collect(), <[String]>::to_vec);
-    let mut taken: Vec<String> = judge::Registry::builtin().ids().into_iter().map(String::from).collect();
-    taken.extend(ids.iter().cloned());
-    judge::read_external(specs, s, &compared, &taken, &Default::default(), l).map_err(compare_error)
 }
 
 /// The `xcheck compare` command line of this call (for the provenance).
@@ -208,58 +170,6 @@ fn command_of(
     command
 }
 
-/// The scenario with the automatic stages among `stages` (all when `None`) planned, and their plans.
-fn plan_stages(
-    s: &Scenario,
-    stages: Option<&[String]>,
-    l: &space_robot::Limits,
-    cancel: &Cancel,
-    progress: bool,
-) -> PyResult<(Scenario, Vec<Plan>)> {
-    let Some(names) = stages.filter(|v| v.len() > 1) else {
-        let only = stages.filter(|v| v.len() == 1).map(|v| v[0].as_str());
-        return crate::plan::plan_for_run(s, only, l, cancel, progress);
-    };
-    let mut p = s.clone();
-    let mut all = Vec::new();
-    for name in names {
-        let (next, mut these) = crate::plan::plan_for_run(&p, Some(name), l, cancel, progress)?;
-        p = next;
-        all.append(&mut these);
-    }
-    Ok((p, all))
-}
-
-/// Compares `stages` of the planned scenario with one progress bar per model (shown when
-/// `progress`), checking `cancel` at every report.
-fn compare_with_bars(
-    planned: &Scenario,
-    stages: Option<&[String]>,
-    opts: &judge::CompareOptions,
-    ids: &[String],
-    cancel: &Cancel,
-    progress: bool,
-) -> PyResult<Vec<judge::StageResult>> {
-    let multi = indicatif::MultiProgress::new();
-    let bars: Vec<(String, indicatif::ProgressBar)> = ids
-        .iter()
-        .map(|m| {
-            let pb = crate::bar(progress, (planned.duration * 100.0).round() as u64, m);
-            (m.clone(), if progress { multi.add(pb) } else { pb })
-        })
-        .collect();
-    let report = |stage: &str, model: &str, t: f64| {
-        cancel.check();
-        if let Some((_, pb)) = bars.iter().find(|(m, _)| m == model) {
-            pb.set_prefix(format!("stage {stage}, {model}"));
-            pb.set_position((t * 100.0).round() as u64);
-        }
-    };
-    let results = judge::compare_all(planned, stages, opts, &report);
-    bars.iter().for_each(|(_, pb)| pb.finish_and_clear());
-    results.map_err(compare_error)
-}
-
 /// `xcheck compare`: every model (the first the reference) on every stage or those named.
 #[pyfunction(name = "compare")]
 #[pyo3(signature = (scenario, models=None, stages=None, reference=None, tip_tol=None, joint_tol=None, interval_tol=None,
@@ -286,25 +196,30 @@ fn compare_py(
     let substeps = crate::substeps_arg(substeps)?;
     let l = limits_of(limits)?;
     let stages = stages.filter(|v| v.as_slice() != ["all"]);
-    let s = checked_scenario(scenario, &l, stages.as_deref())?;
+    let s = scenario.inner.clone();
+    s.validate_with(&l).map_err(|e| ScenarioError::new_err(chain(&e)))?;
     let solver = Solver { integrator: integrator.into(), dt, rtol, atol, substeps };
-    let runs_rapier = models.as_ref().is_none_or(|m| m.iter().any(|id| id == "rapier"));
-    let settings = solver.settings(&s, runs_rapier, &l)?;
     let tolerances = judge::Tolerances::given(tip_tol, joint_tol, interval_tol, ["tip_tol", "joint_tol", "interval_tol"])
         .map_err(|e| value_error(e.to_string()))?;
-    let sims = models_of(models, reference, &settings, external.as_ref().map_or(0, Vec::len))?;
-    let ids: Vec<String> = sims.iter().map(|m| m.id()).collect();
     let specs = external_specs(external);
-    let external = read_external(&specs, &s, stages.as_deref(), &ids, &l)?;
-    let tols = [("--tip-tol", tip_tol), ("--joint-tol", joint_tol), ("--interval-tol", interval_tol)];
-    let command = command_of(scenario.path.as_ref(), stages.as_deref(), &ids, tols, &solver, &specs);
-    let opts = judge::CompareOptions { models: sims, tolerances, limits: l, external, ..Default::default() };
-    let (planned, plans, results) = run_detached(py, |cancel| {
-        let (planned, plans) = plan_stages(&s, stages.as_deref(), &opts.limits, cancel, progress)?;
-        let results = compare_with_bars(&planned, stages.as_deref(), &opts, &ids, cancel, progress)?;
-        Ok((planned, plans, results))
+    let registry = judge::Registry::builtin();
+    let req = xcheck::app::CompareRequest {
+        scenario: &s,
+        stages: stages.as_deref(),
+        models: models.as_deref(),
+        reference: reference.as_deref(),
+        tolerances,
+        knobs: solver.knobs()?,
+        external: &specs,
+        read: &Default::default(),
+    };
+    let outcome = run_detached(py, |cancel| {
+        let observer = PyObserver::new(cancel, progress);
+        xcheck::app::compare(&observer.env(l, &registry), &req).map_err(crate::app_error)
     })?;
-    Ok(CompareReport { results, planned, given: s, plans, command })
+    let tols = [("--tip-tol", tip_tol), ("--joint-tol", joint_tol), ("--interval-tol", interval_tol)];
+    let command = command_of(scenario.path.as_ref(), stages.as_deref(), &outcome.models, tols, &solver, &specs);
+    Ok(CompareReport { results: outcome.results, planned: outcome.planned, given: s, plans: outcome.plans, command })
 }
 
 pub(crate) fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {

@@ -26,6 +26,7 @@ mod cli;
 mod compare;
 mod controller;
 mod export;
+mod observe;
 mod plan;
 mod scenario;
 mod simulate;
@@ -61,6 +62,22 @@ pub(crate) fn chain(e: &dyn std::error::Error) -> String {
         source = c.source();
     }
     s
+}
+
+/// An application error as its exception: a scenario's a `ScenarioError`, a run's or a
+/// plan's failure a `SimulationError`, a comparison's by its class, other bad input a
+/// `ValueError`.
+pub(crate) fn app_error(e: xcheck::app::AppError) -> PyErr {
+    use space_robot::{Classify, ExitClass};
+    use xcheck::app::AppError;
+    match e {
+        AppError::Scenario(e) => ScenarioError::new_err(chain(&e)),
+        AppError::Compare(e) => compare::compare_error(e),
+        e if matches!(e, AppError::Plan(_) | AppError::Run { .. }) || e.class() == ExitClass::Runtime => {
+            SimulationError::new_err(chain(&e))
+        }
+        e => value_error(chain(&e)),
+    }
 }
 
 pub(crate) fn value_error(msg: impl Into<String>) -> PyErr {
@@ -138,9 +155,7 @@ pub(crate) fn bar(show: bool, len: u64, label: &str) -> indicatif::ProgressBar {
         return indicatif::ProgressBar::hidden();
     }
     let pb = indicatif::ProgressBar::new(len);
-    pb.set_style(
-        indicatif::ProgressStyle::with_template("{prefix:>22} [{bar:40}] {msg} ({elapsed})").expect("valid template").progress_chars("=> "),
-    );
+    pb.set_style(xcheck::time_style());
     pb.set_prefix(label.to_string());
     pb
 }

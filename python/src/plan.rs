@@ -1,78 +1,16 @@
-//! `plan`: the automatic stages planned as `xcheck plan` plans them (judge::plan).
+//! `plan`: the automatic stages planned as `xcheck plan` plans them ([`xcheck::app::plan`]).
 
 use pyo3::prelude::*;
 use space_robot::Scenario;
 use space_robot::planner::Plan;
 
+use crate::observe::PyObserver;
 use crate::scenario::Scenario as PyScenario;
-use crate::{Cancel, SimulationError, bar, chain, limits_of, provenance, run_detached, value_error};
-
-/// Why planning gave no clear plan: a negative finding (a least-bad schedule stands in) or
-/// a run-time failure.
-pub(crate) enum PlanFailure {
-    NoClearPlan(String),
-    Failed(String),
-}
-
-/// Every automatic stage of `s` (or only `only`) planned by `planner` (default: the
-/// registry's first model that can plan), as `xcheck plan` plans them
-/// ([`judge::plan::plan_each`]): the plans, a stage without a clear schedule giving its
-/// least-bad one, and the first failure.
-pub(crate) fn plan_every_stage(
-    s: &Scenario,
-    only: Option<&str>,
-    limits: &space_robot::Limits,
-    planner: Option<&str>,
-    cancel: &Cancel,
-    show: bool,
-) -> PyResult<(Vec<Plan>, Option<PlanFailure>)> {
-    if !s.stages.iter().any(|st| st.is_auto() && only.is_none_or(|o| o == st.name)) {
-        return Ok((Vec::new(), None));
-    }
-    let planner = judge::Registry::builtin().planner(planner, s, limits).map_err(|e| value_error(format!("planner_model: {e}")))?;
-    let pb = bar(show, (s.duration * 100.0).round() as u64, "planning");
-    let progress = |stage: &str, t: f64| {
-        cancel.check();
-        pb.set_prefix(format!("planning {stage}"));
-        pb.set_position((t * 100.0).round() as u64);
-    };
-    let outcomes = judge::plan::plan_each(s, only, &*planner, limits, &progress);
-    pb.finish_and_clear();
-    let (mut plans, mut failure) = (Vec::new(), None);
-    for (stage, outcome) in outcomes {
-        match outcome {
-            Ok(p) => plans.push(p),
-            Err(e) => {
-                let least_bad = e.fallback().cloned();
-                let context = if least_bad.is_some() { "no clear plan for stage" } else { "planning stage" };
-                let msg = format!("{context} {stage}: {}", chain(&e));
-                failure.get_or_insert(if least_bad.is_some() { PlanFailure::NoClearPlan(msg) } else { PlanFailure::Failed(msg) });
-                plans.extend(least_bad);
-            }
-        }
-    }
-    Ok((plans, failure))
-}
+use crate::{SimulationError, app_error, chain, limits_of, provenance, run_detached, value_error};
 
 /// The scenario with every automatic stage replaced by its plan.
 pub(crate) fn with_plans(s: &Scenario, plans: &[Plan]) -> Scenario {
     judge::plan::splice_all(s, plans)
-}
-
-/// Plans that must be clear for a run to go on: a stage without one is a `SimulationError`
-/// (the command line's exit 1 or 3 before a `simulate` or `compare`).
-pub(crate) fn plan_for_run(
-    s: &Scenario,
-    only: Option<&str>,
-    limits: &space_robot::Limits,
-    cancel: &Cancel,
-    show: bool,
-) -> PyResult<(Scenario, Vec<Plan>)> {
-    let (plans, failure) = plan_every_stage(s, only, limits, None, cancel, show)?;
-    match failure {
-        Some(PlanFailure::NoClearPlan(m) | PlanFailure::Failed(m)) => Err(SimulationError::new_err(m)),
-        None => Ok((with_plans(s, &plans), plans)),
-    }
 }
 
 /// The plans of `xcheck plan`: the plans as the `--json` document gives them.
@@ -135,15 +73,22 @@ fn plan(
     if let Some(st) = &stage {
         command.extend(["--stage".into(), st.clone()]);
     }
-    let (plans, failure) = run_detached(py, |cancel| plan_every_stage(&s, stage.as_deref(), &l, Some(planner_model), cancel, progress))?;
-    if plans.is_empty() && failure.is_none() {
-        return Err(value_error("scenario: has no stage with schedule = \"auto\""));
+    let registry = judge::Registry::builtin();
+    let outcome = run_detached(py, |cancel| {
+        let observer = PyObserver::new(cancel, progress);
+        let stages = stage.clone().map(|st| vec![st]);
+        let req = xcheck::app::PlanRequest { scenario: &s, stages: stages.as_deref(), planner: Some(planner_model) };
+        xcheck::app::plan(&observer.env(l, &registry), &req).map_err(app_error)
+    })?;
+    if outcome.plans.is_empty() && outcome.failure.is_none() {
+        return Err(value_error(xcheck::app::AppError::NoAutomaticStage.to_string()));
     }
-    let (clear, message) = match failure {
+    let (clear, message) = match outcome.failure {
         None => (true, None),
-        Some(PlanFailure::NoClearPlan(m)) => (false, Some(m)),
-        Some(PlanFailure::Failed(m)) => return Err(SimulationError::new_err(m)),
+        Some(f) if f.least_bad => (false, Some(chain(&f))),
+        Some(f) => return Err(SimulationError::new_err(chain(&f))),
     };
+    let plans = outcome.plans;
     Ok(PlanResult { plans, scenario: s, command, message, clear })
 }
 

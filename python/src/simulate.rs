@@ -1,8 +1,7 @@
-//! `simulate`: one model on one stage through the registry's `Simulator` seam
-//! (judge::Registry), the trajectory as NumPy arrays and the CSV of model.md §10.
+//! `simulate`: one model on one stage ([`xcheck::app::simulate`]), the trajectory as NumPy
+//! arrays and the CSV of model.md §10.
 
 use std::collections::BTreeMap;
-use std::sync::Arc;
 
 use numpy::ndarray::{Array1, Array2};
 use numpy::{IntoPyArray, PyArray1, PyArray2};
@@ -10,11 +9,11 @@ use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use space_robot::Scenario;
 use space_robot::run::RunOutput;
-use space_robot::simulator::Simulator;
 use space_robot::summary::RunSummary;
 
+use crate::observe::PyObserver;
 use crate::scenario::Scenario as PyScenario;
-use crate::{OutputError, ScenarioError, SimulationError, bar, chain, guarded, limits_of, provenance, run_detached, value_error};
+use crate::{OutputError, ScenarioError, chain, guarded, limits_of, provenance, run_detached, value_error};
 
 /// The solver settings of `simulate` and `compare` (the command line's `--integrator --dt
 /// --rtol --atol --substeps`).
@@ -49,26 +48,13 @@ impl Solver {
         f
     }
 
-    /// The models' settings, checked as the command line checks them
-    /// ([`judge::Knobs::resolve`]): the method within its bounds, a `dt` only where
-    /// something takes it.
-    pub(crate) fn settings(&self, s: &Scenario, rapier: bool, limits: &space_robot::Limits) -> PyResult<judge::ModelSettings> {
-        let integrator = match self.integrator.as_str() {
-            "bdf" => judge::Integrator::Bdf,
-            "esdirk34" => judge::Integrator::Esdirk34,
-            "tsit45" => judge::Integrator::Tsit45,
-            "rk4" => judge::Integrator::Rk4,
-            other => return Err(value_error(format!("integrator = {other:?}: expected one of bdf, esdirk34, tsit45, rk4"))),
-        };
-        let knobs = judge::Knobs { integrator, dt: self.dt, rtol: self.rtol, atol: self.atol, substeps: self.substeps };
-        Ok(knobs.resolve(s, None, rapier, limits).map_err(|e| value_error(chain(&e)))?.settings)
+    /// The knobs, the integrator named as the command line names it; the application
+    /// checks the rest as the command line's ([`judge::Knobs::resolve`]).
+    pub(crate) fn knobs(&self) -> PyResult<judge::Knobs> {
+        let name = &self.integrator;
+        let integrator = judge::Integrator::from_name(name).map_err(|reason| value_error(format!("integrator = {name:?}: {reason}")))?;
+        Ok(judge::Knobs { integrator, dt: self.dt, rtol: self.rtol, atol: self.atol, substeps: self.substeps })
     }
-}
-
-/// The registry's model `id` with `settings`.
-pub(crate) fn model(id: &str, settings: &judge::ModelSettings) -> PyResult<Arc<dyn Simulator>> {
-    let registry = judge::Registry::builtin();
-    registry.build(id, settings).ok_or_else(|| value_error(format!("model = {id:?}: {}", registry.unknown(id))))
 }
 
 /// The built-in models' ids, the default reference first.
@@ -80,7 +66,7 @@ pub(crate) fn builtin_ids() -> Vec<String> {
 /// `SimulationError`.
 pub(crate) fn simulation_error(e: space_robot::run::SimulationError, context: &str) -> PyErr {
     if space_robot::Classify::class(&e) == space_robot::ExitClass::Runtime {
-        SimulationError::new_err(format!("{context}: {}", chain(&e)))
+        crate::SimulationError::new_err(format!("{context}: {}", chain(&e)))
     } else {
         value_error(chain(&e))
     }
@@ -295,31 +281,21 @@ fn simulate(
     let s = scenario.inner.clone();
     s.validate_with(&l).map_err(|e| ScenarioError::new_err(chain(&e)))?;
     let stage = stage.unwrap_or_else(|| s.stages[0].name.clone());
-    let params = s.stage(&stage).map_err(|e| ScenarioError::new_err(chain(&e)))?;
     let solver = Solver { integrator: integrator.into(), dt, rtol, atol, substeps };
-    let settings = solver.settings(&s, model == "rapier", &l)?;
-    let sim = self::model(model, &settings)?;
+    let knobs = solver.knobs()?;
     let mut command = vec!["simulate".to_string(), "--model".into(), model.into(), "--stage".into(), stage.clone()];
     if let Some(p) = &scenario.path {
         command.extend(["--scenario".into(), p.clone()]);
     }
     command.extend(solver.flags());
-    let auto = params.is_auto();
-    let out = run_detached(py, |cancel| {
-        let planned = if auto { crate::plan::plan_for_run(&s, Some(&stage), &l, cancel, progress)?.0 } else { s.clone() };
-        let params = planned.stage(&stage).map_err(|e| ScenarioError::new_err(chain(&e)))?.clone();
-        let pb = bar(progress, (planned.duration * 100.0).round() as u64, &format!("{model} {stage}"));
-        let report = |t: f64| {
-            cancel.check();
-            pb.set_position((t * 100.0).round() as u64);
-        };
-        let out = sim.run(&planned, &params, &report);
-        pb.finish_and_clear();
-        let out = out.map_err(|e| simulation_error(e, &format!("{model} model, stage {stage}")))?;
-        Ok(out)
+    let registry = judge::Registry::builtin();
+    let run = run_detached(py, |cancel| {
+        let observer = PyObserver::new(cancel, progress);
+        let req = xcheck::app::SimulateRequest { scenario: &s, model, stage: Some(&stage), knobs };
+        xcheck::app::simulate(&observer.env(l, &registry), &req).map_err(crate::app_error)
     })?;
     // The provenance holds the scenario as given, as the command line's does.
-    Ok(Trajectory { out, scenario: s, model: model.to_string(), stage, command })
+    Ok(Trajectory { out: run.output, scenario: s, model: model.to_string(), stage, command })
 }
 
 pub(crate) fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {

@@ -4,18 +4,17 @@
 use std::path::PathBuf;
 
 use clap::Args;
-use indicatif::{MultiProgress, ProgressBar};
 use space_robot::PathRole::{Folder, Input, Output};
 use space_robot::Scenario;
 use space_robot::planner::Plan;
 use space_robot::provenance::Provenance;
 
-use super::plan::plan_stages;
+use crate::app;
 use crate::args::{ColumnArgs, ScenarioArgs, SolverArgs};
 use crate::context::{Ctx, say};
-use crate::exit::{Failure, bad, bad_msg, classed};
+use crate::exit::{Failure, bad, bad_msg, classed, failure};
 use crate::paths::{claim_paths, claim_target, write_json};
-use crate::progress::time_bar;
+use crate::progress::Bars;
 
 /// The flags of `xcheck compare`.
 #[derive(Args)]
@@ -72,41 +71,38 @@ impl CompareArgs {
     }
 }
 
-/// Checks everything, plans, runs and judges, writes the outputs; the exit code of the
-/// results.
+/// Checks everything, plans, runs and judges ([`app::compare`]), writes the outputs; the
+/// exit code of the results.
 pub fn run(ctx: &Ctx, a: &CompareArgs) -> Result<i32, Failure> {
     let s = a.scenario.load(ctx)?;
     let with = parse_with(&a.with)?;
     claim_outputs(ctx, a, &with)?;
-    let only = (a.stage != "all").then_some(a.stage.as_str());
-    if let Some(name) = only {
-        s.stage(name).map_err(bad)?;
-    }
+    let stages = (a.stage != "all").then(|| vec![a.stage.clone()]);
     if let Some(d) = a.convergence {
         space_robot::check_duration("--convergence", d, s.sample_interval, s.duration, ctx.limits()).map_err(bad)?;
     }
-    let runs_rapier = a.models.as_ref().is_none_or(|m| m.iter().any(|id| id == "rapier"));
-    let resolved = a.solver.knobs().resolve(&s, only, runs_rapier, ctx.limits()).map_err(classed)?;
     let tolerances = a.tolerances()?;
-    let keys = judge::Keys::FLAGS;
-    let models = judge::select_models(ctx.registry(), a.models.as_deref(), a.reference.as_deref(), &resolved.settings, keys, with.len())
-        .map_err(bad)?;
     // The provenance holds the scenario as given; the planned schedules are in the report.
     let prov = ctx.provenance(&s);
-    let plans = plan_stages(ctx, &s, only)?;
-    let s = judge::plan::splice_all(&s, &plans);
-    resolved.notes.iter().for_each(|n| eprintln!("{n}"));
-    let ids: Vec<String> = models.iter().map(|m| m.id()).collect();
-    let compared: Vec<String> = only.map_or_else(|| s.stages.iter().map(|st| st.name.clone()).collect(), |o| vec![o.to_string()]);
-    let mut taken: Vec<String> = ctx.registry().ids().into_iter().map(String::from).collect();
-    taken.extend(ids.iter().cloned());
-    let external = judge::read_external(&with, &s, &compared, &taken, &a.read.read_options()?, ctx.limits()).map_err(classed)?;
-    let opts = judge::CompareOptions { models, tolerances, limits: *ctx.limits(), external, ..Default::default() };
-    let first = only.map_or(s.stages[0].name.clone(), str::to_string);
-    let results = compare_with_bars(ctx, &s, only, &opts, &ids, &first)?;
+    let read = a.read.read_options()?;
+    let bars = Bars::new(ctx, false);
+    let req = app::CompareRequest {
+        scenario: &s,
+        stages: stages.as_deref(),
+        models: a.models.as_deref(),
+        reference: a.reference.as_deref(),
+        tolerances,
+        knobs: a.solver.knobs(),
+        external: &with,
+        read: &read,
+    };
+    let outcome = app::compare(&ctx.env(&bars), &req);
+    bars.finish()?;
+    let app::CompareOutcome { results, planned: s, plans, .. } = outcome.map_err(failure)?;
     if ctx.human() {
         crate::context::out(format_args!("{}", report::text_summary(&results)))?;
     }
+    let first = stages.as_ref().map_or_else(|| s.stages[0].name.clone(), |v| v[0].clone());
     write_outputs(ctx, a, &s, &first, &results, &prov, &plans)?;
     Ok(judge::exit_code(&results))
 }
@@ -126,30 +122,6 @@ fn claim_outputs(ctx: &Ctx, a: &CompareArgs, with: &[judge::ExternalSpec]) -> Re
         claim_target(ctx, path)?;
     }
     Ok(())
-}
-
-/// Compares the stage `only` (or every stage) with one progress bar per model.
-fn compare_with_bars(
-    ctx: &Ctx,
-    s: &Scenario,
-    only: Option<&str>,
-    opts: &judge::CompareOptions,
-    ids: &[String],
-    first: &str,
-) -> Result<Vec<judge::StageResult>, Failure> {
-    let multi = MultiProgress::new();
-    let bars: Vec<(&str, ProgressBar)> =
-        ids.iter().map(|m| (m.as_str(), time_bar(ctx, Some(&multi), s.duration, &format!("stage {first}, {m}")))).collect();
-    let progress = |stage: &str, model: &str, t: f64| {
-        if let Some((_, pb)) = bars.iter().find(|(m, _)| *m == model) {
-            pb.set_prefix(format!("stage {stage}, {model}"));
-            pb.set_position((t * 100.0).round() as u64);
-        }
-    };
-    let stages = only.map(|o| vec![o.to_string()]);
-    let results = judge::compare_all(s, stages.as_deref(), opts, &progress);
-    bars.iter().for_each(|(_, pb)| pb.finish_and_clear());
-    results.map_err(classed)
 }
 
 /// Runs the convergence study when asked, then writes the report folder and `--json`.

@@ -1,5 +1,5 @@
-//! `xcheck plan`: plan the automatic stages and print their schedules; also the planning
-//! step of `compare` and `simulate` ([`plan_stages`]).
+//! `xcheck plan`: plan the automatic stages ([`crate::app::plan`]) and print their
+//! schedules ([`print_plan`], also as `compare` and `simulate` plan).
 
 use std::path::PathBuf;
 
@@ -8,10 +8,11 @@ use space_robot::PathRole::{Input, Output};
 use space_robot::Scenario;
 use space_robot::planner::{FoundBy, Plan};
 
+use crate::app;
 use crate::context::{Ctx, say};
-use crate::exit::{Failure, bad, bad_msg};
+use crate::exit::{Failure, bad, bad_msg, failure};
 use crate::paths::{claim_paths, claim_target, write_json};
-use crate::progress::time_bar;
+use crate::progress::Bars;
 
 /// The flags of `xcheck plan`.
 #[derive(Args)]
@@ -47,62 +48,26 @@ pub fn run(ctx: &Ctx, a: &PlanArgs) -> Result<i32, Failure> {
     if let Some(path) = &a.json {
         claim_target(ctx, path)?;
     }
-    let (plans, failure) = plan_every_stage(ctx, &s, a.stage.as_deref(), a.planner_model.as_deref())?;
-    if plans.is_empty() && failure.is_none() {
-        return Err(bad_msg("the scenario has no stage with schedule = \"auto\"".into()));
+    let stages = a.stage.clone().map(|st| vec![st]);
+    let bars = Bars::new(ctx, false);
+    let req = app::PlanRequest { scenario: &s, stages: stages.as_deref(), planner: a.planner_model.as_deref() };
+    let outcome = app::plan(&ctx.env(&bars), &req);
+    bars.finish()?;
+    let outcome = outcome.map_err(failure)?;
+    if outcome.plans.is_empty() && outcome.failure.is_none() {
+        return Err(failure(app::AppError::NoAutomaticStage));
     }
     // Without a clear schedule the JSON still carries every plan, the least-bad ones with
     // their contacts (found_by = least-bad), and the exit code says so.
-    if let Some(path) = a.json.as_ref().filter(|_| !plans.is_empty()) {
-        write_json(ctx, path, &report::json::Document::new(&ctx.provenance(&s), report::json::Plans { plans: &plans }))?;
+    if let Some(path) = a.json.as_ref().filter(|_| !outcome.plans.is_empty()) {
+        let prov = ctx.provenance(&s);
+        write_json(ctx, path, &report::json::Document::new(&prov, report::json::Plans { plans: &outcome.plans }))?;
     }
-    failure.map_or(Ok(0), Err)
+    outcome.failure.map_or(Ok(0), |f| Err(failure(f.into())))
 }
 
-/// Plans every automatic stage of `s` (or only `only`) with the default planner; the first
-/// stage without a clear plan is the failure.
-pub fn plan_stages(ctx: &Ctx, s: &Scenario, only: Option<&str>) -> Result<Vec<Plan>, Failure> {
-    let (plans, failure) = plan_every_stage(ctx, s, only, None)?;
-    failure.map_or(Ok(plans), Err)
-}
-
-/// The plans (a stage without a clear schedule giving its least-bad one, with its
-/// contacts), printed as they come, and the first failure.
-fn plan_every_stage(ctx: &Ctx, s: &Scenario, only: Option<&str>, planner: Option<&str>) -> Result<(Vec<Plan>, Option<Failure>), Failure> {
-    if !s.stages.iter().any(|st| st.is_auto() && only.is_none_or(|o| o == st.name)) {
-        return Ok((Vec::new(), None));
-    }
-    let planner = ctx.registry().planner(planner, s, ctx.limits()).map_err(|e| bad_msg(format!("--planner-model: {e}")))?;
-    let pb = time_bar(ctx, None, s.duration, "planning");
-    let progress = |stage: &str, t: f64| {
-        pb.set_prefix(format!("planning {stage}"));
-        pb.set_position((t * 100.0).round() as u64);
-    };
-    let outcomes = judge::plan::plan_each(s, only, &*planner, ctx.limits(), &progress);
-    pb.finish_and_clear();
-    let (mut plans, mut failure) = (Vec::new(), None);
-    for (stage, outcome) in outcomes {
-        let clear = outcome.is_ok();
-        let p = match outcome {
-            Ok(p) => p,
-            Err(e) => {
-                let least_bad = e.fallback().cloned();
-                let context = if least_bad.is_some() { "no clear plan for stage" } else { "planning stage" };
-                let e = anyhow::Error::new(e).context(format!("{context} {stage}"));
-                failure.get_or_insert(if least_bad.is_some() { Failure::Negative(e) } else { Failure::Runtime(e) });
-                match least_bad {
-                    Some(p) => p,
-                    None => continue,
-                }
-            }
-        };
-        print_plan(ctx, &p, clear)?;
-        plans.push(p);
-    }
-    Ok((plans, failure))
-}
-
-fn print_plan(ctx: &Ctx, p: &Plan, clear: bool) -> Result<(), Failure> {
+/// One plan's lines: how it was found, each decision, the schedule to paste.
+pub(crate) fn print_plan(ctx: &Ctx, p: &Plan, clear: bool) -> Result<(), Failure> {
     let by = match p.found_by {
         FoundBy::Greedy => "planned by the greedy planner",
         FoundBy::Search => "planned by the search",

@@ -4,15 +4,15 @@ use std::path::PathBuf;
 
 use clap::Args;
 use space_robot::PathRole::{Input, Output};
-use space_robot::run::{NoProgress, Progress, RunOutput};
+use space_robot::run::RunOutput;
 use space_robot::summary::RunSummary;
 
-use super::plan::plan_stages;
+use crate::app;
 use crate::args::{ScenarioArgs, SolverArgs};
 use crate::context::{Ctx, put, say};
-use crate::exit::{Failure, bad, bad_msg, classed};
+use crate::exit::{Failure, bad_msg, classed, failure};
 use crate::paths::{claim_paths, claim_target, is_stdout};
-use crate::progress::{advance, time_bar};
+use crate::progress::Bars;
 
 /// The flags of `xcheck simulate`.
 #[derive(Args)]
@@ -36,18 +36,11 @@ pub struct SimulateArgs {
     json: Option<PathBuf>,
 }
 
-/// Runs the model, writes the CSV, prints the summary.
+/// Runs the model ([`app::simulate`]), writes the CSV, prints the summary.
 pub fn run(ctx: &Ctx, a: &SimulateArgs) -> Result<i32, Failure> {
     let s = a.scenario.load(ctx)?;
     let prov = ctx.provenance(&s);
     let stage = a.stage.clone().unwrap_or_else(|| s.stages[0].name.clone());
-    let s = if s.stage(&stage).map_err(bad)?.is_auto() { judge::plan::splice_all(&s, &plan_stages(ctx, &s, Some(&stage))?) } else { s };
-    if !ctx.registry().contains(&a.model) {
-        return Err(bad_msg(format!("--model = {}: {}", a.model, ctx.registry().unknown(&a.model))));
-    }
-    let resolved = a.solver.knobs().resolve(&s, Some(&stage), a.model == "rapier", ctx.limits()).map_err(classed)?;
-    resolved.notes.iter().for_each(|n| eprintln!("{n}"));
-    let sim = ctx.registry().build(&a.model, &resolved.settings).expect("the model is registered");
     let label = format!("{} {stage}", a.model);
     let part = space_robot::file_name_part;
     let path = a.out.clone().unwrap_or_else(|| PathBuf::from("out").join(format!("{}-{}.csv", part(&stage), part(&a.model))));
@@ -63,15 +56,11 @@ pub fn run(ctx: &Ctx, a: &SimulateArgs) -> Result<i32, Failure> {
     if let Some(json) = &a.json {
         claim_target(ctx, json)?;
     }
-    let pb = time_bar(ctx, None, s.duration, &label);
-    let on_time = |t: f64| advance(&pb, t);
-    let progress: &dyn Progress = if pb.is_hidden() { &NoProgress } else { &on_time };
-    let out = sim.run(&s, s.stage(&stage).map_err(bad)?, progress);
-    pb.finish_and_clear();
-    let out = out.map_err(|e| match classed(e) {
-        Failure::Runtime(e) => Failure::Runtime(e.context(format!("{} model, stage {stage}", a.model))),
-        f => f,
-    })?;
+    let bars = Bars::new(ctx, true);
+    let req = app::SimulateRequest { scenario: &s, model: &a.model, stage: Some(&stage), knobs: a.solver.knobs() };
+    let run = app::simulate(&ctx.env(&bars), &req);
+    bars.finish()?;
+    let app::SimulateOutcome { output: out, planned: s, .. } = run.map_err(failure)?;
     // The CSV and the JSON are put in place together or not at all.
     let mut set = space_robot::OutputSet::new();
     out.trajectory.stage_csv(&mut set, &path).map_err(|e| match e {
