@@ -1,7 +1,8 @@
 //! One registration makes a model available to every command: a fifth model (the rigid
 //! model under another id) registered on a registry handed to `xcheck::run_with` is run by
 //! `simulate`, `compare`, `sweep`, `bench --scale` and, since it can plan, `plan`, and is
-//! named in the help texts, with no other edit.
+//! named in the help texts, with no other edit; a sixth, declared to take a fixed step, gets
+//! `--dt` as Rapier does, though no command knows its name.
 
 use std::path::Path;
 use std::sync::Arc;
@@ -9,11 +10,32 @@ use std::sync::Arc;
 use judge::Registry;
 use rigid_model::RigidSimulator;
 use space_robot::Scenario;
+use space_robot::integrate::Method;
 
 fn registry() -> Registry {
     let mut r = Registry::builtin();
     r.register("twin", "the rigid model under another id", |k| Arc::new(RigidSimulator { method: k.method, id: "twin".into() }));
+    let stepping = judge::Capabilities { fixed_step: true, integrator: false };
+    r.register_with("stepper", "the rigid model at a fixed RK4 step of --dt", stepping, |k| {
+        Arc::new(RigidSimulator { method: Method::Rk4 { dt: k.step.unwrap_or(1e-4) }, id: "stepper".into() })
+    });
     r
+}
+
+#[test]
+fn a_model_declared_to_take_a_fixed_step_gets_dt_as_rapier_does() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = |name: &str| dir.path().join(name).to_str().unwrap().to_string();
+    let sc = short(dir.path(), false);
+    assert_eq!(run(&["simulate", "--model", "stepper", "--dt", "5e-6", "--scenario", &sc, "--out", &d("stepper.csv")]), 0);
+    // The same run as the rigid model's RK4 at that step, bit for bit: `--dt` reached it.
+    assert_eq!(run(&["simulate", "--model", "rigid", "--integrator", "rk4", "--dt", "5e-6", "--scenario", &sc, "--out", &d("rk4.csv")]), 0);
+    assert_eq!(std::fs::read(d("stepper.csv")).unwrap(), std::fs::read(d("rk4.csv")).unwrap());
+    assert_eq!(run(&["simulate", "--model", "stepper", "--dt", "4e-6", "--scenario", &sc, "--out", &d("finer.csv")]), 0);
+    assert_ne!(std::fs::read(d("stepper.csv")).unwrap(), std::fs::read(d("finer.csv")).unwrap());
+    // A model that takes no step refuses it, as before.
+    assert_eq!(run(&["simulate", "--model", "rigid", "--dt", "2e-4", "--scenario", &sc, "--out", &d("no.csv")]), 2);
+    assert_eq!(run(&["compare", "--scenario", &sc, "--models", "rigid,stepper", "--dt", "5e-6", "--out", &d("cmp")]), 0);
 }
 
 fn run(args: &[&str]) -> i32 {

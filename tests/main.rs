@@ -37,3 +37,4 @@ mod stiff_scenarios_stop_in_bounded_time_naming_their_cause;
 mod sweep_cli;
 mod sweep_keys_have_one_spelling;
 mod sweep_outputs_carry_provenance_and_match_their_schemas;
+mod the_architecture_page_is_the_code;

@@ -16,6 +16,8 @@ use crate::pairs::{PairKind, audited_pairs, body_label};
 use crate::report::{AngleWrap, AuditReport, BarrierCheck, CoarseSpan, ObstacleAudit, PairAudit};
 use crate::settings::AuditSettings;
 
+use super::least::Window;
+
 /// Steps whose median sets the time scale of the coarse-step check: the first this many.
 pub const MEDIAN_WINDOW: usize = 1000;
 
@@ -27,30 +29,30 @@ pub const MAX_TURN: Real = std::f64::consts::FRAC_PI_2;
 /// One audited sample: time, configuration and the clearance of every pair, exact or a lower
 /// bound (see [`StreamingAudit`]).
 #[derive(Debug, Clone)]
-struct Point {
-    t: Real,
+pub(super) struct Point {
+    pub(super) t: Real,
     /// Index of the sample in the stream.
-    idx: u64,
+    pub(super) idx: u64,
     /// Its slot in [`Window`].
-    slot: u32,
-    cfg: Config,
-    clear: Vec<Real>,
+    pub(super) slot: u32,
+    pub(super) cfg: Config,
+    pub(super) clear: Vec<Real>,
     /// Whether `clear[i]` is the exact clearance (else a positive lower bound).
-    exact: Vec<bool>,
+    pub(super) exact: Vec<bool>,
     /// Per obstacle, the pseudo-distance along the arm, m².
-    pa: Vec<Real>,
+    pub(super) pa: Vec<Real>,
 }
 
 /// Per obstacle, the streamed barrier check and the optional plot series.
 #[derive(Debug, Clone)]
-struct ObstacleStream {
-    barrier: NegativeIntervals,
-    joints: NegativeIntervals,
-    exact: NegativeIntervals,
-    false_alarms: NegativeIntervals,
-    misses: NegativeIntervals,
-    clearance_series: Vec<Real>,
-    pseudo_arm_series: Vec<Real>,
+pub(super) struct ObstacleStream {
+    pub(super) barrier: NegativeIntervals,
+    pub(super) joints: NegativeIntervals,
+    pub(super) exact: NegativeIntervals,
+    pub(super) false_alarms: NegativeIntervals,
+    pub(super) misses: NegativeIntervals,
+    pub(super) clearance_series: Vec<Real>,
+    pub(super) pseudo_arm_series: Vec<Real>,
 }
 
 impl ObstacleStream {
@@ -84,7 +86,7 @@ pub(crate) enum Part {
 /// sample before. The bound is the sample before's value less the interval's reach bound
 /// ([`Auditor::pair_reach`]) where that is enough, else the shapes' ([`Auditor::bound`]). A
 /// bound not above the pair's least clearance so far waits in a window of recent samples,
-/// made exact where it can set the least clearance (`stream_least.rs`). The least
+/// made exact where it can set the least clearance (`least.rs`). The least
 /// clearance to each obstacle (bodies queried in the order of their bounds, as
 /// [`space_robot::obstacles::Shapes::robot_clearance`]) is exact at every sample when the plot
 /// series are kept or the sample carries that clearance, else around its streams' sign
@@ -96,53 +98,53 @@ pub(crate) enum Part {
 /// The first [`MEDIAN_WINDOW`] + 1 samples are held back until the median step is known;
 /// then each step is compared with `max_step_ratio` × that median.
 pub struct StreamingAudit<'m> {
-    model: &'m Model,
-    settings: AuditSettings,
-    au: Auditor<'m>,
-    pairs: Vec<PairKind>,
-    audits: Vec<PairAudit>,
-    sampled: Vec<NegativeIntervals>,
+    pub(super) model: &'m Model,
+    pub(super) settings: AuditSettings,
+    pub(super) au: Auditor<'m>,
+    pub(super) pairs: Vec<PairKind>,
+    pub(super) audits: Vec<PairAudit>,
+    pub(super) sampled: Vec<NegativeIntervals>,
     /// Per pair, every contact run the search found, as times.
-    found: Vec<Vec<Interval>>,
-    obstacles: Vec<ObstacleStream>,
-    record_series: bool,
+    pub(super) found: Vec<Vec<Interval>>,
+    pub(super) obstacles: Vec<ObstacleStream>,
+    pub(super) record_series: bool,
     /// Whether the samples' obstacle columns are the model's own ([`crate::audit_sampled`]):
     /// taken as they are, not computed again nor checked.
     pub(crate) obstacle_columns_ours: bool,
-    part: Part,
-    checks: ColumnChecks,
-    coarse: Vec<CoarseSpan>,
-    wraps: Vec<AngleWrap>,
-    warmup: Vec<Sample>,
-    median_step: Option<Real>,
-    last: Option<Real>,
-    prev: Option<Point>,
+    pub(super) part: Part,
+    pub(super) checks: ColumnChecks,
+    pub(super) coarse: Vec<CoarseSpan>,
+    pub(super) wraps: Vec<AngleWrap>,
+    pub(super) warmup: Vec<Sample>,
+    pub(super) median_step: Option<Real>,
+    pub(super) last: Option<Real>,
+    pub(super) prev: Option<Point>,
     /// The point before `prev`, kept for its buffers.
-    spare: Option<Point>,
+    pub(super) spare: Option<Point>,
     /// Per body, the displacement bound of the current sample interval, m.
-    body_displacement: Vec<Real>,
+    pub(super) body_displacement: Vec<Real>,
     /// Per body, the same relative to the base (for the self pairs), m.
-    base_frame_displacement: Vec<Real>,
+    pub(super) base_frame_displacement: Vec<Real>,
     /// Per body, the sums of [`Auditor::turn_sums`] over the current sample interval.
-    turn_sum: Vec<Real>,
-    moment_sum: Vec<Real>,
+    pub(super) turn_sum: Vec<Real>,
+    pub(super) moment_sum: Vec<Real>,
     /// Per joint, its turn over the current sample interval (scratch), rad.
-    turns: Vec<Real>,
+    pub(super) turns: Vec<Real>,
     /// Pairs in the order of their bounds (scratch of the least clearance to an obstacle).
-    order: Vec<usize>,
+    pub(super) order: Vec<usize>,
     /// The recent samples at which a pair's least clearance waits to be made exact.
-    window: Window,
+    pub(super) window: Window,
     /// Per pair, the tie-break key of its least clearance ([`StreamingAudit::record`]).
-    min_key: Vec<u64>,
-    samples: usize,
+    pub(super) min_key: Vec<u64>,
+    pub(super) samples: usize,
     /// Samples pushed, the warm-up included.
-    pushed: u64,
-    first_t: Real,
+    pub(super) pushed: u64,
+    pub(super) first_t: Real,
 }
 
 /// Appends an unresolved span, joined to the last one when they touch (so a search budget
 /// spent early leaves one span per pair, not one per interval).
-fn push_unresolved(spans: &mut Vec<(Real, Real, Real)>, u: (Real, Real, Real)) {
+pub(super) fn push_unresolved(spans: &mut Vec<(Real, Real, Real)>, u: (Real, Real, Real)) {
     match spans.last_mut() {
         Some(last) if u.0 <= last.1 => (last.1, last.2) = (u.1, last.2.min(u.2)),
         _ => spans.push(u),
@@ -483,12 +485,3 @@ impl AuditReport {
         self
     }
 }
-
-#[path = "stream_between.rs"]
-mod between;
-#[path = "stream_least.rs"]
-mod least;
-#[path = "stream_sample.rs"]
-mod sample;
-
-use least::Window;

@@ -15,7 +15,7 @@
 use space_robot::TrajectoryError;
 use space_robot::math::Real;
 
-use super::StreamingAudit;
+use super::streaming::StreamingAudit;
 use crate::error::AuditError;
 use space_robot::robot::Kinematics;
 

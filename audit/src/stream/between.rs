@@ -4,7 +4,7 @@
 use space_robot::intervals::Interval;
 use space_robot::math::Real;
 
-use super::{Point, StreamingAudit, push_unresolved};
+use super::streaming::{Point, StreamingAudit, push_unresolved};
 use crate::pairs::PairKind;
 use crate::report::{BetweenSampleContact, CoarseSpan};
 

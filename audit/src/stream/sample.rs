@@ -6,7 +6,7 @@ use space_robot::math::Real;
 use space_robot::trajectory::Sample;
 
 use super::least::chain_margin;
-use super::{Point, StreamingAudit};
+use super::streaming::{Point, StreamingAudit};
 use crate::error::AuditError;
 
 impl StreamingAudit<'_> {
