@@ -5,10 +5,10 @@
 
 use bondgraph_model::{BondGraphModel, Method, Tolerances, simulate};
 use criterion::{Criterion, criterion_group, criterion_main};
+use engine::integrate::{LowRankNewton, NewtonSystem, OdeModel};
 use rapier_model::{RapierModel, RobotWorld, StepSettings};
 use rigid_model::{RigidModel, RigidNewton};
 use space_robot::control::JointModes;
-use space_robot::integrate::{LowRankNewton, NewtonSystem, OdeModel};
 use space_robot::math::Real;
 use space_robot::robot::Kinematics;
 use space_robot::run::NoProgress;

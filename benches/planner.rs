@@ -2,11 +2,11 @@
 //! strategy (3 s of the rigid model, judged), and the whole automatic stage planned.
 
 use criterion::{Criterion, criterion_group, criterion_main};
+use engine::integrate::{InitialCondition, Method, OdeModel};
+use engine::planner::{look_ahead, plan};
 use rigid_model::RigidModel;
 use space_robot::Scenario;
 use space_robot::control::JointModes;
-use space_robot::integrate::{InitialCondition, Method, OdeModel};
-use space_robot::planner::{look_ahead, plan};
 use space_robot::run::NoProgress;
 use std::hint::black_box;
 

@@ -4,8 +4,8 @@
 use std::io::IsTerminal as _;
 use std::sync::{Mutex, OnceLock};
 
+use engine::planner::Plan;
 use indicatif::{MultiProgress, ProgressBar, ProgressDrawTarget, ProgressStyle};
-use space_robot::planner::Plan;
 
 use crate::app::Observer;
 use crate::context::Ctx;

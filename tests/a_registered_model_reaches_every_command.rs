@@ -7,10 +7,10 @@
 use std::path::Path;
 use std::sync::Arc;
 
+use engine::integrate::Method;
 use judge::Registry;
 use rigid_model::RigidSimulator;
 use space_robot::Scenario;
-use space_robot::integrate::Method;
 
 fn registry() -> Registry {
     let mut r = Registry::builtin();

@@ -3,12 +3,12 @@
 //! search finds a schedule where the greedy look-ahead gives up, and where none exists the
 //! least-bad schedule and its contact are reported.
 
+use engine::integrate::Method;
+use engine::planner::{FoundBy, PlanError, SearchParams, plan, plan_with};
 use judge::StageResult;
 use judge::{CompareOptions, compare_all};
 use rigid_model::RigidModel;
 use space_robot::Scenario;
-use space_robot::integrate::Method;
-use space_robot::planner::{FoundBy, PlanError, SearchParams, plan, plan_with};
 use space_robot::run::NoProgress;
 use space_robot::trajectory::Row;
 

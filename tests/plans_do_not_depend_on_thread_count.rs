@@ -2,10 +2,10 @@
 //! plan (schedule, decisions, every candidate's numbers) is the same on 1 thread and on 4,
 //! for a greedy plan and for one the search finds.
 
+use engine::integrate::Method;
+use engine::planner::{Plan, plan};
 use rigid_model::RigidModel;
 use space_robot::Scenario;
-use space_robot::integrate::Method;
-use space_robot::planner::{Plan, plan};
 use space_robot::run::NoProgress;
 
 fn plan_on(threads: usize, s: &Scenario) -> Plan {

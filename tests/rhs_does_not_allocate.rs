@@ -6,9 +6,9 @@
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::cell::Cell;
 
+use engine::integrate::OdeModel;
 use space_robot::Scenario;
 use space_robot::control::JointModes;
-use space_robot::integrate::OdeModel;
 
 struct Counting;
 thread_local! {

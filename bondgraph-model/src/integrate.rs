@@ -1,12 +1,12 @@
-//! The bond graph as an [`OdeModel`] of the shared run driver ([`space_robot::integrate`]):
+//! The bond graph as an [`OdeModel`] of the shared run driver ([`engine::integrate`]):
 //! its rows carry the pad tip and momenta and one extra column, the largest pad deflection;
 //! its blow-up check bounds the pads too.
 
-use space_robot::control::JointModes;
-pub use space_robot::integrate::{InitialCondition, Method, Tolerances, sci, simulate, simulate_span};
-use space_robot::integrate::{
+pub use engine::integrate::{InitialCondition, Method, Tolerances, sci, simulate, simulate_span};
+use engine::integrate::{
     LowRankNewton, NEWTON_SYSTEM_FROM_LINKS, NewtonSystem, OdeModel, TimeScale, controller_time_scales, pad_time_scales,
 };
+use space_robot::control::JointModes;
 use space_robot::math::{Real, Vec2};
 use space_robot::model::{Model, SampleState};
 use space_robot::run::{MAX_EXTENT, MAX_RATE, SimulationError, check_value};

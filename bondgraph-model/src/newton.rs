@@ -6,8 +6,8 @@
 //! joint 1, joint k to joint k + 1), so ∂p_tip/∂ψ_k = ẑ × s_k, and its rate is
 //! v_tip = v_0 + Σ_k ω_k ẑ × s_k.
 
+use engine::integrate::{MAX_SIGNALS, SplitJacobian};
 use space_robot::control::JointModes;
-use space_robot::integrate::{MAX_SIGNALS, SplitJacobian};
 use space_robot::math::{Real, Vec2, perp};
 
 use crate::equations::{BondGraphModel, Workspace, efforts, flows, rates};

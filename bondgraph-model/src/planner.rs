@@ -1,4 +1,4 @@
-//! Automatic reconfiguration, now model-generic: see [`space_robot::planner`]. Re-exported
+//! Automatic reconfiguration, now model-generic: see [`engine::planner`]. Re-exported
 //! here so `bondgraph_model::planner::plan(&bond_graph, …)` keeps working.
 
-pub use space_robot::planner::{Candidate, Decision, Plan, PlanError, plan};
+pub use engine::planner::{Candidate, Decision, Plan, PlanError, plan};

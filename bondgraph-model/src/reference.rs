@@ -29,5 +29,5 @@ pub fn locked_joint_deflection(
 ) -> Result<Vec<Real>, SimulationError> {
     let mut m = BondGraphModel::new(scenario);
     m.disturbance_torque[joint - 1] = tau;
-    space_robot::integrate::locked_joint_deflection(&m, t_end, method)
+    engine::integrate::locked_joint_deflection(&m, t_end, method)
 }

@@ -1,10 +1,10 @@
 //! The bond graph as a [`Simulator`] for the harness.
 
+use engine::planner::{OdePlanner, Planner};
+use engine::simulator::{AgreementTolerances, Simulator};
 use space_robot::Scenario;
-use space_robot::planner::{OdePlanner, Planner};
 use space_robot::run::{Progress, RunOutput, SimulationError};
 use space_robot::scenario::StageParams;
-use space_robot::simulator::{AgreementTolerances, Simulator};
 
 use crate::equations::BondGraphModel;
 use crate::integrate::{Method, simulate};

@@ -1,10 +1,10 @@
 //! The bond graph's split Newton solve (a sparse part plus the controller's low rank) solves
 //! the system of the right-hand side's whole Jacobian, taken by central differences.
 
+use engine::integrate::{LowRankNewton, NewtonSystem, OdeModel};
 use nalgebra::{DMatrix, DVector};
 use space_robot::Scenario;
 use space_robot::control::JointModes;
-use space_robot::integrate::{LowRankNewton, NewtonSystem, OdeModel};
 use space_robot::math::Real;
 
 use bondgraph_model::BondGraphModel;

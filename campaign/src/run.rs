@@ -4,8 +4,8 @@
 
 use std::sync::Arc;
 
-use space_robot::integrate::{Method, Tolerances as OdeTolerances};
-use space_robot::simulator::Simulator;
+use engine::integrate::{Method, Tolerances as OdeTolerances};
+use engine::simulator::Simulator;
 use space_robot::{Limits, Scenario};
 
 use crate::cases::{Case, as_number, format_value};
@@ -53,7 +53,7 @@ pub fn plan_stage(s: &Scenario, name: &str, registry: &Registry, limits: &Limits
     let audit = judge::audit::AuditSettings::within(limits);
     match judge::plan::plan_certified(&*planner, name, strategy, &audit, &space_robot::run::NoProgress) {
         Ok(p) => Ok(Some(judge::plan::splice(s, &p))),
-        Err(e @ space_robot::planner::PlanError::Simulation(_)) => Err((Status::Failed, format!("planning: {}", chain(&e)))),
+        Err(e @ engine::planner::PlanError::Simulation(_)) => Err((Status::Failed, format!("planning: {}", chain(&e)))),
         Err(e) => Err((Status::Unplanned, format!("no clear plan: {}", chain(&e)))),
     }
 }

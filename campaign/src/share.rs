@@ -27,12 +27,12 @@ use std::sync::atomic::{AtomicUsize, Ordering};
 use std::sync::{Arc, Mutex, OnceLock};
 use std::time::Instant;
 
+use engine::simulator::Simulator;
 use judge::RunSource;
 use judge::audit::AuditReport;
 use rayon::prelude::*;
 use space_robot::run::{Progress, RunOutput, SimulationError};
 use space_robot::scenario::StageParams;
-use space_robot::simulator::Simulator;
 use space_robot::{Model, Scenario};
 
 use crate::cases::Case;

@@ -11,17 +11,18 @@
 //!
 //! ```
 //! use judge::{compare_pair, Judged, Tolerances};
-//! use space_robot::{simulator::AgreementTolerances, trajectory::Trajectory};
+//! use engine::simulator::AgreementTolerances;
+//! use space_robot::trajectory::Trajectory;
 //! let empty = Trajectory::default();
 //! let a = Judged { id: "a", trajectory: &empty, tolerances: AgreementTolerances::default() };
 //! let c = compare_pair("I", &a, &a, &[], &Tolerances::default());
 //! assert!(!c.agree); // nothing to compare is not agreement
 //! ```
 
+use engine::simulator::AgreementTolerances;
 use serde::Serialize;
 use space_robot::intervals::{Interval, NegativeIntervals, describe};
 use space_robot::math::Real;
-use space_robot::simulator::AgreementTolerances;
 use space_robot::summary::LOST_TRACKING;
 use space_robot::trajectory::{ObstacleColumns, Row, Trajectory};
 

@@ -24,12 +24,12 @@
 use std::path::Path;
 
 use audit::{AuditError, AuditReport, AuditSettings, Coordinates, SampleSource};
+use engine::simulator::{AgreementTolerances, Simulator};
 use space_robot::control::Schedule;
 use space_robot::math::{Real, Vec2};
 use space_robot::robot::{Kinematics, SystemMomentum};
 use space_robot::run::{Progress, RunOutput, RunStats, SimulationError};
 use space_robot::scenario::StageParams;
-use space_robot::simulator::{AgreementTolerances, Simulator};
 use space_robot::trajectory::{ReadOptions, Row, Sample, SampleReader, Trajectory};
 use space_robot::{Limits, Model, Scenario, TrajectoryError};
 

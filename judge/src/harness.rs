@@ -4,11 +4,11 @@
 
 use std::sync::Arc;
 
+use engine::simulator::Simulator;
 use rayon::prelude::*;
 use space_robot::control::Schedule;
 use space_robot::run::{Progress, RunOutput, SimulationError};
 use space_robot::scenario::StageParams;
-use space_robot::simulator::Simulator;
 use space_robot::summary::RunSummary;
 use space_robot::{Limits, Scenario};
 

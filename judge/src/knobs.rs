@@ -2,7 +2,7 @@
 //! on the command line, the same names in Python) turned into the models' settings, once,
 //! with every check made before anything runs.
 
-use space_robot::integrate::{Method, Tolerances};
+use engine::integrate::{Method, Tolerances};
 use space_robot::run::SimulationError;
 use space_robot::{Limits, Model, Scenario};
 

@@ -5,8 +5,8 @@
 //! `compare` audits a model's run; otherwise it is [`PlanError::NotCertified`], "no clear
 //! plan" (exit 1).
 
+use engine::planner::{Plan, PlanContact, PlanError, Planner};
 use space_robot::math::Real;
-use space_robot::planner::{Plan, PlanContact, PlanError, Planner};
 use space_robot::run::{Progress, SimulationError};
 use space_robot::scenario::StrategyParams;
 use space_robot::trajectory::Trajectory;

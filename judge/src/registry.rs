@@ -6,11 +6,11 @@
 use std::sync::Arc;
 
 use bondgraph_model::BondGraphSimulator;
+use engine::integrate::Method;
+use engine::planner::Planner;
+use engine::simulator::Simulator;
 use rapier_model::RapierSimulator;
 use rigid_model::RigidSimulator;
-use space_robot::integrate::Method;
-use space_robot::planner::Planner;
-use space_robot::simulator::Simulator;
 use space_robot::{Limits, Scenario};
 
 /// The knobs of a run that every model takes its settings from, built once per command

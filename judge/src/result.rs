@@ -1,8 +1,8 @@
 //! What a comparison produces: each model's run with its summary, audit and conservation
 //! criteria, and the comparison of every pair of models.
 
+use engine::simulator::AgreementTolerances;
 use space_robot::run::RunOutput;
-use space_robot::simulator::AgreementTolerances;
 use space_robot::summary::RunSummary;
 
 use crate::audit::AuditReport;

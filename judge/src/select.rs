@@ -3,8 +3,8 @@
 
 use std::sync::Arc;
 
+use engine::simulator::Simulator;
 use space_robot::ScenarioError;
-use space_robot::simulator::Simulator;
 
 use crate::registry::{ModelSettings, Registry};
 

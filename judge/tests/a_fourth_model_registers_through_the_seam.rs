@@ -4,14 +4,14 @@
 
 use std::sync::Arc;
 
+use engine::integrate::{Method, Tolerances};
+use engine::simulator::{AgreementTolerances, Simulator};
 use judge::{CompareOptions, compare_stage};
 use judge::{ModelSettings, Registry};
 use rigid_model::RigidSimulator;
 use space_robot::Scenario;
-use space_robot::integrate::{Method, Tolerances};
 use space_robot::run::{Progress, RunOutput, SimulationError};
 use space_robot::scenario::StageParams;
-use space_robot::simulator::{AgreementTolerances, Simulator};
 
 fn short() -> Scenario {
     let mut s = Scenario::paper();

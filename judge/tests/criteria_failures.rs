@@ -2,9 +2,9 @@
 //! joint, a missing or an extra collision interval, momentum drift) must fail exactly the
 //! criterion concerned, and identical ones must pass.
 
+use engine::simulator::AgreementTolerances;
 use judge::{Judged, StageComparison, Tolerances, compare_pair, conservation};
 use space_robot::math::Vec2;
-use space_robot::simulator::AgreementTolerances;
 use space_robot::trajectory::{ObstacleColumns, Row, Trajectory};
 
 /// A hand-made run of 301 samples (3 s) with one obstacle whose clearance dips below zero

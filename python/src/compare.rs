@@ -1,9 +1,9 @@
 //! `compare`: every model on every stage, judged and audited ([`xcheck::app::compare`]), the
 //! report's JSON, its folder (`report.html`, `report.json`, CSVs, plots) and its figures.
 
+use engine::planner::Plan;
 use pyo3::prelude::*;
 use space_robot::Scenario;
-use space_robot::planner::Plan;
 
 use crate::observe::PyObserver;
 use crate::scenario::Scenario as PyScenario;

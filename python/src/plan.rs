@@ -1,8 +1,8 @@
 //! `plan`: the automatic stages planned as `xcheck plan` plans them ([`xcheck::app::plan`]).
 
+use engine::planner::Plan;
 use pyo3::prelude::*;
 use space_robot::Scenario;
-use space_robot::planner::Plan;
 
 use crate::observe::PyObserver;
 use crate::scenario::Scenario as PyScenario;

@@ -1,8 +1,8 @@
 //! The Rapier model as a [`Simulator`] for the harness.
 
+use engine::simulator::{AgreementTolerances, Simulator};
 use space_robot::run::{Progress, RunOutput, SimulationError};
 use space_robot::scenario::StageParams;
-use space_robot::simulator::{AgreementTolerances, Simulator};
 use space_robot::{Model, Scenario};
 
 use crate::simulate::{MAX_DEFAULT_STEP, RapierModel, STABILITY_MARGIN, StepSettings, simulate};

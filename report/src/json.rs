@@ -3,13 +3,13 @@
 //! their crates), `report.json` ([`Report`]) and a run's summary ([`SimulateDocument`]);
 //! [`schemas`] gives the JSON Schema of each of this crate's documents.
 
+use engine::planner::Plan;
+use engine::simulator::AgreementTolerances;
 use schemars::JsonSchema;
 use serde::Serialize;
 use space_robot::Scenario;
-use space_robot::planner::Plan;
 use space_robot::provenance::Provenance;
 use space_robot::run::{RunOutput, RunStats};
-use space_robot::simulator::AgreementTolerances;
 use space_robot::summary::RunSummary;
 
 use judge::audit::AuditReport;

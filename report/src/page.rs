@@ -64,7 +64,8 @@ fn opt_t(t: Option<f64>) -> String {
 ///
 /// ```
 /// use judge::{compare_pair, Judged, Tolerances};
-/// use space_robot::{simulator::AgreementTolerances, trajectory::Trajectory};
+/// use engine::simulator::AgreementTolerances;
+/// use space_robot::trajectory::Trajectory;
 /// let empty = Trajectory::default();
 /// let a = Judged { id: "a", trajectory: &empty, tolerances: AgreementTolerances::default() };
 /// let c = compare_pair("I", &a, &a, &[], &Tolerances::default());

@@ -32,7 +32,7 @@ pub fn write_comparison(
     results: &[StageResult],
     provenance: &Provenance,
     extra: &[crate::page::ExtraFigure],
-    plans: &[space_robot::planner::Plan],
+    plans: &[engine::planner::Plan],
 ) -> Result<Vec<PathBuf>, CompareError> {
     let mut set = comparison_set(dir)?;
     stage_outputs_with(&mut set, dir, scenario, results, provenance, extra)?;

@@ -86,7 +86,7 @@ fn unknown_stage_is_a_scenario_error() {
 #[test]
 fn bad_step_is_a_simulation_error_naming_the_model() {
     let settings = ModelSettings { step: Some(3e-3), ..Default::default() };
-    let models: Vec<Arc<dyn space_robot::simulator::Simulator>> = Registry::builtin().all(&settings);
+    let models: Vec<Arc<dyn engine::simulator::Simulator>> = Registry::builtin().all(&settings);
     let e = compare_stage(&short(), "I", &CompareOptions::with_models(models), &|_, _| {}).unwrap_err();
     match &e {
         CompareError::Simulation { model, .. } => assert_eq!(model, "rapier"),

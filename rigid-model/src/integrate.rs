@@ -1,8 +1,8 @@
 //! The rigid model as an [`OdeModel`] of the shared run driver: the tip in its rows is the
 //! rigid forward kinematics, the momenta come from the body velocities; no extra columns.
 
+use engine::integrate::{NEWTON_SYSTEM_FROM_LINKS, NewtonSystem, OdeModel};
 use space_robot::control::JointModes;
-use space_robot::integrate::{NEWTON_SYSTEM_FROM_LINKS, NewtonSystem, OdeModel};
 use space_robot::math::{Real, Vec2};
 use space_robot::model::{Model, SampleState};
 use space_robot::run::{MAX_EXTENT, MAX_RATE, SimulationError, check_value};

@@ -11,8 +11,8 @@
 //! * [`RigidModel::mass_matrix_at`] and [`RigidModel::free_accelerations`]
 //!   (`free_dynamics.rs`): M(q) and q̈ for given torques at a given state, no controller, for
 //!   an outside engine's check of the exported robot (docs/model.md §11).
-//! * The model is an [`space_robot::integrate::OdeModel`]: it runs on the shared driver
-//!   (BDF by default, RK4, Tsit45, ESDIRK34) and plans with [`space_robot::planner`].
+//! * The model is an [`engine::integrate::OdeModel`]: it runs on the shared driver
+//!   (BDF by default, RK4, Tsit45, ESDIRK34) and plans with [`engine::planner`].
 //!
 //! Integrator: BDF at the bond graph's rtol 1e-8 / atol 1e-10. The lock servos make the
 //! model stiff (K_d M⁻¹ reaches about 4e5 1/s, so RK4 needs dt < 7e-6 s and blows up at
@@ -21,7 +21,8 @@
 //! differences it is used to measure.
 //!
 //! ```
-//! use space_robot::{Scenario, run::NoProgress, integrate::{Method, simulate}};
+//! use engine::integrate::{Method, simulate};
+//! use space_robot::{Scenario, run::NoProgress};
 //! let mut s = Scenario::paper();
 //! s.duration = 0.1;
 //! let m = rigid_model::RigidModel::new(&s);

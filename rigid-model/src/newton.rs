@@ -18,8 +18,8 @@
 //! whose articulated inertias are computed once per factorisation. The rank-2 term goes
 //! through the Woodbury identity with two more passes.
 
+use engine::integrate::NewtonSystem;
 use space_robot::control::JointModes;
-use space_robot::integrate::NewtonSystem;
 use space_robot::math::{Real, Vec2, perp};
 
 use crate::dynamics::{Inertia, RigidModel, Spatial, Workspace, add, add_inertia, cholesky_solve, dot, mul, transmitted};

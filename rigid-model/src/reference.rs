@@ -1,7 +1,7 @@
 //! Reference problems with known answers, shared by tests.
 
+use engine::integrate::Method;
 use space_robot::Scenario;
-use space_robot::integrate::Method;
 use space_robot::math::Real;
 use space_robot::run::SimulationError;
 
@@ -30,5 +30,5 @@ pub fn locked_joint_deflection(
 ) -> Result<Vec<Real>, SimulationError> {
     let mut m = RigidModel::new(scenario);
     m.disturbance_torque[joint - 1] = tau;
-    space_robot::integrate::locked_joint_deflection(&m, t_end, method)
+    engine::integrate::locked_joint_deflection(&m, t_end, method)
 }

@@ -1,11 +1,11 @@
 //! The rigid model as a [`Simulator`] for the harness: the reference of `xcheck compare`.
 
+use engine::integrate::{Method, simulate};
+use engine::planner::{OdePlanner, Planner};
+use engine::simulator::{AgreementTolerances, Simulator};
 use space_robot::Scenario;
-use space_robot::integrate::{Method, simulate};
-use space_robot::planner::{OdePlanner, Planner};
 use space_robot::run::{Progress, RunOutput, SimulationError};
 use space_robot::scenario::StageParams;
-use space_robot::simulator::{AgreementTolerances, Simulator};
 
 use crate::dynamics::RigidModel;
 

@@ -2,9 +2,9 @@
 //! ([`Tolerances::max_rhs_per_second`]), not of the process: two runs side by side, on two
 //! threads, each keep their own.
 
+use engine::integrate::{self, Method, Tolerances};
 use rigid_model::RigidModel;
 use space_robot::Scenario;
-use space_robot::integrate::{self, Method, Tolerances};
 use space_robot::run::{NoProgress, SimulationError};
 
 #[test]

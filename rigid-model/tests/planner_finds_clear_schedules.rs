@@ -4,10 +4,10 @@
 //! and on the bond graph; every plan is then run on the bond graph.
 
 use bondgraph_model::BondGraphModel;
+use engine::integrate::{Method, OdeModel, simulate};
+use engine::planner::{FoundBy, PlanError, plan};
 use rigid_model::RigidModel;
 use space_robot::Scenario;
-use space_robot::integrate::{Method, OdeModel, simulate};
-use space_robot::planner::{FoundBy, PlanError, plan};
 use space_robot::run::NoProgress;
 use space_robot::summary::RunSummary;
 

@@ -2,12 +2,12 @@
 //! without control and damping, accelerations equal to an independent Euler–Lagrange
 //! computation and to the mass-matrix algorithm, and the locked-joint reference problem.
 
+use engine::integrate::{InitialCondition, Method, Tolerances, simulate, simulate_span};
 use nalgebra::{DMatrix, DVector};
 use proptest::prelude::*;
 use rigid_model::RigidModel;
 use space_robot::Scenario;
 use space_robot::control::{JointModes, Schedule};
-use space_robot::integrate::{InitialCondition, Method, Tolerances, simulate, simulate_span};
 use space_robot::math::{Real, Vec2};
 use space_robot::robot::Kinematics;
 use space_robot::robot::SystemMomentum;

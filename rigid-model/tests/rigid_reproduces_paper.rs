@@ -1,9 +1,9 @@
 //! Guards the rigid model against the paper's results (stage I's barrier interval and
 //! tracking, stage II's loss of tracking) and its BDF run against RK4.
 
+use engine::integrate::{Method, simulate};
 use rigid_model::RigidModel;
 use space_robot::Scenario;
-use space_robot::integrate::{Method, simulate};
 use space_robot::intervals::Interval;
 use space_robot::math::Real;
 use space_robot::run::{NoProgress, RunOutput};

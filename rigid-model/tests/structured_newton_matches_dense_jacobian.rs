@@ -2,10 +2,10 @@
 //! approximate Jacobian, written out independently: the mass matrix from the
 //! composite-rigid-body algorithm, the tip Jacobian by central differences.
 
+use engine::integrate::{NewtonSystem, OdeModel};
 use nalgebra::{DMatrix, DVector, Matrix3};
 use space_robot::Scenario;
 use space_robot::control::JointModes;
-use space_robot::integrate::{NewtonSystem, OdeModel};
 use space_robot::math::{Real, Vec2};
 use space_robot::robot::Kinematics;
 
@@ -148,9 +148,9 @@ fn the_approximate_jacobian_keeps_newtons_contraction_small() {
     let s = Scenario::paper();
     let m = RigidModel::new(&s);
     let schedule = space_robot::control::Schedule::from_stage(&s.stages[0]).unwrap();
-    let ic = space_robot::integrate::InitialCondition::start(&m, &schedule);
-    let method = space_robot::integrate::Method::default();
-    let (_, tracking) = space_robot::integrate::simulate_span(&m, &ic, &schedule, 20.0, method, &space_robot::run::NoProgress).unwrap();
+    let ic = engine::integrate::InitialCondition::start(&m, &schedule);
+    let method = engine::integrate::Method::default();
+    let (_, tracking) = engine::integrate::simulate_span(&m, &ic, &schedule, 20.0, method, &space_robot::run::NoProgress).unwrap();
     for c in [1e-3, 0.05, 0.3] {
         let rho = contraction(&m, tracking.t, &tracking.x, &tracking.modes, c);
         // Measured at most 1.6e-3.

@@ -5,9 +5,9 @@
 //! right-hand sides.
 
 use bondgraph_model::{BondGraphModel, Method, Tolerances};
+use engine::integrate::{self, OdeModel};
 use rigid_model::RigidModel;
 use space_robot::control::JointModes;
-use space_robot::integrate::{self, OdeModel};
 use space_robot::math::{Real, Vec2};
 use space_robot::run::{NoProgress, SimulationError};
 use space_robot::trajectory::Row;

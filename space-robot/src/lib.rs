@@ -5,7 +5,10 @@
 //! Layers, each using only those above it: [`math`]; [`scenario`] (types and limits);
 //! [`robot`], [`control`], [`obstacles`] (read-only models and their workspaces); loading and
 //! validating a scenario; [`model::Model`] (everything for one scenario, the CSV row sampler);
-//! [`integrate`], [`planner`], [`simulator`] (running a stage).
+//! the run's results and errors ([`run`]), the trajectory CSV ([`trajectory`]) and the one
+//! writer of every output file. Running a stage (the integrators, the planner, the
+//! `Simulator` seam) is the `engine` crate's, so that what reads a run (the audit, the
+//! exporter) builds without it.
 //!
 //! Read-only data ([`model::Model`], [`robot::Robot`], [`control::Controller`], …) is built
 //! once; mutable workspaces ([`robot::Kinematics`]) are allocated once and overwritten.
@@ -15,7 +18,6 @@ pub mod error;
 mod exit_class;
 pub mod float_text;
 pub mod glam_adapter;
-pub mod integrate;
 pub mod intervals;
 mod load;
 pub mod math;
@@ -23,13 +25,11 @@ pub mod memory;
 pub mod model;
 pub mod obstacles;
 mod output;
-pub mod planner;
 pub mod provenance;
 pub mod robot;
 pub mod run;
 pub mod scenario;
 mod scenario_links;
-pub mod simulator;
 pub mod summary;
 pub mod trajectory;
 mod validate;
@@ -43,14 +43,3 @@ pub use output::{
 };
 pub use scenario::{Limits, Scenario};
 pub use validate::check_duration;
-
-/// What writing a model needs, in one import: `use space_robot::prelude::*;`.
-pub mod prelude {
-    pub use crate::integrate::{Method, OdeModel};
-    pub use crate::math::{Real, Vec2};
-    pub use crate::planner::{OdePlanner, Planner};
-    pub use crate::run::{NoProgress, Progress, RunOutput, SimulationError};
-    pub use crate::scenario::StageParams;
-    pub use crate::simulator::{AgreementTolerances, Simulator};
-    pub use crate::{Classify, ExitClass, Limits, Model, Scenario};
-}

@@ -1,9 +1,9 @@
 //! `compare`: every model chosen (the reference first) and every outside run on every stage
 //! (or those named), planned, run, audited and judged ([`judge::compare_all`]).
 
+use engine::planner::Plan;
 use judge::{ExternalSpec, Knobs, StageResult, Tolerances};
 use space_robot::Scenario;
-use space_robot::planner::Plan;
 use space_robot::trajectory::ReadOptions;
 
 use super::env::Env;

@@ -1,9 +1,9 @@
 //! What every application function runs within: the budgets, the registered models, the
 //! caller's observer and the caller's names for its flags.
 
+use engine::planner::Plan;
 use judge::Registry;
 use space_robot::Limits;
-use space_robot::planner::Plan;
 
 /// One call's environment.
 pub struct Env<'a> {

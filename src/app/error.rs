@@ -1,7 +1,7 @@
 //! The application's errors, each of one exit class ([`space_robot::Classify`]); a plan
 //! that is not clear is a negative finding ([`AppError::is_negative`]).
 
-use space_robot::planner::PlanError;
+use engine::planner::PlanError;
 use space_robot::run::SimulationError;
 use space_robot::{Classify, ExitClass, ScenarioError};
 

@@ -2,8 +2,8 @@
 //! registry's planner, each plan clear only when the exact audit certifies its run
 //! ([`judge::plan`]); and the planning step of a run, which splices the plans in.
 
+use engine::planner::Plan;
 use space_robot::Scenario;
-use space_robot::planner::Plan;
 
 use super::env::Env;
 use super::error::{AppError, PlanFailure};

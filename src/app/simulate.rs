@@ -1,8 +1,8 @@
 //! `simulate`: one registered model on one stage, its automatic schedule planned first.
 
+use engine::planner::Plan;
 use judge::Knobs;
 use space_robot::Scenario;
-use space_robot::planner::Plan;
 use space_robot::run::{NoProgress, Progress, RunOutput};
 
 use super::env::Env;

@@ -4,9 +4,9 @@
 use std::path::PathBuf;
 
 use clap::Args;
+use engine::planner::Plan;
 use space_robot::PathRole::{Folder, Input, Output};
 use space_robot::Scenario;
-use space_robot::planner::Plan;
 use space_robot::provenance::Provenance;
 
 use crate::app;

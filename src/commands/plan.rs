@@ -4,9 +4,9 @@
 use std::path::PathBuf;
 
 use clap::Args;
+use engine::planner::{FoundBy, Plan};
 use space_robot::PathRole::{Input, Output};
 use space_robot::Scenario;
-use space_robot::planner::{FoundBy, Plan};
 
 use crate::app;
 use crate::context::{Ctx, say};

@@ -12,10 +12,10 @@
 
 use std::path::{Path, PathBuf};
 
+use engine::integrate::{Method, simulate};
 use plotters::coord::Shift;
 use plotters::prelude::*;
 use serde::Serialize;
-use space_robot::integrate::{Method, simulate};
 use space_robot::math::Real;
 use space_robot::run::NoProgress;
 use space_robot::{Limits, Scenario};

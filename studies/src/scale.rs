@@ -32,10 +32,10 @@ use std::sync::Arc;
 use std::time::Instant;
 
 use bondgraph_model::{Method, Tolerances};
+use engine::simulator::Simulator;
 use serde::Serialize;
 use space_robot::math::Real;
 use space_robot::run::NoProgress;
-use space_robot::simulator::Simulator;
 use space_robot::trajectory::Trajectory;
 use space_robot::{Limits, Scenario, ScenarioError};
 

@@ -217,7 +217,7 @@ fn run_setting(s: &Scenario, stage: &str, setting: Setting) -> Result<RunOutput,
     match setting {
         Setting::BondGraph(m) => bondgraph_model::simulate(&BondGraphModel::new(s), st, m, &NoProgress).map_err(err("bond graph")),
         Setting::Rapier(step) => rapier_model::simulate(&RapierModel::new(s), st, step, &NoProgress).map_err(err("rapier")),
-        Setting::Rigid(m) => space_robot::integrate::simulate(&rigid_model::RigidModel::new(s), st, m, &NoProgress).map_err(err("rigid")),
+        Setting::Rigid(m) => engine::integrate::simulate(&rigid_model::RigidModel::new(s), st, m, &NoProgress).map_err(err("rigid")),
     }
 }
 

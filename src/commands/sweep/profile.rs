@@ -4,10 +4,10 @@
 use std::path::Path;
 
 use campaign::{ModelKnobs, Sweep};
+use engine::simulator::AgreementTolerances;
 use judge::{Judged, Tolerances, compare_pair, conservation};
 use space_robot::Scenario;
 use space_robot::run::RunOutput;
-use space_robot::simulator::AgreementTolerances;
 
 use crate::context::{Ctx, say};
 use crate::exit::{Failure, bad_msg, classed};

@@ -11,7 +11,7 @@ use crate::run::{NoProgress, SimulationError};
 /// The search's budget and reach. [`Default`] gives the documented defaults.
 ///
 /// ```
-/// let p = space_robot::planner::SearchParams { max_lookaheads: 0, ..Default::default() };
+/// let p = engine::planner::SearchParams { max_lookaheads: 0, ..Default::default() };
 /// assert_eq!(p.max_depth, 2); // with no budget the search never starts a branch
 /// ```
 #[derive(Debug, Clone, Copy, PartialEq)]

@@ -54,10 +54,10 @@ use search::{Branch, LeastBad};
 /// with model `m` integrated by `method`.
 ///
 /// ```no_run
-/// # fn demo<M: space_robot::integrate::OdeModel + Sync>(m: &M) {
+/// # fn demo<M: engine::integrate::OdeModel + Sync>(m: &M) {
 /// let s = space_robot::Scenario::paper_auto();
 /// let strategy = s.stage("auto").unwrap().strategy().unwrap().clone();
-/// let p = space_robot::planner::plan(m, "auto", &strategy, Default::default(), &space_robot::run::NoProgress).unwrap();
+/// let p = engine::planner::plan(m, "auto", &strategy, Default::default(), &space_robot::run::NoProgress).unwrap();
 /// println!("{} (found by {:?})", p.toml_line(), p.found_by);
 /// # }
 /// ```
@@ -132,12 +132,13 @@ pub fn plan_with<M: OdeModel + Sync + ?Sized>(
 /// judged as the planner judges it.
 ///
 /// ```no_run
-/// # fn demo<M: space_robot::integrate::OdeModel + Sync>(m: &M) {
-/// use space_robot::{integrate::InitialCondition, control::JointModes};
+/// # fn demo<M: engine::integrate::OdeModel + Sync>(m: &M) {
+/// use engine::integrate::InitialCondition;
+/// use space_robot::control::JointModes;
 /// let s = space_robot::Scenario::paper_auto();
 /// let strategy = s.stage("auto").unwrap().strategy().unwrap().clone();
 /// let ic = InitialCondition { t: 0.0, x: m.initial_state(), modes: JointModes::initial([1, 4], &m.model().robot.initial_q) };
-/// let c = space_robot::planner::look_ahead(m, &strategy, Default::default(), &ic, [4, 5]).unwrap();
+/// let c = engine::planner::look_ahead(m, &strategy, Default::default(), &ic, [4, 5]).unwrap();
 /// println!("least clearance {} m", c.least_clearance);
 /// # }
 /// ```

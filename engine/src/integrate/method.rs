@@ -7,7 +7,7 @@ use crate::scenario::{ATOL_RANGE, RTOL_RANGE};
 /// Integration method and its parameters.
 ///
 /// ```
-/// use space_robot::integrate::Method;
+/// use engine::integrate::Method;
 /// assert_eq!(Method::default().label(), "bdf rtol=1e-8 atol=1e-10");
 /// ```
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -111,7 +111,7 @@ impl Method {
 /// rather than 9.999999999999999e-14.
 ///
 /// ```
-/// assert_eq!(space_robot::integrate::sci(9.999999999999999e-14), "1e-13");
+/// assert_eq!(engine::integrate::sci(9.999999999999999e-14), "1e-13");
 /// ```
 pub fn sci(v: Real) -> String {
     let s = format!("{v:.9e}");

@@ -4,7 +4,7 @@
 //! can plan says so with [`Simulator::planner`].
 //!
 //! ```
-//! use space_robot::prelude::*;
+//! use engine::prelude::*;
 //!
 //! /// A model that always refuses (a real one simulates).
 //! struct Refuses;
