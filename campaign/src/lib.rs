@@ -31,7 +31,7 @@ pub use html::{Picture, page, pictures};
 pub use parquet::to_parquet;
 pub use record::{CaseRecord, ModelRecord, PairRecord, StageRecord, Status, VariedValue, Verdict};
 pub use resolve::{Manifest, SETTINGS_KEYS, SETTINGS_PREFIX, Sweep, same_build};
-pub use run::{case_models, chain, plan_stage, run_case, run_case_with, stage_record};
+pub use run::{case_models, plan_stage, run_case, run_case_with, stage_record};
 pub use share::{CaseRuns, MAX_SHARED_RUNS, RunCache, knobs_key, run_key};
 pub use summary::{Cell, Kind, Table, number, timings_csv};
 pub use vary::{canonical_key, check_key, set_key};

@@ -6,6 +6,7 @@ use std::sync::Arc;
 
 use engine::integrate::{Method, Tolerances as OdeTolerances};
 use engine::simulator::Simulator;
+use space_robot::error::chain;
 use space_robot::{Limits, Scenario};
 
 use crate::cases::{Case, as_number, format_value};
@@ -29,18 +30,6 @@ pub fn case_models(registry: &Registry, names: &[String], knobs: &ModelKnobs, li
         max_steps: Some(limits.max_steps),
     };
     names.iter().filter_map(|n| registry.build(n, &settings)).collect()
-}
-
-/// The message of an error and of every error under it.
-pub fn chain(e: &dyn std::error::Error) -> String {
-    let mut s = e.to_string();
-    let mut cur = e.source();
-    while let Some(c) = cur {
-        s.push_str(": ");
-        s.push_str(&c.to_string());
-        cur = c.source();
-    }
-    s
 }
 
 /// Plans stage `name` of `s` if it is automatic, with the registry's planner (the

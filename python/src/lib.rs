@@ -52,17 +52,7 @@ pyo3::create_exception!(
 );
 pyo3::create_exception!(_native, InternalError, PyRuntimeError, "A Rust panic inside xcheck (a bug): caught before it reached Python.");
 
-/// The error chain as the command line prints it (`anyhow`'s `{:#}`: each cause after a `: `).
-pub(crate) fn chain(e: &dyn std::error::Error) -> String {
-    let mut s = e.to_string();
-    let mut source = e.source();
-    while let Some(c) = source {
-        s += ": ";
-        s += &c.to_string();
-        source = c.source();
-    }
-    s
-}
+pub(crate) use space_robot::error::chain;
 
 /// An application error as its exception: a scenario's a `ScenarioError`, a run's or a
 /// plan's failure a `SimulationError`, a comparison's by its class, other bad input a

@@ -81,6 +81,19 @@ pub fn short_value(text: &str) -> String {
     }
 }
 
+/// An error and its causes in one line, as the command line prints them (`anyhow`'s `{:#}`:
+/// each cause after a `: `): a campaign's records and Python's exceptions say the same.
+pub fn chain(e: &dyn std::error::Error) -> String {
+    let mut s = e.to_string();
+    let mut cause = e.source();
+    while let Some(c) = cause {
+        s.push_str(": ");
+        s.push_str(&c.to_string());
+        cause = c.source();
+    }
+    s
+}
+
 /// A number as an error line shows it: in plain decimals when that is short and not longer
 /// than the scientific form, else scientific, to five significant digits at most
 /// (`0.003`, `2000`, `1e9`, `2.3817e-12`).
