@@ -20,7 +20,7 @@ mod progress;
 
 pub use cli::{command as cli_command, run, run_with};
 pub use context::build_info;
-pub use progress::{advance, time_style};
+pub use progress::{FlowBars, advance, time_style};
 
 /// Every JSON document's schema as pretty text, by file name (`report.schema.json`, …):
 /// the report's, the studies' and the campaign's (docs/schemas holds them).

@@ -85,6 +85,53 @@ pub fn plain_bar(ctx: &Ctx, len: u64) -> ProgressBar {
     if ctx.quiet { ProgressBar::hidden() } else { ProgressBar::new(len) }
 }
 
+/// The bars of one flow, whoever draws them (the command line's [`Bars`], Python's observer):
+/// a bar while planning, then one per model while the runs go.
+#[derive(Default)]
+pub struct FlowBars {
+    planning: Mutex<Option<ProgressBar>>,
+    /// Where the runs' bars are drawn together.
+    pub multi: MultiProgress,
+    runs: OnceLock<Vec<(String, ProgressBar)>>,
+}
+
+impl FlowBars {
+    /// Planning begins under `pb`.
+    pub fn planning_started(&self, pb: ProgressBar) {
+        *lock(&self.planning) = Some(pb);
+    }
+    /// Planning `stage` has reached `t` s.
+    pub fn planning(&self, stage: &str, t: f64) {
+        if let Some(pb) = lock(&self.planning).as_ref() {
+            pb.set_prefix(format!("planning {stage}"));
+            pb.set_position((t * 100.0).round() as u64);
+        }
+    }
+    /// Planning is over.
+    pub fn planning_finished(&self) {
+        if let Some(pb) = lock(&self.planning).take() {
+            pb.finish_and_clear();
+        }
+    }
+    /// The runs begin, one bar per model.
+    pub fn runs_started(&self, bars: Vec<(String, ProgressBar)>) {
+        let _ = self.runs.set(bars);
+    }
+    /// `model`'s run of `stage` has reached `t` s: its bar named `stage S, model` unless
+    /// `single` (one bar, its name kept), with the time as its message.
+    pub fn running(&self, stage: &str, model: &str, t: f64, single: bool) {
+        let Some((_, pb)) = self.runs.get().and_then(|r| r.iter().find(|(m, _)| m == model)) else { return };
+        if !single {
+            pb.set_prefix(format!("stage {stage}, {model}"));
+        }
+        advance(pb, t);
+    }
+    /// The runs are over.
+    pub fn runs_finished(&self) {
+        self.runs.get().into_iter().flatten().for_each(|(_, pb)| pb.finish_and_clear());
+    }
+}
+
 /// The command line's [`Observer`] of a flow: a bar while planning, then one bar per model
 /// while the runs go (`simulate`'s one labelled `model stage`, with the time as its
 /// message), each plan printed as it is made, notes on stderr; nothing drawn under
@@ -92,9 +139,7 @@ pub fn plain_bar(ctx: &Ctx, len: u64) -> ProgressBar {
 pub struct Bars<'a> {
     ctx: &'a Ctx,
     single: bool,
-    planning: Mutex<Option<ProgressBar>>,
-    multi: MultiProgress,
-    runs: OnceLock<Vec<(String, ProgressBar)>>,
+    bars: FlowBars,
     /// The first failure to print a plan (standard output unwritable).
     failed: Mutex<Option<Failure>>,
 }
@@ -102,12 +147,12 @@ pub struct Bars<'a> {
 impl<'a> Bars<'a> {
     /// The bars of `simulate` (`single`) or of `plan` and `compare`.
     pub fn new(ctx: &'a Ctx, single: bool) -> Self {
-        Self { ctx, single, planning: Mutex::new(None), multi: MultiProgress::new(), runs: OnceLock::new(), failed: Mutex::new(None) }
+        Self { ctx, single, bars: FlowBars::default(), failed: Mutex::new(None) }
     }
 
     /// Clears every bar; the first failure to print a plan, if any.
     pub fn finish(self) -> Result<(), Failure> {
-        self.runs_finished();
+        self.bars.runs_finished();
         self.failed.into_inner().unwrap_or_else(std::sync::PoisonError::into_inner).map_or(Ok(()), Err)
     }
 }
@@ -120,18 +165,13 @@ impl Observer for Bars<'_> {
         eprintln!("{line}");
     }
     fn planning_started(&self, duration: f64) {
-        *lock(&self.planning) = Some(time_bar(self.ctx, None, duration, "planning"));
+        self.bars.planning_started(time_bar(self.ctx, None, duration, "planning"));
     }
     fn planning(&self, stage: &str, t: f64) {
-        if let Some(pb) = lock(&self.planning).as_ref() {
-            pb.set_prefix(format!("planning {stage}"));
-            pb.set_position((t * 100.0).round() as u64);
-        }
+        self.bars.planning(stage, t);
     }
     fn planning_finished(&self) {
-        if let Some(pb) = lock(&self.planning).take() {
-            pb.finish_and_clear();
-        }
+        self.bars.planning_finished();
     }
     fn planned(&self, plan: &Plan, clear: bool) {
         if let Err(e) = crate::commands::plan::print_plan(self.ctx, plan, clear) {
@@ -141,21 +181,15 @@ impl Observer for Bars<'_> {
     fn runs_started(&self, models: &[String], first: &str, duration: f64) {
         let bar = |m: &String| match self.single {
             true => (m.clone(), time_bar(self.ctx, None, duration, &format!("{m} {first}"))),
-            false => (m.clone(), time_bar(self.ctx, Some(&self.multi), duration, &format!("stage {first}, {m}"))),
+            false => (m.clone(), time_bar(self.ctx, Some(&self.bars.multi), duration, &format!("stage {first}, {m}"))),
         };
-        let _ = self.runs.set(models.iter().map(bar).collect());
+        self.bars.runs_started(models.iter().map(bar).collect());
     }
     fn running(&self, stage: &str, model: &str, t: f64) {
-        let Some((_, pb)) = self.runs.get().and_then(|r| r.iter().find(|(m, _)| m == model)) else { return };
-        if self.single {
-            advance(pb, t);
-        } else {
-            pb.set_prefix(format!("stage {stage}, {model}"));
-            pb.set_position((t * 100.0).round() as u64);
-        }
+        self.bars.running(stage, model, t, self.single);
     }
     fn runs_finished(&self) {
-        self.runs.get().into_iter().flatten().for_each(|(_, pb)| pb.finish_and_clear());
+        self.bars.runs_finished();
     }
 }
 
