@@ -54,7 +54,13 @@ impl Ctx {
 
     /// The application's environment of this invocation, telling `observer` of the work.
     pub fn env<'a>(&'a self, observer: &'a dyn crate::app::Observer) -> crate::app::Env<'a> {
-        crate::app::Env { limits: *self.limits(), registry: self.registry(), observer, names: &crate::app::Names::FLAGS }
+        crate::app::Env {
+            limits: *self.limits(),
+            registry: self.registry(),
+            observer,
+            names: &crate::app::Names::FLAGS,
+            cancel: &crate::app::NEVER,
+        }
     }
 
     /// Loads a scenario file within the budgets.

@@ -1,4 +1,4 @@
-//! `audit`: the exact collision audit (::compare::audit) of a trajectory held in NumPy arrays,
+//! `audit`: the exact collision audit ([`xcheck::app::audit`]) of a trajectory held in NumPy arrays,
 //! streamed from the arrays without a copy, on the threads `xcheck audit` uses.
 
 use numpy::PyReadonlyArray1;
@@ -8,6 +8,7 @@ use pyo3::prelude::*;
 use space_robot::math::Vec2;
 use space_robot::trajectory::{ANGLE_LIMIT, POSITION_LIMIT, ReadOptions, Sample, TIME_LIMIT};
 
+use crate::observe::PyObserver;
 use crate::scenario::Scenario as PyScenario;
 use crate::{Cancel, ScenarioError, chain, limits_of, provenance, run_detached, value_error};
 
@@ -169,16 +170,15 @@ fn audit(
     let report = run_detached(py, |cancel| {
         let settings = judge::AuditSettings::within(&l);
         check(&t, &base, &q, n, &opts, settings.max_rows)?;
-        let model = space_robot::Model::new(&s);
         let sample = Sample {
             q: vec![0.0; n],
             obstacles: vec![space_robot::trajectory::OptionalObstacleColumns::default(); s.obstacles.len()],
             ..Sample::default()
         };
         let mut source = Arrays { t, base, q, opts, next: 0, sample, cancel };
-        judge::audit::audit_samples_until(&model, &mut source, &settings, cancel.flag()).map_err(|e| {
-            if space_robot::Classify::is_bad_input(&e) { value_error(chain(&e)) } else { crate::SimulationError::new_err(chain(&e)) }
-        })
+        let (registry, observer) = (judge::Registry::builtin(), PyObserver::new(cancel, false));
+        let env = observer.env(l, &registry);
+        xcheck::app::audit(&env, &s, xcheck::app::AuditSource::Samples(&mut source)).map_err(crate::app_error)
     })?;
     Ok(AuditReport { report, scenario: s, command })
 }

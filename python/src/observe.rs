@@ -21,7 +21,7 @@ impl<'a> PyObserver<'a> {
 
     /// The application's environment of a call within `limits`, with the built-in models.
     pub(crate) fn env(&'a self, limits: space_robot::Limits, registry: &'a judge::Registry) -> Env<'a> {
-        Env { limits, registry, observer: self, names: &Names::ARGUMENTS }
+        Env { limits, registry, observer: self, names: &Names::ARGUMENTS, cancel: self.cancel.flag() }
     }
 }
 

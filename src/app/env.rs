@@ -2,6 +2,8 @@
 //! caller's observer and the caller's names for its flags.
 
 use engine::planner::Plan;
+use std::sync::atomic::AtomicBool;
+
 use judge::Registry;
 use space_robot::Limits;
 
@@ -15,7 +17,14 @@ pub struct Env<'a> {
     pub observer: &'a dyn Observer,
     /// How the caller names its inputs in messages.
     pub names: &'a Names,
+    /// Set by the caller to stop the work (Python's Ctrl-C): the audit polls it; the runs
+    /// stop through the observer.
+    pub cancel: &'a AtomicBool,
 }
+
+/// A flag nobody sets: the command line's (its Ctrl-C ends the process, removing every
+/// temporary file).
+pub static NEVER: AtomicBool = AtomicBool::new(false);
 
 /// How the caller spells the inputs an error names.
 #[derive(Debug, Clone, Copy)]

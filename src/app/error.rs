@@ -52,6 +52,9 @@ pub enum AppError {
     /// The comparison failed.
     #[error(transparent)]
     Compare(#[from] judge::CompareError),
+    /// The audit could not be made (the trajectory is unreadable or not the scenario's).
+    #[error(transparent)]
+    Audit(#[from] judge::audit::AuditError),
 }
 
 /// A stage without a clear plan: the least-bad schedule stands in (a negative finding), or
@@ -92,6 +95,7 @@ impl Classify for AppError {
             Self::Setting(e) | Self::Run { source: e, .. } => e.class(),
             Self::Plan(_) => ExitClass::Runtime,
             Self::Compare(e) => e.class(),
+            Self::Audit(e) => e.class(),
         }
     }
 }

@@ -1,16 +1,14 @@
-//! `xcheck audit`: any tool's trajectory CSV, streamed through the exact audit.
+//! `xcheck audit`: any tool's trajectory CSV, streamed through the exact audit ([`app::audit`]).
 
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 
 use clap::Args;
-use judge::audit::{AuditError, AuditReport, AuditSettings, audit_reader};
 use space_robot::PathRole::{Input, Output};
-use space_robot::trajectory::{ReadOptions, SampleReader};
-use space_robot::{Limits, Model, Scenario};
 
+use crate::app;
 use crate::args::{ColumnArgs, ScenarioArgs};
 use crate::context::Ctx;
-use crate::exit::{Failure, bad_msg, classed};
+use crate::exit::{Failure, classed};
 use crate::paths::{claim_paths, claim_target, write_json};
 
 /// The flags of `xcheck audit`.
@@ -41,7 +39,9 @@ pub fn run(ctx: &Ctx, a: &AuditArgs) -> Result<i32, Failure> {
     if let Some(path) = &a.json {
         claim_target(ctx, path)?;
     }
-    let report = audit_file(&s, &a.trajectory, &a.read.read_options()?, ctx.limits())?;
+    let opts = a.read.read_options()?;
+    let source = app::AuditSource::File(&a.trajectory, &opts);
+    let report = app::audit(&ctx.env(&app::NoObserver), &s, source).map_err(classed)?;
     if ctx.human() {
         crate::context::out(format_args!("{}", report.text()))?;
     }
@@ -49,25 +49,4 @@ pub fn run(ctx: &Ctx, a: &AuditArgs) -> Result<i32, Failure> {
         write_json(ctx, path, &report::json::Document::new(&ctx.provenance(&s), &report))?;
     }
     Ok(report.exit_code())
-}
-
-/// The audit of the CSV at `path` (`-`: standard input) against `s`.
-fn audit_file(s: &Scenario, path: &Path, opts: &ReadOptions, limits: &Limits) -> Result<AuditReport, Failure> {
-    let (n, n_obs) = (s.n_links(), s.obstacles.len());
-    let model = Model::new(s);
-    let settings = AuditSettings::within(limits);
-    let result = if path.as_os_str() == "-" {
-        let stdin = std::io::stdin().lock();
-        SampleReader::with_source(stdin, "standard input", n, n_obs, opts)
-            .map_err(AuditError::from)
-            .and_then(|r| audit_reader(&model, r, &settings))
-    } else {
-        let name = path.display().to_string();
-        if path.is_dir() {
-            return Err(bad_msg(format!("{name}: is a directory, not a trajectory CSV")));
-        }
-        let file = std::fs::File::open(path).map_err(|e| bad_msg(format!("{name}: {e}")))?;
-        SampleReader::with_source(file, &name, n, n_obs, opts).map_err(AuditError::from).and_then(|r| audit_reader(&model, r, &settings))
-    };
-    result.map_err(classed)
 }
