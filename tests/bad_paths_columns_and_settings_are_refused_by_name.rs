@@ -61,6 +61,16 @@ fn a_tip_gain_that_sets_rapiers_step_is_named_not_a_dt_never_given() {
 }
 
 #[test]
+fn rapiers_default_step_over_the_step_budget_names_the_duration_not_a_dt_never_given() {
+    let dir = tempfile::tempdir().unwrap();
+    let sc = short(dir.path(), 3.0);
+    let (code, _, err) =
+        codes_and_text(&["--limit", "steps=10", "simulate", "--quiet", "--model", "rapier", "--scenario", s(&sc), "--out", "-"]);
+    assert_eq!(code, 2, "{err}");
+    assert!(err.contains("duration = 3: at Rapier's default step of 0.001 s (its longest)") && !err.contains("--dt ="), "{err}");
+}
+
+#[test]
 fn a_column_map_reading_one_column_twice_or_naming_ours_twice_is_refused() {
     let dir = tempfile::tempdir().unwrap();
     let file = dir.path().join("run.csv");

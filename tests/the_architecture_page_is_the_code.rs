@@ -19,10 +19,17 @@ fn layers() -> Vec<Vec<String>> {
     line.split('←').map(|layer| layer.split(',').map(|c| c.trim().trim_matches('`').to_string()).collect()).collect()
 }
 
-#[test]
-fn every_crate_depends_only_on_crates_in_the_layers_below_it() {
-    let layers = layers();
-    let layer_of = |name: &str| layers.iter().position(|l| l.iter().any(|c| c == name));
+/// The crates the page's `models:` line says only `judge` names.
+fn models() -> Vec<String> {
+    let text = page();
+    let line = text.lines().find_map(|l| l.strip_prefix("models:")).expect("ARCHITECTURE.md has a `models:` line");
+    let names = line.split(" are named by").next().unwrap();
+    names.split(',').map(|c| c.trim().trim_matches('`').to_string()).collect()
+}
+
+/// Every workspace crate and its normal (and build) dependencies on workspace crates, from
+/// `cargo metadata`: tests and benches may reach any crate.
+fn workspace_dependencies() -> Vec<(String, Vec<String>)> {
     let out = std::process::Command::new(env!("CARGO"))
         .args(["metadata", "--format-version", "1", "--no-deps", "--offline"])
         .current_dir(root())
@@ -30,24 +37,38 @@ fn every_crate_depends_only_on_crates_in_the_layers_below_it() {
         .unwrap();
     assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
     let meta: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
-    let members: Vec<&str> = meta["packages"].as_array().unwrap().iter().map(|p| p["name"].as_str().unwrap()).collect();
+    let packages = meta["packages"].as_array().unwrap();
+    let members: Vec<&str> = packages.iter().map(|p| p["name"].as_str().unwrap()).collect();
+    let deps = |p: &serde_json::Value| {
+        let all = p["dependencies"].as_array().unwrap().iter();
+        let normal = all.filter(|d| d["kind"].as_str() != Some("dev")).map(|d| d["name"].as_str().unwrap());
+        normal.filter(|d| members.contains(d)).map(String::from).collect()
+    };
+    packages.iter().map(|p| (p["name"].as_str().unwrap().to_string(), deps(p))).collect()
+}
+
+#[test]
+fn every_crate_depends_only_on_crates_in_the_layers_below_it() {
+    let layers = layers();
+    let layer_of = |name: &str| layers.iter().position(|l| l.iter().any(|c| c == name));
     let mut wrong = Vec::new();
-    for p in meta["packages"].as_array().unwrap() {
-        let name = p["name"].as_str().unwrap();
-        let own = layer_of(name).unwrap_or_else(|| panic!("{name} is in no layer of ARCHITECTURE.md"));
-        for d in p["dependencies"].as_array().unwrap() {
-            let dep = d["name"].as_str().unwrap();
-            // Normal and build dependencies; tests and benches may reach any crate.
-            if d["kind"].as_str() == Some("dev") || !members.contains(&dep) {
-                continue;
-            }
-            match layer_of(dep) {
-                Some(l) if l < own => {}
-                _ => wrong.push(format!("{name} → {dep}")),
-            }
-        }
+    for (name, deps) in workspace_dependencies() {
+        let own = layer_of(&name).unwrap_or_else(|| panic!("{name} is in no layer of ARCHITECTURE.md"));
+        wrong.extend(deps.iter().filter(|d| layer_of(d).is_none_or(|l| l >= own)).map(|d| format!("{name} → {d}")));
     }
     assert!(wrong.is_empty(), "dependencies beside or above their crate's layer: {wrong:?}");
+}
+
+#[test]
+fn only_the_judge_names_a_model_crate() {
+    let models = models();
+    assert_eq!(models.len(), 3, "{models:?}");
+    let wrong: Vec<String> = workspace_dependencies()
+        .into_iter()
+        .filter(|(name, _)| name != "judge")
+        .flat_map(|(name, deps)| deps.into_iter().filter(|d| models.contains(d)).map(move |d| format!("{name} → {d}")))
+        .collect();
+    assert!(wrong.is_empty(), "model crates named outside the judge: {wrong:?}");
 }
 
 /// The page's paths: words with a slash that start at a top-level entry of the repository.

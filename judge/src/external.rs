@@ -147,6 +147,9 @@ impl ExternalRun {
         let (Some(&first), Some(&last)) = (self.t.first(), self.t.last()) else {
             return Err(self.mismatch("no samples".into()));
         };
+        if self.t.len() < 2 {
+            return Err(self.mismatch(format!("one sample only (t = {first} s): at least two are needed")));
+        }
         if first > COVER_EPS || last < scenario.duration - COVER_EPS {
             return Err(self.mismatch(format!(
                 "covers t = {first} … {last} s; stage {} runs 0 … {} s (the scenario's duration)",

@@ -19,6 +19,12 @@ mod select;
 
 pub mod plan;
 
+/// The paper's bond graph as data (`xcheck bondgraph`): the bond-graph model's own graph.
+pub use bondgraph_model::graph as bond_graph;
+/// The reference model (the rigid one), whose dynamics at a given state outside engines are
+/// checked against (Python's `xcheck.dynamics`).
+pub use rigid_model::RigidModel as ReferenceModel;
+
 /// The exact collision audit (its own crate, re-exported).
 pub use ::audit;
 pub use ::audit::{AuditReport, AuditSettings, audit};

@@ -2,10 +2,10 @@
 //! state for an outside engine's check (docs/model.md §11): `export_mjcf`, `export_urdf`,
 //! `mass_matrix`, `free_accelerations`.
 
+use judge::ReferenceModel as RigidModel;
 use numpy::ndarray::Array2;
 use numpy::{IntoPyArray, PyArray1, PyArray2};
 use pyo3::prelude::*;
-use rigid_model::RigidModel;
 
 use crate::scenario::Scenario;
 use crate::{STATE_LIMIT, guarded, value_error, vector};

@@ -223,7 +223,7 @@ pub(crate) type LimitsArg<'py> = Option<std::collections::BTreeMap<String, Bound
 pub(crate) fn limit_values(limits: LimitsArg) -> PyResult<std::collections::BTreeMap<String, u64>> {
     let mut out = std::collections::BTreeMap::new();
     for (k, v) in limits.unwrap_or_default() {
-        let n = whole_arg(&format!("limits['{k}']"), &v, (0, u64::MAX), "2^64 - 1", ScenarioError::new_err)?;
+        let n = whole_arg(&format!("limits['{k}']"), &v, (1, u64::MAX), "2^64 - 1", ScenarioError::new_err)?;
         out.insert(k, n);
     }
     Ok(out)

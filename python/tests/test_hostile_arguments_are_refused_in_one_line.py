@@ -159,3 +159,25 @@ def test_long_numbers_in_messages_are_short():
     with pytest.raises(ValueError, match=r"q\[0, 0\] = 1e300: beyond"):
         xcheck.audit(None, t, b, q2)
     assert len(str(e.value)) < 100
+
+
+@pytest.mark.parametrize("stages, says", [([], r"stages = \[\]: names no stage"), (["I", "I"], r"stages = I: is named twice")])
+def test_compare_refuses_no_stage_and_a_stage_named_twice(stages, says):
+    # An empty list was a Rust panic (InternalError); a repeated stage was compared twice.
+    with pytest.raises(ValueError, match=says) as e:
+        xcheck.compare(None, models=["rigid", "rapier"], stages=stages)
+    assert not isinstance(e.value, xcheck.InternalError)
+    _one_line(e.value)
+
+
+def test_limits_that_are_not_a_dict_or_not_positive_are_scenario_errors():
+    with pytest.raises(xcheck.ScenarioError, match=r"limits = \[1, 2\]: must be a dict"):
+        xcheck.simulate(None, limits=[1, 2])
+    with pytest.raises(xcheck.ScenarioError, match=r"limits\['steps'\] = 0: must be a whole number from 1"):
+        xcheck.simulate(None, limits={"steps": 0})
+
+
+def test_an_outside_run_of_one_row_is_refused_as_such():
+    t, base, q = _arrays(1)
+    with pytest.raises(ValueError, match="one sample only"):
+        xcheck.compare(None, models=["rigid"], stages="I", external={"me@I": {"t": t, "base": base, "q": q}})

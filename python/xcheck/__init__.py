@@ -94,7 +94,11 @@ def _scenario(s: Optional[Scenario], **paper: Any) -> Scenario:
 
 def _limits(limits: Limits) -> Optional[Dict[str, Any]]:
     # The values are checked on the native side (a ScenarioError naming the key and value).
-    return None if limits is None else {str(k): v for k, v in limits.items()}
+    if limits is None:
+        return None
+    if not isinstance(limits, Mapping):
+        raise ScenarioError(f"limits = {limits!r}: must be a dict of work budgets, e.g. {{'samples': 500000}}")
+    return {str(k): v for k, v in limits.items()}
 
 
 class Trajectory:

@@ -55,16 +55,17 @@ impl Simulator for RapierSimulator {
 impl RapierSimulator {
     /// A step refused that no `--dt` gave is the scenario's: the default step
     /// ([`StepSettings::for_stage`]) is set by `tip_pid.kd` (the stability limit) when it is
-    /// under [`MAX_DEFAULT_STEP`], else it is 1 ms and the work is the `duration`'s.
+    /// under [`MAX_DEFAULT_STEP`]; at 1 ms, the work over the `steps` limit is the stage's
+    /// `duration`.
     fn blame_default_step(&self, e: SimulationError, m: &Model, dt: f64) -> SimulationError {
         match e {
             SimulationError::BadSetting { key, value, reason } if key == "--dt" && self.dt.is_none() => {
-                let (key, v, why) = if dt < MAX_DEFAULT_STEP {
-                    ("tip_pid.kd", m.controller.pid.kd, format!("{STABILITY_MARGIN} × the stability limit 2 m_eff/K_D"))
+                let (key, v, reason) = if dt < MAX_DEFAULT_STEP {
+                    let why = format!("{STABILITY_MARGIN} × the stability limit 2 m_eff/K_D");
+                    ("tip_pid.kd", m.controller.pid.kd, format!("sets Rapier's default step to {value} s ({why}), which {reason}"))
                 } else {
-                    ("duration", m.scenario.duration, "the longest default".to_string())
+                    ("duration", m.scenario.duration, format!("at Rapier's default step of {value} s (its longest), {reason}"))
                 };
-                let reason = format!("sets Rapier's default step to {value} s ({why}), which {reason}");
                 SimulationError::BadSetting { key: key.into(), value: space_robot::error::short_number(v), reason }
             }
             e => e,

@@ -47,8 +47,15 @@ pub struct CompareOutcome {
 /// Chooses the models, plans, reads the outside runs, runs and judges every stage.
 pub fn compare(env: &Env, req: &CompareRequest) -> Result<CompareOutcome, AppError> {
     let s = req.scenario;
-    for name in req.stages.into_iter().flatten() {
+    let invalid = |value: String, reason: &str| AppError::Invalid { key: env.names.stages.into(), value, reason: reason.into() };
+    if req.stages.is_some_and(<[String]>::is_empty) {
+        return Err(invalid("[]".into(), "names no stage: name at least one, or none for every stage"));
+    }
+    for (i, name) in req.stages.into_iter().flatten().enumerate() {
         s.stage(name)?;
+        if req.stages.is_some_and(|v| v[..i].contains(name)) {
+            return Err(invalid(name.clone(), "is named twice"));
+        }
     }
     let only = req.stages.filter(|v| v.len() == 1).map(|v| v[0].as_str());
     let steps = env.registry.any_fixed_step(req.models);

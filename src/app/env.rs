@@ -37,17 +37,25 @@ pub struct Names {
     pub reference: &'static str,
     /// A stage.
     pub stage: &'static str,
+    /// The stages of `compare`.
+    pub stages: &'static str,
     /// The planner's model.
     pub planner_model: &'static str,
 }
 
 impl Names {
     /// The command line's flags.
-    pub const FLAGS: Self =
-        Self { model: "--model", models: "--models", reference: "--reference", stage: "--stage", planner_model: "--planner-model" };
+    pub const FLAGS: Self = Self {
+        model: "--model",
+        models: "--models",
+        reference: "--reference",
+        stage: "--stage",
+        stages: "--stage",
+        planner_model: "--planner-model",
+    };
     /// Python's arguments.
     pub const ARGUMENTS: Self =
-        Self { model: "model", models: "models", reference: "reference", stage: "stage", planner_model: "planner_model" };
+        Self { model: "model", models: "models", reference: "reference", stage: "stage", stages: "stages", planner_model: "planner_model" };
 
     /// The names of `compare`'s model choices for [`judge::select_models`].
     pub fn keys(&self) -> judge::Keys<'static> {

@@ -107,7 +107,7 @@ fn scale(ctx: &Ctx, a: &BenchArgs) -> Result<i32, Failure> {
         models: f.models.clone().unwrap_or(defaults.models.clone()),
         stage: a.stage.clone(),
         duration: f.duration,
-        tolerances: bondgraph_model::Tolerances::new(f.rtol, f.atol),
+        tolerances: engine::integrate::Tolerances::new(f.rtol, f.atol),
         repeats: a.repeats,
         rapier_max_links: f.rapier_max_links,
         limits: *ctx.limits(),

@@ -23,7 +23,7 @@ pub struct BondgraphArgs {
 pub fn run(ctx: &Ctx, a: &BondgraphArgs) -> Result<i32, Failure> {
     let s = a.scenario.load(ctx)?;
     let robot = space_robot::robot::Robot::from_scenario(&s);
-    let mut g = bondgraph_model::graph::BondGraph::of_robot(&robot, s.pads.stiffness, s.pads.damping);
+    let mut g = judge::bond_graph::BondGraph::of_robot(&robot, s.pads.stiffness, s.pads.damping);
     g.check_causality()?;
     if let Some(j) = a.joint {
         if !(1..=robot.n).contains(&j) {

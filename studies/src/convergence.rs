@@ -12,7 +12,7 @@
 
 use std::path::{Path, PathBuf};
 
-use engine::integrate::{Method, simulate};
+use judge::{ModelSettings, Registry};
 use plotters::coord::Shift;
 use plotters::prelude::*;
 use serde::Serialize;
@@ -65,22 +65,22 @@ fn model_error(e: space_robot::run::SimulationError, model: &str, stage: &str) -
 pub fn run(s: &Scenario, stage: &str, duration: Real, limits: &Limits) -> Result<Study, CompareError> {
     let s = first_seconds(s, stage, "--convergence", duration, limits)?;
     let st = s.stages[0].clone();
-    let rigid =
-        simulate(&rigid_model::RigidModel::new(&s), &st, Method::default(), &NoProgress).map_err(|e| model_error(e, "rigid", stage))?;
+    let registry = Registry::builtin();
+    let run = |id: &str, settings: &ModelSettings, s: &Scenario| {
+        registry.build(id, settings).expect("a built-in model").run(s, &st, &NoProgress).map_err(|e| model_error(e, id, stage))
+    };
+    let rigid = run("rigid", &ModelSettings::default(), &s)?;
     let mut pads = Vec::new();
     for k in PAD_STIFFNESSES {
         let mut sk = s.clone();
         sk.pads.damping = s.pads.damping * k / s.pads.stiffness;
         sk.pads.stiffness = k;
-        let out = simulate(&bondgraph_model::BondGraphModel::new(&sk), &st, Method::default(), &NoProgress)
-            .map_err(|e| model_error(e, "bondgraph", stage))?;
+        let out = run("bondgraph", &ModelSettings::default(), &sk)?;
         pads.push(Point { parameter: k, tip_difference: max_tip_distance(&out.trajectory, &rigid.trajectory) });
     }
     let mut rapier = Vec::new();
     for dt in RAPIER_STEPS {
-        let step = rapier_model::StepSettings { dt, ..Default::default() };
-        let out = rapier_model::simulate(&rapier_model::RapierModel::new(&s), &st, step, &NoProgress)
-            .map_err(|e| model_error(e, "rapier", stage))?;
+        let out = run("rapier", &ModelSettings { step: Some(dt), ..Default::default() }, &s)?;
         rapier.push(Point { parameter: dt, tip_difference: max_tip_distance(&out.trajectory, &rigid.trajectory) });
     }
     let pad_order = -log_log_slope(&pads.iter().map(|p| (p.parameter, p.tip_difference)).collect::<Vec<_>>());

@@ -31,7 +31,7 @@ use std::fmt::Write as _;
 use std::sync::Arc;
 use std::time::Instant;
 
-use bondgraph_model::{Method, Tolerances};
+use engine::integrate::{Method, Tolerances};
 use engine::simulator::Simulator;
 use serde::Serialize;
 use space_robot::math::Real;

@@ -12,10 +12,10 @@
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
-use bondgraph_model::{BondGraphModel, Method, Tolerances};
+use engine::integrate::{Method, Tolerances};
+use judge::{ModelSettings, Registry};
 use plotters::coord::Shift;
 use plotters::prelude::*;
-use rapier_model::{RapierModel, StepSettings};
 use serde::Serialize;
 use space_robot::Scenario;
 use space_robot::math::Real;
@@ -25,13 +25,30 @@ use crate::study::max_tip_distance;
 use judge::CompareError;
 use report::figure::{Ctx, DrawResult, Figure, draw_legend, legend_line, render};
 
+/// A stepping model's step: `dt` s with `substeps` solver substeps, at most `max_steps`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Step {
+    /// Time step, s; default 1 ms.
+    pub dt: Real,
+    /// Solver substeps per step; default 1.
+    pub substeps: usize,
+    /// Most steps × substeps of one run; default the `steps` limit (5e7).
+    pub max_steps: u64,
+}
+
+impl Default for Step {
+    fn default() -> Self {
+        Self { dt: 1e-3, substeps: 1, max_steps: space_robot::Limits::default().max_steps }
+    }
+}
+
 /// One method setting to measure.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Setting {
     /// A bond-graph integrator.
     BondGraph(Method),
     /// The Rapier model.
-    Rapier(StepSettings),
+    Rapier(Step),
     /// A rigid-model integrator (judged against the rigid reference).
     Rigid(Method),
 }
@@ -57,7 +74,7 @@ impl Setting {
     pub fn label(&self) -> String {
         match self {
             Setting::BondGraph(m) => m.label(),
-            Setting::Rapier(s) => format!("rapier dt={} substeps={}", bondgraph_model::integrate::sci(s.dt), s.substeps),
+            Setting::Rapier(s) => format!("rapier dt={} substeps={}", engine::integrate::sci(s.dt), s.substeps),
             Setting::Rigid(m) => format!("rigid {}", m.label()),
         }
     }
@@ -101,8 +118,8 @@ impl StudyPlan {
         settings.extend([1e-4, 1e-5, 1e-6, 1e-7, 1e-8].iter().map(|&r| Setting::BondGraph(Method::Esdirk34(tol(r)))));
         settings.extend([1e-4, 1e-7].iter().map(|&r| Setting::BondGraph(Method::Tsit45(tol(r)))));
         settings.extend([5e-6, 2.5e-6].iter().map(|&dt| Setting::BondGraph(Method::Rk4 { dt })));
-        settings.extend([1e-3, 5e-4, 2.5e-4, 1e-4].iter().map(|&dt| Setting::Rapier(StepSettings { dt, ..StepSettings::default() })));
-        settings.extend([2, 4].iter().map(|&substeps| Setting::Rapier(StepSettings { dt: 1e-3, substeps, ..StepSettings::default() })));
+        settings.extend([1e-3, 5e-4, 2.5e-4, 1e-4].iter().map(|&dt| Setting::Rapier(Step { dt, ..Step::default() })));
+        settings.extend([2, 4].iter().map(|&substeps| Setting::Rapier(Step { dt: 1e-3, substeps, ..Step::default() })));
         settings.extend([1e-4, 1e-6, 1e-8, 1e-10].iter().map(|&r| Setting::Rigid(Method::Bdf(tol(r)))));
         settings.extend([1e-4, 1e-6, 1e-8].iter().map(|&r| Setting::Rigid(Method::Esdirk34(tol(r)))));
         settings.extend([1e-4, 1e-6, 1e-8].iter().map(|&r| Setting::Rigid(Method::Tsit45(tol(r)))));
@@ -125,8 +142,8 @@ impl StudyPlan {
                 Setting::BondGraph(Method::Bdf(tol(1e-5))),
                 Setting::BondGraph(Method::Bdf(tol(1e-8))),
                 Setting::BondGraph(Method::Esdirk34(tol(1e-6))),
-                Setting::Rapier(StepSettings { dt: 1e-3, ..StepSettings::default() }),
-                Setting::Rapier(StepSettings { dt: 5e-4, ..StepSettings::default() }),
+                Setting::Rapier(Step { dt: 1e-3, ..Step::default() }),
+                Setting::Rapier(Step { dt: 5e-4, ..Step::default() }),
                 Setting::Rigid(Method::Bdf(tol(1e-6))),
                 Setting::Rigid(Method::Esdirk34(tol(1e-6))),
             ],
@@ -214,11 +231,18 @@ fn run_setting(s: &Scenario, stage: &str, setting: Setting) -> Result<RunOutput,
         let (model, stage) = (model.to_string(), stage.to_string());
         move |source| CompareError::Simulation { model, stage, source }
     };
-    match setting {
-        Setting::BondGraph(m) => bondgraph_model::simulate(&BondGraphModel::new(s), st, m, &NoProgress).map_err(err("bond graph")),
-        Setting::Rapier(step) => rapier_model::simulate(&RapierModel::new(s), st, step, &NoProgress).map_err(err("rapier")),
-        Setting::Rigid(m) => engine::integrate::simulate(&rigid_model::RigidModel::new(s), st, m, &NoProgress).map_err(err("rigid")),
-    }
+    // Each model from the registry, at the setting's method or step.
+    let (id, shown, settings) = match setting {
+        Setting::BondGraph(method) => ("bondgraph", "bond graph", ModelSettings { method, ..Default::default() }),
+        Setting::Rapier(step) => {
+            let settings =
+                ModelSettings { step: Some(step.dt), substeps: Some(step.substeps), max_steps: Some(step.max_steps), ..Default::default() };
+            ("rapier", "rapier", settings)
+        }
+        Setting::Rigid(method) => ("rigid", "rigid", ModelSettings { method, ..Default::default() }),
+    };
+    let model = Registry::builtin().build(id, &settings).expect("a built-in model");
+    model.run(s, st, &NoProgress).map_err(err(shown))
 }
 
 /// Runs the study; `progress` is told each setting's label before it runs.
