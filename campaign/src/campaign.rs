@@ -245,7 +245,9 @@ pub fn write_summaries(sweep: &Sweep, dir: &Path, records: &[CaseRecord]) -> Res
     let pictures = crate::html::pictures(sweep, records)?;
     set.add(&dir.join("sweep.html"), crate::html::page(sweep, records, &pictures, dir)?.into_bytes())?;
     for p in &pictures {
-        set.add(&dir.join("pictures").join(format!("{}.png", p.name)), p.png.clone())?;
+        if let Some(png) = &p.png {
+            set.add(&dir.join("pictures").join(format!("{}.png", p.name)), png.clone())?;
+        }
     }
     Ok(set.commit()?)
 }

@@ -7,11 +7,11 @@ use std::path::Path;
 use serde::Serialize;
 
 use crate::file::SweepError;
-pub use crate::maps::Picture;
-use crate::maps::{BLUE, Fill, GREEN, GREY, HIST_SIZE, HistData, MAP_SIZE, MapData, ORANGE, PURPLE, RED, draw_hist, draw_map, render};
+use crate::maps::{BLUE, Fill, GREEN, GREY, HistData, HistFigure, MapData, MapFigure, ORANGE, PURPLE, RED, picture};
 use crate::record::{CaseRecord, StageRecord, Status};
 use crate::resolve::Sweep;
 use crate::summary::number;
+pub use report::figure::Plot as Picture;
 
 /// An outcome map: its name, the category of a stage, the legend.
 type MapKind = (&'static str, fn(&StageRecord) -> usize, Vec<(&'static str, plotters::style::RGBColor)>);
@@ -80,14 +80,9 @@ pub fn pictures(sweep: &Sweep, records: &[CaseRecord]) -> Result<Vec<Picture>, S
             }
         }
         let data = HistData { label: "log10 of the largest tip difference over the run (m)".into(), series };
-        let title = format!("Stage {stage}: tip differences between models");
-        out.push(render(
-            format!("differences-{}", folder(stage)),
-            format!("Stage {stage}: distribution over the cases of the largest tip difference of each pair of models"),
-            HIST_SIZE,
-            &|root| draw_hist(root, &data, &title),
-            &|root| draw_hist(root, &data, &title),
-        )?);
+        let fig = HistFigure { data, title: format!("Stage {stage}: tip differences between models") };
+        let caption = format!("Stage {stage}: distribution over the cases of the largest tip difference of each pair of models");
+        out.push(picture(&fig, format!("differences-{}", folder(stage)), caption)?);
     }
     Ok(out)
 }
@@ -148,9 +143,7 @@ fn maps(
         };
         let data = MapData { keys: keys.clone(), points: points.clone(), fill, base: base.clone() };
         let title = format!("Stage {stage}: {}", if what == "clearance" { "least clearance" } else { what });
-        out.push(render(format!("map-{}-{what}", folder(stage)), caption, MAP_SIZE, &|root| draw_map(root, &data, &title), &|root| {
-            draw_map(root, &data, &title)
-        })?);
+        out.push(picture(&MapFigure { data, title }, format!("map-{}-{what}", folder(stage)), caption)?);
     }
     Ok(out)
 }
@@ -283,9 +276,6 @@ pub fn page(sweep: &Sweep, records: &[CaseRecord], pictures: &[Picture], dir: &P
         histograms: figs(pictures, false),
         worst,
     }));
-    let mut env = minijinja::Environment::new();
-    env.add_template("sweep.html.j2", include_str!("../templates/sweep.html.j2")).expect("the sweep template parses");
-    env.get_template("sweep.html.j2")
-        .and_then(|t| t.render(ctx))
+    report::template::render("sweep.html.j2", include_str!("../templates/sweep.html.j2"), ctx)
         .map_err(|e| SweepError::Plot { name: "sweep.html".into(), message: e.to_string() })
 }

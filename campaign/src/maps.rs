@@ -2,7 +2,8 @@
 //! least clearance on a diverging colour scale with its zero contour) and histograms of the
 //! models' differences. Every legend sits in a strip right of its chart, where it hides no
 //! data; the base scenario's position is ringed on every map. Each picture is drawn once
-//! as SVG (text escaped by the backend) and once as PNG.
+//! by the report's renderer ([`report::figure::render`]) as SVG and as PNG, in the report's
+//! palette.
 //!
 //! The zero contour is linear interpolation between neighbouring cases (marching squares):
 //! it is drawn only where the cases fill a full grid of the two keys and is only as exact
@@ -12,26 +13,8 @@ use plotters::coord::Shift;
 use plotters::prelude::*;
 
 use crate::file::SweepError;
-use report::figure::{Ctx, DrawResult, Mark, draw_legend_beside};
-
-/// One picture: its file stem, caption, SVG text and PNG bytes.
-pub struct Picture {
-    /// File stem, e.g. `map-I-agreement`.
-    pub name: String,
-    /// Caption.
-    pub title: String,
-    /// SVG text.
-    pub svg: String,
-    /// PNG bytes.
-    pub png: Vec<u8>,
-}
-
-pub(super) const GREEN: RGBColor = RGBColor(44, 160, 44);
-pub(super) const RED: RGBColor = RGBColor(214, 39, 40);
-pub(super) const GREY: RGBColor = RGBColor(150, 150, 150);
-pub(super) const ORANGE: RGBColor = RGBColor(255, 127, 14);
-pub(super) const BLUE: RGBColor = RGBColor(31, 119, 180);
-pub(super) const PURPLE: RGBColor = RGBColor(117, 40, 160);
+use report::figure::{Ctx, DrawResult, Figure, JoinedStroke, Mark, Plot, draw_legend_beside};
+pub(super) use report::palette::{BLUE, GREEN, GREY, ORANGE, PURPLE, RED};
 
 /// How the points of a map are coloured.
 pub(super) enum Fill {
@@ -264,35 +247,42 @@ pub(super) fn draw_hist<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, h: &H
     root.present().s()
 }
 
-/// Draws a picture on the SVG backend.
-pub(super) type SvgDraw<'a> = &'a dyn Fn(&DrawingArea<SVGBackend, Shift>) -> DrawResult;
-/// Draws the same picture on the bitmap backend.
-pub(super) type PngDraw<'a> = &'a dyn Fn(&DrawingArea<BitMapBackend, Shift>) -> DrawResult;
+/// A map as the report's [`Figure`].
+pub(super) struct MapFigure {
+    pub data: MapData,
+    pub title: String,
+}
 
-/// The picture drawn by `draw` (SVG) and `draw_png` (the same on the bitmap backend).
-pub(super) fn render(name: String, title: String, size: (u32, u32), draw: SvgDraw, draw_png: PngDraw) -> Result<Picture, SweepError> {
-    report::figure::register_font();
-    let err = |message: String| SweepError::Plot { name: name.clone(), message };
-    let mut svg = String::new();
-    {
-        let root = SVGBackend::with_string(&mut svg, size).into_drawing_area();
-        root.fill(&WHITE).map_err(|e| err(e.to_string()))?;
-        draw(&root).map_err(err)?;
+impl Figure for MapFigure {
+    fn size(&self) -> (u32, u32) {
+        MAP_SIZE
     }
-    let (w, h) = size;
-    let mut rgb = vec![0u8; 3 * (w * h) as usize];
-    {
-        let root = BitMapBackend::with_buffer(&mut rgb, size).into_drawing_area();
-        root.fill(&WHITE).map_err(|e| err(e.to_string()))?;
-        draw_png(&root).map_err(err)?;
+    fn draw<DB: JoinedStroke>(&self, root: &DrawingArea<DB, Shift>) -> DrawResult {
+        draw_map(root, &self.data, &self.title)
     }
-    let mut png = Vec::new();
-    let mut enc = png::Encoder::new(&mut png, w, h);
-    enc.set_color(png::ColorType::Rgb);
-    enc.set_depth(png::BitDepth::Eight);
-    enc.set_compression(png::Compression::Best);
-    enc.write_header().and_then(|mut wr| wr.write_image_data(&rgb)).map_err(|e| err(e.to_string()))?;
-    Ok(Picture { name, title, svg, png })
+}
+
+/// A histogram as the report's [`Figure`].
+pub(super) struct HistFigure {
+    pub data: HistData,
+    pub title: String,
+}
+
+impl Figure for HistFigure {
+    fn size(&self) -> (u32, u32) {
+        HIST_SIZE
+    }
+    fn draw<DB: JoinedStroke>(&self, root: &DrawingArea<DB, Shift>) -> DrawResult {
+        draw_hist(root, &self.data, &self.title)
+    }
+}
+
+/// `fig` drawn by the report ([`report::figure::render`]) as the picture `name`, SVG and PNG.
+pub(super) fn picture(fig: &impl Figure, name: String, caption: String) -> Result<Plot, SweepError> {
+    report::figure::render(fig, name, caption, true).map_err(|e| match e {
+        judge::CompareError::Plot { name, message } => SweepError::Plot { name, message },
+        e => SweepError::Plot { name: "picture".into(), message: e.to_string() },
+    })
 }
 
 #[cfg(test)]

@@ -120,7 +120,7 @@ impl CompareReport {
             guarded(|| {
                 let model = space_robot::Model::new(&self.planned);
                 let plots = report::plots::stage_plots(&model, r, false).map_err(compare_error)?;
-                let names: Vec<&str> = plots.iter().map(|p| p.name).collect();
+                let names: Vec<&str> = plots.iter().map(|p| p.name.as_str()).collect();
                 plots
                     .iter()
                     .find(|p| p.name == name)

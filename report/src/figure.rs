@@ -101,7 +101,7 @@ pub fn draw_legend_beside<DB: DrawingBackend>(
 #[derive(Debug, Clone)]
 pub struct Plot {
     /// File stem, e.g. `tip_path`.
-    pub name: &'static str,
+    pub name: String,
     /// Caption for the report.
     pub title: String,
     /// The SVG document.
@@ -200,9 +200,12 @@ impl<C, DB: JoinedStroke> Drawable<DB> for JoinedPath<C> {
     }
 }
 
-pub fn render<F: Figure>(fig: &F, name: &'static str, title: String, png: bool) -> Result<Plot, CompareError> {
+/// `fig` drawn as SVG and, when `png`, as PNG: the plot `name` captioned `title`. Every
+/// picture of the report, the studies and the campaign is drawn here.
+pub fn render<F: Figure>(fig: &F, name: impl Into<String>, title: String, png: bool) -> Result<Plot, CompareError> {
     register_font();
-    let err = |message: String| CompareError::Plot { name: name.into(), message };
+    let name = name.into();
+    let err = |message: String| CompareError::Plot { name: name.clone(), message };
     let mut svg = String::new();
     {
         let root = SVGBackend::with_string(&mut svg, fig.size()).into_drawing_area();

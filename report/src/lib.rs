@@ -14,6 +14,7 @@ pub mod page;
 pub mod palette;
 pub mod plots;
 pub mod svg;
+pub mod template;
 mod text;
 mod write;
 

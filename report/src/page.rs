@@ -8,8 +8,8 @@
 //! value as HTML; only the SVGs (escaped as XML when drawn) are marked safe. The tables are
 //! built from a list of runs ([`runs`]), one column each.
 
+use minijinja::Value;
 use minijinja::value::Serde;
-use minijinja::{Environment, UndefinedBehavior, Value};
 use serde::Serialize;
 use space_robot::Scenario;
 use space_robot::intervals::describe;
@@ -438,10 +438,7 @@ pub fn html(
             .map(|f| FigureView { svg: Value::from_safe_string(strip_xml_decl(&f.svg).to_string()), caption: f.caption.clone() })
             .collect(),
     };
-    let mut env = Environment::new();
-    env.set_undefined_behavior(UndefinedBehavior::Strict);
-    env.add_template(TEMPLATE_NAME, TEMPLATE).expect("the report template parses");
-    env.get_template(TEMPLATE_NAME).and_then(|t| t.render(Value::from(Serde(&page)))).expect("the report template renders")
+    crate::template::render(TEMPLATE_NAME, TEMPLATE, Value::from(Serde(&page))).expect("the report template renders")
 }
 
 /// An SVG document without its XML declaration, for inlining in HTML.

@@ -39,3 +39,17 @@ pub const JOINT_COLORS: [RGBColor; 8] = [
     RGBColor(227, 119, 194),
     RGBColor(23, 190, 207),
 ];
+/// The campaign maps' category colours: agreement and what ran (green), disagreement and
+/// contact (red), not run (grey), a false alarm or no plan (orange), clear (blue), a missed
+/// contact (purple).
+pub const GREEN: RGBColor = RGBColor(44, 160, 44);
+/// See [`GREEN`].
+pub const RED: RGBColor = RGBColor(214, 39, 40);
+/// See [`GREEN`].
+pub const GREY: RGBColor = RGBColor(150, 150, 150);
+/// See [`GREEN`].
+pub const ORANGE: RGBColor = RGBColor(255, 127, 14);
+/// See [`GREEN`].
+pub const BLUE: RGBColor = RGBColor(31, 119, 180);
+/// See [`GREEN`].
+pub const PURPLE: RGBColor = RGBColor(117, 40, 160);
