@@ -7,19 +7,21 @@ use numpy::ndarray::Array2;
 use numpy::{IntoPyArray, PyArray1, PyArray2};
 use pyo3::prelude::*;
 
+use xcheck::app::RobotFormat;
+
 use crate::scenario::Scenario;
 use crate::{STATE_LIMIT, guarded, value_error, vector};
 
 /// The robot of `scenario` as MJCF text (`xcheck export mjcf`).
 #[pyfunction]
 fn export_mjcf(scenario: &Scenario) -> PyResult<String> {
-    guarded(|| export::mjcf(&scenario.inner).map_err(|e| value_error(e.to_string())))
+    guarded(|| xcheck::app::export(&scenario.inner, RobotFormat::Mjcf).map_err(|e| value_error(e.to_string())))
 }
 
 /// The robot of `scenario` as URDF text (`xcheck export urdf`).
 #[pyfunction]
 fn export_urdf(scenario: &Scenario) -> PyResult<String> {
-    guarded(|| export::urdf(&scenario.inner).map_err(|e| value_error(e.to_string())))
+    guarded(|| xcheck::app::export(&scenario.inner, RobotFormat::Urdf).map_err(|e| value_error(e.to_string())))
 }
 
 /// Largest |τ_j| given to the dynamics, N m: 1e6 × the largest gain's reach.

@@ -2,6 +2,7 @@
 
 use pyo3::prelude::*;
 use space_robot::Scenario as Inner;
+use xcheck::app::Builtin;
 
 use crate::{ScenarioError, chain, guarded, limits_of};
 
@@ -32,14 +33,15 @@ impl Scenario {
             let links = links.map(|v| crate::whole_arg("links", v, (1, top), &top.to_string(), ScenarioError::new_err)).transpose()?;
             let links = links.map(|n| n as usize);
             let key = |k: &str| crate::value_error(format!("{k}: combine at most one of links, auto and moving"));
-            let inner = match (links, auto, moving) {
-                (Some(n), false, false) => Inner::paper_links_with(n, &l).map_err(invalid)?,
-                (None, true, false) => Inner::paper_auto(),
-                (None, false, true) => Inner::paper_moving(),
-                (None, false, false) => Inner::paper(),
+            let which = match (links, auto, moving) {
+                (Some(n), false, false) => Builtin::Links(n),
+                (None, true, false) => Builtin::Auto,
+                (None, false, true) => Builtin::Moving,
+                (None, false, false) => Builtin::Paper,
                 (Some(_), _, _) => return Err(key("links")),
                 _ => return Err(key("auto, moving")),
             };
+            let inner = which.scenario(&l).map_err(invalid)?;
             inner.validate_with(&l).map_err(|e| ScenarioError::new_err(format!("the built-in scenario: {}", chain(&e))))?;
             Ok(Self { inner, path: None })
         })

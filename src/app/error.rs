@@ -55,6 +55,9 @@ pub enum AppError {
     /// The audit could not be made (the trajectory is unreadable or not the scenario's).
     #[error(transparent)]
     Audit(#[from] judge::audit::AuditError),
+    /// The bond graph's causality is not consistent (a fault of the graph, not of the input).
+    #[error(transparent)]
+    Graph(#[from] judge::bond_graph::CausalityError),
 }
 
 /// A stage without a clear plan: the least-bad schedule stands in (a negative finding), or
@@ -96,6 +99,7 @@ impl Classify for AppError {
             Self::Plan(_) => ExitClass::Runtime,
             Self::Compare(e) => e.class(),
             Self::Audit(e) => e.class(),
+            Self::Graph(_) => ExitClass::Runtime,
         }
     }
 }

@@ -1,5 +1,6 @@
 //! The application: one typed function per command flow — [`plan`], [`simulate`],
-//! [`compare`], [`audit`] — that the command line (`commands/`) and the Python package only adapt:
+//! [`compare`], [`audit`], and the small ones ([`Builtin`] scenarios, [`export`],
+//! [`bond_graph`]) — that the command line (`commands/`) and the Python package only adapt:
 //! they parse, call, and print or convert. It owns what the flows share: planning the
 //! automatic stages and splicing their schedules in, the solver knobs turned into the
 //! models' settings from what each registered model takes ([`judge::Capabilities`]), the
@@ -10,6 +11,7 @@
 //! and an argument in Python is named through the caller's [`Names`].
 
 mod audit;
+mod builtin;
 mod compare;
 mod env;
 mod error;
@@ -17,6 +19,7 @@ mod plan;
 mod simulate;
 
 pub use audit::{AuditSource, audit};
+pub use builtin::{Builtin, RobotFormat, bond_graph, export};
 pub use compare::{CompareOutcome, CompareRequest, compare};
 pub use env::{Env, NEVER, Names, NoObserver, Observer};
 pub use error::{AppError, PlanFailure};

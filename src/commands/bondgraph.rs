@@ -4,7 +4,7 @@ use clap::Args;
 
 use crate::args::ScenarioArgs;
 use crate::context::{Ctx, put};
-use crate::exit::{Failure, bad_msg};
+use crate::exit::{Failure, classed};
 
 /// The flags of `xcheck bondgraph`.
 #[derive(Args)]
@@ -22,15 +22,7 @@ pub struct BondgraphArgs {
 /// Prints the graph: elements, bonds and causality, or DOT.
 pub fn run(ctx: &Ctx, a: &BondgraphArgs) -> Result<i32, Failure> {
     let s = a.scenario.load(ctx)?;
-    let robot = space_robot::robot::Robot::from_scenario(&s);
-    let mut g = judge::bond_graph::BondGraph::of_robot(&robot, s.pads.stiffness, s.pads.damping);
-    g.check_causality()?;
-    if let Some(j) = a.joint {
-        if !(1..=robot.n).contains(&j) {
-            return Err(bad_msg(format!("--joint = {j}: must be in 1..{}", robot.n)));
-        }
-        g = g.around_joint(j);
-    }
+    let g = crate::app::bond_graph(&s, a.joint, "--joint").map_err(classed)?;
     if a.dot {
         crate::context::out(format_args!("{}", g.to_dot()))?;
     } else {

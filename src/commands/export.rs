@@ -6,6 +6,7 @@ use std::path::PathBuf;
 use clap::{Args, ValueEnum};
 use space_robot::PathRole::{Input, Output};
 
+use crate::app;
 use crate::args::ScenarioArgs;
 use crate::context::{Ctx, say};
 use crate::exit::{Failure, bad, classed};
@@ -41,11 +42,11 @@ pub fn run(ctx: &Ctx, a: &ExportArgs) -> Result<i32, Failure> {
     let path = a.out.clone().unwrap_or_else(|| PathBuf::from("-"));
     claim_paths(&[(Input, "--scenario", a.scenario.scenario.as_deref()), (Output, "--out", Some(&path))])?;
     claim_target(ctx, &path)?;
-    let xml = match a.format {
-        Format::Mjcf => export::mjcf(&s),
-        Format::Urdf => export::urdf(&s),
-    }
-    .map_err(bad)?;
+    let format = match a.format {
+        Format::Mjcf => app::RobotFormat::Mjcf,
+        Format::Urdf => app::RobotFormat::Urdf,
+    };
+    let xml = app::export(&s, format).map_err(bad)?;
     space_robot::write_file(&path, xml.as_bytes()).map_err(classed)?;
     if !is_stdout(&path) {
         say!(ctx, "wrote {}", path.display());

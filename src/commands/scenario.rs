@@ -1,8 +1,8 @@
 //! `xcheck scenario`: the built-in paper scenario as TOML.
 
 use clap::Args;
-use space_robot::Scenario;
 
+use crate::app::Builtin;
 use crate::context::Ctx;
 use crate::exit::{Failure, bad};
 
@@ -23,12 +23,13 @@ pub struct ScenarioCmd {
 
 /// Prints the scenario asked for.
 pub fn run(ctx: &Ctx, a: &ScenarioCmd) -> Result<i32, Failure> {
-    let text = match (a.links, a.auto, a.moving) {
-        (Some(n), ..) => Scenario::paper_links_with(n, ctx.limits()).map_err(bad)?.to_toml_string(),
-        (None, _, true) => space_robot::scenario::PAPER_MOVING_TOML.into(),
-        (None, true, false) => space_robot::scenario::PAPER_AUTO_TOML.into(),
-        (None, false, false) => space_robot::scenario::PAPER_TOML.into(),
+    let which = match (a.links, a.auto, a.moving) {
+        (Some(n), ..) => Builtin::Links(n),
+        (None, _, true) => Builtin::Moving,
+        (None, true, false) => Builtin::Auto,
+        (None, false, false) => Builtin::Paper,
     };
+    let text = which.toml(ctx.limits()).map_err(bad)?;
     crate::context::out(format_args!("{text}"))?;
     Ok(0)
 }
