@@ -169,24 +169,26 @@ impl ExternalRun {
     /// Δc/Δt (angle differences as the shorter turn); the worse group's ratio and the start of
     /// its worst interval. `None` without rate columns or with fewer than two samples.
     pub fn rate_mismatch(&self) -> Option<(Real, Real)> {
-        let v = self.velocity.as_ref()?;
+        let v = self.velocity.as_ref().filter(|_| self.t.len() >= 2)?;
         let (mut miss, mut size, mut worst): ([Real; 2], [Real; 2], [(Real, Real); 2]) = ([0.0; 2], [0.0; 2], [(0.0, 0.0); 2]);
         for i in 1..self.t.len() {
             let (a, b, dt) = (&self.coordinates[i - 1], &self.coordinates[i], self.t[i] - self.t[i - 1]);
-            let mut diffs = vec![b.base.x - a.base.x, b.base.y - a.base.y, audit::wrap(b.phi - a.phi)];
-            diffs.extend(a.q.iter().zip(&b.q).map(|(x, y)| audit::wrap(y - x)));
-            for (k, d) in diffs.iter().enumerate() {
+            // Coordinate k's change over the interval: base x, y, then the angles' shorter turns.
+            let diff = |k: usize| match k {
+                0 => b.base.x - a.base.x,
+                1 => b.base.y - a.base.y,
+                2 => audit::wrap(b.phi - a.phi),
+                j => audit::wrap(b.q[j - 3] - a.q[j - 3]),
+            };
+            for k in 0..a.q.len() + 3 {
                 let g = usize::from(k >= 2);
-                let (pose_rate, mean) = (d / dt, 0.5 * (v[i - 1][k] + v[i][k]));
+                let (pose_rate, mean) = (diff(k) / dt, 0.5 * (v[i - 1][k] + v[i][k]));
                 let e = (pose_rate - mean).powi(2);
                 (miss[g], size[g]) = (miss[g] + e, size[g] + pose_rate * pose_rate);
                 if e > worst[g].0 {
                     worst[g] = (e, self.t[i - 1]);
                 }
             }
-        }
-        if self.t.len() < 2 {
-            return None;
         }
         let ratio = |g: usize| miss[g].sqrt() / (size[g].sqrt() + RATE_FLOOR);
         let g = if ratio(0) >= ratio(1) { 0 } else { 1 };

@@ -44,11 +44,14 @@ pub fn simulate(env: &Env, req: &SimulateRequest) -> Result<SimulateOutcome, App
     if !env.registry.contains(model) {
         return Err(AppError::Invalid { key: env.names.model.into(), value: model.into(), reason: env.registry.unknown(model) });
     }
-    // The knobs are checked before planning, and resolved again for the planned stage.
+    // The knobs are checked before planning; an automatic stage resolves them again for its plan.
     let steps = env.registry.any_fixed_step(Some(&[model.to_string()]));
-    req.knobs.resolve(s, Some(&stage), steps, &env.limits).map_err(AppError::Setting)?;
+    let resolve = |s: &Scenario| req.knobs.resolve(s, Some(&stage), steps, &env.limits).map_err(AppError::Setting);
+    let mut resolved = resolve(s)?;
     let (planned, plans) = if auto { plan_for_run(env, s, Some(std::slice::from_ref(&stage)))? } else { (s.clone(), Vec::new()) };
-    let resolved = req.knobs.resolve(&planned, Some(&stage), steps, &env.limits).map_err(AppError::Setting)?;
+    if auto {
+        resolved = resolve(&planned)?;
+    }
     resolved.notes.iter().for_each(|n| env.observer.note(n));
     let sim = env.registry.build(model, &resolved.settings).expect("the model is registered");
     let names = [model.to_string()];
